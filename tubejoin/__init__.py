@@ -1,0 +1,66 @@
+"""tubejoin: procedural tube-joint meshes.
+
+Two tube end rings are joined by one cubic hermite spline per slice whose tangents point along the
+tubes' axes and whose lengths (the *bias*) follow a chosen rule (S. Williams, 2007, "automatically
+biased tangents"). The slices are lofted into a watertight triangle mesh, checked with manifold3d
+and exported to STL, glTF/GLB, OBJ or PLY.
+
+>>> import tubejoin
+>>> spec = tubejoin.load_spec("samples/elbow.yaml")      # doctest: +SKIP
+>>> joint = tubejoin.build(spec)                          # doctest: +SKIP
+>>> joint.report.volume, joint.report.genus               # doctest: +SKIP
+>>> joint.export("elbow.glb")                             # doctest: +SKIP
+
+Heavy modules (numpy, trimesh, manifold3d) are imported on first use of these names, so the
+command line starts fast.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+from ._version import __version__
+
+if TYPE_CHECKING:
+    from .check import CheckReport, check
+    from .errors import CheckFailed, OutputExists, SpecError, TubejoinError
+    from .joint import Joint, build
+    from .spec import Spec, TubeEnd, load_spec, parse_spec
+
+_LAZY = {
+    "load_spec": "spec",
+    "parse_spec": "spec",
+    "Spec": "spec",
+    "TubeEnd": "spec",
+    "build": "joint",
+    "Joint": "joint",
+    "check": "check",
+    "CheckReport": "check",
+    "SpecError": "errors",
+    "CheckFailed": "errors",
+    "OutputExists": "errors",
+    "TubejoinError": "errors",
+}
+
+__all__ = [
+    "CheckFailed",
+    "CheckReport",
+    "Joint",
+    "OutputExists",
+    "Spec",
+    "SpecError",
+    "TubeEnd",
+    "TubejoinError",
+    "__version__",
+    "build",
+    "check",
+    "load_spec",
+    "parse_spec",
+]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'tubejoin' has no attribute {name!r}")

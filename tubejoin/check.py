@@ -1,0 +1,114 @@
+"""Stage 5: check a triangle mesh with manifold3d before anything is written.
+
+The report looks at everything manifold3d's status alone does not: an inside-out mesh passes the
+status check with a negative volume, and two bodies show as genus −1. A mesh passes when
+
+* manifold3d's status is ``NoError`` (closed, oriented 2-manifold, finite vertices),
+* its volume is positive (outward winding),
+* it is exactly one body, and
+* its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """What the check found.
+
+    Attributes
+    ----------
+    status : str
+        manifold3d's status name, ``"NoError"`` when the mesh is a valid manifold.
+    volume, area : float
+        Enclosed volume (negative when inside out) and surface area; 0 when not a manifold.
+    bodies : int
+        Connected components.
+    genus : int
+        manifold3d's genus of the whole mesh.
+    expected_genus : int or None
+    failures : list of str
+        One message per failed check; empty when the mesh passed.
+    """
+
+    status: str
+    volume: float
+    area: float
+    bodies: int
+    genus: int
+    expected_genus: int | None
+    triangles: int
+    failures: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        """True when every check passed."""
+        return not self.failures
+
+    def to_dict(self) -> dict[str, Any]:
+        """The report as JSON-ready data, with ``passed``."""
+        return {**asdict(self), "passed": self.passed}
+
+
+def to_manifold(vertices: ArrayLike, faces: ArrayLike) -> Any:
+    """A ``manifold3d.Manifold`` from double-precision vertices and faces.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    """
+    import manifold3d
+
+    mesh = manifold3d.Mesh64(
+        vert_properties=np.ascontiguousarray(vertices, dtype=np.float64),
+        tri_verts=np.ascontiguousarray(faces, dtype=np.uint64),
+    )
+    return manifold3d.Manifold(mesh)
+
+
+def check(
+    vertices: ArrayLike, faces: ArrayLike, *, expected_genus: int | None = None
+) -> CheckReport:
+    """Check a mesh with manifold3d: status, volume sign, body count and genus.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Indices into ``vertices``; the mesh must share vertices between faces (an STL read
+        without merging is open everywhere).
+    expected_genus : int, optional
+        0 for a solid joint, 1 for a hollow one; not checked when ``None``.
+
+    Returns
+    -------
+    CheckReport
+    """
+    faces = np.asarray(faces)
+    triangles = len(faces)
+    if triangles == 0:
+        return CheckReport("Empty", 0.0, 0.0, 0, 0, expected_genus, 0, ["mesh has no triangles"])
+    solid = to_manifold(vertices, faces)
+    status = solid.status().name
+    failures: list[str] = []
+    if status != "NoError":
+        failures.append(f"manifold3d status {status} (not a closed, oriented 2-manifold)")
+        return CheckReport(status, 0.0, 0.0, 0, 0, expected_genus, triangles, failures)
+    volume = float(solid.volume())
+    area = float(solid.surface_area())
+    bodies = len(solid.decompose())
+    genus = int(solid.genus())
+    if not volume > 0:
+        failures.append(f"volume {volume:.6g} is not positive (the mesh is inside out)")
+    if bodies != 1:
+        failures.append(f"{bodies} separate bodies, expected 1")
+    if expected_genus is not None and genus != expected_genus:
+        failures.append(f"genus {genus}, expected {expected_genus}")
+    return CheckReport(status, volume, area, bodies, genus, expected_genus, triangles, failures)

@@ -1,0 +1,30 @@
+"""The ``tubejoin`` command line: one click group, one module per subcommand.
+
+Only click is imported here; numpy, trimesh and manifold3d are imported inside the commands, so
+``tubejoin --help`` starts in the time it takes to import click.
+"""
+
+from __future__ import annotations
+
+import click
+
+from .._version import __version__
+from .build import build_command
+from .init import init_command
+from .schema import schema_command
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, "--version", prog_name="tubejoin")
+def main() -> None:
+    """Procedural tube-joint meshes: two tube end rings in a YAML spec, joined by biased
+    per-slice hermite splines, lofted into a watertight solid, checked with manifold3d and
+    written as STL, glTF/GLB, OBJ or PLY.
+
+    Exit codes: 0 done; 1 a mesh failed its check (nothing written); 2 bad spec or usage.
+    """
+
+
+main.add_command(build_command)
+main.add_command(init_command)
+main.add_command(schema_command)

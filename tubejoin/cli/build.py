@@ -1,0 +1,103 @@
+"""``tubejoin build SPEC``: one joint, checked, written atomically."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import click
+
+from .options import (
+    debug_option,
+    echo_json,
+    json_option,
+    max_vertices_option,
+    overwrite_option,
+    reports_errors,
+)
+
+UNIT_SUFFIX = {"mm": "mm", "cm": "cm", "m": "m", "in": "in"}
+
+
+def summary(result: dict[str, Any]) -> str:
+    """The one-line summary of a built joint."""
+    units = result["units"]
+    return (
+        f"{result['output']}: {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
+        f"volume {result['volume']:,.6g} {units}³, genus {result['genus']}, "
+        f"{result['seconds']:.2f} s"
+    )
+
+
+@click.command("build")
+@click.argument("spec", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Output file; its extension picks the format: .stl (binary), .glb, .gltf, .obj, .ply. "
+    "Default: <name>.stl in the current folder.",
+)
+@overwrite_option
+@json_option
+@max_vertices_option
+@debug_option
+@reports_errors
+def build_command(
+    spec: Path,
+    output: Path | None,
+    overwrite: bool,
+    as_json: bool,
+    max_vertices: int,
+    debug: bool,
+) -> None:
+    """Build the joint described by SPEC, check it with manifold3d and write it.
+
+    Nothing is written when the spec is invalid (exit 2), when the output exists and
+    --overwrite is not given (exit 2) or when the mesh fails its check (exit 1).
+    """
+    import time
+
+    from ..errors import CheckFailed, OutputExists
+    from ..exchange import format_of, write_atomic
+    from ..joint import build
+    from ..spec import load_spec
+
+    started = time.perf_counter()
+    joint_spec = load_spec(spec)
+    target = output if output is not None else Path(f"{joint_spec.name}.stl")
+    fmt = format_of(target)
+    if not overwrite and target.exists():
+        raise OutputExists(os.fspath(target))
+    joint = build(joint_spec, max_vertices=max_vertices)
+    report = joint.report
+    assert report is not None
+    result = {
+        "name": joint.name,
+        "source": os.fspath(spec),
+        "output": os.fspath(target),
+        "format": fmt,
+        "status": "ok" if report.passed else "failed",
+        "triangles": len(joint.faces),
+        "vertices": len(joint.vertices),
+        "volume": report.volume,
+        "area": report.area,
+        "units": joint_spec.units,
+        "genus": report.genus,
+        "bodies": report.bodies,
+        "check": report.to_dict(),
+        "seconds": 0.0,
+    }
+    if not report.passed:
+        if as_json:
+            result["output"] = None
+            result["seconds"] = time.perf_counter() - started
+            echo_json(result)
+        raise CheckFailed(report, f"{spec}: {joint.name}")
+    write_atomic(target, joint.encode(fmt), overwrite=overwrite)
+    result["seconds"] = time.perf_counter() - started
+    if as_json:
+        echo_json(result)
+    else:
+        click.echo(summary(result))

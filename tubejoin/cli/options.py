@@ -1,0 +1,79 @@
+"""Options shared by several commands, spelled the same way everywhere, and error mapping."""
+
+from __future__ import annotations
+
+import functools
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import click
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+overwrite_option = click.option(
+    "--overwrite", is_flag=True, help="Replace outputs that already exist (default: refuse)."
+)
+json_option = click.option(
+    "--json", "as_json", is_flag=True, help="Print a JSON object instead of the summary line."
+)
+debug_option = click.option(
+    "--debug", is_flag=True, help="Show a traceback for errors (for bug reports)."
+)
+max_vertices_option = click.option(
+    "--max-vertices",
+    type=click.IntRange(min=1),
+    default=8_000_000,
+    show_default=True,
+    help="Refuse joints with more vertices than this, before allocating them.",
+)
+
+
+class TubejoinClickError(click.ClickException):
+    """A library error shown as one line, with the library's exit code."""
+
+    def __init__(self, message: str, exit_code: int) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
+
+    def show(self, file: Any = None) -> None:
+        click.echo(f"tubejoin: error: {self.format_message()}", err=True, file=file)
+
+
+def reports_errors(command: F) -> F:
+    """Turn :class:`~tubejoin.errors.TubejoinError` into a one-line message and its exit code.
+
+    Unexpected exceptions become exit code 1 with a one-line message, unless ``--debug`` was
+    given, which shows the traceback.
+    """
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from ..errors import TubejoinError
+
+        debug = kwargs.get("debug", False)
+        try:
+            return command(*args, **kwargs)
+        except (click.ClickException, click.exceptions.Exit, click.Abort):
+            raise
+        except TubejoinError as error:
+            if debug:
+                raise
+            raise TubejoinClickError(str(error), error.exit_code) from None
+        except KeyboardInterrupt:
+            raise click.Abort() from None
+        except Exception as error:
+            if debug:
+                raise
+            message = f"unexpected {type(error).__name__}: {error} (run with --debug for details)"
+            raise TubejoinClickError(message, 1) from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def echo_json(data: Any) -> None:
+    """Print ``data`` as indented JSON on standard output."""
+    import json
+
+    json.dump(data, sys.stdout, indent=2, sort_keys=False)
+    sys.stdout.write("\n")

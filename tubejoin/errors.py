@@ -1,0 +1,74 @@
+"""Exceptions raised by tubejoin, each carrying the CLI exit code it maps to.
+
+=====================  =========  ==================================================
+exception              exit code  meaning
+=====================  =========  ==================================================
+:class:`SpecError`     2          the spec is malformed or describes impossible input
+:class:`OutputExists`  2          the output exists and overwriting was not asked for
+:class:`CheckFailed`   1          the mesh was built but failed a check; not written
+=====================  =========  ==================================================
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .check import CheckReport
+
+
+class TubejoinError(Exception):
+    """Base class of every error tubejoin raises on purpose."""
+
+    exit_code: int = 1
+
+
+class SpecError(TubejoinError, ValueError):
+    """A spec value is wrong.
+
+    Parameters
+    ----------
+    field : str
+        Dotted path of the offending field, e.g. ``"end.radius"``; ``""`` for the whole file.
+    message : str
+        What is wrong, including the value found, e.g. ``"must be > 0, got -1"``.
+    source : str, optional
+        The file the spec came from, when there is one.
+    """
+
+    exit_code = 2
+
+    def __init__(self, field: str, message: str, source: str | None = None) -> None:
+        self.field = field
+        self.message = message
+        self.source = source
+        super().__init__(self._text())
+
+    def _text(self) -> str:
+        parts = [p for p in (self.source, self.field) if p]
+        return ": ".join([*parts, self.message])
+
+    def with_source(self, source: str) -> SpecError:
+        """Return the same error, attributed to ``source``."""
+        return SpecError(self.field, self.message, source)
+
+
+class OutputExists(TubejoinError, FileExistsError):
+    """The output file exists and ``overwrite`` was not given."""
+
+    exit_code = 2
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        super().__init__(f"{path}: exists (use --overwrite to replace it)")
+
+
+class CheckFailed(TubejoinError):
+    """A built mesh failed its check; :attr:`report` says which check."""
+
+    exit_code = 1
+
+    def __init__(self, report: CheckReport, name: str | None = None) -> None:
+        self.report = report
+        prefix = f"{name}: " if name else ""
+        super().__init__(f"{prefix}mesh check failed: {'; '.join(report.failures)}")

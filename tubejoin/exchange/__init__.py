@@ -1,0 +1,147 @@
+"""Stage 6: file formats behind one registry, and atomic writes.
+
+Each format is a function ``(surface, metadata) -> bytes`` registered under the file extension it
+owns; adding a format touches only this registry and its own module.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import OutputExists, SpecError
+from ..typed import FloatArray, IntArray
+
+
+@dataclass(frozen=True)
+class Surface:
+    """What an exporter writes.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Outward-wound triangles sharing vertices.
+    groups : (m,) int or None
+        Smoothing group of each face, for formats that carry vertex normals.
+    """
+
+    vertices: FloatArray
+    faces: IntArray
+    groups: IntArray | None = None
+
+
+Exporter = Callable[[Surface, Mapping[str, Any]], bytes]
+
+
+def _stl(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    from .stl import export_stl
+
+    return export_stl(surface, metadata)
+
+
+def _glb(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    from .gltf import export_glb
+
+    return export_glb(surface, metadata)
+
+
+def _gltf(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    from .gltf import export_gltf
+
+    return export_gltf(surface, metadata)
+
+
+def _obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    from .other import export_obj
+
+    return export_obj(surface, metadata)
+
+
+def _ply(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    from .other import export_ply
+
+    return export_ply(surface, metadata)
+
+
+EXPORTERS: dict[str, Exporter] = {
+    "stl": _stl,
+    "glb": _glb,
+    "gltf": _gltf,
+    "obj": _obj,
+    "ply": _ply,
+}
+"""Format name (the file extension, lower case) → exporter."""
+
+
+def format_of(path: str | os.PathLike[str], explicit: str | None = None) -> str:
+    """The format name for ``path``: ``explicit`` if given, else the extension.
+
+    Raises
+    ------
+    SpecError
+        For an unknown format (exit code 2: a usage error).
+    """
+    name = (explicit or Path(path).suffix.lstrip(".")).lower()
+    if name not in EXPORTERS:
+        raise SpecError(
+            "output",
+            f"unknown format {name or '(no extension)'!r} for {os.fspath(path)}; "
+            f"expected one of: {', '.join('.' + f for f in EXPORTERS)}",
+        )
+    return name
+
+
+def encode(surface: Surface, fmt: str, metadata: Mapping[str, Any]) -> bytes:
+    """The file contents of ``surface`` in format ``fmt`` (a key of :data:`EXPORTERS`)."""
+    return EXPORTERS[fmt](surface, metadata)
+
+
+def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:
+    """Write ``data`` to ``path`` so that no reader ever sees a partial file.
+
+    The bytes go to a temporary file in the same folder, are flushed to disk and then renamed
+    into place. Without ``overwrite`` the final step is a hard link, which fails rather than
+    replace a file that appeared meanwhile.
+
+    Raises
+    ------
+    OutputExists
+        When ``path`` exists and ``overwrite`` is false; ``path`` is left untouched.
+    """
+    target = Path(path)
+    if not overwrite and target.exists():
+        raise OutputExists(os.fspath(path))
+    folder = target.parent if str(target.parent) else Path(".")
+    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(data)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.chmod(temporary, 0o666 & ~_umask())
+        if overwrite:
+            os.replace(temporary, target)
+        else:
+            try:
+                os.link(temporary, target)
+            except FileExistsError:
+                raise OutputExists(os.fspath(path)) from None
+            except OSError:  # file systems without hard links
+                if target.exists():
+                    raise OutputExists(os.fspath(path)) from None
+                os.replace(temporary, target)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temporary)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -1,0 +1,39 @@
+"""Wavefront OBJ and binary PLY through trimesh's exporters (shared vertices, no normals)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from . import Surface
+
+
+def _mesh(surface: Surface) -> Any:
+    import trimesh
+
+    return trimesh.Trimesh(
+        vertices=surface.vertices, faces=surface.faces, process=False, validate=False
+    )
+
+
+def export_obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    """OBJ text as UTF-8 bytes, with the joint's name and units in a header comment."""
+    import trimesh
+
+    text = trimesh.exchange.obj.export_obj(
+        _mesh(surface),
+        include_normals=False,
+        include_color=False,
+        include_texture=False,
+        write_texture=False,
+        header=f"tubejoin {metadata.get('name', '')} units={metadata.get('units', 'mm')}",
+    )
+    return text.encode("utf-8")
+
+
+def export_ply(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+    """Binary little-endian PLY."""
+    import trimesh
+
+    return bytes(trimesh.exchange.ply.export_ply(_mesh(surface), encoding="binary"))

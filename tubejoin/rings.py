@@ -1,0 +1,158 @@
+r"""Stage 2: the two end rings of a joint and their frames.
+
+The start frame is :math:`(t_s, u_s)` with :math:`t_s` = ``start.direction`` and :math:`u_s` the
+spec's ``seam`` projected into the start ring's plane (default:
+:func:`~tubejoin.frames.default_seam`).
+The end frame is :math:`(t_e, u_e)` with :math:`t_e = -` ``end.direction`` (the travel direction:
+see :mod:`tubejoin.bias`) and :math:`u_e` the start seam carried along the *centre curve* — the
+hermite from ``start.center`` to ``end.center`` under the joint's own bias rule — by a
+rotation-minimizing frame, then turned by ``twist`` degrees counter-clockwise about :math:`t_e`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .bias import resolve_parameters, slice_tangents
+from .frames import (
+    default_seam,
+    minimal_rotation,
+    project_to_plane,
+    ring_points,
+    rotate_about,
+    rotation_minimizing_frames,
+)
+from .hermite import hermite_derivatives, hermite_points, normalize
+from .typed import FloatArray
+
+if TYPE_CHECKING:
+    from .spec import Spec
+
+FRAME_SAMPLES = 1025
+"""Samples of the centre curve used to transport the frame; independent of ``spec.samples`` so
+that the end ring does not move when the mesh resolution changes."""
+
+
+@dataclass(frozen=True)
+class JointFrame:
+    """Everything about a joint's two ends that the slices need.
+
+    Attributes
+    ----------
+    start_center, end_center : (3,) float
+    start_tangent, end_tangent : (3,) float
+        :math:`t_s` and :math:`t_e`, unit travel directions.
+    start_seam, end_seam : (3,) float
+        :math:`u_s \\perp t_s` and :math:`u_e \\perp t_e`, unit: the direction of vertex 0.
+    bias_kind : str
+    bias_params : mapping
+        The rule's parameters with every default resolved (e.g. the exponential ``L``).
+    """
+
+    start_center: FloatArray
+    end_center: FloatArray
+    start_tangent: FloatArray
+    end_tangent: FloatArray
+    start_seam: FloatArray
+    end_seam: FloatArray
+    bias_kind: str
+    bias_params: Mapping[str, float | None]
+
+    def centre_curve(self, samples: int = FRAME_SAMPLES) -> tuple[FloatArray, FloatArray]:
+        """Points and derivatives of the centre hermite at ``t = i / (samples - 1)``.
+
+        Returns
+        -------
+        points, derivatives : (samples, 3) float
+        """
+        m0, m1 = slice_tangents(
+            self.bias_kind,
+            self.start_center,
+            self.end_center,
+            self.start_tangent,
+            self.end_tangent,
+            self.bias_params,
+        )
+        t = np.linspace(0.0, 1.0, samples)
+        ends = (self.start_center, m0, self.end_center, m1)
+        return hermite_points(*ends, t), hermite_derivatives(*ends, t)
+
+    def rings(
+        self, start_radius: float, end_radius: float, segments: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """Start and end ring vertices, ``(segments, 3)`` each (see :func:`ring_points`)."""
+        return (
+            ring_points(
+                self.start_center, self.start_tangent, self.start_seam, start_radius, segments
+            ),
+            ring_points(self.end_center, self.end_tangent, self.end_seam, end_radius, segments),
+        )
+
+
+def transported_seam(
+    points: FloatArray, derivatives: FloatArray, start_seam: FloatArray, end_tangent: FloatArray
+) -> FloatArray:
+    """Carry ``start_seam`` along a sampled curve and into the plane normal to ``end_tangent``.
+
+    The curve's own tangents drive a rotation-minimizing frame; if the curve's last tangent is
+    not ``end_tangent`` (the ``catmull-rom`` rule's tangents leave the tube axes), the last frame
+    is turned onto it by the minimal rotation.
+
+    Parameters
+    ----------
+    points, derivatives : (n, 3) float
+    start_seam : (3,) float, unit, perpendicular to the curve's first tangent
+    end_tangent : (3,) float, unit
+
+    Returns
+    -------
+    (3,) float
+        Unit, perpendicular to ``end_tangent``.
+    """
+    tangents = normalize(derivatives)
+    carried = rotation_minimizing_frames(points, tangents, start_seam)[-1]
+    carried = minimal_rotation(tangents[-1], end_tangent) @ carried
+    return project_to_plane(carried, end_tangent)
+
+
+def joint_frame(spec: Spec) -> JointFrame:
+    """The frame of both ends of ``spec``'s joint (see the module docstring)."""
+    start_tangent = normalize(spec.start.direction)
+    end_tangent = -normalize(spec.end.direction)
+    start_seam = (
+        default_seam(start_tangent)
+        if spec.seam is None
+        else project_to_plane(spec.seam, start_tangent)
+    )
+    params = resolve_parameters(
+        spec.bias.kind,
+        spec.bias.params,
+        mean_radius=(spec.start.radius + spec.end.radius) / 2.0,
+    )
+    provisional = JointFrame(
+        start_center=np.asarray(spec.start.center, dtype=np.float64),
+        end_center=np.asarray(spec.end.center, dtype=np.float64),
+        start_tangent=start_tangent,
+        end_tangent=end_tangent,
+        start_seam=start_seam,
+        end_seam=start_seam,
+        bias_kind=spec.bias.kind,
+        bias_params=params,
+    )
+    points, derivatives = provisional.centre_curve()
+    end_seam = transported_seam(points, derivatives, start_seam, end_tangent)
+    end_seam = rotate_about(end_seam, end_tangent, np.radians(spec.twist))
+    return JointFrame(
+        start_center=provisional.start_center,
+        end_center=provisional.end_center,
+        start_tangent=start_tangent,
+        end_tangent=end_tangent,
+        start_seam=start_seam,
+        end_seam=end_seam,
+        bias_kind=spec.bias.kind,
+        bias_params=params,
+    )

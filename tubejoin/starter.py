@@ -1,0 +1,38 @@
+"""The commented starter spec written by ``tubejoin init``."""
+
+STARTER_SPEC = """\
+# A tubejoin spec: two tube end rings and how to join them.
+# Build it with:  tubejoin build {filename}
+# Reference: README.md, "Spec reference"; JSON Schema: `tubejoin schema`.
+
+name: {name}            # [A-Za-z0-9._-]+; default: the file's stem
+units: mm               # mm | cm | m | in
+
+# Each `direction` points OUT of its own tube TOWARD the joint.
+start:
+  center: [0, 0, 0]
+  direction: [0, 0, 1]
+  radius: 10
+  extend: 0             # straight stub behind the ring (>= 0)
+end:
+  center: [40, 0, 40]
+  direction: [-1, 0, 0]
+  radius: 10
+  extend: 0
+
+segments: 64            # vertices around each ring (>= 3)
+samples: 32             # rings along the joint, both end rings included (>= 2)
+# seam: [1, 0, 0]       # direction of ring vertex 0 (projected into the start ring's plane)
+# twist: 0              # degrees, counter-clockwise about the end tube's travel direction
+
+# Tangent length ("bias") of each slice's hermite spline:
+#   linear (default) | exponential | catmull-rom | constant | arc
+bias:
+  kind: linear
+  scale: 1.0
+  # exponential: power: 2, mix: 0, reference_length: 3 x mean radius
+  # catmull-rom: reach: <length> (default: each slice's own length)
+  # constant:    length: <length> (required)
+
+# wall: 2               # hollow joint with this wall thickness (< both radii)
+"""
