@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 from ._version import __version__
 
 if TYPE_CHECKING:
-    from .check import CheckReport, check
+    from .checks import CheckReport, check
     from .errors import CheckFailed, OutputExists, SpecError, TubejoinError
     from .joint import Joint, build
     from .spec import Spec, TubeEnd, load_spec, parse_spec
@@ -35,8 +35,8 @@ _LAZY = {
     "TubeEnd": "spec",
     "build": "joint",
     "Joint": "joint",
-    "check": "check",
-    "CheckReport": "check",
+    "check": "checks",
+    "CheckReport": "checks",
     "SpecError": "errors",
     "CheckFailed": "errors",
     "OutputExists": "errors",

@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .check import CheckReport
+    from .checks import CheckReport
 
 
 class TubejoinError(Exception):

@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from .check import CheckReport, check
+from .checks import CheckReport, check
 from .errors import CheckFailed, OutputExists, SpecError
 from .loft import loft_hollow, loft_solid
 from .rings import JointFrame, joint_frame

@@ -94,19 +94,24 @@ class JointFrame:
 
 
 def transported_seam(
-    points: FloatArray, derivatives: FloatArray, start_seam: FloatArray, end_tangent: FloatArray
+    points: FloatArray,
+    derivatives: FloatArray,
+    start_seam: FloatArray,
+    start_tangent: FloatArray,
+    end_tangent: FloatArray,
 ) -> FloatArray:
-    """Carry ``start_seam`` along a sampled curve and into the plane normal to ``end_tangent``.
+    """Carry ``start_seam`` from the start ring's plane along a sampled curve into the end ring's.
 
-    The curve's own tangents drive a rotation-minimizing frame; if the curve's last tangent is
-    not ``end_tangent`` (the ``catmull-rom`` rule's tangents leave the tube axes), the last frame
-    is turned onto it by the minimal rotation.
+    The curve's own tangents drive a rotation-minimizing frame. Where the curve does not leave
+    along ``start_tangent`` or arrive along ``end_tangent`` (the ``catmull-rom`` rule's tangents
+    are off the tube axes), the frame is turned between the two by the minimal rotation at that
+    end.
 
     Parameters
     ----------
     points, derivatives : (n, 3) float
-    start_seam : (3,) float, unit, perpendicular to the curve's first tangent
-    end_tangent : (3,) float, unit
+    start_seam : (3,) float, unit, perpendicular to ``start_tangent``
+    start_tangent, end_tangent : (3,) float, unit
 
     Returns
     -------
@@ -114,7 +119,8 @@ def transported_seam(
         Unit, perpendicular to ``end_tangent``.
     """
     tangents = normalize(derivatives)
-    carried = rotation_minimizing_frames(points, tangents, start_seam)[-1]
+    seam = minimal_rotation(start_tangent, tangents[0]) @ start_seam
+    carried = rotation_minimizing_frames(points, tangents, seam)[-1]
     carried = minimal_rotation(tangents[-1], end_tangent) @ carried
     return project_to_plane(carried, end_tangent)
 
@@ -144,7 +150,7 @@ def joint_frame(spec: Spec) -> JointFrame:
         bias_params=params,
     )
     points, derivatives = provisional.centre_curve()
-    end_seam = transported_seam(points, derivatives, start_seam, end_tangent)
+    end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
     end_seam = rotate_about(end_seam, end_tangent, np.radians(spec.twist))
     return JointFrame(
         start_center=provisional.start_center,

@@ -282,7 +282,7 @@ def _parse(data: Any, default_name: str | None) -> Spec:
     end = _tube_end(top, "end")
     segments = _integer(top, "segments", "segments", minimum=3, default=DEFAULT_SEGMENTS)
     samples = _integer(top, "samples", "samples", minimum=2, default=DEFAULT_SAMPLES)
-    seam = _vector(top, "seam", "seam", default=None)
+    seam = _vector(top, "seam", "seam", default=None, unit=True)
     twist = _number(top, "twist", "twist", default=0.0)
     bias = _bias(top.get("bias"), RULES)
     wall = _number(top, "wall", "wall", default=None, exclusive_minimum=0.0)

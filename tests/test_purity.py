@@ -1,0 +1,49 @@
+"""Public geometry functions leave their inputs untouched (inputs are made read-only)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tubejoin import bias, frames, hermite, loft, slices
+from tubejoin.exchange.normals import split_by_groups
+
+
+def frozen(array) -> np.ndarray:
+    array = np.array(array, dtype=np.float64)
+    array.flags.writeable = False
+    return array
+
+
+def test_geometry_functions_do_not_mutate_their_inputs() -> None:
+    rng = np.random.default_rng(0)
+    a, b = frozen(rng.normal(size=(6, 3))), frozen(rng.normal(size=(6, 3)) + np.array([0.0, 0, 9]))
+    t_s, t_e = frozen([0, 0, 1.0]), frozen([1.0, 0, 0])
+    seam = frozen([1.0, 0, 0])
+    t = frozen(np.linspace(0, 1, 5))
+    hermite.hermite_basis(t)
+    hermite.hermite_points(a, a, b, b, t)
+    hermite.hermite_derivatives(a, a, b, b, t)
+    hermite.biased_tangent(a, frozen(np.ones(6)))
+    hermite.catmull_rom_tangents(a)
+    hermite.normalize(a)
+    for kind in bias.RULES:
+        params = bias.resolve_parameters(kind, {"length": 3.0}, mean_radius=1.0)
+        bias.slice_tangents(kind, a, b, t_s, t_e, params)
+    frames.default_seam(t_s)
+    frames.project_to_plane(a, t_s)
+    frames.rotate_about(a, t_s, 0.3)
+    frames.minimal_rotation(t_s, t_e)
+    points = frozen(np.stack([np.cos(t), np.sin(t), t], axis=1))
+    frames.rotation_minimizing_frames(points, frozen(hermite.normalize(points)), seam)
+    frames.ring_points(frozen([0, 0, 0.0]), t_s, seam, 2.0, 8)
+    grid = frozen(slices.slice_grid(a, b, t_s, t_e, "linear", {"scale": 1.0}, 4))
+    slices.add_stubs(grid, t_s, t_e, 1.0, 2.0)
+    vertices, faces, groups = loft.loft_solid(grid)
+    loft.loft_hollow(grid, grid * 0.5)
+    split_by_groups(frozen(vertices), faces, groups)
+
+
+def test_cached_face_grids_are_read_only() -> None:
+    faces, groups = loft.solid_faces(4, 8)
+    assert not faces.flags.writeable and not groups.flags.writeable
+    assert loft.solid_faces(4, 8)[0] is faces  # built once per shape

@@ -1,0 +1,132 @@
+"""Every sample builds, passes its check and has the volume an independent method expects."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from conftest import SPEC_SAMPLES, build_data, sample_data, with_changes
+from reference import joint_volume, polygon_factor
+
+import tubejoin
+
+EXPECTED_SAMPLES = {
+    "elbow",
+    "arc-elbow",
+    "s-offset",
+    "reducer",
+    "hollow-elbow",
+    "u-turn",
+    "skew",
+    "paper-linear",
+    "paper-exponential",
+}
+
+
+def test_the_sample_set_is_complete() -> None:
+    assert {p.stem for p in SPEC_SAMPLES} >= EXPECTED_SAMPLES
+
+
+@pytest.mark.parametrize("path", SPEC_SAMPLES, ids=lambda p: p.stem)
+def test_sample_builds_and_matches_the_continuous_volume(path: Path) -> None:
+    data = yaml.safe_load(path.read_text())
+    joint = tubejoin.build(tubejoin.load_spec(path))
+    report = joint.report
+    assert report.passed, report.failures
+    assert report.status == "NoError"
+    assert report.bodies == 1
+    assert report.genus == (1 if "wall" in data else 0)
+    # the continuous surface's volume (divergence theorem, independent re-statement of the
+    # method), shrunk by the inscribed polygon's share of the circle
+    expected = joint_volume(data) * polygon_factor(data.get("segments", 64))
+    assert report.volume == pytest.approx(expected, rel=3e-3)
+
+
+def test_arc_elbow_is_a_torus_section() -> None:
+    # bend radius R = 40, tube radius r = 10: V = π r² · (π/2) · R, within 0.1% when fine
+    joint = build_data(sample_data("arc-elbow"), segments=512, samples=256)
+    torus = math.pi * 10**2 * (math.pi / 2) * 40
+    assert joint.report.volume == pytest.approx(torus, rel=1e-3)
+    # ... and every ring vertex of every sample lies on that torus
+    grid = joint.vertices[: 512 * 256].reshape(256, 512, 3)
+    axis_distance = np.hypot(grid[..., 0] - 40, grid[..., 2])
+    tube_distance = np.hypot(axis_distance - 40, grid[..., 1])
+    # a cubic arc's radius is off by at most 0.027%; the outermost slice has radius 50
+    assert np.max(np.abs(tube_distance - 10)) < 2.75e-4 * 50
+
+
+def test_hollow_arc_elbow_with_sleeves_has_the_annular_torus_volume() -> None:
+    joint = build_data(sample_data("hollow-elbow"), segments=512, samples=256)
+    annulus = math.pi * (10**2 - 8**2)
+    expected = annulus * (math.pi / 2) * 40 + annulus * (10 + 10)
+    assert joint.report.volume == pytest.approx(expected, rel=1e-3)
+    assert joint.report.genus == 1
+
+
+def test_straight_reducer_matches_its_frustum_sum_and_its_hermite_profile() -> None:
+    data = sample_data("reducer")
+    joint = tubejoin.build(
+        tubejoin.load_spec(Path(__file__).parent.parent / "samples/reducer.yaml")
+    )
+    n, s = data["segments"], data["samples"]
+    r0, r1, length = 10.0, 5.0, 30.0
+    d = math.hypot(length, r0 - r1)  # every slice has the same length: linear bias β = d
+    t = np.linspace(0, 1, s)
+    radius = (2 * t**3 - 3 * t**2 + 1) * r0 + (-2 * t**3 + 3 * t**2) * r1
+    height = d * (2 * t**3 - 3 * t**2 + t) + length * (3 * t**2 - 2 * t**3)
+    # exact for the mesh: the rings are similar coaxial polygons, so each band is a frustum
+    area = 0.5 * n * math.sin(2 * math.pi / n) * radius**2
+    frustums = np.diff(height) / 3 * (area[:-1] + area[1:] + np.sqrt(area[:-1] * area[1:]))
+    assert joint.report.volume == pytest.approx(frustums.sum(), rel=1e-9)
+    # the continuous profile: V = ∫ π ρ(t)² z'(t) dt (Gauss–Legendre is exact for polynomials)
+    nodes, weights = np.polynomial.legendre.leggauss(12)
+    tt = (nodes + 1) / 2
+    rho = (2 * tt**3 - 3 * tt**2 + 1) * r0 + (-2 * tt**3 + 3 * tt**2) * r1
+    dz = d * (6 * tt**2 - 6 * tt + 1) + length * (6 * tt - 6 * tt**2)
+    profile = float(np.sum(weights / 2 * math.pi * rho**2 * dz))
+    assert joint.report.volume == pytest.approx(profile * polygon_factor(n), rel=2e-3)
+
+
+@pytest.mark.parametrize("kind", ["linear", "exponential", "arc", "constant", "catmull-rom"])
+def test_each_bias_rule_gives_the_volume_of_its_own_formula(kind: str) -> None:
+    bias = {"kind": kind, **({"length": 45.0} if kind == "constant" else {})}
+    data = with_changes(sample_data("elbow"), bias=bias, segments=128, samples=64)
+    joint = build_data(data)
+    expected = joint_volume(data) * polygon_factor(128)
+    assert joint.report.volume == pytest.approx(expected, rel=1e-3)
+
+
+def test_bias_rules_give_measurably_different_elbows() -> None:
+    volumes = {
+        kind: build_data(sample_data("elbow"), bias={"kind": kind}).report.volume
+        for kind in ("linear", "exponential", "arc", "catmull-rom")
+    }
+    values = sorted(volumes.values())
+    assert min(b / a - 1 for a, b in itertools.pairwise(values)) > 0.01
+
+
+def test_stubs_add_straight_sleeves() -> None:
+    data = sample_data("elbow")
+    plain = build_data(data).report.volume
+    data["start"]["extend"], data["end"]["extend"] = 12.0, 5.0
+    sleeved = build_data(data)
+    polygon = 0.5 * 64 * math.sin(2 * math.pi / 64) * 10**2
+    assert sleeved.report.volume - plain == pytest.approx(polygon * 17, rel=1e-9)
+    grid = sleeved.vertices[: 64 * 34].reshape(34, 64, 3)
+    np.testing.assert_allclose(grid[0, :, 2], -12.0)  # start sleeve continues behind along -z
+    np.testing.assert_allclose(grid[-1, :, 0], 45.0)  # end sleeve continues along +x
+
+
+def test_reversed_end_direction_folds_the_joint() -> None:
+    # the paper's printed sign (the end tube's outward axis as the tangent) makes the slices
+    # arrive backwards: the joint is no longer the elbow the spec describes
+    data = sample_data("elbow")
+    good = build_data(data).report.volume
+    data["end"]["direction"] = [1, 0, 0]
+    data["end"]["center"] = [40, 0, 40]
+    folded = build_data(data)
+    assert not folded.report.passed or abs(folded.report.volume / good - 1) > 0.05
