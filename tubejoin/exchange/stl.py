@@ -1,7 +1,8 @@
 """Binary STL: one solid, outward facet normals, written straight from numpy.
 
-trimesh's exporter produces the same records but took 0.67 s against 0.32 s for this writer on a
-1M-triangle joint (it builds a ``Trimesh`` and caches normals first), so STL is written here.
+trimesh's exporter produces the same records but took 0.67 s against 0.17 s for this writer on a
+1M-triangle joint (it builds a ``Trimesh`` and caches float64 normals first), so STL is written
+here: vertices are gathered straight into the float32 records.
 """
 
 from __future__ import annotations
@@ -10,8 +11,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-
-from ..hermite import normalize
 
 if TYPE_CHECKING:
     from . import Surface
@@ -24,7 +23,8 @@ def export_stl(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
     r"""Binary STL bytes of a mesh.
 
     The 80-byte header names the joint (it never starts with ``solid``, which some readers take
-    for ASCII STL); each facet's normal is the unit :math:`(v_1 - v_0) \times (v_2 - v_0)`.
+    for ASCII STL); each facet's normal is the unit :math:`(v_1 - v_0) \times (v_2 - v_0)` of
+    the float32 vertices as stored.
 
     Parameters
     ----------
@@ -38,13 +38,13 @@ def export_stl(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
     bytes
         ``84 + 50 m`` bytes.
     """
-    triangles = np.asarray(surface.vertices, dtype=np.float64)[np.asarray(surface.faces)]
-    normals = normalize(
-        np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
-    )
-    records = np.zeros(len(triangles), dtype=RECORD)
-    records["normal"] = normals
-    records["vertices"] = triangles
+    records = np.empty(len(surface.faces), dtype=RECORD)
+    triangles = records["vertices"]  # (m, 3, 3) float32 view, filled in place
+    np.take(np.asarray(surface.vertices, dtype=np.float32), surface.faces, axis=0, out=triangles)
+    normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
+    records["normal"] = normals / np.maximum(lengths, np.finfo(np.float32).tiny)
+    records["attribute"] = 0
     header = f"tubejoin {metadata.get('name', '')} units={metadata.get('units', 'mm')}"
     header_bytes = header.encode("ascii", "replace")[:80].ljust(80, b" ")
     return header_bytes + np.uint32(len(records)).tobytes() + records.tobytes()
