@@ -1,0 +1,360 @@
+"""tubejoin benchmarks: one large joint, many small joints, start-up — side by side, one run.
+
+    pip install '.[bench]' && python benchmarks/run.py          # full run (several minutes)
+    python benchmarks/run.py --quick                             # smaller sizes, fewer repeats
+
+Every figure is the median of several runs, each in a fresh process (so peak RSS is per case).
+The table is printed as Markdown with the machine's description and written to
+``benchmarks/latest.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+
+def elbow(segments: int, samples: int, *, name: str = "bench", angle: float = 90.0) -> dict:
+    """A 90° (or ``angle``°) radius-10 elbow with bend radius 40, as spec data."""
+    import math
+
+    a = math.radians(angle)
+    end_center = [40 - 40 * math.cos(a), 0.0, 40 * math.sin(a)]
+    end_direction = [-math.sin(a), 0.0, -math.cos(a)]
+    return {
+        "name": name,
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": end_center, "direction": end_direction, "radius": 10},
+        "segments": segments,
+        "samples": samples,
+    }
+
+
+# --- cases, each run in a fresh process ------------------------------------------------------
+
+
+def _rss_kib() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
+def case_large_tubejoin(workdir: Path, segments: int, samples: int) -> dict:
+    import tubejoin
+    from tubejoin.spec import parse_spec
+
+    spec = parse_spec(elbow(segments, samples), default_name="bench")
+    baseline = _rss_kib()
+    started = time.perf_counter()
+    joint = tubejoin.build(spec)
+    joint.export(workdir / "large-tubejoin.stl", overwrite=True)
+    seconds = time.perf_counter() - started
+    assert joint.report.passed, joint.report.failures
+    return {
+        "seconds": seconds,
+        "peak_kib": _rss_kib() - baseline,
+        "mesh_bytes": joint.vertices.nbytes + joint.faces.nbytes,
+        "triangles": len(joint.faces),
+    }
+
+
+def case_large_manifold(workdir: Path, segments: int, samples: int) -> dict:
+    import manifold3d
+    import numpy as np
+
+    vertices = np.load(workdir / "large-vertices.npy")
+    faces = np.load(workdir / "large-faces.npy")
+    baseline = _rss_kib()
+    started = time.perf_counter()
+    solid = manifold3d.Manifold(manifold3d.Mesh64(vert_properties=vertices, tri_verts=faces))
+    ok = solid.status() == manifold3d.Error.NoError and solid.volume() > 0
+    genus = solid.genus()
+    seconds = time.perf_counter() - started
+    assert ok and genus == 0
+    return {"seconds": seconds, "peak_kib": _rss_kib() - baseline, "triangles": len(faces)}
+
+
+def _sweep_check_export(polygon: Any, path: Any, output: Path) -> int:
+    import manifold3d
+    import numpy as np
+    import trimesh
+
+    mesh = trimesh.creation.sweep_polygon(polygon, path, engine="manifold")
+    output.write_bytes(trimesh.exchange.stl.export_stl(mesh))
+    solid = manifold3d.Manifold(
+        manifold3d.Mesh64(
+            vert_properties=np.ascontiguousarray(mesh.vertices, dtype=np.float64),
+            tri_verts=np.ascontiguousarray(mesh.faces, dtype=np.uint64),
+        )
+    )
+    assert solid.status() == manifold3d.Error.NoError and solid.volume() > 0
+    assert solid.genus() == 0
+    return len(mesh.faces)
+
+
+def _circle(segments: int) -> Any:
+    import numpy as np
+    from shapely.geometry import Polygon
+
+    angles = 2 * np.pi * np.arange(segments) / segments
+    return Polygon(np.column_stack([10 * np.cos(angles), 10 * np.sin(angles)]))
+
+
+def _centre_path(samples: int) -> Any:
+    import numpy as np
+
+    s = np.linspace(0, np.pi / 2, samples)
+    return np.column_stack([40 - 40 * np.cos(s), np.zeros_like(s), 40 * np.sin(s)])
+
+
+def case_large_sweep(workdir: Path, segments: int, samples: int) -> dict:
+    polygon, path = _circle(segments), _centre_path(samples)
+    baseline = _rss_kib()
+    started = time.perf_counter()
+    triangles = _sweep_check_export(polygon, path, workdir / "large-sweep.stl")
+    return {
+        "seconds": time.perf_counter() - started,
+        "peak_kib": _rss_kib() - baseline,
+        "triangles": triangles,
+    }
+
+
+def case_small_sweep_loop(workdir: Path, count: int) -> dict:
+    started = time.perf_counter()
+    polygon, path = _circle(64), _centre_path(32)
+    out = workdir / "sweep-small"
+    out.mkdir(exist_ok=True)
+    for index in range(count):
+        _sweep_check_export(polygon, path, out / f"j{index:05d}.stl")
+    return {"seconds": time.perf_counter() - started}
+
+
+CASES = {
+    "large_tubejoin": case_large_tubejoin,
+    "large_manifold": case_large_manifold,
+    "large_sweep": case_large_sweep,
+    "small_sweep_loop": case_small_sweep_loop,
+}
+
+
+# --- the driver ------------------------------------------------------------------------------
+
+
+def run_case(name: str, workdir: Path, *args: int) -> dict:
+    command = [sys.executable, __file__, "--case", name, str(workdir), *map(str, args)]
+    result = subprocess.run(command, capture_output=True, text=True, check=True)
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def wall(command: list[str], **kwargs: Any) -> float:
+    started = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True, **kwargs)
+    return time.perf_counter() - started
+
+
+def median_of(repeat: int, measure: Any) -> dict:
+    runs = [measure() for _ in range(repeat)]
+    keys = runs[0].keys() if isinstance(runs[0], dict) else ["seconds"]
+    if not isinstance(runs[0], dict):
+        runs = [{"seconds": r} for r in runs]
+    return {k: statistics.median(r[k] for r in runs) for k in keys}
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    memory = ""
+    try:
+        kib = int(Path("/proc/meminfo").read_text().split()[1])
+        memory = f", {kib / 2**20:.0f} GiB"
+    except (OSError, ValueError, IndexError):
+        pass
+    from importlib.metadata import version
+
+    packages = ", ".join(
+        f"{p} {version(p)}" for p in ("numpy", "trimesh", "manifold3d", "click", "shapely")
+    )
+    return (
+        f"{cpu}, {os.cpu_count()} cores{memory}; {platform.system()} {platform.release()}; "
+        f"Python {platform.python_version()}; {packages}"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sizes and fewer repeats")
+    parser.add_argument("--repeat", type=int, default=None, help="runs per figure (median)")
+    parser.add_argument("--case", nargs="+", help=argparse.SUPPRESS)
+    options = parser.parse_args()
+    if options.case:
+        name, workdir, *args = options.case
+        print(json.dumps(CASES[name](Path(workdir), *map(int, args))))
+        return
+
+    repeat = options.repeat or (3 if options.quick else 5)
+    segments, samples = (256, 128) if options.quick else (1024, 512)
+    count = 100 if options.quick else 1000
+    tubejoin_cli = shutil.which("tubejoin") or "tubejoin"
+    rows: list[tuple[str, str, str]] = []
+
+    with tempfile.TemporaryDirectory() as temporary:
+        workdir = Path(temporary)
+        _prepare_large(workdir, segments, samples)
+
+        # 1. one large joint
+        ours = median_of(repeat, lambda: run_case("large_tubejoin", workdir, segments, samples))
+        floor = median_of(repeat, lambda: run_case("large_manifold", workdir, segments, samples))
+        sweep = median_of(repeat, lambda: run_case("large_sweep", workdir, segments, samples))
+        mesh_mib = ours["mesh_bytes"] / 2**20
+        memory_ratio = (ours["peak_kib"] / 1024) / (mesh_mib + floor["peak_kib"] / 1024)
+        title = f"large joint {segments}×{samples} ({ours['triangles']:,} triangles)"
+        rows += [
+            (f"{title}: tubejoin build + check + STL", f"{ours['seconds']:.3f} s", ""),
+            (
+                "  manifold3d check alone (floor)",
+                f"{floor['seconds']:.3f} s",
+                f"tubejoin / floor = {ours['seconds'] / floor['seconds']:.2f}× (target ≤ 1.25×)",
+            ),
+            (
+                "  sweep_polygon + STL + manifold3d check",
+                f"{sweep['seconds']:.3f} s",
+                f"sweep / tubejoin = {sweep['seconds'] / ours['seconds']:.2f}× (target ≥ 1.4×)",
+            ),
+            (
+                "  peak RSS above imports: tubejoin",
+                f"{ours['peak_kib'] / 1024:.0f} MiB",
+                f"/ (mesh arrays {mesh_mib:.0f} MiB + manifold3d "
+                f"{floor['peak_kib'] / 1024:.0f} MiB) = {memory_ratio:.2f}× (target ≤ 1.5×)",
+            ),
+        ]
+
+        # 2. many small joints
+        specs = _prepare_small(workdir, count)
+        batch = {}
+        for jobs in (1, 2):
+            out = workdir / f"batch-j{jobs}"
+
+            def run_batch(out: Path = out, jobs: int = jobs) -> float:
+                shutil.rmtree(out, ignore_errors=True)
+                return wall([tubejoin_cli, "batch", str(specs), "-o", str(out), "-j", str(jobs)])
+
+            batch[jobs] = median_of(repeat, run_batch)["seconds"]
+        loop = median_of(
+            repeat,
+            lambda: wall(
+                [sys.executable, __file__, "--case", "small_sweep_loop", str(workdir), str(count)]
+            ),
+        )["seconds"]
+        rows += [
+            (
+                f"{count:,} joints 64×32: tubejoin batch -j 1",
+                f"{count / batch[1]:.0f} joints/s",
+                f"vs sweep loop = {loop / batch[1]:.2f}× (target ≥ 1.2×)",
+            ),
+            (
+                "  tubejoin batch -j 2",
+                f"{count / batch[2]:.0f} joints/s",
+                f"-j 2 / -j 1 = {batch[1] / batch[2]:.2f}× (target ≥ 1.8×)",
+            ),
+            ("  Python loop: sweep_polygon + check + STL", f"{count / loop:.0f} joints/s", ""),
+        ]
+
+        # 3. start-up
+        startup_repeat = max(repeat, 10)
+        sample = ROOT / "samples" / "elbow.yaml"
+        click_only = median_of(
+            startup_repeat, lambda: wall([sys.executable, "-c", "import click"])
+        )
+        heavy = median_of(
+            startup_repeat,
+            lambda: wall([sys.executable, "-c", "import numpy, trimesh, manifold3d"]),
+        )
+        helped = median_of(startup_repeat, lambda: wall([tubejoin_cli, "--help"]))
+        built = median_of(
+            startup_repeat,
+            lambda: wall(
+                [tubejoin_cli, "build", str(sample), "-o", str(workdir / "e.stl"), "--overwrite"]
+            ),
+        )
+        rows += [
+            (
+                "start-up: tubejoin --help",
+                f"{helped['seconds'] * 1000:.0f} ms",
+                f"/ import click = {helped['seconds'] / click_only['seconds']:.2f}× (target ≤ 2×)",
+            ),
+            ("  python -c 'import click'", f"{click_only['seconds'] * 1000:.0f} ms", ""),
+            (
+                "  tubejoin build samples/elbow.yaml",
+                f"{built['seconds'] * 1000:.0f} ms",
+                f"/ import numpy, trimesh, manifold3d = "
+                f"{built['seconds'] / heavy['seconds']:.2f}×",
+            ),
+            (
+                "  python -c 'import numpy, trimesh, manifold3d'",
+                f"{heavy['seconds'] * 1000:.0f} ms",
+                "",
+            ),
+        ]
+
+    table = _markdown(rows, repeat, options.quick)
+    print(table)
+    if not options.quick:
+        (HERE / "latest.md").write_text(table + "\n")
+
+
+def _prepare_large(workdir: Path, segments: int, samples: int) -> None:
+    import numpy as np
+
+    import tubejoin
+    from tubejoin.spec import parse_spec
+
+    joint = tubejoin.build(parse_spec(elbow(segments, samples), default_name="bench"))
+    np.save(workdir / "large-vertices.npy", np.ascontiguousarray(joint.vertices))
+    np.save(workdir / "large-faces.npy", joint.faces.astype(np.uint64))
+
+
+def _prepare_small(workdir: Path, count: int) -> Path:
+    import yaml
+
+    folder = workdir / "specs"
+    folder.mkdir()
+    for index in range(count):
+        data = elbow(64, 32, name=f"j{index:05d}", angle=30 + 120 * index / max(count - 1, 1))
+        (folder / f"j{index:05d}.yaml").write_text(yaml.safe_dump(data))
+    return folder
+
+
+def _markdown(rows: list[tuple[str, str, str]], repeat: int, quick: bool) -> str:
+    lines = [
+        f"Machine: {machine()}",
+        "",
+        f"Median of {repeat} runs{' (quick sizes)' if quick else ''}, "
+        f"{time.strftime('%Y-%m-%d')}.",
+        "",
+        "| measurement | result | ratio |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {name} | {value} | {ratio} |" for name, value, ratio in rows]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
