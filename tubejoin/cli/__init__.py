@@ -11,6 +11,7 @@ import click
 from .._version import __version__
 from .build import build_command
 from .init import init_command
+from .preview import preview_command
 from .schema import schema_command
 
 
@@ -28,3 +29,4 @@ def main() -> None:
 main.add_command(build_command)
 main.add_command(init_command)
 main.add_command(schema_command)
+main.add_command(preview_command)

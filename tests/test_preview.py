@@ -1,0 +1,237 @@
+"""Pictures: size, framing, shading, determinism, the construction overlay and the command."""
+
+from __future__ import annotations
+
+import io
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import tubejoin
+from tubejoin.bias import chord_lengths, slice_tangents
+from tubejoin.cli import main
+from tubejoin.preview import (
+    MAX_SPLINES,
+    VIEWS,
+    construction_overlay,
+    encode_png,
+    preview_png,
+    render,
+    render_joint,
+    view_matrix,
+)
+
+pytest.importorskip("matplotlib")
+
+SAMPLES = Path(__file__).resolve().parent.parent / "samples"
+SIZE = (320, 240)
+BACKGROUND = np.array([240, 240, 240])
+
+
+@pytest.fixture(scope="module")
+def elbow() -> tubejoin.Joint:
+    return tubejoin.build(tubejoin.load_spec(SAMPLES / "elbow.yaml"))
+
+
+@pytest.fixture(scope="module")
+def picture(elbow: tubejoin.Joint) -> np.ndarray:
+    return render_joint(elbow, size=SIZE)
+
+
+def object_mask(image: np.ndarray) -> np.ndarray:
+    """Pixels that differ from the background, ``(h, w)`` bool."""
+    return np.abs(image[..., :3].astype(int) - BACKGROUND).max(axis=-1) > 6
+
+
+def decode_png(data: bytes) -> np.ndarray:
+    from matplotlib.image import imread
+
+    return imread(io.BytesIO(data), format="png")
+
+
+def test_render_has_the_requested_size(elbow: tubejoin.Joint) -> None:
+    for width, height in [SIZE, (200, 300), (333, 97)]:
+        image = render_joint(elbow, size=(width, height))
+        assert image.shape == (height, width, 4)
+        assert image.dtype == np.uint8
+        assert decode_png(encode_png(image)).shape[:2] == (height, width)
+
+
+def test_render_is_not_blank(picture: np.ndarray) -> None:
+    assert picture[..., :3].std() > 20
+
+
+def test_object_fills_a_sensible_share(picture: np.ndarray) -> None:
+    mask = object_mask(picture)
+    assert 0.25 < mask.mean() < 0.95
+    rows, cols = np.nonzero(mask)
+    height, width = mask.shape
+    assert rows.min() > 0 and cols.min() > 0  # framed, not cut off
+    assert rows.max() < height - 1 and cols.max() < width - 1
+    span = max((rows.max() - rows.min()) / height, (cols.max() - cols.min()) / width)
+    assert 0.8 < span < 0.95
+
+
+def test_shading_varies(picture: np.ndarray) -> None:
+    mask = object_mask(picture)
+    grey = picture[..., :3].astype(int).sum(axis=-1)[mask]
+    assert len(np.unique(grey)) > 40
+    assert np.percentile(grey, 95) - np.percentile(grey, 5) > 90
+
+
+def test_same_input_gives_the_same_bytes(elbow: tubejoin.Joint) -> None:
+    first = preview_png(elbow, size=SIZE, view="front")
+    again = preview_png(tubejoin.build(elbow.spec), size=SIZE, view="front")
+    assert first == again
+    assert first.startswith(b"\x89PNG")
+    assert b"tIME" not in first and b"Software" not in first
+
+
+def test_every_view_renders_differently(elbow: tubejoin.Joint) -> None:
+    pictures = {view: render_joint(elbow, size=SIZE, view=view) for view in VIEWS}
+    for image in pictures.values():
+        assert 0.1 < object_mask(image).mean() < 0.95
+    assert len({image.tobytes() for image in pictures.values()}) == len(VIEWS)
+
+
+@pytest.mark.parametrize("view", sorted(VIEWS))
+def test_view_matrices_are_rotations(view: str) -> None:
+    matrix = view_matrix(view)
+    np.testing.assert_allclose(matrix @ matrix.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(matrix) == pytest.approx(1.0)
+
+
+def test_bad_arguments_are_refused(elbow: tubejoin.Joint) -> None:
+    with pytest.raises(ValueError, match="unknown view 'back'"):
+        render(elbow.vertices, elbow.faces, view="back")
+    with pytest.raises(ValueError, match="at least 16×16"):
+        render(elbow.vertices, elbow.faces, size=(8, 200))
+    with pytest.raises(ValueError, match="non-empty"):
+        render(elbow.vertices, np.zeros((0, 3), dtype=int))
+
+
+def test_render_leaves_its_inputs_untouched(elbow: tubejoin.Joint) -> None:
+    vertices, faces = elbow.vertices.copy(), elbow.faces.copy()
+    vertices.setflags(write=False)
+    faces.setflags(write=False)
+    render(vertices, faces, size=SIZE)
+    np.testing.assert_array_equal(vertices, elbow.vertices)
+    np.testing.assert_array_equal(faces, elbow.faces)
+
+
+def coloured(image: np.ndarray) -> int:
+    """Pixels greener or redder than blue: never on the blue-grey surface."""
+    r, g, b = (image[..., i].astype(int) for i in range(3))
+    return int(np.count_nonzero((g > b + 12) | (r > b + 12)))
+
+
+def test_show_splines_adds_coloured_pixels(elbow: tubejoin.Joint, picture: np.ndarray) -> None:
+    assert coloured(picture) == 0
+    overlaid = render_joint(elbow, size=SIZE, show_splines=True)
+    assert overlaid.shape == picture.shape
+    assert coloured(overlaid) > 300
+
+
+def test_overlay_follows_the_bias_rule(elbow: tubejoin.Joint) -> None:
+    overlay = construction_overlay(elbow)
+    assert 2 <= len(overlay.curves) <= MAX_SPLINES
+    assert len(overlay.loops) == 2 and len(overlay.dashed) == 1
+    start, end = elbow.frame.rings(10.0, 10.0, elbow.spec.segments)
+    step = elbow.spec.segments // len(overlay.curves)
+    # linear: every slice's bias is its own length, and its spline runs from A_k to B_k
+    chords = chord_lengths(start[::step], end[::step])
+    np.testing.assert_allclose(overlay.curve_values, chords)
+    for curve, a, b in zip(overlay.curves, start[::step], end[::step], strict=True):
+        np.testing.assert_allclose(curve[[0, -1]], [a, b], atol=1e-9)
+
+
+def test_overlay_arrows_are_the_tangents() -> None:
+    joint = tubejoin.build(tubejoin.load_spec(SAMPLES / "paper-exponential.yaml"))
+    frame = joint.frame
+    overlay = construction_overlay(joint)
+    start, end = frame.rings(10.0, 10.0, 16)
+    m0, m1 = slice_tangents(
+        "exponential", start, end, frame.start_tangent, frame.end_tangent, frame.bias_params
+    )
+    np.testing.assert_allclose(overlay.arrow_vectors * 3.0, np.vstack([m0, m1]))
+    np.testing.assert_allclose(overlay.arrow_tails[:16], start)
+    np.testing.assert_allclose(overlay.arrow_tails[16:] + overlay.arrow_vectors[16:], end)
+    low, high = overlay.value_range()
+    assert high > 2 * low  # the exponential rule spreads the biases apart
+
+
+def test_hollow_joint_shows_its_bore() -> None:
+    joint = tubejoin.build(tubejoin.load_spec(SAMPLES / "hollow-elbow.yaml"))
+    image = render_joint(joint, size=SIZE)
+    assert 0.25 < object_mask(image).mean() < 0.95
+
+
+# --- the command -------------------------------------------------------------------------------
+
+
+def run(*args: str) -> object:
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def test_cli_writes_the_png(tmp_path: Path) -> None:
+    target = tmp_path / "elbow.png"
+    args = [str(SAMPLES / "elbow.yaml"), "-o", str(target), "--size", "320x240"]
+    result = run("preview", *args, "--view", "side")
+    assert result.exit_code == 0, result.output
+    assert "320×240 side view" in result.output
+    assert decode_png(target.read_bytes()).shape[:2] == (240, 320)
+
+    result = run("preview", *args)
+    assert result.exit_code == 2
+    assert "exists (use --overwrite to replace it)" in result.output
+    result = run("preview", *args, "--overwrite", "--show-splines")
+    assert result.exit_code == 0, result.output
+
+
+def test_cli_default_output_is_the_spec_name(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    result = run("preview", str(SAMPLES / "reducer.yaml"), "--size", "64x48")
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "reducer.png").exists()
+
+
+def test_cli_renders_a_mesh_file(tmp_path: Path, elbow: tubejoin.Joint) -> None:
+    mesh = elbow.export(tmp_path / "elbow.glb")
+    target = tmp_path / "from-mesh.png"
+    result = run("preview", mesh, "-o", str(target), "--size", "320x240")
+    assert result.exit_code == 0, result.output
+    assert 0.25 < object_mask(decode_png(target.read_bytes()) * 255).mean() < 0.95
+
+    result = run("preview", mesh, "-o", str(tmp_path / "x.png"), "--show-splines")
+    assert result.exit_code == 2
+    assert "--show-splines needs a spec" in result.output
+
+
+def test_cli_refuses_bad_input(tmp_path: Path) -> None:
+    spec = tmp_path / "bad.yaml"
+    spec.write_text("name: bad\nstart: {center: [0, 0, 0]}\n")
+    result = run("preview", str(spec), "-o", str(tmp_path / "bad.png"))
+    assert result.exit_code == 2
+    assert result.output.startswith("tubejoin: error:")
+    garbage = tmp_path / "garbage.stl"
+    garbage.write_bytes(b"not a mesh")
+    result = run("preview", str(garbage), "-o", str(tmp_path / "garbage.png"))
+    assert result.exit_code == 2
+    assert "garbage.stl" in result.output
+    result = run("preview", str(SAMPLES / "elbow.yaml"), "--size", "big")
+    assert result.exit_code == 2
+    assert "WIDTHxHEIGHT" in result.output
+    assert not list(tmp_path.glob("*.png"))
+
+
+def test_cli_without_matplotlib(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    result = run("preview", str(SAMPLES / "elbow.yaml"), "-o", str(tmp_path / "e.png"))
+    assert result.exit_code == 2
+    assert result.output.strip() == (
+        "tubejoin: error: preview needs matplotlib: pip install 'tubejoin[preview]'"
+    )
+    assert not (tmp_path / "e.png").exists()

@@ -1,0 +1,147 @@
+"""``tubejoin preview SPEC-or-MESH``: a shaded picture of a joint, written atomically as PNG."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import click
+
+from .options import (
+    TubejoinClickError,
+    debug_option,
+    max_vertices_option,
+    overwrite_option,
+    reports_errors,
+)
+
+SPEC_SUFFIXES = (".yaml", ".yml")
+VIEW_NAMES = ("iso", "front", "side", "top")
+
+
+class SizeType(click.ParamType):
+    """``WIDTHxHEIGHT`` in pixels, e.g. ``1024x768``."""
+
+    name = "WxH"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, int]:
+        if isinstance(value, tuple):
+            return value
+        width, sep, height = str(value).lower().partition("x")
+        if sep and width.isdigit() and height.isdigit():
+            sides = int(width), int(height)
+            if min(sides) >= 16 and max(sides) <= 8192:
+                return sides
+        self.fail(f"{value!r} is not WIDTHxHEIGHT with sides of 16 to 8192 pixels", param, ctx)
+
+
+def read_mesh(path: Path) -> tuple[Any, Any]:
+    """Vertices ``(n, 3)`` and faces ``(m, 3)`` of a mesh file (any format trimesh reads).
+
+    Raises
+    ------
+    SpecError
+        When the file cannot be read as a triangle mesh or has no faces.
+    """
+    import numpy as np
+    import trimesh
+
+    from ..errors import SpecError
+
+    try:
+        mesh = trimesh.load(os.fspath(path), force="mesh")
+    except Exception as error:
+        raise SpecError("", f"cannot read a mesh: {error}", os.fspath(path)) from None
+    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))))
+    if faces.ndim != 2 or faces.shape[1:] != (3,) or len(faces) == 0:
+        raise SpecError("", "the file holds no triangles", os.fspath(path))
+    return np.asarray(mesh.vertices, dtype=np.float64), faces.astype(np.int64)
+
+
+@click.command("preview")
+@click.argument("source", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="The PNG to write. Default: <name>.png in the current folder.",
+)
+@click.option(
+    "--size",
+    type=SizeType(),
+    default="1024x768",
+    show_default=True,
+    help="Image size in pixels, WIDTHxHEIGHT.",
+)
+@click.option(
+    "--view",
+    type=click.Choice(VIEW_NAMES),
+    default="iso",
+    show_default=True,
+    help="Orthographic view; +z is up in all but top.",
+)
+@click.option(
+    "--show-splines",
+    is_flag=True,
+    help="Draw the construction over the joint: slice splines, end rings, centre curve and end "
+    "tangents, coloured by bias length (SPEC input only).",
+)
+@overwrite_option
+@max_vertices_option
+@debug_option
+@reports_errors
+def preview_command(
+    source: Path,
+    output: Path | None,
+    size: tuple[int, int],
+    view: str,
+    show_splines: bool,
+    overwrite: bool,
+    max_vertices: int,
+    debug: bool,
+) -> None:
+    """Render SOURCE — a spec (.yaml, .yml) or a mesh (.stl, .glb, .obj, .ply) — as a shaded
+    PNG image.
+
+    A spec is built without the manifold check, so a joint that would fail it can still be
+    looked at. Exit 2 for a bad spec or mesh, an existing output without --overwrite, or when
+    matplotlib is missing.
+    """
+    import time
+
+    from ..errors import OutputExists
+    from ..exchange import write_atomic
+    from ..preview import PreviewUnavailable, encode_png, render, render_joint, require_matplotlib
+
+    started = time.perf_counter()
+    try:
+        require_matplotlib()
+    except PreviewUnavailable as error:
+        raise TubejoinClickError(error.message, 2) from None
+    is_spec = source.suffix.lower() in SPEC_SUFFIXES
+    if show_splines and not is_spec:
+        raise click.UsageError("--show-splines needs a spec, not a mesh file")
+    if is_spec:
+        from ..joint import build
+        from ..spec import load_spec
+
+        spec = load_spec(source)
+        target = output if output is not None else Path(f"{spec.name}.png")
+        if not overwrite and target.exists():
+            raise OutputExists(os.fspath(target))
+        joint = build(spec, check_mesh=False, max_vertices=max_vertices)
+        image = render_joint(joint, size=size, view=view, show_splines=show_splines)
+        triangles = len(joint.faces)
+    else:
+        target = output if output is not None else Path(f"{source.stem}.png")
+        if not overwrite and target.exists():
+            raise OutputExists(os.fspath(target))
+        vertices, faces = read_mesh(source)
+        image = render(vertices, faces, size=size, view=view)
+        triangles = len(faces)
+    write_atomic(target, encode_png(image), overwrite=overwrite)
+    click.echo(
+        f"{target}: {size[0]}×{size[1]} {view} view of {triangles:,} triangles, "
+        f"{time.perf_counter() - started:.2f} s"
+    )

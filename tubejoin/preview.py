@@ -1,0 +1,501 @@
+r"""Shaded pictures of a joint, optionally with its construction drawn over it.
+
+The mesh is projected orthographically with a fixed view matrix, shaded per face from
+crease-aware vertex normals under a headlight and a key light, back faces are culled and the rest
+are drawn far-to-near (painter's order) as one 2D polygon collection on an Agg canvas. No 3D axes,
+no global pyplot state: the same input gives the same pixels and, through :func:`encode_png`, the
+same bytes.
+
+The face intensity is the mean over its corners of
+
+.. math:: I = a + k_h \max(0, n \cdot v) + k_k \max(0, n \cdot \ell)
+          + k_s \max(0, n \cdot h)^{p},
+
+with :math:`v` the view direction (toward the viewer), :math:`\ell` the key light (upper left,
+in front), :math:`h` the key light's half vector and :math:`n` the corner's normal: the area
+weighted vertex normal where it is within :data:`CREASE_DEGREES` of the face normal, else the face
+normal (so caps and rims stay flat and walls look smooth).
+
+matplotlib is an optional dependency (``pip install 'tubejoin[preview]'``); it is imported only
+when a picture is drawn.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .hermite import normalize
+from .typed import FloatArray
+
+if TYPE_CHECKING:
+    from .joint import Joint
+
+Image = NDArray[np.uint8]
+"""An ``(height, width, 4)`` RGBA picture."""
+
+DPI = 100
+"""Fixed resolution of the canvas; sizes are given in pixels."""
+BACKGROUND = "#f0f0f0"
+MESH_COLOR = (0.55, 0.66, 0.80)
+"""Base colour of the surface (a light steel blue), lit by :func:`shade`."""
+FILL = 0.88
+"""Share of the image's limiting dimension that the framed object spans."""
+CREASE_DEGREES = 35.0
+"""Corners whose smoothed normal is further than this from the face normal are shaded flat."""
+WASH = 0.45
+"""Under an overlay the surface keeps this share of its darkness."""
+COLORMAP = "viridis"
+MAX_SPLINES = 24
+"""At most this many slice splines are drawn by :func:`construction_overlay`."""
+_SHADING = {"ambient": 0.22, "head": 0.48, "key": 0.38, "specular": 0.18, "shininess": 24.0}
+
+VIEWS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "iso": ((1.0, -1.0, 1.0), (0.0, 0.0, 1.0)),
+    "front": ((0.0, -1.0, 0.0), (0.0, 0.0, 1.0)),
+    "side": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)),
+    "top": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
+}
+"""View name → (direction toward the viewer, world up hint). ``+z`` is up except from the top."""
+
+
+class PreviewUnavailable(ImportError):
+    """matplotlib is not installed."""
+
+    message = "preview needs matplotlib: pip install 'tubejoin[preview]'"
+
+    def __init__(self) -> None:
+        super().__init__(self.message)
+
+
+def require_matplotlib() -> Any:
+    """The ``matplotlib`` module.
+
+    Raises
+    ------
+    PreviewUnavailable
+        When it is not installed.
+    """
+    try:
+        import matplotlib
+    except ImportError:
+        raise PreviewUnavailable() from None
+    return matplotlib
+
+
+@dataclass(frozen=True)
+class Overlay:
+    """Construction drawn over the shaded mesh, in world coordinates.
+
+    Attributes
+    ----------
+    curves : sequence of (p, 3) float
+        Open polylines coloured by ``curve_values`` (the slice splines).
+    curve_values : (len(curves),) float
+    loops : sequence of (q, 3) float
+        Closed polylines drawn dark (the end rings).
+    dashed : sequence of (r, 3) float
+        Open polylines drawn dark and dashed (the centre curve).
+    arrow_tails, arrow_vectors : (a, 3) float
+        Arrows from ``tail`` to ``tail + vector``, coloured by ``arrow_values``.
+    arrow_values : (a,) float
+    label : str
+        The colour bar's label.
+    """
+
+    curves: Sequence[FloatArray] = ()
+    curve_values: FloatArray = field(default_factory=lambda: np.zeros(0))
+    loops: Sequence[FloatArray] = ()
+    dashed: Sequence[FloatArray] = ()
+    arrow_tails: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
+    arrow_vectors: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
+    arrow_values: FloatArray = field(default_factory=lambda: np.zeros(0))
+    label: str = ""
+
+    def points(self) -> FloatArray:
+        """Every point the overlay draws, ``(k, 3)``, for framing."""
+        parts = [*self.curves, *self.loops, *self.dashed]
+        parts += [self.arrow_tails, self.arrow_tails + self.arrow_vectors]
+        return np.concatenate([np.reshape(p, (-1, 3)) for p in parts])
+
+    def value_range(self) -> tuple[float, float]:
+        """Smallest and largest value coloured, ``(0, 1)`` when there is none."""
+        values = np.concatenate([self.curve_values, self.arrow_values])
+        if values.size == 0:
+            return 0.0, 1.0
+        low, high = float(values.min()), float(values.max())
+        spread = max(high - low, 1e-6 * max(abs(high), 1.0))
+        return (low, high) if high > low else (low - spread, high + spread)
+
+
+def view_matrix(view: str) -> FloatArray:
+    """The orthographic view of name ``view``.
+
+    Returns
+    -------
+    (3, 3) float
+        Rows: screen right, screen up and the direction toward the viewer, so ``points @ M.T``
+        gives screen ``x``, ``y`` and a depth that grows toward the viewer.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`VIEWS`.
+    """
+    if view not in VIEWS:
+        raise ValueError(f"unknown view {view!r}; expected one of: {', '.join(VIEWS)}")
+    toward, up = (np.asarray(v, dtype=np.float64) for v in VIEWS[view])
+    toward = normalize(toward)
+    right = normalize(np.cross(up, toward))
+    return np.stack([right, np.cross(toward, right), toward])
+
+
+def face_normals(vertices: FloatArray, faces: NDArray[np.integer]) -> FloatArray:
+    """Area-weighted (unnormalised) face normals ``(m, 3)`` of outward-wound triangles."""
+    a, b, c = (vertices[faces[:, i]] for i in range(3))
+    return np.cross(b - a, c - a)
+
+
+def corner_normals(
+    vertices: FloatArray, faces: NDArray[np.integer], *, crease_degrees: float = CREASE_DEGREES
+) -> FloatArray:
+    """Unit shading normal of each face corner.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    (m, 3, 3) float
+        ``[f, i]`` is the normal at corner ``i`` of face ``f``: the area-weighted vertex normal,
+        or the face normal where they differ by more than ``crease_degrees``.
+    """
+    weighted = face_normals(vertices, faces)
+    flat = normalize(weighted)
+    summed = np.zeros_like(vertices)
+    for i in range(3):
+        np.add.at(summed, faces[:, i], weighted)
+    smooth = normalize(summed)[faces]
+    keep = np.einsum("fij,fj->fi", smooth, flat) >= np.cos(np.radians(crease_degrees))
+    return np.where(keep[..., None], smooth, flat[:, None, :])
+
+
+def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
+    """Light intensity of unit ``normals`` ``(..., 3)`` seen through view ``matrix`` ``(3, 3)``.
+
+    Returns
+    -------
+    (...) float
+        In ``[0, 1]``; see the module docstring for the formula.
+    """
+    toward = matrix[2]
+    key = normalize(-0.45 * matrix[0] + 0.65 * matrix[1] + 0.6 * toward)
+    half = normalize(key + toward)
+    s = _SHADING
+    head = np.clip(normals @ toward, 0.0, None)
+    lit = np.clip(normals @ key, 0.0, None)
+    gloss = np.clip(normals @ half, 0.0, None) ** s["shininess"]
+    intensity = s["ambient"] + s["head"] * head + s["key"] * lit + s["specular"] * gloss
+    return np.clip(intensity, 0.0, 1.0)
+
+
+def _frame_limits(
+    points: FloatArray, width: int, height: int, fill: float
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Axis limits that centre 2D ``points`` ``(k, 2)`` and make them span ``fill`` of the
+    image's limiting dimension, at equal aspect."""
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre = (low + high) / 2.0
+    extent = np.maximum(high - low, 1e-9)
+    half_x = max(extent[0], extent[1] * width / height) / (2.0 * fill)
+    half_y = half_x * height / width
+    return (centre[0] - half_x, centre[0] + half_x), (centre[1] - half_y, centre[1] + half_y)
+
+
+def render(
+    vertices: ArrayLike,
+    faces: ArrayLike,
+    *,
+    size: tuple[int, int] = (1024, 768),
+    view: str = "iso",
+    overlay: Overlay | None = None,
+    title: str | None = None,
+    color: tuple[float, float, float] = MESH_COLOR,
+) -> Image:
+    """A shaded picture of a triangle mesh.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Outward-wound triangles; faces turned away from the viewer are not drawn.
+    size : (width, height) int
+        In pixels.
+    view : str
+        A key of :data:`VIEWS`.
+    overlay : Overlay, optional
+        Drawn over the mesh, which is then shown lighter; its values get a colour bar.
+    title : str, optional
+        A line of text in the top left corner.
+    color : (3,) float
+        The surface's base RGB colour in ``[0, 1]``.
+
+    Returns
+    -------
+    (height, width, 4) uint8
+        RGBA pixels.
+
+    Raises
+    ------
+    ValueError
+        For an unknown view, a size below 16 pixels or a mesh without faces.
+    PreviewUnavailable
+        When matplotlib is not installed.
+    """
+    width, height = (int(s) for s in size)
+    if width < 16 or height < 16:
+        raise ValueError(f"size must be at least 16×16 pixels, got {width}×{height}")
+    matrix = view_matrix(view)
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+        raise ValueError(f"faces must be a non-empty (m, 3) array, got shape {faces.shape}")
+    require_matplotlib()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    screen = vertices @ matrix.T
+    facing = face_normals(vertices, faces) @ matrix[2] > 0.0
+    visible = faces[facing]
+    order = np.argsort(screen[visible, 2].mean(axis=1), kind="stable")  # far first
+    visible = visible[order]
+    corners = shade(corner_normals(vertices, faces)[facing][order], matrix)
+
+    framed = screen[:, :2]
+    if overlay is not None:
+        framed = np.vstack([framed, _project(overlay.points(), matrix)])
+    figure = Figure(figsize=(width / DPI, height / DPI), dpi=DPI, facecolor=BACKGROUND)
+    canvas = FigureCanvasAgg(figure)
+    axes = figure.add_axes((0.0, 0.0, 1.0, 1.0))
+    axes.set_axis_off()
+    axes.set_facecolor(BACKGROUND)
+    xlim, ylim = _frame_limits(framed, width, height, FILL if overlay is None else FILL - 0.06)
+    if overlay is not None:  # leave the right edge to the colour bar
+        shift = 0.06 * (xlim[1] - xlim[0])
+        xlim = (xlim[0] + shift, xlim[1] + shift)
+    axes.set_xlim(*xlim)
+    axes.set_ylim(*ylim)
+    ramp = _ramp(color, WASH if overlay is not None else 1.0)
+    flat = screen[visible][:, :, :2].reshape(-1, 2)
+    axes.tripcolor(
+        flat[:, 0],
+        flat[:, 1],
+        np.arange(len(flat)).reshape(-1, 3),
+        corners.reshape(-1),
+        shading="gouraud",
+        cmap=ramp,
+        vmin=0.0,
+        vmax=1.0,
+        rasterized=False,
+    )
+    if overlay is not None:
+        _draw_overlay(figure, axes, overlay, matrix)
+    if title:
+        axes.text(
+            0.02,
+            0.97,
+            title,
+            transform=axes.transAxes,
+            ha="left",
+            va="top",
+            fontsize=11,
+            color="#333333",
+        )
+    canvas.draw()
+    image = np.asarray(canvas.buffer_rgba()).copy()
+    return _fit(image, width, height)
+
+
+def _ramp(color: tuple[float, float, float], wash: float) -> Any:
+    """A colour map from black to ``color`` at intensity 1, washed toward white by ``1 − wash``."""
+    from matplotlib.colors import LinearSegmentedColormap
+
+    level = np.linspace(0.0, 1.0, 256)[:, None]
+    rgb = np.clip(level * np.asarray(color)[None, :], 0.0, 1.0)
+    return LinearSegmentedColormap.from_list("shade", 1.0 - wash * (1.0 - rgb))
+
+
+def _project(points: FloatArray, matrix: FloatArray) -> FloatArray:
+    """Screen ``x, y`` ``(k, 2)`` of world ``points`` ``(k, 3)``."""
+    return np.reshape(points, (-1, 3)) @ matrix[:2].T
+
+
+def _draw_overlay(figure: Any, axes: Any, overlay: Overlay, matrix: FloatArray) -> None:
+    """Draw ``overlay`` on ``axes`` and its colour bar on ``figure``."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import Normalize
+
+    norm = Normalize(*overlay.value_range())
+    cmap = colormaps[COLORMAP]
+    if overlay.curves:
+        axes.add_collection(
+            LineCollection(
+                [_project(c, matrix) for c in overlay.curves],
+                colors=cmap(norm(overlay.curve_values)),
+                linewidths=1.3,
+            )
+        )
+    dark = "#202020"
+    if overlay.loops:
+        axes.add_collection(
+            LineCollection(
+                [_project(np.vstack([loop, loop[:1]]), matrix) for loop in overlay.loops],
+                colors=dark,
+                linewidths=1.6,
+            )
+        )
+    if overlay.dashed:
+        axes.add_collection(
+            LineCollection(
+                [_project(c, matrix) for c in overlay.dashed],
+                colors=dark,
+                linewidths=1.0,
+                linestyles=(0, (6, 3)),
+            )
+        )
+    if len(overlay.arrow_tails):
+        tails = _project(overlay.arrow_tails, matrix)
+        vectors = _project(overlay.arrow_vectors, matrix)
+        axes.quiver(
+            tails[:, 0],
+            tails[:, 1],
+            vectors[:, 0],
+            vectors[:, 1],
+            overlay.arrow_values,
+            cmap=cmap,
+            norm=norm,
+            angles="xy",
+            scale_units="xy",
+            scale=1.0,
+            width=0.0025,
+            headwidth=3.5,
+            headlength=4.5,
+            headaxislength=4.0,
+            edgecolor=dark,
+            linewidth=0.3,
+        )
+    bar = figure.add_axes((0.935, 0.18, 0.018, 0.64))
+    colorbar = figure.colorbar(ScalarMappable(norm=norm, cmap=cmap), cax=bar)
+    colorbar.set_label(overlay.label, fontsize=8)
+    colorbar.ax.tick_params(labelsize=7)
+
+
+def _fit(image: Image, width: int, height: int) -> Image:
+    """Crop or pad (with the background) ``image`` to exactly ``height × width``."""
+    from matplotlib.colors import to_rgba
+
+    out = np.empty((height, width, 4), dtype=np.uint8)
+    out[:] = np.round(np.asarray(to_rgba(BACKGROUND)) * 255).astype(np.uint8)
+    h, w = min(height, image.shape[0]), min(width, image.shape[1])
+    out[:h, :w] = image[:h, :w]
+    return out
+
+
+def encode_png(image: Image) -> bytes:
+    """PNG bytes of an RGBA ``image`` ``(h, w, 4)`` uint8, without time or software metadata,
+    so equal pixels give equal bytes."""
+    require_matplotlib()
+    from matplotlib.image import imsave
+
+    buffer = io.BytesIO()
+    imsave(buffer, image, format="png", metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Overlay:
+    """The construction of ``joint``'s outer surface, from its frame and bias rule.
+
+    Parameters
+    ----------
+    joint : Joint
+    max_splines : int
+        Every ``k``-th slice spline is drawn, ``k`` the smallest divisor of ``segments`` with
+        ``segments / k <= max_splines``, so the drawn slices are evenly spaced.
+
+    Returns
+    -------
+    Overlay
+        The slice splines (coloured by their mean bias :math:`(\\lVert m_0 \\rVert +
+        \\lVert m_1 \\rVert)/2`), both end rings, the centre curve (dashed) and, for each drawn
+        slice, its end tangents as arrows from :math:`A_k` to :math:`A_k + m_{0,k}/3` and from
+        :math:`B_k - m_{1,k}/3` to :math:`B_k` (the Bézier handles of the hermite), coloured by
+        their length :math:`\\lVert m \\rVert`.
+    """
+    from .bias import slice_tangents
+    from .slices import slice_grid
+
+    spec, frame = joint.spec, joint.frame
+    start_ring, end_ring = frame.rings(spec.start.radius, spec.end.radius, spec.segments)
+    step = _even_step(spec.segments, max_splines)
+    start, end = start_ring[::step], end_ring[::step]
+    args = (frame.start_tangent, frame.end_tangent, frame.bias_kind, frame.bias_params)
+    grid = slice_grid(start, end, *args, max(spec.samples, 48))
+    m0, m1 = slice_tangents(frame.bias_kind, start, end, *args[:2], frame.bias_params)
+    length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
+    centre, _ = frame.centre_curve(96)
+    return Overlay(
+        curves=list(np.swapaxes(grid, 0, 1)),
+        curve_values=(length0 + length1) / 2.0,
+        loops=[start_ring, end_ring],
+        dashed=[centre],
+        arrow_tails=np.vstack([start, end - m1 / 3.0]),
+        arrow_vectors=np.vstack([m0, m1]) / 3.0,
+        arrow_values=np.concatenate([length0, length1]),
+        label=f"bias |m| ({spec.units})",
+    )
+
+
+def _even_step(count: int, most: int) -> int:
+    """The smallest divisor ``k`` of ``count`` with ``count / k <= most``."""
+    step = max(1, -(-count // most))
+    while count % step:
+        step += 1
+    return step
+
+
+def render_joint(
+    joint: Joint,
+    *,
+    size: tuple[int, int] = (1024, 768),
+    view: str = "iso",
+    show_splines: bool = False,
+    title: str | None = None,
+) -> Image:
+    """:func:`render` of a built joint, with :func:`construction_overlay` if ``show_splines``.
+
+    Returns
+    -------
+    (height, width, 4) uint8
+    """
+    overlay = construction_overlay(joint) if show_splines else None
+    return render(joint.vertices, joint.faces, size=size, view=view, overlay=overlay, title=title)
+
+
+def preview_png(
+    joint: Joint,
+    *,
+    size: tuple[int, int] = (1024, 768),
+    view: str = "iso",
+    show_splines: bool = False,
+) -> bytes:
+    """PNG bytes of :func:`render_joint`; what a batch run writes beside each output."""
+    return encode_png(render_joint(joint, size=size, view=view, show_splines=show_splines))
