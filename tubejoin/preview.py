@@ -51,6 +51,10 @@ CREASE_DEGREES = 35.0
 WASH = 0.45
 """Under an overlay the surface keeps this share of its darkness."""
 COLORMAP = "viridis"
+COLORBAR_BAND = 0.12
+"""Share of the width kept free on the right for an overlay's colour bar."""
+TITLE_BAND = 0.1
+"""Share of the height kept free at the top for a title."""
 MAX_SPLINES = 24
 """At most this many slice splines are drawn by :func:`construction_overlay`."""
 _SHADING = {"ambient": 0.22, "head": 0.48, "key": 0.38, "specular": 0.18, "shininess": 24.0}
@@ -207,16 +211,25 @@ def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
 
 
 def _frame_limits(
-    points: FloatArray, width: int, height: int, fill: float
+    points: FloatArray,
+    width: int,
+    height: int,
+    *,
+    fill: float = FILL,
+    right: float = 0.0,
+    top: float = 0.0,
 ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Axis limits that centre 2D ``points`` ``(k, 2)`` and make them span ``fill`` of the
-    image's limiting dimension, at equal aspect."""
+    """Axis limits, at equal aspect, that centre 2D ``points`` ``(k, 2)`` in the image less a
+    band of ``right`` of its width and ``top`` of its height, spanning ``fill`` of that box's
+    limiting dimension."""
     low, high = points.min(axis=0), points.max(axis=0)
     centre = (low + high) / 2.0
     extent = np.maximum(high - low, 1e-9)
-    half_x = max(extent[0], extent[1] * width / height) / (2.0 * fill)
-    half_y = half_x * height / width
-    return (centre[0] - half_x, centre[0] + half_x), (centre[1] - half_y, centre[1] + half_y)
+    box_width, box_height = width * (1.0 - right), height * (1.0 - top)
+    half_x = max(extent[0], extent[1] * box_width / box_height) / (2.0 * fill)
+    half_y = half_x * box_height / box_width
+    x0, y0 = centre[0] - half_x, centre[1] - half_y
+    return (x0, x0 + 2.0 * half_x / (1.0 - right)), (y0, y0 + 2.0 * half_y / (1.0 - top))
 
 
 def render(
@@ -286,10 +299,13 @@ def render(
     axes = figure.add_axes((0.0, 0.0, 1.0, 1.0))
     axes.set_axis_off()
     axes.set_facecolor(BACKGROUND)
-    xlim, ylim = _frame_limits(framed, width, height, FILL if overlay is None else FILL - 0.06)
-    if overlay is not None:  # leave the right edge to the colour bar
-        shift = 0.06 * (xlim[1] - xlim[0])
-        xlim = (xlim[0] + shift, xlim[1] + shift)
+    xlim, ylim = _frame_limits(
+        framed,
+        width,
+        height,
+        right=0.0 if overlay is None else COLORBAR_BAND,
+        top=0.0 if not title else TITLE_BAND,
+    )
     axes.set_xlim(*xlim)
     axes.set_ylim(*ylim)
     ramp = _ramp(color, WASH if overlay is not None else 1.0)
@@ -393,7 +409,7 @@ def _draw_overlay(figure: Any, axes: Any, overlay: Overlay, matrix: FloatArray) 
             edgecolor=dark,
             linewidth=0.3,
         )
-    bar = figure.add_axes((0.935, 0.18, 0.018, 0.64))
+    bar = figure.add_axes((0.92, 0.18, 0.018, 0.64))
     colorbar = figure.colorbar(ScalarMappable(norm=norm, cmap=cmap), cax=bar)
     colorbar.set_label(overlay.label, fontsize=8)
     colorbar.ax.tick_params(labelsize=7)

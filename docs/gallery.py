@@ -1,0 +1,87 @@
+"""Regenerate the README's pictures in ``docs/images/`` from the specs in ``samples/``.
+
+Run from anywhere: ``python docs/gallery.py``. Needs ``pip install 'tubejoin[preview]'``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+import tubejoin
+from tubejoin.exchange import write_atomic
+from tubejoin.preview import encode_png, render_joint
+from tubejoin.spec import parse_spec
+
+ROOT = Path(__file__).resolve().parent.parent
+SAMPLES = ROOT / "samples"
+IMAGES = ROOT / "docs" / "images"
+SIZE = (800, 600)
+PANEL = (320, 300)
+
+RULE_TITLES = {
+    "linear": "linear: β = d",
+    "exponential": "exponential: β = d²/L",
+    "catmull-rom": "catmull-rom",
+    "constant": "constant: β = |c₁ − c₀|",
+    "arc": "arc: circular slices",
+}
+"""The bias rules compared on one bend, left to right, with each panel's title."""
+
+FIGURES = {
+    "hollow-elbow": "hollow-elbow: wall 2, arc bias, 10 mm stubs",
+    "reducer": "reducer: radius 10 → 5, linear bias",
+    "paper-linear": "paper-linear: 16 slices, β = d",
+    "paper-exponential": "paper-exponential: 16 slices, β = d²/L",
+}
+"""Single pictures: sample name → title; the ``paper-*`` ones show the construction."""
+
+
+def joint(name: str) -> tubejoin.Joint:
+    """The joint of ``samples/<name>.yaml``."""
+    return tubejoin.build(tubejoin.load_spec(SAMPLES / f"{name}.yaml"))
+
+
+def with_rule(name: str, kind: str) -> tubejoin.Joint:
+    """The joint of ``samples/<name>.yaml`` under bias rule ``kind`` (default parameters; the
+    ``constant`` rule gets the distance between the two ring centres)."""
+    data = yaml.safe_load((SAMPLES / f"{name}.yaml").read_text())
+    bias: dict[str, object] = {"kind": kind}
+    if kind == "constant":
+        gap = np.subtract(data["end"]["center"], data["start"]["center"])
+        bias["length"] = round(float(np.linalg.norm(gap)), 2)
+    data["bias"] = bias
+    data["name"] = f"{name}-{kind}"
+    return tubejoin.build(parse_spec(data, source=f"{name}.yaml with bias {kind}"))
+
+
+def save(name: str, image: np.ndarray) -> Path:
+    """Write ``image`` ``(h, w, 4)`` uint8 to ``docs/images/<name>.png``."""
+    path = IMAGES / f"{name}.png"
+    write_atomic(path, encode_png(image), overwrite=True)
+    print(
+        f"{path.relative_to(ROOT)}: {image.shape[1]}×{image.shape[0]}, {path.stat().st_size:,} B"
+    )
+    return path
+
+
+def main() -> int:
+    IMAGES.mkdir(parents=True, exist_ok=True)
+    panels = [
+        render_joint(with_rule("elbow", kind), size=PANEL, view="front", title=title)
+        for kind, title in RULE_TITLES.items()
+    ]
+    save("bias-rules", np.concatenate(panels, axis=1))
+    for name, title in FIGURES.items():
+        image = render_joint(
+            joint(name), size=SIZE, show_splines=name.startswith("paper"), title=title
+        )
+        save(name, image)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
