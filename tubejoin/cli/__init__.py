@@ -9,6 +9,7 @@ from __future__ import annotations
 import click
 
 from .._version import __version__
+from .batch import batch_command
 from .build import build_command
 from .init import init_command
 from .schema import schema_command
@@ -25,6 +26,7 @@ def main() -> None:
     """
 
 
+main.add_command(batch_command)
 main.add_command(build_command)
 main.add_command(init_command)
 main.add_command(schema_command)

@@ -1,0 +1,169 @@
+"""``tubejoin batch INPUT... -o OUTDIR``: many joints across processes, with resume and shards."""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from .options import (
+    debug_option,
+    echo_json,
+    json_option,
+    max_vertices_option,
+    overwrite_option,
+    reports_errors,
+)
+
+
+class ShardType(click.ParamType):
+    """``I/N``: shard ``I`` (1-based) of ``N``."""
+
+    name = "I/N"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        if isinstance(value, tuple):
+            return value
+        from ..batch import parse_shard
+
+        try:
+            return parse_shard(str(value))
+        except ValueError as error:
+            self.fail(str(error), param, ctx)
+
+
+def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[str, ...]:
+    from ..exchange import EXPORTERS
+
+    formats = tuple(dict.fromkeys(f.strip().lower() for f in value.split(",") if f.strip()))
+    unknown = [f for f in formats if f not in EXPORTERS]
+    if unknown or not formats:
+        raise click.BadParameter(
+            f"unknown format {', '.join(map(repr, unknown)) or '(none)'}; "
+            f"expected a comma-separated list of: {', '.join(EXPORTERS)}"
+        )
+    return formats
+
+
+@click.command("batch")
+@click.argument(
+    "inputs", metavar="INPUT...", nargs=-1, required=True, type=click.Path(exists=True)
+)
+@click.option(
+    "-o",
+    "--outdir",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Folder for the outputs <name>.<format>; created when missing.",
+)
+@click.option(
+    "-j",
+    "--jobs",
+    type=click.IntRange(min=1),
+    help="Worker processes. Default: the number of CPUs.",
+)
+@click.option(
+    "--format",
+    "formats",
+    default="stl",
+    show_default=True,
+    callback=_formats,
+    help="Comma-separated output formats, e.g. stl,glb.",
+)
+@click.option(
+    "--report",
+    "report_path",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write a JSON report of every joint to this file (replaced on each run).",
+)
+@click.option(
+    "--fail-fast", is_flag=True, help="Start no more joints after the first one that fails."
+)
+@click.option(
+    "--shard",
+    type=ShardType(),
+    default="1/1",
+    show_default=True,
+    help="Process only shard I of N (1-based); the N shards cover every joint exactly once.",
+)
+@overwrite_option
+@json_option
+@max_vertices_option
+@debug_option
+@reports_errors
+def batch_command(
+    inputs: tuple[str, ...],
+    outdir: Path,
+    jobs: int | None,
+    formats: tuple[str, ...],
+    report_path: Path | None,
+    fail_fast: bool,
+    shard: tuple[int, int],
+    overwrite: bool,
+    as_json: bool,
+    max_vertices: int,
+    debug: bool,
+) -> None:
+    """Build every joint in INPUT... into OUTDIR, in parallel.
+
+    INPUT is a spec file, a multi-document YAML file (joints separated by ---), a fittings file
+    (defaults: deep-merged under each of its joints:) or a folder searched recursively for
+    *.yaml and *.yml. Names must be unique across the batch.
+
+    Outputs that exist are skipped unless --overwrite, so rerunning an interrupted batch builds
+    only what is missing. One bad joint never stops the others (unless --fail-fast); each
+    problem is printed on stderr and the summary line on stdout (--json prints the report
+    instead).
+
+    Exit codes: 0 every joint built or skipped; 1 a joint was invalid, failed its check or hit
+    an error; 2 usage (bad option, duplicate names, no specs found).
+    """
+    import json
+
+    from ..batch import PROBLEMS, default_jobs, plan, report, run
+    from ..exchange import write_atomic
+
+    if report_path is not None and not report_path.parent.resolve().is_dir():
+        raise click.BadParameter(
+            f"folder {report_path.parent} does not exist", param_hint="--report"
+        )
+    items = plan(inputs, outdir, formats, shard=shard)
+    outdir.mkdir(parents=True, exist_ok=True)
+    jobs = jobs or default_jobs()
+
+    progress: Any = contextlib.nullcontext()
+    if sys.stderr.isatty() and items:
+        progress = click.progressbar(length=len(items), label="batch", file=sys.stderr)
+    with progress as bar:
+        results, summary = run(
+            items,
+            jobs=jobs,
+            overwrite=overwrite,
+            fail_fast=fail_fast,
+            max_vertices=max_vertices,
+            on_result=None if bar is None else lambda _: bar.update(1),
+        )
+    for entry in results:
+        if entry["status"] in PROBLEMS:
+            line = f"{entry['name']} ({entry['source']}): {entry['status']}: {entry['message']}"
+            click.echo(line, err=True)
+    data = report(
+        results,
+        summary,
+        shard=f"{shard[0]}/{shard[1]}",
+        jobs=jobs,
+        formats=list(formats),
+        outdir=str(outdir),
+    )
+    if report_path is not None:
+        text = json.dumps(data, indent=2) + "\n"
+        write_atomic(report_path, text.encode("utf-8"), overwrite=True)
+    if as_json:
+        echo_json(data)
+    else:
+        click.echo(summary.line())
+    if not summary.passed:
+        click.get_current_context().exit(1)
