@@ -144,8 +144,11 @@ def test_mixed_batch(mixed: Path, tmp_path: Path) -> None:
 
 def test_all_good_exits_zero_and_json(tmp_path: Path) -> None:
     write(tmp_path / "a.yaml", straight("a"))
-    result = invoke(tmp_path / "a.yaml", "-o", tmp_path / "out", "--json", "--format", "stl,glb")
+    out = tmp_path / "out"  # created by the command, also when the report goes into it
+    args = ["-o", out, "--json", "--format", "stl,glb", "--report", out / "report.json"]
+    result = invoke(tmp_path / "a.yaml", *args)
     assert result.exit_code == 0, result.output
+    assert json.loads((out / "report.json").read_text()) == json.loads(result.stdout)
     report = json.loads(result.stdout)
     assert report["joints"][0]["outputs"] == [
         str(tmp_path / "out" / "a.stl"),

@@ -468,8 +468,8 @@ def _write_outputs(joint: Any, task: Task) -> str:
 
 
 def _warm_up() -> None:
-    """Import the heavy modules once per worker process."""
-    from . import check, joint  # noqa: F401
+    """Import the heavy modules (numpy, manifold3d, the exporters) once per worker process."""
+    from . import joint  # noqa: F401  (imports the geometry stages and the checker)
     from .exchange import gltf, stl  # noqa: F401
 
 

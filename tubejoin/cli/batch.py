@@ -126,7 +126,8 @@ def batch_command(
     from ..batch import PROBLEMS, default_jobs, plan, report, run
     from ..exchange import write_atomic
 
-    if report_path is not None and not report_path.parent.resolve().is_dir():
+    report_folder = None if report_path is None else report_path.parent.resolve()
+    if report_folder not in (None, outdir.resolve()) and not report_folder.is_dir():
         raise click.BadParameter(
             f"folder {report_path.parent} does not exist", param_hint="--report"
         )
