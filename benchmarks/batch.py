@@ -2,7 +2,7 @@
 
 Usage: ``python benchmarks/batch.py [COUNT] [JOBS...]`` (default: 200 joints, ``-j 1`` and
 ``-j 2``). Each joint is a radius-8 elbow at the default resolution (64 segments × 32 samples,
-4,224 triangles) written as STL; every run starts from an empty output folder, and the script
+4,096 triangles) written as STL; every run starts from an empty output folder, and the script
 checks that the runs wrote byte-identical files.
 """
 

@@ -434,3 +434,12 @@ def test_help_does_not_import_numpy() -> None:
         "assert '--shard' in r.output; assert 'numpy' not in sys.modules, 'numpy imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_too_many_vertices_is_invalid_and_not_built(tmp_path: Path) -> None:
+    spec = write(tmp_path / "a.yaml", straight("a"))  # 12 × 6 + 2 = 74 vertices
+    result = invoke(spec, "-o", tmp_path / "out", "--max-vertices", 50, "--json")
+    assert result.exit_code == 1
+    [joint] = json.loads(result.stdout)["joints"]
+    assert (joint["status"], joint["triangles"]) == ("invalid", None)
+    assert "74 vertices, more than the cap of 50" in joint["message"]
