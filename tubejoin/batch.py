@@ -453,11 +453,10 @@ def _write_outputs(joint: Any, task: Task) -> str:
     from .exchange import write_atomic
 
     written, kept = [], list(task.kept)
-    for fmt, path in task.outputs:
-        if path in task.kept:
-            continue
+    encoded = [(path, joint.encode(fmt)) for fmt, path in task.outputs if path not in task.kept]
+    for path, data in encoded:  # every format encoded before any is written
         try:
-            write_atomic(path, joint.encode(fmt), overwrite=task.overwrite)
+            write_atomic(path, data, overwrite=task.overwrite)
             written.append(path)
         except OutputExists:  # appeared meanwhile, e.g. written by an overlapping run
             kept.append(path)
