@@ -6,11 +6,14 @@ status check with a negative volume, and two bodies show as genus −1. A mesh p
 * manifold3d's status is ``NoError`` (closed, oriented 2-manifold, finite vertices),
 * its volume is positive (outward winding),
 * it is exactly one body, and
-* its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given.
+* its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given, and
+* no two faces that share no vertex intersect (:mod:`tubejoin.intersect`): manifold3d's status
+  accepts a closed mesh that passes through itself.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -33,8 +36,16 @@ class CheckReport:
     genus : int
         manifold3d's genus of the whole mesh.
     expected_genus : int or None
+    triangles : int
     failures : list of str
         One message per failed check; empty when the mesh passed.
+    intersections : int or None
+        Pairs of faces sharing no vertex that intersect; ``None`` when not checked.
+    intersecting_faces : (k, 2) list of int
+        The first (at most :data:`MAX_LISTED`) intersecting pairs, by face index.
+    expected_volume : float or None
+        An independent estimate of the volume, when the caller has one (a joint's centreline
+        estimate, see :func:`tubejoin.joint.centreline_volume`).
     """
 
     status: str
@@ -45,6 +56,9 @@ class CheckReport:
     expected_genus: int | None
     triangles: int
     failures: list[str] = field(default_factory=list)
+    intersections: int | None = None
+    intersecting_faces: list[list[int]] = field(default_factory=list)
+    expected_volume: float | None = None
 
     @property
     def passed(self) -> bool:
@@ -73,10 +87,44 @@ def to_manifold(vertices: ArrayLike, faces: ArrayLike) -> Any:
     return manifold3d.Manifold(mesh)
 
 
+MAX_LISTED = 20
+"""Intersecting face pairs kept in a report."""
+
+Locator = Callable[[np.ndarray], str]
+"""Describes where faces ``(k,) int`` are, e.g. ``"slices 10–14, samples 20–25"``."""
+
+
+def describe_faces(vertices: ArrayLike, faces: ArrayLike, which: ArrayLike) -> str:
+    """Where faces are in an arbitrary mesh: a few indices and their bounding box.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    which : (k,) int
+        Face indices.
+
+    Returns
+    -------
+    str
+        e.g. ``"faces 3, 17, 18 …, within [0, 0, 0]–[1, 2, 1]"``.
+    """
+    which = np.unique(np.asarray(which, dtype=np.int64))
+    corners = np.asarray(vertices, dtype=np.float64)[np.asarray(faces)[which]].reshape(-1, 3)
+    listed = ", ".join(str(int(i)) for i in which[:5]) + (" …" if len(which) > 5 else "")
+    low, high = (", ".join(f"{c:.6g}" for c in end) for end in (corners.min(0), corners.max(0)))
+    return f"faces {listed}, within [{low}]–[{high}]"
+
+
 def check(
-    vertices: ArrayLike, faces: ArrayLike, *, expected_genus: int | None = None
+    vertices: ArrayLike,
+    faces: ArrayLike,
+    *,
+    expected_genus: int | None = None,
+    self_check: bool = True,
+    locate: Locator | None = None,
 ) -> CheckReport:
-    """Check a mesh with manifold3d: status, volume sign, body count and genus.
+    """Check a mesh: manifold3d status, volume sign, body count, genus and self-intersection.
 
     Parameters
     ----------
@@ -86,6 +134,12 @@ def check(
         without merging is open everywhere).
     expected_genus : int, optional
         0 for a solid joint, 1 for a hollow one; not checked when ``None``.
+    self_check : bool
+        Look for intersecting faces (:func:`tubejoin.intersect.self_intersections`); skipping it
+        is faster but lets a mesh that passes through itself pass.
+    locate : callable, optional
+        ``locate(face_indices) -> str`` describing where intersecting faces are, for the
+        failure message; default :func:`describe_faces`.
 
     Returns
     -------
@@ -111,4 +165,28 @@ def check(
         failures.append(f"{bodies} separate bodies, expected 1")
     if expected_genus is not None and genus != expected_genus:
         failures.append(f"genus {genus}, expected {expected_genus}")
-    return CheckReport(status, volume, area, bodies, genus, expected_genus, triangles, failures)
+    intersections, listed = None, []
+    if self_check:
+        from .intersect import self_intersections
+
+        pairs = self_intersections(vertices, faces)
+        intersections, listed = len(pairs), pairs[:MAX_LISTED].tolist()
+        if len(pairs):
+            where = (
+                locate(pairs.ravel())
+                if locate is not None
+                else describe_faces(vertices, faces, pairs.ravel())
+            )
+            failures.append(f"self-intersection: {len(pairs):,} triangle pairs, {where}")
+    return CheckReport(
+        status,
+        volume,
+        area,
+        bodies,
+        genus,
+        expected_genus,
+        triangles,
+        failures,
+        intersections,
+        listed,
+    )

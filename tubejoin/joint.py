@@ -1,20 +1,28 @@
-"""The pipeline: spec → rings/frames → slice splines → loft → check → export.
+r"""The pipeline: spec → rings/frames → slice splines → loft → check → export.
 
 :func:`build` runs the geometric stages and the check and returns a :class:`Joint`; writing is
 left to :meth:`Joint.export`, so a library user decides where bytes go.
+
+Besides :func:`tubejoin.check.check`, a built joint's volume :math:`V` is compared with its
+centreline estimate :math:`V_c` (:func:`centreline_volume`); a loft that folds into a bow-tie or
+turns inside out can be a valid manifold at a fraction of the right volume, so a ratio
+:math:`V / V_c` outside :data:`VOLUME_BAND` fails the check.
 """
 
 from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
+
+import numpy as np
 
 from .check import CheckReport, check
 from .errors import CheckFailed, OutputExists, SpecError
+from .hermite import hermite_basis
 from .loft import loft_hollow, loft_solid
-from .rings import JointFrame, joint_frame
+from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .slices import add_stubs, slice_grid
 from .spec import Spec
 from .typed import FloatArray, IntArray
@@ -164,7 +172,117 @@ def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:
         )
 
 
-def build(spec: Spec, *, check_mesh: bool = True, max_vertices: int = MAX_VERTICES) -> Joint:
+VOLUME_BAND = (0.5, 1.5)
+"""Accepted range of a joint's volume over its centreline estimate (:func:`centreline_volume`).
+
+The sample joints lie within 0.65 (``u-turn``, whose rings flatten at the apex) and 1.17
+(``paper-exponential``); a joint folded into a bow-tie or turned inside out falls outside."""
+
+
+def polygon_area(radius: np.ndarray, segments: int) -> np.ndarray:
+    r"""Area of the regular ``segments``-gon of circumradius ``radius``:
+    :math:`\tfrac{N}{2} \sin(2\pi / N)\, r^2`."""
+    return 0.5 * segments * np.sin(2.0 * np.pi / segments) * np.asarray(radius) ** 2
+
+
+def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLES) -> float:
+    r"""The volume a joint should have: its cross-section swept along the centre curve.
+
+    .. math::
+
+        V_c = \int_0^1 A(r(t))\,\lVert c'(t) \rVert\,dt
+              + A(r_s)\,e_s + A(r_e)\,e_e,
+        \qquad r(t) = h_{00}(t)\,r_s + h_{01}(t)\,r_e,
+
+    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`r` interpolated by
+    the same hermite weights as the slices' end points, :math:`e_s, e_e` the stub lengths and
+    :math:`A` the area of the lofted ``segments``-gon (:func:`polygon_area`), for a hollow joint
+    :math:`A(r) - A(r - w)`. The integral is the trapezoid rule over ``samples`` points.
+
+    Parameters
+    ----------
+    spec : Spec
+    frame : JointFrame
+    samples : int
+
+    Returns
+    -------
+    float
+    """
+    _, derivatives = frame.centre_curve(samples)
+    weights = hermite_basis(np.linspace(0.0, 1.0, samples))
+    radius = weights[:, 0] * spec.start.radius + weights[:, 2] * spec.end.radius
+
+    def area(r: Any) -> Any:
+        inner = (
+            0.0 if spec.wall is None else polygon_area(np.asarray(r) - spec.wall, spec.segments)
+        )
+        return polygon_area(r, spec.segments) - inner
+
+    swept = area(radius) * np.linalg.norm(derivatives, axis=1)
+    body = float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+    return (
+        body
+        + float(area(spec.start.radius)) * spec.start.extend
+        + float(area(spec.end.radius)) * spec.end.extend
+    )
+
+
+def locate_faces(spec: Spec, which: np.ndarray) -> str:
+    """Where faces of a joint's mesh are, by surface, slice and sample.
+
+    Parameters
+    ----------
+    spec : Spec
+        The joint's spec (the grid layout follows from it, see :mod:`tubejoin.loft`).
+    which : (k,) int
+        Face indices.
+
+    Returns
+    -------
+    str
+        e.g. ``"outer wall slices 10–14, samples 20–25; start cap"``. Samples count the rings of
+        the joint from 0 at the start ring; stub rows are called sleeves.
+    """
+    which = np.unique(np.asarray(which, dtype=np.int64))
+    first = int(spec.start.extend > 0)
+    rows = spec.samples + first + int(spec.end.extend > 0)
+    segments = spec.segments
+    wall = 2 * (rows - 1) * segments
+    walls = ("outer wall", "inner wall") if spec.hollow else ("wall",)
+    ends = ("start rim", "end rim") if spec.hollow else ("start cap", "end cap")
+    ends_size = 2 * segments if spec.hollow else segments
+    parts = []
+    for number, surface in enumerate(walls):
+        quads = which[(which >= number * wall) & (which < (number + 1) * wall)] - number * wall
+        if not len(quads):
+            continue
+        row, column = np.divmod(quads // 2, segments)
+        sample = row - first
+        text = f"{surface} slices {column.min()}–{column.max()}"
+        inside = sample[(sample >= 0) & (sample < spec.samples - 1)]
+        if len(inside):
+            text += f", samples {inside.min()}–{inside.max() + 1}"
+        if (sample < 0).any():
+            text += ", start sleeve"
+        if (sample >= spec.samples - 1).any():
+            text += ", end sleeve"
+        parts.append(text)
+    offset = len(walls) * wall
+    for number, name in enumerate(ends):
+        low = offset + number * ends_size
+        if ((which >= low) & (which < low + ends_size)).any():
+            parts.append(name)
+    return "; ".join(parts)
+
+
+def build(
+    spec: Spec,
+    *,
+    check_mesh: bool = True,
+    max_vertices: int = MAX_VERTICES,
+    self_check: bool = True,
+) -> Joint:
     """Build a joint from a validated spec.
 
     Parameters
@@ -172,18 +290,69 @@ def build(spec: Spec, *, check_mesh: bool = True, max_vertices: int = MAX_VERTIC
     spec : Spec
         From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`.
     check_mesh : bool
-        Run the manifold3d check (default). The report is on :attr:`Joint.report`; a joint that
-        failed it can be inspected but not exported.
-
+        Run the check (default): manifold3d status, volume sign, bodies, genus, the volume
+        against its centreline estimate and, unless ``self_check`` is false, self-intersection.
+        The report is on :attr:`Joint.report`; a joint that failed it can be inspected but not
+        exported.
     max_vertices : int
         Refuse (:class:`SpecError`) a joint with more vertices than this.
+    self_check : bool
+        Look for intersecting faces. Skipping it is faster but unsafe: a joint that passes
+        through itself is then written.
 
     Returns
     -------
     Joint
+
+    Raises
+    ------
+    SpecError
+        For too many vertices, or values so large that the geometry is not finite.
     """
     check_size(spec, max_vertices)
     started = time.perf_counter()
     frame, vertices, faces, groups = build_mesh(spec)
-    report = check(vertices, faces, expected_genus=1 if spec.hollow else 0) if check_mesh else None
+    if not np.isfinite(vertices).all():
+        raise SpecError(
+            "",
+            "the joint's geometry overflows (non-finite vertices); use smaller values",
+            spec.source,
+        )
+    report = None
+    if check_mesh:
+        report = check(
+            vertices,
+            faces,
+            expected_genus=1 if spec.hollow else 0,
+            self_check=self_check,
+            locate=lambda which: locate_faces(spec, which),
+        )
+        report = check_volume(report, centreline_volume(spec, frame))
     return Joint(spec, frame, vertices, faces, groups, report, time.perf_counter() - started)
+
+
+def check_volume(report: CheckReport, expected: float) -> CheckReport:
+    """``report`` with ``expected_volume`` set and a failure when outside :data:`VOLUME_BAND`.
+
+    Parameters
+    ----------
+    report : CheckReport
+    expected : float
+        The centreline estimate :math:`V_c`.
+
+    Returns
+    -------
+    CheckReport
+    """
+    report = replace(report, expected_volume=expected)
+    if report.status != "NoError" or not expected > 0:
+        return report
+    ratio = report.volume / expected
+    low, high = VOLUME_BAND
+    if not low <= ratio <= high:
+        message = (
+            f"volume {report.volume:.6g} is {ratio:.2f} × its centreline estimate "
+            f"{expected:.6g}, outside {low}–{high} (folded or inside-out loft)"
+        )
+        report = replace(report, failures=[*report.failures, message])
+    return report

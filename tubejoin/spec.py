@@ -103,13 +103,23 @@ class Spec:
 _BOOL = "tag:yaml.org,2002:bool"
 _INT = "tag:yaml.org,2002:int"
 _FLOAT = "tag:yaml.org,2002:float"
+_NULL = "tag:yaml.org,2002:null"
+_CORE_TAGS = frozenset(
+    f"tag:yaml.org,2002:{name}" for name in ("null", "bool", "int", "float", "str", "map", "seq")
+)
+"""The YAML 1.2 core schema's tags; any other (``!!python/object``, ``!!timestamp``, ``!foo``)
+is refused."""
 
 
 class _SpecLoader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 core scalars, no aliases, bounded depth, unique keys."""
+    """SafeLoader with YAML 1.2 core scalars and tags, no aliases, bounded depth, unique keys.
+
+    Of PyYAML's implicit resolvers only ``null`` is kept; bool, int and float are replaced by the
+    core schema's below, and timestamps, ``<<`` merge keys and ``=`` values are plain strings.
+    """
 
     yaml_implicit_resolvers: ClassVar[dict[Any, Any]] = {
-        first: [(tag, rx) for tag, rx in resolvers if tag not in (_BOOL, _INT, _FLOAT)]
+        first: [(tag, rx) for tag, rx in resolvers if tag == _NULL]
         for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
     }
     _depth = 0
@@ -127,9 +137,16 @@ class _SpecLoader(yaml.SafeLoader):
             if self._depth > MAX_DEPTH:
                 mark = self.peek_event().start_mark
                 raise SpecError("", f"line {mark.line + 1}: nested deeper than {MAX_DEPTH} levels")
-            return super().compose_node(parent, index)
+            node = super().compose_node(parent, index)
         finally:
             self._depth -= 1
+        if node.tag not in _CORE_TAGS:
+            raise SpecError(
+                "",
+                f"line {node.start_mark.line + 1}: YAML tag {node.tag!r} is not accepted "
+                "(only plain mappings, lists, strings, numbers, booleans and null)",
+            )
+        return node
 
     def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
@@ -196,7 +213,10 @@ def read_yaml_documents(
         if size > max_bytes:
             raise SpecError("", f"file is {size:,} bytes, more than the {max_bytes:,}-byte limit")
         with open(source, "rb") as stream:
-            text = stream.read(max_bytes + 1).decode("utf-8")
+            data = stream.read(max_bytes + 1)
+        if len(data) > max_bytes:
+            raise SpecError("", f"file is more than the {max_bytes:,}-byte limit")
+        text = data.decode("utf-8")
         return [doc for doc in _load_all(text) if doc is not None]
     except SpecError as error:
         raise error.with_source(source) from None
@@ -218,6 +238,11 @@ def _load_all(text: str) -> Iterator[Any]:
         raise SpecError("", f"malformed YAML: {error}") from None
     except RecursionError:
         raise SpecError("", "nested too deeply") from None
+    except SpecError:
+        raise
+    except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as error:
+        # a constructor given a value its tag cannot hold, e.g. ``!!int abc``
+        raise SpecError("", f"malformed value: {type(error).__name__}: {error}") from None
 
 
 def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> Spec:

@@ -10,6 +10,7 @@ import click
 
 from .._version import __version__
 from .build import build_command
+from .check import check_command
 from .init import init_command
 from .schema import schema_command
 
@@ -26,5 +27,6 @@ def main() -> None:
 
 
 main.add_command(build_command)
+main.add_command(check_command)
 main.add_command(init_command)
 main.add_command(schema_command)

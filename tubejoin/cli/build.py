@@ -42,6 +42,13 @@ def summary(result: dict[str, Any]) -> str:
 @overwrite_option
 @json_option
 @max_vertices_option
+@click.option(
+    "--no-self-check",
+    "no_self_check",
+    is_flag=True,
+    help="Skip the self-intersection test (faster on huge meshes). Unsafe: a joint that passes "
+    "through itself is then written.",
+)
 @debug_option
 @reports_errors
 def build_command(
@@ -50,6 +57,7 @@ def build_command(
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
+    no_self_check: bool,
     debug: bool,
 ) -> None:
     """Build the joint described by SPEC, check it with manifold3d and write it.
@@ -70,7 +78,7 @@ def build_command(
     fmt = format_of(target)
     if not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
-    joint = build(joint_spec, max_vertices=max_vertices)
+    joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
     report = joint.report
     assert report is not None
     result = {
