@@ -311,7 +311,8 @@ def build(
     """
     check_size(spec, max_vertices)
     started = time.perf_counter()
-    frame, vertices, faces, groups = build_mesh(spec)
+    with np.errstate(over="ignore", invalid="ignore"):
+        frame, vertices, faces, groups = build_mesh(spec)
     if not np.isfinite(vertices).all():
         raise SpecError(
             "",

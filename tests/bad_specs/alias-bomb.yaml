@@ -1,0 +1,6 @@
+# expect: line \d+: YAML aliases
+a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1]
+b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]
+c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b]
+start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}
+end: {center: [40, 0, 40], direction: [-1, 0, 0], radius: 10}

@@ -1,0 +1,4 @@
+# expect: segments: must be an integer, got 64\.5
+start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}
+end: {center: [40, 0, 40], direction: [-1, 0, 0], radius: 10}
+segments: 64.5

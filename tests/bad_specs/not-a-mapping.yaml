@@ -1,0 +1,3 @@
+# expect: the spec must be a mapping
+- just
+- a list

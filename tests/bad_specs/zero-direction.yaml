@@ -1,0 +1,3 @@
+# expect: end\.direction: must not be a zero-length vector
+start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}
+end: {center: [40, 0, 40], direction: [0, 0, 0], radius: 10}

@@ -1,0 +1,58 @@
+"""Shared helpers for the tests."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def box(low, high):
+    """A closed, outward-wound axis-aligned box: ``(8, 3)`` vertices and ``(12, 3)`` faces."""
+    low, high = np.asarray(low, float), np.asarray(high, float)
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    vertices = low + corners * (high - low)
+    faces = np.array(
+        [
+            [0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5],
+            [0, 4, 5], [0, 5, 1], [2, 3, 7], [2, 7, 6],
+            [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],
+        ]
+    )  # fmt: skip
+    return vertices, faces
+
+
+def brute_force_intersections(vertices, faces):
+    """Every intersecting pair of faces sharing no vertex, by testing all pairs.
+
+    Independent of :mod:`tubejoin.intersect`: two non-coplanar triangles meet iff an edge of
+    one crosses the other, tested with signed tetrahedron volumes. Coplanar pairs are not
+    handled (the meshes used here have none that meet).
+    """
+    v = np.asarray(vertices, float)
+    f = np.asarray(faces)
+    a, b = np.triu_indices(len(f), k=1)
+    shared = (f[a][:, :, None] == f[b][:, None, :]).any(axis=(1, 2))
+    a, b = a[~shared], b[~shared]
+    hit = np.zeros(len(a), bool)
+    for first, second in ((a, b), (b, a)):
+        tri = v[f[second]]
+        for i, j in ((0, 1), (1, 2), (2, 0)):
+            p, q = v[f[first][:, i]], v[f[first][:, j]]
+            hit |= _segment_hits_triangle(p, q, tri)
+    return np.stack([a[hit], b[hit]], axis=1)
+
+
+def _volume(a, b, c, d):
+    return np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
+
+
+def _segment_hits_triangle(p, q, tri):
+    x, y, z = tri[:, 0], tri[:, 1], tri[:, 2]
+    sp, sq = _volume(x, y, z, p), _volume(x, y, z, q)
+    normal = np.linalg.norm(np.cross(y - x, z - x), axis=1)
+    tolerance = 1e-9 * normal * np.linalg.norm(q - p, axis=1)
+    sp, sq = (np.where(np.abs(s) <= tolerance, 0.0, s) for s in (sp, sq))
+    crosses = sp * sq <= 0
+    crosses &= ~((sp == 0) & (sq == 0))
+    e1, e2, e3 = _volume(p, q, x, y), _volume(p, q, y, z), _volume(p, q, z, x)
+    inside = ((e1 >= 0) & (e2 >= 0) & (e3 >= 0)) | ((e1 <= 0) & (e2 <= 0) & (e3 <= 0))
+    return crosses & inside

@@ -1,0 +1,121 @@
+"""``tubejoin check`` on known-good and known-bad meshes."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+from click.testing import CliRunner
+from conftest import box
+
+from tubejoin.cli import main
+from tubejoin.joint import build
+from tubejoin.spec import load_spec
+
+
+def write(path, vertices, faces):
+    trimesh.Trimesh(vertices=vertices, faces=faces, process=False).export(path)
+    return str(path)
+
+
+def two_boxes(offset):
+    v1, f1 = box([0, 0, 0], [2, 2, 2])
+    v2, f2 = box(np.add([0, 0, 0], offset), np.add([2, 2, 2], offset))
+    return np.concatenate([v1, v2]), np.concatenate([f1, f2 + 8])
+
+
+@pytest.fixture
+def meshes(tmp_path):
+    vertices, faces = box([0, 0, 0], [1, 1, 1])
+    return {
+        "good": write(tmp_path / "good.stl", vertices, faces),
+        "open": write(tmp_path / "open.stl", vertices, faces[1:]),
+        "inside-out": write(tmp_path / "inside-out.ply", vertices, faces[:, ::-1]),
+        "two-bodies": write(tmp_path / "two.obj", *two_boxes([5, 0, 0])),
+        "crossing": write(tmp_path / "crossing.stl", *two_boxes([1, 1.2, 1.3])),
+    }
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("open", r"manifold3d status"),
+        ("inside-out", r"inside out"),
+        ("two-bodies", r"2 separate bodies"),
+        ("crossing", r"self-intersection: \d+ triangle pairs, faces \d+"),
+    ],
+)
+def test_bad_mesh_fails(meshes, name, message):
+    result = CliRunner().invoke(main, ["check", meshes[name]])
+    assert result.exit_code == 1, result.output
+    assert "FAILED" in result.output
+    assert pytest.importorskip("re").search(message, result.output), result.output
+
+
+def test_good_mesh_and_json(meshes):
+    result = CliRunner().invoke(main, ["check", meshes["good"]])
+    assert result.exit_code == 0, result.output
+    assert "ok" in result.output
+    result = CliRunner().invoke(main, ["check", "--json", meshes["good"], meshes["open"]])
+    assert result.exit_code == 1
+    reports = json.loads(result.output)
+    assert [r["passed"] for r in reports] == [True, False]
+    assert reports[0]["intersections"] == 0
+
+
+def test_unreadable_file_is_a_failure(tmp_path, meshes):
+    junk = tmp_path / "junk.stl"
+    junk.write_bytes(b"\x00\x01 not a mesh")
+    result = CliRunner().invoke(main, ["check", meshes["good"], str(junk), "missing.glb"])
+    assert result.exit_code == 1
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 3
+    assert "missing.glb: FAILED: no such file" in lines[2]
+    assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("fmt", ["stl", "glb", "obj", "ply"])
+def test_built_samples_pass(tmp_path, fmt):
+    built = build(load_spec("samples/hollow-elbow.yaml"))
+    path = built.export(tmp_path / f"joint.{fmt}")
+    result = CliRunner().invoke(main, ["check", path])
+    assert result.exit_code == 0, result.output
+    assert "genus 1" in result.output
+
+
+def test_looping_joint_fails_build_and_writes_nothing(tmp_path):
+    spec = tmp_path / "loop.yaml"
+    spec.write_text(
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}\n"
+        "end: {center: [40, 0, 40], direction: [-1, 0, 0], radius: 10}\n"
+        "segments: 24\nsamples: 16\nbias: {kind: constant, length: 400}\n"
+    )
+    output = tmp_path / "loop.stl"
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(output)])
+    assert result.exit_code == 1
+    assert "self-intersection" in result.output and "wall slices" in result.output
+    assert not output.exists()
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(output), "--no-self-check"])
+    assert result.exit_code == 0 and output.exists()
+
+
+def test_volume_far_from_the_centreline_estimate_fails():
+    from tubejoin.check import check
+    from tubejoin.joint import check_volume
+
+    vertices, faces = box([0, 0, 0], [1, 1, 1])
+    report = check(vertices, faces)
+    assert check_volume(report, 1.0).passed
+    failed = check_volume(report, 3.0)
+    assert failed.expected_volume == 3.0
+    assert "0.33 × its centreline estimate" in failed.failures[0]
+
+
+def test_samples_are_within_the_volume_band():
+    from pathlib import Path
+
+    for path in sorted(Path("samples").glob("*.yaml")):
+        report = build(load_spec(path)).report
+        assert report.passed, (path, report.failures)

@@ -1,0 +1,77 @@
+"""Any spec either builds a joint that passes every check, or is refused clearly."""
+
+from __future__ import annotations
+
+import numpy as np
+from click.testing import CliRunner
+from conftest import brute_force_intersections
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from tubejoin.check import check
+from tubejoin.cli import main
+from tubejoin.errors import CheckFailed, SpecError
+from tubejoin.exchange.load import load_mesh
+from tubejoin.joint import build
+from tubejoin.spec import parse_spec
+
+coordinate = st.floats(-50, 50, allow_nan=False)
+vector = st.lists(coordinate, min_size=3, max_size=3)
+direction = st.lists(st.floats(-1, 1, allow_nan=False), min_size=3, max_size=3)
+bias = st.one_of(
+    st.sampled_from(["linear", "exponential", "catmull-rom", "arc"]).map(lambda k: {"kind": k}),
+    st.floats(0.1, 200).map(lambda length: {"kind": "constant", "length": length}),
+)
+
+
+@st.composite
+def specs(draw):
+    radius = draw(st.floats(1, 15))
+    end_radius = draw(st.floats(1, 15))
+    data = {
+        "start": {"center": draw(vector), "direction": draw(direction), "radius": radius},
+        "end": {"center": draw(vector), "direction": draw(direction), "radius": end_radius},
+        "segments": draw(st.integers(8, 24)),
+        "samples": draw(st.integers(4, 16)),
+        "bias": draw(bias),
+        "twist": draw(st.floats(-90, 90)),
+    }
+    if draw(st.booleans()):
+        data["wall"] = draw(st.floats(0.1, 1.2)) * min(radius, end_radius) / 1.2 * 0.99
+    return data
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(specs())
+def test_any_spec_builds_a_valid_joint_or_is_refused(data):
+    try:
+        joint = build(parse_spec(data, default_name="prop"))
+    except SpecError as error:
+        assert str(error)
+        return
+    report = joint.report
+    if not report.passed:
+        return
+    assert report.volume > 0 and report.bodies == 1
+    assert len(brute_force_intersections(joint.vertices, joint.faces)) == 0
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(specs())
+def test_the_cli_never_leaves_an_invalid_file(tmp_path_factory, data):
+    import yaml
+
+    folder = tmp_path_factory.mktemp("prop")
+    spec = folder / "prop.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    output = folder / "prop.stl"
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(output)])
+    assert result.exit_code in (0, 1, 2), result.output
+    assert "Traceback" not in result.output
+    if result.exit_code:
+        assert not output.exists()
+        return
+    vertices, faces = load_mesh(output)
+    assert check(vertices, faces, expected_genus=1 if "wall" in data else 0).passed
+    assert not isinstance(result.exception, (CheckFailed, SpecError))
+    assert np.isfinite(vertices).all()
