@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import json
 import sys
 from pathlib import Path
 
@@ -235,3 +236,33 @@ def test_cli_without_matplotlib(tmp_path: Path, monkeypatch) -> None:
         "tubejoin: error: preview needs matplotlib: pip install 'tubejoin[preview]'"
     )
     assert not (tmp_path / "e.png").exists()
+
+
+def test_batch_preview_writes_a_picture_beside_each_output(tmp_path: Path) -> None:
+    from tubejoin.joint import build
+    from tubejoin.preview import preview_png
+    from tubejoin.spec import load_spec
+
+    out = tmp_path / "out"
+    args = ["batch", str(SAMPLES / "reducer.yaml"), "-o", str(out), "-j", "1", "--preview"]
+    result = CliRunner().invoke(main, [*args, "--format", "stl,glb"])
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in out.iterdir()) == ["reducer.glb", "reducer.png", "reducer.stl"]
+    expected = preview_png(build(load_spec(SAMPLES / "reducer.yaml")))
+    assert (out / "reducer.png").read_bytes() == expected
+    # the picture is an output like the others: resumed, skipped when present
+    (out / "reducer.png").unlink()
+    result = CliRunner().invoke(main, [*args, "--format", "stl,glb", "--json"])
+    assert json.loads(result.stdout)["joints"][0]["message"] == (
+        "wrote reducer.png; kept existing reducer.stl, reducer.glb"
+    )
+
+
+def test_batch_preview_without_matplotlib_is_a_usage_error(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    out = tmp_path / "out"
+    args = ["batch", str(SAMPLES / "reducer.yaml"), "-o", str(out), "--preview"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2
+    assert "preview needs matplotlib: pip install 'tubejoin[preview]'" in result.output
+    assert not out.exists()

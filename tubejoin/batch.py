@@ -326,7 +326,7 @@ def plan(
     outdir : path-like
         Where outputs go; only used to compute paths here (nothing is created).
     formats : sequence of str
-        Keys of :data:`tubejoin.exchange.EXPORTERS`.
+        Keys of :data:`tubejoin.exchange.EXPORTERS`, and :data:`PREVIEW_FORMAT` for a picture.
     shard : (int, int)
         ``(i, n)``: keep only the joints of shard ``i`` of ``n`` (see :func:`shard_of`).
 
@@ -449,11 +449,26 @@ def build_task(task: Task) -> dict[str, Any]:
     return result(task, status, message, outputs=outputs, seconds=seconds, **values)
 
 
+PREVIEW_FORMAT = "png"
+"""The output "format" of ``--preview``: a picture (:func:`tubejoin.preview.preview_png`)."""
+
+
+def encode_output(joint: Any, fmt: str) -> bytes:
+    """The bytes of one output of a joint: a mesh format, or the ``png`` preview."""
+    if fmt == PREVIEW_FORMAT:
+        from .preview import preview_png
+
+        return preview_png(joint)
+    return bytes(joint.encode(fmt))
+
+
 def _write_outputs(joint: Any, task: Task) -> str:
     from .exchange import write_atomic
 
     written, kept = [], list(task.kept)
-    encoded = [(path, joint.encode(fmt)) for fmt, path in task.outputs if path not in task.kept]
+    encoded = [
+        (path, encode_output(joint, fmt)) for fmt, path in task.outputs if path not in task.kept
+    ]
     for path, data in encoded:  # every format encoded before any is written
         try:
             write_atomic(path, data, overwrite=task.overwrite)

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .errors import TubejoinError
 from .hermite import normalize
 from .typed import FloatArray
 
@@ -68,9 +69,10 @@ VIEWS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] 
 """View name → (direction toward the viewer, world up hint). ``+z`` is up except from the top."""
 
 
-class PreviewUnavailable(ImportError):
-    """matplotlib is not installed."""
+class PreviewUnavailable(TubejoinError, ImportError):
+    """matplotlib is not installed (exit code 2: the command cannot be used as installed)."""
 
+    exit_code = 2
     message = "preview needs matplotlib: pip install 'tubejoin[preview]'"
 
     def __init__(self) -> None:

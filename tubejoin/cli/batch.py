@@ -89,6 +89,11 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
     show_default=True,
     help="Process only shard I of N (1-based); the N shards cover every joint exactly once.",
 )
+@click.option(
+    "--preview",
+    is_flag=True,
+    help="Also write <name>.png beside each joint's outputs: a shaded picture (needs matplotlib).",
+)
 @overwrite_option
 @json_option
 @max_vertices_option
@@ -102,6 +107,7 @@ def batch_command(
     report_path: Path | None,
     fail_fast: bool,
     shard: tuple[int, int],
+    preview: bool,
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
@@ -123,8 +129,14 @@ def batch_command(
     """
     import json
 
-    from ..batch import PROBLEMS, default_jobs, plan, report, run
+    from ..batch import PREVIEW_FORMAT, PROBLEMS, default_jobs, plan, report, run
     from ..exchange import write_atomic
+
+    if preview:
+        from ..preview import require_matplotlib
+
+        require_matplotlib()
+        formats = (*formats, PREVIEW_FORMAT)
 
     report_folder = None if report_path is None else report_path.parent.resolve()
     if report_folder not in (None, outdir.resolve()) and not report_folder.is_dir():

@@ -9,7 +9,6 @@ from typing import Any
 import click
 
 from .options import (
-    TubejoinClickError,
     debug_option,
     max_vertices_option,
     overwrite_option,
@@ -34,29 +33,6 @@ class SizeType(click.ParamType):
             if min(sides) >= 16 and max(sides) <= 8192:
                 return sides
         self.fail(f"{value!r} is not WIDTHxHEIGHT with sides of 16 to 8192 pixels", param, ctx)
-
-
-def read_mesh(path: Path) -> tuple[Any, Any]:
-    """Vertices ``(n, 3)`` and faces ``(m, 3)`` of a mesh file (any format trimesh reads).
-
-    Raises
-    ------
-    SpecError
-        When the file cannot be read as a triangle mesh or has no faces.
-    """
-    import numpy as np
-    import trimesh
-
-    from ..errors import SpecError
-
-    try:
-        mesh = trimesh.load(os.fspath(path), force="mesh")
-    except Exception as error:
-        raise SpecError("", f"cannot read a mesh: {error}", os.fspath(path)) from None
-    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))))
-    if faces.ndim != 2 or faces.shape[1:] != (3,) or len(faces) == 0:
-        raise SpecError("", "the file holds no triangles", os.fspath(path))
-    return np.asarray(mesh.vertices, dtype=np.float64), faces.astype(np.int64)
 
 
 @click.command("preview")
@@ -112,13 +88,10 @@ def preview_command(
 
     from ..errors import OutputExists
     from ..exchange import write_atomic
-    from ..preview import PreviewUnavailable, encode_png, render, render_joint, require_matplotlib
+    from ..preview import encode_png, render, render_joint, require_matplotlib
 
     started = time.perf_counter()
-    try:
-        require_matplotlib()
-    except PreviewUnavailable as error:
-        raise TubejoinClickError(error.message, 2) from None
+    require_matplotlib()
     is_spec = source.suffix.lower() in SPEC_SUFFIXES
     if show_splines and not is_spec:
         raise click.UsageError("--show-splines needs a spec, not a mesh file")
@@ -137,7 +110,13 @@ def preview_command(
         target = output if output is not None else Path(f"{source.stem}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
-        vertices, faces = read_mesh(source)
+        from ..errors import SpecError
+        from ..exchange.load import MeshLoadError, load_mesh
+
+        try:
+            vertices, faces = load_mesh(source)
+        except MeshLoadError as error:
+            raise SpecError("", str(error), os.fspath(source)) from None
         image = render(vertices, faces, size=size, view=view)
         triangles = len(faces)
     write_atomic(target, encode_png(image), overwrite=overwrite)
