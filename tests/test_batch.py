@@ -443,3 +443,20 @@ def test_too_many_vertices_is_invalid_and_not_built(tmp_path: Path) -> None:
     [joint] = json.loads(result.stdout)["joints"]
     assert (joint["status"], joint["triangles"]) == ("invalid", None)
     assert "74 vertices, more than the cap of 50" in joint["message"]
+
+
+def test_self_intersecting_joint_fails_unless_the_self_check_is_skipped(tmp_path: Path) -> None:
+    loop = write(
+        tmp_path / "loop.yaml",
+        "segments: 24\nsamples: 16\nbias: {kind: constant, length: 400}\n"
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}\n"
+        "end: {center: [40, 0, 40], direction: [-1, 0, 0], radius: 10}\n",
+    )
+    out = tmp_path / "out"
+    result = invoke(loop, "-o", out, "-j", "1", "--json")
+    assert result.exit_code == 1
+    joint = json.loads(result.stdout)["joints"][0]
+    assert joint["status"] == "failed" and "self-intersection" in joint["message"]
+    assert not (out / "loop.stl").exists()
+    result = invoke(loop, "-o", out, "-j", "1", "--no-self-check")
+    assert result.exit_code == 0 and (out / "loop.stl").exists()

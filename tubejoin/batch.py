@@ -83,6 +83,22 @@ class BatchItem:
 
 
 @dataclass(frozen=True)
+class BuildOptions:
+    """How every joint of a batch is built (see :func:`tubejoin.build`).
+
+    Attributes
+    ----------
+    max_vertices : int
+        Joints with more vertices are invalid.
+    self_check : bool
+        Look for self-intersection; skipping it is faster but unsafe.
+    """
+
+    max_vertices: int = 8_000_000
+    self_check: bool = True
+
+
+@dataclass(frozen=True)
 class Task:
     """What a worker process needs to build one joint: small and picklable.
 
@@ -95,7 +111,7 @@ class Task:
     kept : tuple of str
         Those of ``outputs`` that exist already and are left alone.
     overwrite : bool
-    max_vertices : int
+    options : BuildOptions
     """
 
     name: str
@@ -104,7 +120,7 @@ class Task:
     outputs: tuple[tuple[str, str], ...]
     kept: tuple[str, ...] = ()
     overwrite: bool = False
-    max_vertices: int = 8_000_000
+    options: BuildOptions = field(default_factory=BuildOptions)
 
 
 @dataclass
@@ -405,7 +421,7 @@ def result(
 
 
 def triage(
-    item: BatchItem, *, overwrite: bool = False, max_vertices: int = 8_000_000
+    item: BatchItem, *, overwrite: bool = False, options: BuildOptions | None = None
 ) -> Task | dict[str, Any]:
     """A :class:`Task` for an item that needs building, or its final result when it does not
     (``invalid``, or ``skipped`` because every output exists and ``overwrite`` is false)."""
@@ -414,7 +430,15 @@ def triage(
     existing = () if overwrite else tuple(p for _, p in item.outputs if os.path.exists(p))
     if len(existing) == len(item.outputs):
         return result(item, "skipped", "outputs exist", outputs=list(existing))
-    return Task(item.name, item.where, item.spec, item.outputs, existing, overwrite, max_vertices)
+    return Task(
+        item.name,
+        item.where,
+        item.spec,
+        item.outputs,
+        existing,
+        overwrite,
+        options or BuildOptions(),
+    )
 
 
 def build_task(task: Task) -> dict[str, Any]:
@@ -430,7 +454,11 @@ def build_task(task: Task) -> dict[str, Any]:
     started = time.perf_counter()
     values: dict[str, Any] = {}
     try:
-        joint = build(task.spec, max_vertices=task.max_vertices)
+        joint = build(
+            task.spec,
+            max_vertices=task.options.max_vertices,
+            self_check=task.options.self_check,
+        )
         report = joint.report
         assert report is not None
         values = {"triangles": report.triangles, "volume": report.volume, "genus": report.genus}
@@ -500,7 +528,7 @@ def run(
     jobs: int | None = None,
     overwrite: bool = False,
     fail_fast: bool = False,
-    max_vertices: int = 8_000_000,
+    options: BuildOptions | None = None,
     on_result: Callable[[dict[str, Any]], None] | None = None,
 ) -> tuple[list[dict[str, Any]], Summary]:
     """Build every item that needs it and report on all of them.
@@ -519,7 +547,8 @@ def run(
         After the first ``invalid``, ``failed`` or ``error`` joint, start no more builds; the
         joints not started are left out of the results and counted as ``not_run``. An invalid
         spec found while planning stops the batch before any build.
-    max_vertices : int
+    options : BuildOptions, optional
+        The vertex cap and the self-intersection switch for every joint.
     on_result : callable, optional
         Called with each result as it arrives (for a progress bar).
 
@@ -534,7 +563,7 @@ def run(
     results: list[dict[str, Any]] = []
     tasks: list[Task] = []
     for item in items:
-        triaged = triage(item, overwrite=overwrite, max_vertices=max_vertices)
+        triaged = triage(item, overwrite=overwrite, options=options)
         if isinstance(triaged, Task):
             tasks.append(triaged)
         else:

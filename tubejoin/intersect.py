@@ -4,17 +4,17 @@ manifold3d's status accepts a closed, oriented mesh that passes through itself (
 tangent looping a joint through its own wall, an inner wall crossing the outer one, slices folding
 at a tight bend). :func:`self_intersections` finds such faces in two phases.
 
-**Broad phase.** Every triangle's axis-aligned bounding box (AABB) is binned into the cells of a
-uniform grid it covers. The cell edge along each axis starts at the median AABB extent along that
-axis (at least a quarter of the median longest extent, so flat, axis-aligned faces do not make
-the grid infinitely fine) and is grown when the boxes would cover more than
-:data:`CELLS_PER_TRIANGLE` cells on average (long, thin hermite triangles). The ``(cell,
-triangle)`` entries are sorted by cell; every pair within a run of equal cells is a candidate. A
-pair is kept only in its *reference cell* — the cell of the lower corner of the two boxes'
-intersection, :math:`\max(\mathrm{first}_a, \mathrm{first}_b)` per axis — so it is produced
-exactly once without a global de-duplication, then dropped when the boxes do not overlap or the
-faces share a vertex (neighbours on a closed surface always touch). Pairs are generated in chunks
-of at most ``chunk`` pairs, which bounds memory.
+**Broad phase.** Space is cut into cubic cells whose edge is the median of :math:`\sqrt{2A}` over
+the faces (:func:`cell_size`). A face whose box is longer than :data:`SPLIT_CELLS` cells — a
+long, thin hermite triangle, or a cap's fan triangle — is covered by several smaller boxes
+(:func:`cover_boxes`); cells are doubled while that would make more than :data:`MAX_PIECES`
+boxes per face. Every ``(cell, box)`` entry is sorted by cell, and every pair within a run of
+equal cells is a candidate. A pair of unsplit faces is kept only in its *reference cell* — the
+cell of the lower corner of the two boxes' intersection, :math:`\max(\mathrm{first}_a,
+\mathrm{first}_b)` per axis — so it is produced exactly once without a global de-duplication
+(pairs involving a split face are de-duplicated at the end). Pairs whose boxes do not overlap
+or whose faces share a vertex (neighbours on a closed surface always touch) are dropped.
+Candidates are generated in chunks of at most ``chunk`` pairs, which bounds memory.
 
 **Narrow phase.** The interval-overlap test of T. Möller (1997), "A fast triangle–triangle
 intersection test", *Journal of Graphics Tools* 2(2), vectorised over pairs. With the plane of

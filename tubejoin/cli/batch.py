@@ -14,6 +14,7 @@ from .options import (
     echo_json,
     json_option,
     max_vertices_option,
+    no_self_check_option,
     overwrite_option,
     reports_errors,
 )
@@ -97,6 +98,7 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
 @overwrite_option
 @json_option
 @max_vertices_option
+@no_self_check_option
 @debug_option
 @reports_errors
 def batch_command(
@@ -111,6 +113,7 @@ def batch_command(
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
+    no_self_check: bool,
     debug: bool,
 ) -> None:
     """Build every joint in INPUT... into OUTDIR, in parallel.
@@ -129,7 +132,7 @@ def batch_command(
     """
     import json
 
-    from ..batch import PREVIEW_FORMAT, PROBLEMS, default_jobs, plan, report, run
+    from ..batch import PREVIEW_FORMAT, PROBLEMS, BuildOptions, default_jobs, plan, report, run
     from ..exchange import write_atomic
 
     if preview:
@@ -156,7 +159,7 @@ def batch_command(
             jobs=jobs,
             overwrite=overwrite,
             fail_fast=fail_fast,
-            max_vertices=max_vertices,
+            options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
             on_result=None if bar is None else lambda _: bar.update(1),
         )
     for entry in results:

@@ -13,6 +13,7 @@ from .options import (
     echo_json,
     json_option,
     max_vertices_option,
+    no_self_check_option,
     overwrite_option,
     reports_errors,
 )
@@ -42,13 +43,7 @@ def summary(result: dict[str, Any]) -> str:
 @overwrite_option
 @json_option
 @max_vertices_option
-@click.option(
-    "--no-self-check",
-    "no_self_check",
-    is_flag=True,
-    help="Skip the self-intersection test (faster on huge meshes). Unsafe: a joint that passes "
-    "through itself is then written.",
-)
+@no_self_check_option
 @debug_option
 @reports_errors
 def build_command(

@@ -28,6 +28,14 @@ max_vertices_option = click.option(
     help="Refuse joints with more vertices than this, before allocating them.",
 )
 
+no_self_check_option = click.option(
+    "--no-self-check",
+    "no_self_check",
+    is_flag=True,
+    help="Skip the self-intersection test (faster on huge meshes). Unsafe: a joint that passes "
+    "through itself is then written.",
+)
+
 
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
