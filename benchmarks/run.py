@@ -51,14 +51,14 @@ def _rss_kib() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
-def case_large_tubejoin(workdir: Path, segments: int, samples: int) -> dict:
+def case_large_tubejoin(workdir: Path, segments: int, samples: int, self_check: int) -> dict:
     import tubejoin
     from tubejoin.spec import parse_spec
 
     spec = parse_spec(elbow(segments, samples), default_name="bench")
     baseline = _rss_kib()
     started = time.perf_counter()
-    joint = tubejoin.build(spec)
+    joint = tubejoin.build(spec, self_check=bool(self_check))
     joint.export(workdir / "large-tubejoin.stl", overwrite=True)
     seconds = time.perf_counter() - started
     assert joint.report.passed, joint.report.failures
@@ -210,9 +210,11 @@ def main() -> None:
         return
 
     repeat = options.repeat or (3 if options.quick else 5)
+    batch_repeat = max(1, repeat - 2)
     segments, samples = (256, 128) if options.quick else (1024, 512)
     count = 100 if options.quick else 1000
-    tubejoin_cli = shutil.which("tubejoin") or "tubejoin"
+    beside = Path(sys.executable).with_name("tubejoin")  # the console script of this environment
+    tubejoin_cli = str(beside) if beside.exists() else shutil.which("tubejoin") or "tubejoin"
     rows: list[tuple[str, str, str]] = []
 
     with tempfile.TemporaryDirectory() as temporary:
@@ -220,62 +222,90 @@ def main() -> None:
         _prepare_large(workdir, segments, samples)
 
         # 1. one large joint
-        ours = median_of(repeat, lambda: run_case("large_tubejoin", workdir, segments, samples))
+        ours = median_of(repeat, lambda: run_case("large_tubejoin", workdir, segments, samples, 1))
+        unchecked = median_of(
+            repeat, lambda: run_case("large_tubejoin", workdir, segments, samples, 0)
+        )
         floor = median_of(repeat, lambda: run_case("large_manifold", workdir, segments, samples))
         sweep = median_of(repeat, lambda: run_case("large_sweep", workdir, segments, samples))
         mesh_mib = ours["mesh_bytes"] / 2**20
-        memory_ratio = (ours["peak_kib"] / 1024) / (mesh_mib + floor["peak_kib"] / 1024)
         title = f"large joint {segments}×{samples} ({ours['triangles']:,} triangles)"
+        rows.append((title, "", ""))
+        for label, run in (
+            ("tubejoin build + full check + STL", ours),
+            (
+                "tubejoin build + check without self-intersection (--no-self-check) + STL",
+                unchecked,
+            ),
+        ):
+            memory_ratio = (run["peak_kib"] / 1024) / (mesh_mib + floor["peak_kib"] / 1024)
+            rows += [
+                (
+                    f"  {label}",
+                    f"{run['seconds']:.3f} s",
+                    f"/ floor = {run['seconds'] / floor['seconds']:.2f}× (target ≤ 1.25×); "
+                    f"sweep route / this = {sweep['seconds'] / run['seconds']:.2f}× "
+                    "(target ≥ 1.4×)",
+                ),
+                (
+                    "    its peak RSS above imports",
+                    f"{run['peak_kib'] / 1024:.0f} MiB",
+                    f"/ (mesh arrays {mesh_mib:.0f} MiB + manifold3d "
+                    f"{floor['peak_kib'] / 1024:.0f} MiB) = {memory_ratio:.2f}× (target ≤ 1.5×)",
+                ),
+            ]
         rows += [
-            (f"{title}: tubejoin build + check + STL", f"{ours['seconds']:.3f} s", ""),
-            (
-                "  manifold3d check alone (floor)",
-                f"{floor['seconds']:.3f} s",
-                f"tubejoin / floor = {ours['seconds'] / floor['seconds']:.2f}× (target ≤ 1.25×)",
-            ),
-            (
-                "  sweep_polygon + STL + manifold3d check",
-                f"{sweep['seconds']:.3f} s",
-                f"sweep / tubejoin = {sweep['seconds'] / ours['seconds']:.2f}× (target ≥ 1.4×)",
-            ),
-            (
-                "  peak RSS above imports: tubejoin",
-                f"{ours['peak_kib'] / 1024:.0f} MiB",
-                f"/ (mesh arrays {mesh_mib:.0f} MiB + manifold3d "
-                f"{floor['peak_kib'] / 1024:.0f} MiB) = {memory_ratio:.2f}× (target ≤ 1.5×)",
-            ),
+            ("  manifold3d check alone (floor)", f"{floor['seconds']:.3f} s", ""),
+            ("  sweep_polygon + STL + manifold3d check", f"{sweep['seconds']:.3f} s", ""),
         ]
 
         # 2. many small joints
         specs = _prepare_small(workdir, count)
         batch = {}
-        for jobs in (1, 2):
-            out = workdir / f"batch-j{jobs}"
+        for jobs, flags in (
+            (1, ()),
+            (2, ()),
+            (1, ("--no-self-check",)),
+            (2, ("--no-self-check",)),
+        ):
+            out = workdir / f"batch-j{jobs}{''.join(flags)}"
 
-            def run_batch(out: Path = out, jobs: int = jobs) -> float:
+            def run_batch(out: Path = out, jobs: int = jobs, flags: tuple = flags) -> float:
                 shutil.rmtree(out, ignore_errors=True)
-                return wall([tubejoin_cli, "batch", str(specs), "-o", str(out), "-j", str(jobs)])
+                command = [tubejoin_cli, "batch", str(specs), "-o", str(out), "-j", str(jobs)]
+                return wall([*command, *flags])
 
-            batch[jobs] = median_of(repeat, run_batch)["seconds"]
+            batch[jobs, bool(flags)] = median_of(batch_repeat, run_batch)["seconds"]
+        identical = all(
+            (workdir / "batch-j1" / p.name).read_bytes() == p.read_bytes()
+            for p in (workdir / "batch-j2").iterdir()
+        )
         loop = median_of(
-            repeat,
+            batch_repeat,
             lambda: wall(
                 [sys.executable, __file__, "--case", "small_sweep_loop", str(workdir), str(count)]
             ),
         )["seconds"]
-        rows += [
-            (
-                f"{count:,} joints 64×32: tubejoin batch -j 1",
-                f"{count / batch[1]:.0f} joints/s",
-                f"vs sweep loop = {loop / batch[1]:.2f}× (target ≥ 1.2×)",
-            ),
-            (
-                "  tubejoin batch -j 2",
-                f"{count / batch[2]:.0f} joints/s",
-                f"-j 2 / -j 1 = {batch[1] / batch[2]:.2f}× (target ≥ 1.8×)",
-            ),
-            ("  Python loop: sweep_polygon + check + STL", f"{count / loop:.0f} joints/s", ""),
-        ]
+        rows.append(
+            (f"{count:,} joints 64×32 (-j 1 and -j 2 files byte-identical: {identical})", "", "")
+        )
+        for unchecked, label in ((False, "full check"), (True, "--no-self-check")):
+            one, two = batch[1, unchecked], batch[2, unchecked]
+            rows += [
+                (
+                    f"  tubejoin batch -j 1, {label}",
+                    f"{count / one:.0f} joints/s",
+                    f"/ sweep loop = {loop / one:.2f}× (target ≥ 1.2×)",
+                ),
+                (
+                    f"  tubejoin batch -j 2, {label}",
+                    f"{count / two:.0f} joints/s",
+                    f"/ -j 1 = {one / two:.2f}× (target ≥ 1.8×)",
+                ),
+            ]
+        rows.append(
+            ("  Python loop: sweep_polygon + check + STL", f"{count / loop:.0f} joints/s", "")
+        )
 
         # 3. start-up
         startup_repeat = max(repeat, 10)

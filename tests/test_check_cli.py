@@ -111,3 +111,11 @@ def test_volume_far_from_the_centreline_estimate_fails():
     failed = check_volume(report, 3.0)
     assert failed.expected_volume == 3.0
     assert "0.33 × its centreline estimate" in failed.failures[0]
+
+
+def test_check_without_the_self_check_says_so(tmp_path):
+    built = build(load_spec("samples/reducer.yaml"))
+    path = built.export(tmp_path / "joint.stl")
+    result = CliRunner().invoke(main, ["check", path, "--no-self-check"])
+    assert result.exit_code == 0, result.output
+    assert result.output.strip().endswith("genus 0, self-intersection not checked")

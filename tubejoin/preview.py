@@ -1,12 +1,12 @@
 r"""Shaded pictures of a joint, optionally with its construction drawn over it.
 
-The mesh is projected orthographically with a fixed view matrix, shaded per face from
-crease-aware vertex normals under a headlight and a key light, back faces are culled and the rest
-are drawn far-to-near (painter's order) as one 2D polygon collection on an Agg canvas. No 3D axes,
-no global pyplot state: the same input gives the same pixels and, through :func:`encode_png`, the
-same bytes.
+The mesh is projected orthographically with a fixed view matrix, back faces are culled and the
+rest are drawn far-to-near (painter's order) as Gouraud-shaded 2D triangles (matplotlib's
+``tripcolor``) on an Agg canvas, each corner lit from its crease-aware normal under a headlight
+and a key light. No 3D axes, no global pyplot state: the same input gives the same pixels and,
+through :func:`encode_png`, the same bytes.
 
-The face intensity is the mean over its corners of
+The intensity at a corner, interpolated across its face, is
 
 .. math:: I = a + k_h \max(0, n \cdot v) + k_k \max(0, n \cdot \ell)
           + k_s \max(0, n \cdot h)^{p},

@@ -111,42 +111,8 @@ _CORE_TAGS = frozenset(
 is refused."""
 
 
-class _SpecLoader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 core scalars and tags, no aliases, bounded depth, unique keys.
-
-    Of PyYAML's implicit resolvers only ``null`` is kept; bool, int and float are replaced by the
-    core schema's below, and timestamps, ``<<`` merge keys and ``=`` values are plain strings.
-    """
-
-    yaml_implicit_resolvers: ClassVar[dict[Any, Any]] = {
-        first: [(tag, rx) for tag, rx in resolvers if tag == _NULL]
-        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-    }
-    _depth = 0
-
-    def compose_node(self, parent: Any, index: Any) -> Any:
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            raise SpecError(
-                "",
-                f"line {event.start_mark.line + 1}: YAML aliases (*{event.anchor}) are not "
-                "accepted; use a fittings file's 'defaults:' to share values",
-            )
-        self._depth += 1
-        try:
-            if self._depth > MAX_DEPTH:
-                mark = self.peek_event().start_mark
-                raise SpecError("", f"line {mark.line + 1}: nested deeper than {MAX_DEPTH} levels")
-            node = super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
-        if node.tag not in _CORE_TAGS:
-            raise SpecError(
-                "",
-                f"line {node.start_mark.line + 1}: YAML tag {node.tag!r} is not accepted "
-                "(only plain mappings, lists, strings, numbers, booleans and null)",
-            )
-        return node
+class _SpecConstructor(yaml.constructor.SafeConstructor):
+    """SafeConstructor refusing duplicate and non-scalar keys, with YAML 1.2 integers."""
 
     def construct_mapping(self, node: Any, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
@@ -169,13 +135,29 @@ class _SpecLoader(yaml.SafeLoader):
         return sign * int(digits, 10)
 
 
-_SpecLoader.add_implicit_resolver(
+_SpecConstructor.add_constructor(_INT, _SpecConstructor.construct_yaml_int)
+
+
+class _SpecResolver(yaml.resolver.Resolver):
+    """YAML 1.2 core schema scalars.
+
+    Of PyYAML's implicit resolvers only ``null`` is kept; bool, int and float are replaced by the
+    core schema's below, and timestamps, ``<<`` merge keys and ``=`` values are plain strings.
+    """
+
+    yaml_implicit_resolvers: ClassVar[dict[Any, Any]] = {
+        first: [(tag, rx) for tag, rx in resolvers if tag == _NULL]
+        for first, resolvers in yaml.resolver.Resolver.yaml_implicit_resolvers.items()
+    }
+
+
+_SpecResolver.add_implicit_resolver(
     _BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF")
 )
-_SpecLoader.add_implicit_resolver(
+_SpecResolver.add_implicit_resolver(
     _INT, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"), list("-+0123456789")
 )
-_SpecLoader.add_implicit_resolver(
+_SpecResolver.add_implicit_resolver(
     _FLOAT,
     re.compile(
         r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
@@ -183,7 +165,70 @@ _SpecLoader.add_implicit_resolver(
     ),
     list("-+.0123456789"),
 )
-_SpecLoader.add_constructor(_INT, _SpecLoader.construct_yaml_int)
+
+if getattr(yaml, "__with_libyaml__", False):
+
+    class _SpecLoader(yaml.cyaml.CParser, _SpecConstructor, _SpecResolver):  # type: ignore[misc]
+        """The strict loader on libyaml's parser (eight times faster than PyYAML's own)."""
+
+        def __init__(self, stream: Any) -> None:
+            yaml.cyaml.CParser.__init__(self, stream)
+            _SpecConstructor.__init__(self)
+            _SpecResolver.__init__(self)
+
+else:  # pragma: no cover - PyYAML built without libyaml
+
+    class _SpecLoader(  # type: ignore[no-redef]
+        yaml.reader.Reader,
+        yaml.scanner.Scanner,
+        yaml.parser.Parser,
+        yaml.composer.Composer,
+        _SpecConstructor,
+        _SpecResolver,
+    ):
+        """The strict loader on PyYAML's pure-Python parser."""
+
+        def __init__(self, stream: Any) -> None:
+            yaml.reader.Reader.__init__(self, stream)
+            yaml.scanner.Scanner.__init__(self)
+            yaml.parser.Parser.__init__(self)
+            yaml.composer.Composer.__init__(self)
+            _SpecConstructor.__init__(self)
+            _SpecResolver.__init__(self)
+
+
+def _refuse_unsafe_events(text: str) -> None:
+    """Refuse aliases, tags outside the core schema and deep nesting, before composing.
+
+    Walking the parser's events (no document is built yet) keeps an alias bomb from expanding
+    and deep nesting from recursing.
+
+    Raises
+    ------
+    SpecError
+    """
+    depth = 0
+    for event in yaml.parse(text, Loader=_SpecLoader):
+        line = event.start_mark.line + 1
+        if isinstance(event, yaml.AliasEvent):
+            raise SpecError(
+                "",
+                f"line {line}: YAML aliases (*{event.anchor}) are not accepted; use a fittings "
+                "file's 'defaults:' to share values",
+            )
+        tag = getattr(event, "tag", None)
+        if tag not in (None, "!") and tag not in _CORE_TAGS:
+            raise SpecError(
+                "",
+                f"line {line}: YAML tag {tag!r} is not accepted "
+                "(only plain mappings, lists, strings, numbers, booleans and null)",
+            )
+        if isinstance(event, yaml.CollectionStartEvent):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise SpecError("", f"line {line}: nested deeper than {MAX_DEPTH} levels")
+        elif isinstance(event, yaml.CollectionEndEvent):
+            depth -= 1
 
 
 def read_yaml_documents(
@@ -228,11 +273,14 @@ def read_yaml_documents(
 
 def _load_all(text: str) -> Iterator[Any]:
     try:
+        _refuse_unsafe_events(text)
         yield from yaml.load_all(text, Loader=_SpecLoader)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         where = f"line {mark.line + 1}: " if mark else ""
         problem = error.problem or error.context or "malformed YAML"
+        if error.context and error.context_mark and error.problem:
+            problem += f" ({error.context} started on line {error.context_mark.line + 1})"
         raise SpecError("", f"{where}{problem}") from None
     except yaml.YAMLError as error:
         raise SpecError("", f"malformed YAML: {error}") from None
