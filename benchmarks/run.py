@@ -48,6 +48,17 @@ def elbow(segments: int, samples: int, *, name: str = "bench", angle: float = 90
 
 
 def _rss_kib() -> int:
+    """This process's peak resident memory so far, in KiB.
+
+    ``VmHWM`` from ``/proc/self/status`` where there is one: unlike ``ru_maxrss`` it starts
+    afresh at ``exec``, so a case does not inherit the peak of the process that started it.
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
