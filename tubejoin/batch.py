@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import CheckFailed, OutputExists, SpecError
+from .limits import MAX_VERTICES
 from .spec import NAME_PATTERN, Spec, default_name, parse_spec, read_yaml_documents
 
 STATUSES = ("ok", "skipped", "invalid", "failed", "error")
@@ -94,7 +95,7 @@ class BuildOptions:
         Look for self-intersection; skipping it is faster but unsafe.
     """
 
-    max_vertices: int = 8_000_000
+    max_vertices: int = MAX_VERTICES
     self_check: bool = True
 
 
@@ -307,15 +308,10 @@ def output_paths(
     SpecError
         When a path would not lie directly inside ``outdir`` (``../x``, ``/x``, ``a/b``).
     """
-    folder = Path(outdir).resolve()
-    paths = []
-    for fmt in formats:
-        filename = f"{name}.{fmt}"
-        target = Path(outdir, filename)
-        if "/" in filename or target.name != filename or target.parent.resolve() != folder:
-            raise SpecError("name", f"{name!r} would write outside the output folder")
-        paths.append((fmt, os.fspath(target)))
-    return tuple(paths)
+    separators = {os.sep, os.altsep or os.sep, "/"}
+    if not name or set(name) <= {"."} or any(s in name for s in separators):
+        raise SpecError("name", f"{name!r} would write outside the output folder")
+    return tuple((fmt, os.path.join(outdir, f"{name}.{fmt}")) for fmt in formats)
 
 
 def duplicate_names(items: Iterable[BatchItem]) -> dict[str, list[str]]:
@@ -441,13 +437,24 @@ def triage(
     )
 
 
-def build_task(task: Task) -> dict[str, Any]:
-    """Build, check, encode and atomically write one joint; never raises.
+@dataclass(frozen=True)
+class Prepared:
+    """A joint built, checked and encoded, its files not yet written."""
+
+    task: Task
+    encoded: list[tuple[str, bytes]]
+    values: dict[str, Any]
+    started: float
+
+
+def prepare_task(task: Task) -> Prepared | dict[str, Any]:
+    """Build, check and encode one joint; never raises.
 
     Returns
     -------
-    dict
-        The joint's report entry (see :func:`result`).
+    Prepared or dict
+        The encoded outputs (every format encoded before any is written), or the joint's final
+        report entry when it is ``invalid``, ``failed`` or an ``error``.
     """
     from .joint import build
 
@@ -464,17 +471,45 @@ def build_task(task: Task) -> dict[str, Any]:
         values = {"triangles": report.triangles, "volume": report.volume, "genus": report.genus}
         if not report.passed:
             raise CheckFailed(report)
-        message = _write_outputs(joint, task)
-        status = "ok"
+        encoded = [
+            (path, encode_output(joint, fmt))
+            for fmt, path in task.outputs
+            if path not in task.kept
+        ]
+        return Prepared(task, encoded, values, started)
     except SpecError as error:
         status, message = "invalid", _message(error)
     except CheckFailed as error:
         status, message = "failed", str(error)
     except Exception as error:
         status, message = "error", f"unexpected {type(error).__name__}: {error}"
-    outputs = [path for _, path in task.outputs] if status == "ok" else []
     seconds = time.perf_counter() - started
-    return result(task, status, message, outputs=outputs, seconds=seconds, **values)
+    return result(task, status, message, seconds=seconds, **values)
+
+
+def write_prepared(prepared: Prepared | dict[str, Any]) -> dict[str, Any]:
+    """Write a prepared joint's files atomically and return its report entry; never raises."""
+    if isinstance(prepared, dict):
+        return prepared
+    task = prepared.task
+    try:
+        status, message = "ok", _write_outputs(task, prepared.encoded)
+    except Exception as error:
+        status, message = "error", f"unexpected {type(error).__name__}: {error}"
+    outputs = [path for _, path in task.outputs] if status == "ok" else []
+    seconds = time.perf_counter() - prepared.started
+    return result(task, status, message, outputs=outputs, seconds=seconds, **prepared.values)
+
+
+def build_task(task: Task) -> dict[str, Any]:
+    """Build, check, encode and atomically write one joint; never raises.
+
+    Returns
+    -------
+    dict
+        The joint's report entry (see :func:`result`).
+    """
+    return write_prepared(prepare_task(task))
 
 
 PREVIEW_FORMAT = "png"
@@ -490,14 +525,11 @@ def encode_output(joint: Any, fmt: str) -> bytes:
     return bytes(joint.encode(fmt))
 
 
-def _write_outputs(joint: Any, task: Task) -> str:
+def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:
     from .exchange import write_atomic
 
     written, kept = [], list(task.kept)
-    encoded = [
-        (path, encode_output(joint, fmt)) for fmt, path in task.outputs if path not in task.kept
-    ]
-    for path, data in encoded:  # every format encoded before any is written
+    for path, data in encoded:
         try:
             write_atomic(path, data, overwrite=task.overwrite)
             written.append(path)
@@ -586,54 +618,92 @@ def run(
 
 
 def _execute(tasks: Sequence[Task], jobs: int, fail_fast: bool) -> Iterator[dict[str, Any]]:
-    if jobs == 1:
-        for task in tasks:
-            entry = build_task(task)
-            yield entry
-            if fail_fast and entry["status"] in PROBLEMS:
-                return
+    if jobs > 1:
+        yield from _execute_pool(tasks, jobs, fail_fast)
         return
-    yield from _execute_pool(tasks, jobs, fail_fast)
+    for chunk in _chunks(tasks, 1):
+        entries = build_chunk(chunk, fail_fast)
+        yield from entries
+        if fail_fast and any(entry["status"] in PROBLEMS for entry in entries):
+            return
+
+
+def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[dict[str, Any]]:
+    """:func:`build_task` for each of ``tasks`` in turn, in one call.
+
+    A writer thread writes (and flushes to disk) each joint's files while the next joint is
+    built: flushing releases the GIL, and on this workload it is a fifth of a joint's time.
+    With ``fail_fast`` the chunk stops after its first joint that is ``invalid`` or ``failed``
+    or hits an ``error`` while building; the rest of it is not run (and not reported).
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(1) as writer:
+        pending = []
+        for task in tasks:
+            prepared = prepare_task(task)
+            pending.append(writer.submit(write_prepared, prepared))
+            if fail_fast and isinstance(prepared, dict) and prepared["status"] in PROBLEMS:
+                break
+        return [future.result() for future in pending]
+
+
+CHUNK_TASKS = 16
+"""Most joints sent to a worker in one call; fewer when there are few per worker."""
+
+
+def _chunks(tasks: Sequence[Task], jobs: int) -> Iterator[Sequence[Task]]:
+    """Consecutive slices of ``tasks``: large enough that inter-process calls cost little next
+    to the builds, small enough that every worker gets several."""
+    size = max(1, min(CHUNK_TASKS, len(tasks) // (8 * jobs)))
+    for start in range(0, len(tasks), size):
+        yield tasks[start : start + size]
 
 
 def _execute_pool(tasks: Sequence[Task], jobs: int, fail_fast: bool) -> Iterator[dict[str, Any]]:
-    """Run tasks in ``jobs`` spawned processes, at most ``2 * jobs`` in flight at a time.
+    """Run tasks in ``jobs`` spawned processes, in chunks, at most ``2 * jobs`` chunks in flight.
 
-    Tasks are submitted in order, so a stop (``fail_fast``, or a worker process that died and
-    broke the pool) leaves a suffix of them not run.
+    Chunks are submitted in order, so a stop (``fail_fast``, or a worker process that died and
+    broke the pool) leaves a suffix of the tasks not run, apart from the rest of the chunks that
+    were running.
     """
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    queue = iter(tasks)
-    running: dict[Any, Task] = {}
+    queue = _chunks(tasks, jobs)
+    running: dict[Any, Sequence[Task]] = {}
     stopping = False
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
         try:
             while True:
                 while not stopping and len(running) < 2 * jobs:
-                    task = next(queue, None)
-                    if task is None:
+                    chunk = next(queue, None)
+                    if chunk is None:
                         break
                     try:
-                        running[pool.submit(build_task, task)] = task
+                        running[pool.submit(build_chunk, chunk, fail_fast)] = chunk
                     except BrokenProcessPool:
-                        yield result(task, "error", "not run: a worker process ended abruptly")
+                        for task in chunk:
+                            yield result(task, "error", "not run: a worker process ended abruptly")
                         stopping = True
                 if not running:
                     return
                 done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for future in sorted(done, key=lambda f: running[f].name):
-                    task = running.pop(future)
+                for future in sorted(done, key=lambda f: running[f][0].name):
+                    chunk = running.pop(future)
                     try:
-                        entry = future.result()
+                        entries = future.result()
                     except BrokenProcessPool:
-                        entry = result(task, "error", "a worker process ended abruptly")
+                        entries = [
+                            result(task, "error", "a worker process ended abruptly")
+                            for task in chunk
+                        ]
                         stopping = True
-                    stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
-                    yield entry
+                    for entry in entries:
+                        stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
+                        yield entry
         finally:
             for future in running:
                 future.cancel()

@@ -21,6 +21,7 @@ import numpy as np
 from .checks import CheckReport, check
 from .errors import CheckFailed, OutputExists, SpecError
 from .hermite import hermite_basis
+from .limits import MAX_VERTICES
 from .loft import loft_hollow, loft_solid
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .slices import add_stubs, slice_grid
@@ -148,10 +149,6 @@ def build_mesh(spec: Spec) -> tuple[JointFrame, FloatArray, IntArray, IntArray]:
         )
         vertices, faces, groups = loft_hollow(outer, inner)
     return frame, vertices, faces, groups
-
-
-MAX_VERTICES = 8_000_000
-"""Default cap on a joint's vertex count, checked before anything is allocated."""
 
 
 def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:

@@ -20,16 +20,13 @@ from typing import Any, ClassVar
 import yaml
 
 from .errors import SpecError
+from .limits import MAX_DEPTH, MAX_FILE_BYTES
 
 UNITS = ("mm", "cm", "m", "in")
 """Accepted ``units``; recorded in glTF metadata and used in summaries."""
 
 DEFAULT_SEGMENTS = 64
 DEFAULT_SAMPLES = 32
-MAX_FILE_BYTES = 1 << 20
-"""Spec files larger than this (1 MiB) are refused unless a caller raises the cap."""
-MAX_DEPTH = 16
-"""Deepest nesting of mappings and lists accepted in a spec file."""
 
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9._-]+$")
 

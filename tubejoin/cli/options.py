@@ -9,6 +9,8 @@ from typing import Any, TypeVar
 
 import click
 
+from ..limits import MAX_VERTICES
+
 F = TypeVar("F", bound=Callable[..., Any])
 
 overwrite_option = click.option(
@@ -23,7 +25,7 @@ debug_option = click.option(
 max_vertices_option = click.option(
     "--max-vertices",
     type=click.IntRange(min=1),
-    default=8_000_000,
+    default=MAX_VERTICES,
     show_default=True,
     help="Refuse joints with more vertices than this, before allocating them.",
 )

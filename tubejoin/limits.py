@@ -1,0 +1,11 @@
+"""Default resource limits, in a module without imports so the command line can show them."""
+
+MAX_VERTICES = 8_000_000
+"""Default cap on a joint's vertex count, checked before anything is allocated
+(``--max-vertices`` raises it)."""
+
+MAX_FILE_BYTES = 1 << 20
+"""Spec files larger than this (1 MiB) are refused before they are parsed."""
+
+MAX_DEPTH = 16
+"""Deepest nesting of mappings and lists accepted in a spec file."""
