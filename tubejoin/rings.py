@@ -12,7 +12,7 @@ rotation-minimizing frame, then turned by ``twist`` degrees counter-clockwise ab
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -140,7 +140,7 @@ def joint_frame(spec: Spec) -> JointFrame:
         spec.bias.params,
         mean_radius=(spec.start.radius + spec.end.radius) / 2.0,
     )
-    provisional = JointFrame(
+    provisional = JointFrame(  # the centre curve needs no end seam; it is filled in below
         start_center=np.asarray(spec.start.center, dtype=np.float64),
         end_center=np.asarray(spec.end.center, dtype=np.float64),
         start_tangent=start_tangent,
@@ -152,14 +152,6 @@ def joint_frame(spec: Spec) -> JointFrame:
     )
     points, derivatives = provisional.centre_curve()
     end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
-    end_seam = rotate_about(end_seam, end_tangent, np.radians(spec.twist))
-    return JointFrame(
-        start_center=provisional.start_center,
-        end_center=provisional.end_center,
-        start_tangent=start_tangent,
-        end_tangent=end_tangent,
-        start_seam=start_seam,
-        end_seam=end_seam,
-        bias_kind=spec.bias.kind,
-        bias_params=params,
+    return replace(
+        provisional, end_seam=rotate_about(end_seam, end_tangent, np.radians(spec.twist))
     )

@@ -434,11 +434,9 @@ def _number(
     exclusive_minimum: float | None = None,
     maximum: float | None = None,
 ) -> Any:
-    if key not in data or (data[key] is None and default is not ...):
-        if default is ...:
-            raise SpecError(path, "is required")
-        return default
-    value = data[key]
+    given, value = _lookup(data, key, path, default)
+    if not given:
+        return value
     if not _is_number(value):
         raise SpecError(path, f"must be a number, got {_kind(value)}")
     value = float(value)
@@ -451,6 +449,16 @@ def _number(
     if maximum is not None and value > maximum:
         raise SpecError(path, f"must be <= {_fmt(maximum)}, got {_fmt(value)}")
     return value
+
+
+def _lookup(data: Mapping[str, Any], key: str, path: str, default: Any) -> tuple[bool, Any]:
+    """``(True, value)`` for a given value, ``(False, default)`` for an absent one (or a null
+    one where there is a default); ``default=...`` makes the field required."""
+    if key in data and (data[key] is not None or default is ...):
+        return True, data[key]
+    if default is ...:
+        raise SpecError(path, "is required")
+    return False, default
 
 
 def _integer(data: Mapping[str, Any], key: str, path: str, *, minimum: int, default: int) -> int:
@@ -469,11 +477,9 @@ def _integer(data: Mapping[str, Any], key: str, path: str, *, minimum: int, defa
 def _vector(
     data: Mapping[str, Any], key: str, path: str, *, default: Any = ..., unit: bool = False
 ) -> Any:
-    if key not in data or (data[key] is None and default is not ...):
-        if default is ...:
-            raise SpecError(path, "is required")
-        return default
-    value = data[key]
+    given, value = _lookup(data, key, path, default)
+    if not given:
+        return value
     if not isinstance(value, list) or len(value) != 3:
         raise SpecError(path, f"must be a list of 3 numbers, got {_kind(value)}")
     for index, item in enumerate(value):
@@ -482,12 +488,11 @@ def _vector(
         if not math.isfinite(float(item)):
             raise SpecError(f"{path}[{index}]", f"must be finite, got {float(item)}")
     vector = tuple(float(item) for item in value)
-    if key != "center":
+    if unit:
         length = math.sqrt(sum(c * c for c in vector))
         if length == 0.0 or not math.isfinite(length):
             raise SpecError(path, f"must not be a zero-length vector, got {list(value)}")
-        if unit:
-            vector = tuple(c / length for c in vector)
+        vector = tuple(c / length for c in vector)
     return vector
 
 
