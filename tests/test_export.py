@@ -119,7 +119,7 @@ def test_khronos_validator_reports_no_errors_and_no_warnings(tmp_path: Path, pat
         )
         issues = json.loads(result.stdout)
         assert (issues["numErrors"], issues["numWarnings"]) == (0, 0), issues["messages"]
-        assert issues["numHints"] == 0, issues["messages"]
+        assert (issues["numInfos"], issues["numHints"]) == (0, 0), issues["messages"]
 
 
 def test_exports_are_deterministic(tmp_path: Path) -> None:
