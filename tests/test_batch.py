@@ -460,3 +460,11 @@ def test_self_intersecting_joint_fails_unless_the_self_check_is_skipped(tmp_path
     assert not (out / "loop.stl").exists()
     result = invoke(loop, "-o", out, "-j", "1", "--no-self-check")
     assert result.exit_code == 0 and (out / "loop.stl").exists()
+
+
+def test_names_differing_only_in_case_are_duplicates(tmp_path: Path) -> None:
+    write(tmp_path / "a.yaml", straight("Elbow"))
+    write(tmp_path / "b.yaml", straight("elbow"))
+    result = invoke(tmp_path, "-o", tmp_path / "out")
+    assert result.exit_code == 2 and "Elbow" in result.stderr
+    assert not (tmp_path / "out").exists()

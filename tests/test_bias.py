@@ -82,7 +82,7 @@ def test_constant_bias() -> None:
 
 def test_arc_bias_at_ninety_degrees() -> None:
     m0, _ = tangents("arc")
-    factor = 2 * math.tan(math.pi / 8) / math.sin(math.pi / 4)  # 1.1716
+    factor = 4 * (math.sqrt(2) - 1) / math.sqrt(2)  # 2 tan(22.5°) / sin(45°) = 1.17157
     np.testing.assert_allclose(np.linalg.norm(m0, axis=1), D * factor)
 
 

@@ -107,6 +107,14 @@ def test_a_failed_check_exits_1_and_writes_nothing(
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
+def test_missing_output_folder_is_a_usage_error(runner: CliRunner, tmp_path: Path) -> None:
+    out = tmp_path / "nowhere" / "e.stl"
+    result = runner.invoke(main, ["build", str(SAMPLES / "elbow.yaml"), "-o", str(out)])
+    assert result.exit_code == 2
+    assert result.output == f"tubejoin: error: {out}: folder {out.parent} does not exist\n"
+    assert not out.parent.exists()
+
+
 def test_max_vertices(runner: CliRunner, tmp_path: Path) -> None:
     result = runner.invoke(
         main,

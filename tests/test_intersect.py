@@ -107,3 +107,16 @@ def test_inputs_are_not_mutated():
     faces.flags.writeable = False
     self_intersections(vertices, faces)
     np.testing.assert_array_equal(vertices, built.vertices)
+
+
+def test_slender_meshes_are_refused_within_a_budget_not_run_out_of_memory():
+    import pytest
+
+    from tubejoin.errors import CheckTooLarge
+    from tubejoin.intersect import self_intersections
+
+    # 3000 segments × 3 samples: triangles 0.02 wide and 30 long
+    spec = parse_spec({**ELBOW, "segments": 3000, "samples": 3}, default_name="slender")
+    built = build(spec, check_mesh=False)
+    with pytest.raises(CheckTooLarge, match=r"too slender or too crowded .* --no-self-check"):
+        self_intersections(built.vertices, built.faces)

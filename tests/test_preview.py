@@ -266,3 +266,10 @@ def test_batch_preview_without_matplotlib_is_a_usage_error(tmp_path: Path, monke
     assert result.exit_code == 2
     assert "preview needs matplotlib: pip install 'tubejoin[preview]'" in result.output
     assert not out.exists()
+
+
+def test_preview_writes_only_png(tmp_path: Path) -> None:
+    out = tmp_path / "e.jpg"
+    result = CliRunner().invoke(main, ["preview", str(SAMPLES / "elbow.yaml"), "-o", str(out)])
+    assert result.exit_code == 2 and "pictures are written as .png" in result.output
+    assert not out.exists()

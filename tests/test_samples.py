@@ -81,7 +81,7 @@ def test_straight_reducer_matches_its_frustum_sum_and_its_hermite_profile() -> N
     # exact for the mesh: the rings are similar coaxial polygons, so each band is a frustum
     area = 0.5 * n * math.sin(2 * math.pi / n) * radius**2
     frustums = np.diff(height) / 3 * (area[:-1] + area[1:] + np.sqrt(area[:-1] * area[1:]))
-    assert joint.report.volume == pytest.approx(frustums.sum(), rel=1e-9)
+    assert joint.report.volume == pytest.approx(frustums.sum(), rel=1e-7)  # float32-checked
     # the continuous profile: V = ∫ π ρ(t)² z'(t) dt (Gauss–Legendre is exact for polynomials)
     nodes, weights = np.polynomial.legendre.leggauss(12)
     tt = (nodes + 1) / 2
@@ -115,7 +115,9 @@ def test_stubs_add_straight_sleeves() -> None:
     data["start"]["extend"], data["end"]["extend"] = 12.0, 5.0
     sleeved = build_data(data)
     polygon = 0.5 * 64 * math.sin(2 * math.pi / 64) * 10**2
-    assert sleeved.report.volume - plain == pytest.approx(polygon * 17, rel=1e-9)
+    assert sleeved.report.volume - plain == pytest.approx(
+        polygon * 17, rel=1e-6
+    )  # float32-checked
     grid = sleeved.vertices[: 64 * 34].reshape(34, 64, 3)
     np.testing.assert_allclose(grid[0, :, 2], -12.0)  # start sleeve continues behind along -z
     np.testing.assert_allclose(grid[-1, :, 0], 45.0)  # end sleeve continues along +x
@@ -129,4 +131,8 @@ def test_reversed_end_direction_folds_the_joint() -> None:
     data["end"]["direction"] = [1, 0, 0]
     data["end"]["center"] = [40, 0, 40]
     folded = build_data(data)
-    assert not folded.report.passed or abs(folded.report.volume / good - 1) > 0.05
+    assert not folded.report.passed
+    failures = " ".join(folded.report.failures)
+    assert "self-intersection" in failures or "inside out" in failures or "outside 0.5" in failures
+    assert "hint: end.direction points away from the start ring" in failures
+    assert abs(folded.report.volume / good - 1) > 0.05

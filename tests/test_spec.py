@@ -93,6 +93,8 @@ BAD = [
     ("samples: 1", "samples: must be >= 2, got 1"),
     ("colour: red", "colour: unknown key"),
     ("units: furlongs", "units: must be one of mm, cm, m, in"),
+    ("bias: {kind: [1]}", "bias.kind: unknown bias rule \\[1\\]"),
+    ("seam: [1.5e308, 1.5e308, 0]", "seam: is too long to normalise"),
     ("bias: {kind: spline}", "bias.kind: unknown bias rule 'spline'; expected one of: linear"),
     ("bias: {kind: constant}", "bias.length: is required"),
     ("bias: {kind: linear, power: 2}", "bias.power: unknown key"),
@@ -141,6 +143,33 @@ def _merge(base: str, override: str) -> str:
 def test_malformed_files(tmp_path: Path, text: str, message: str) -> None:
     with pytest.raises(SpecError, match=message):
         tubejoin.load_spec(write(tmp_path, text))
+
+
+def test_tiny_and_huge_directions_are_normalised(tmp_path: Path) -> None:
+    text = GOOD.replace("[0, 0, 1]", "[0, 0, 1e-300]") + "seam: [1e200, 1e200, 0]\n"
+    spec = tubejoin.load_spec(write(tmp_path, text))
+    assert spec.start.direction == (0.0, 0.0, 1.0)
+    assert spec.seam == pytest.approx((2**-0.5, 2**-0.5, 0.0))
+
+
+def test_null_means_the_default(tmp_path: Path) -> None:
+    text = GOOD + "segments: null\nsamples: null\nunits: null\nname: null\ntwist: null\n"
+    spec = tubejoin.load_spec(write(tmp_path, text, "nulls.yaml"))
+    assert (spec.segments, spec.samples, spec.units, spec.name, spec.twist) == (
+        64,
+        32,
+        "mm",
+        "nulls",
+        0.0,
+    )
+
+
+def test_a_fittings_file_points_to_batch(tmp_path: Path) -> None:
+    path = write(tmp_path, "joints:\n  - name: a\n", "fittings.yaml")
+    with pytest.raises(
+        SpecError, match="fittings file of several joints; build it with tubejoin batch"
+    ):
+        tubejoin.load_spec(path)
 
 
 def test_missing_file_names_the_file(tmp_path: Path) -> None:

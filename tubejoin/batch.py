@@ -289,7 +289,7 @@ def _has_name(data: Any) -> bool:
 def _declared_name(data: Any) -> str | None:
     """The spec's own ``name`` when it is usable as a file name, else ``None``."""
     name = data.get("name") if isinstance(data, Mapping) else None
-    if isinstance(name, str) and NAME_PATTERN.match(name) and set(name) != {"."}:
+    if isinstance(name, str) and NAME_PATTERN.match(name):
         return name
     return None
 
@@ -315,10 +315,16 @@ def output_paths(
 
 
 def duplicate_names(items: Iterable[BatchItem]) -> dict[str, list[str]]:
-    """Names used by more than one item, each with the places that use it."""
+    """Names used by more than one item, each with the places that use it.
+
+    Names are compared without regard to case: ``Elbow`` and ``elbow`` would be the same file
+    on case-insensitive file systems (macOS, Windows).
+    """
     places: dict[str, list[str]] = {}
+    first: dict[str, str] = {}
     for item in items:
-        places.setdefault(item.name, []).append(item.where)
+        name = first.setdefault(item.name.casefold(), item.name)
+        places.setdefault(name, []).append(item.where)
     return {name: where for name, where in places.items() if len(where) > 1}
 
 

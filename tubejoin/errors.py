@@ -5,6 +5,8 @@ exception              exit code  meaning
 =====================  =========  ==================================================
 :class:`SpecError`     2          the spec is malformed or describes impossible input
 :class:`OutputExists`  2          the output exists and overwriting was not asked for
+:class:`OutputError`   2          the output's folder does not exist
+:class:`CheckTooLarge` 2         the self-intersection test would exceed its budget
 :class:`CheckFailed`   1          the mesh was built but failed a check; not written
 =====================  =========  ==================================================
 """
@@ -53,14 +55,28 @@ class SpecError(TubejoinError, ValueError):
         return SpecError(self.field, self.message, source)
 
 
-class OutputExists(TubejoinError, FileExistsError):
-    """The output file exists and ``overwrite`` was not given."""
+class OutputError(TubejoinError):
+    """An output cannot be written where it was asked for (a usage error)."""
 
     exit_code = 2
+
+
+class OutputExists(OutputError, FileExistsError):
+    """The output file exists and ``overwrite`` was not given."""
 
     def __init__(self, path: str) -> None:
         self.path = path
         super().__init__(f"{path}: exists (use --overwrite to replace it)")
+
+
+class CheckTooLarge(TubejoinError):
+    """The self-intersection test would need more work than its budget allows.
+
+    Exit code 2: the mesh is not known to be bad, but its triangles are too slender (or too
+    many) for the test; the caller can change the resolution or skip the test.
+    """
+
+    exit_code = 2
 
 
 class CheckFailed(TubejoinError):

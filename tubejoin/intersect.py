@@ -42,16 +42,35 @@ from collections.abc import Iterator
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .errors import CheckTooLarge
 from .typed import FloatArray, IntArray
 
 SPLIT_CELLS = 2.0
 """Faces whose box is longer than this many cells are binned as pieces (:func:`cover_boxes`)."""
 
 MAX_PIECES = 16
-"""Cells are doubled while splitting would make more than this many pieces per face."""
+"""Cells are doubled while splitting would make more than this many pieces per face ..."""
+
+MAX_BOXES = 16_000_000
+"""... or more than this many boxes in all (about 2 GB while they are made)."""
 
 CHUNK_PAIRS = 1 << 21
 """Candidate pairs generated and tested at a time (about 2 million); bounds memory."""
+
+ENTRIES_PER_FACE = 16
+"""Budget of ``(cell, box)`` entries per face (a smooth 1M-triangle joint needs about 7)."""
+
+PAIRS_PER_FACE = 128
+"""Budget of same-cell candidate pairs per face (a smooth 1M-triangle joint needs about 30)."""
+
+BUDGET_FLOOR = 1_000_000
+"""Entries and pairs always allowed, whatever the face count."""
+
+MAX_ENTRIES = 64_000_000
+"""Most ``(cell, box)`` entries in all (about 3 GB of working arrays), whatever the face count."""
+
+MAX_PAIRS = 500_000_000
+"""Most same-cell candidate pairs in all (about two minutes on one core)."""
 
 TOLERANCE = 1e-10
 """Distances to a plane below this fraction of the pair's size count as on the plane."""
@@ -78,6 +97,11 @@ def self_intersections(
     -------
     (k, 2) int
         Face indices ``a < b`` of each intersecting pair, sorted.
+
+    Raises
+    ------
+    CheckTooLarge
+        When the broad phase would exceed :data:`ENTRIES_PER_FACE` or :data:`PAIRS_PER_FACE`.
     """
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
@@ -157,16 +181,7 @@ def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatAr
         The triangle each box covers part of.
     """
     lower, upper = triangles.min(axis=1), triangles.max(axis=1)
-    large = np.flatnonzero((upper - lower).max(axis=1) > size)
-    small = np.setdiff1d(np.arange(len(triangles)), large)
-    corners = triangles[large]
-    lengths = np.linalg.norm(corners[:, _ROLL[:, 1]] - corners[:, _ROLL[:, 0]], axis=2)
-    shortest = lengths.argmin(axis=1)
-    # Roll so that the shortest edge is B → C: edge e runs from corner e to corner e + 1.
-    corners = np.take_along_axis(corners, _ROLL[(shortest + 2) % 3][:, :, None], axis=1)
-    apex, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
-    n_s = np.ceil(np.maximum(_norm(b - apex), _norm(c - apex)) / size).astype(np.int64)
-    n_u = np.ceil(_norm(c - b) / size).astype(np.int64).clip(min=1)
+    large, small, (apex, b, c), n_s, n_u = _pieces(triangles, size)
     count = n_s * n_u
     which = np.repeat(np.arange(len(large)), count)
     local = np.arange(len(which)) - np.repeat(np.cumsum(count) - count, count)
@@ -186,6 +201,35 @@ def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatAr
         np.concatenate([upper[small], quad.max(axis=1)]),
         np.concatenate([small, large[which]]),
     )
+
+
+def _pieces(
+    triangles: FloatArray, size: float
+) -> tuple[IntArray, IntArray, tuple[FloatArray, FloatArray, FloatArray], IntArray, IntArray]:
+    """How :func:`cover_boxes` cuts the faces longer than ``size``, without cutting them.
+
+    Returns
+    -------
+    large, small : int arrays
+        Indices of the faces to cut and of those kept whole.
+    corners : three (len(large), 3) float
+        The cut faces' corners rolled so that the shortest edge runs from the second to the
+        third (apex :math:`A`, then :math:`B`, :math:`C`).
+    n_s, n_u : (len(large),) int
+        Pieces along and across each cut face; ``len(small) + sum(n_s n_u)`` boxes in all.
+    """
+    lower, upper = triangles.min(axis=1), triangles.max(axis=1)
+    long = (upper - lower).max(axis=1) > size
+    large, small = np.flatnonzero(long), np.flatnonzero(~long)
+    corners = triangles[large]
+    lengths = np.linalg.norm(corners[:, _ROLL[:, 1]] - corners[:, _ROLL[:, 0]], axis=2)
+    shortest = lengths.argmin(axis=1)
+    # Roll so that the shortest edge is B → C: edge e runs from corner e to corner e + 1.
+    corners = np.take_along_axis(corners, _ROLL[(shortest + 2) % 3][:, :, None], axis=1)
+    apex, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    n_s = np.ceil(np.maximum(_norm(b - apex), _norm(c - apex)) / size).astype(np.int64)
+    n_u = np.ceil(_norm(c - b) / size).astype(np.int64).clip(min=1)
+    return large, small, (apex, b, c), n_s, n_u
 
 
 def _norm(vectors: FloatArray) -> FloatArray:
@@ -217,11 +261,15 @@ def candidate_pairs(
     origin = lower.min(axis=0)
     size = cell_size(triangles)
     while True:
-        box_lower, box_upper, parent = cover_boxes(triangles - origin, SPLIT_CELLS * size)
+        _, small, _, n_s, n_u = _pieces(triangles, SPLIT_CELLS * size)
+        boxes = len(small) + int((n_s * n_u).sum())
         dims = np.floor((upper - origin).max(axis=0) / size) + 1
-        if len(parent) <= MAX_PIECES * len(triangles) and dims.prod() < 2.0**62:
+        if boxes <= min(MAX_PIECES * len(triangles), MAX_BOXES) and dims.prod() < 2.0**62:
             break
         size *= 2.0
+    # every box takes at least one cell entry: refuse before the boxes are made
+    _within_budget("cell entries", boxes, ENTRIES_PER_FACE, len(triangles))
+    box_lower, box_upper, parent = cover_boxes(triangles - origin, SPLIT_CELLS * size)
     split = np.bincount(parent, minlength=len(triangles)) > 1
     first = np.floor(box_lower / size).astype(np.int64)
     span = np.floor(box_upper / size).astype(np.int64) - first + 1
@@ -233,6 +281,7 @@ def candidate_pairs(
     # its reference cell (the cell of the lower corner of the two boxes' overlap) exactly when,
     # along every axis, the cell is the first of one of the two boxes.
     count = span.prod(axis=1)
+    _within_budget("cell entries", int(count.sum()), ENTRIES_PER_FACE, len(triangles))
     piece = np.repeat(np.arange(len(first)), count)
     local = np.arange(len(piece)) - np.repeat(np.cumsum(count) - count, count)
     sy, sz = span[piece, 1], span[piece, 2]
@@ -254,6 +303,9 @@ def candidate_pairs(
     after = sizes[run] - 1 - (np.arange(len(key)) - starts[run])
     del run, key
     total = np.cumsum(after)
+    _within_budget(
+        "candidate pairs", int(total[-1]) if len(total) else 0, PAIRS_PER_FACE, len(triangles)
+    )
 
     begin, pending = 0, []
     while begin < len(owner):
@@ -277,6 +329,25 @@ def candidate_pairs(
         keys = np.unique(np.concatenate(pending))
         if len(keys):
             yield np.stack([keys // len(faces), keys % len(faces)], axis=1)
+
+
+def _within_budget(what: str, needed: int, per_face: int, faces: int) -> None:
+    """Raise :class:`CheckTooLarge` when the broad phase would exceed its budget.
+
+    Very slender triangles (many segments around a joint, few samples along it) or crowded ones
+    (an inner wall of almost zero radius) make a uniform grid either very fine or very full; the
+    budget keeps the test's time and memory bounded.
+    """
+    allowed = min(
+        per_face * faces + BUDGET_FLOOR, MAX_ENTRIES if what == "cell entries" else MAX_PAIRS
+    )
+    if needed > allowed:
+        raise CheckTooLarge(
+            f"the self-intersection test would need {needed:,} {what} for {faces:,} triangles "
+            f"(budget {allowed:,}): the triangles are too slender or too crowded (e.g. a nearly "
+            "collapsed inner wall); use fewer segments, more samples or a thinner wall, or skip "
+            "the test with --no-self-check (unsafe)"
+        )
 
 
 def _filter(

@@ -288,7 +288,8 @@ def build(
         From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`.
     check_mesh : bool
         Run the check (default): manifold3d status, volume sign, bodies, genus, the volume
-        against its centreline estimate and, unless ``self_check`` is false, self-intersection.
+        against its centreline estimate and, unless ``self_check`` is false, self-intersection,
+        all on the vertices rounded to float32 as STL, glTF and PLY store them.
         The report is on :attr:`Joint.report`; a joint that failed it can be inspected but not
         exported.
     max_vertices : int
@@ -318,15 +319,38 @@ def build(
         )
     report = None
     if check_mesh:
+        # check the coordinates as the formats store them (float32), not as computed: a wall
+        # thinner than float32 can resolve passes in float64 and intersects once written
         report = check(
-            vertices,
+            vertices.astype(np.float32).astype(np.float64),
             faces,
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
             locate=lambda which: locate_faces(spec, which),
         )
         report = check_volume(report, centreline_volume(spec, frame))
+        if not report.passed:
+            report = replace(report, failures=[*report.failures, *direction_hints(spec)])
     return Joint(spec, frame, vertices, faces, groups, report, time.perf_counter() - started)
+
+
+def direction_hints(spec: Spec) -> list[str]:
+    r"""Hints for a failed joint whose tube directions point away from the joint.
+
+    Each ``direction`` points out of its own tube toward the joint, so for a joint that is not
+    folded back on itself, :math:`t_s \cdot (c_e - c_s) > 0` and :math:`t_e \cdot (c_e - c_s)
+    > 0` with :math:`t_e = -` ``end.direction``. A failure with either reversed is most often a
+    direction given the other way round.
+    """
+    gap = np.subtract(spec.end.center, spec.start.center)
+    hints = []
+    if np.dot(spec.start.direction, gap) < 0:
+        hints.append("hint: start.direction points away from the end ring")
+    if np.dot(spec.end.direction, gap) > 0:
+        hints.append("hint: end.direction points away from the start ring")
+    if hints:
+        hints.append("each direction points out of its own tube toward the joint")
+    return hints
 
 
 def check_volume(report: CheckReport, expected: float) -> CheckReport:

@@ -28,7 +28,8 @@ UNITS = ("mm", "cm", "m", "in")
 DEFAULT_SEGMENTS = 64
 DEFAULT_SAMPLES = 32
 
-NAME_PATTERN = re.compile(r"^[A-Za-z0-9._-]+$")
+NAME_PATTERN = re.compile(r"^(?!\.+$)[A-Za-z0-9._-]+$")
+"""A joint name: ``[A-Za-z0-9._-]+`` and not only dots (so it names a file inside a folder)."""
 
 _TOP_KEYS = (
     "name",
@@ -306,7 +307,14 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     documents = read_yaml_documents(source, max_bytes=max_bytes)
     if len(documents) != 1:
         raise SpecError(
-            "", f"holds {len(documents)} YAML documents; a spec holds exactly one", source
+            "",
+            f"holds {len(documents)} YAML documents; a spec holds exactly one "
+            "(build a file of several joints with tubejoin batch)",
+            source,
+        )
+    if isinstance(documents[0], Mapping) and "joints" in documents[0]:
+        raise SpecError(
+            "", "is a fittings file of several joints; build it with tubejoin batch", source
         )
     return parse_spec(documents[0], source=source, default_name=default_name(source))
 
@@ -462,9 +470,9 @@ def _lookup(data: Mapping[str, Any], key: str, path: str, default: Any) -> tuple
 
 
 def _integer(data: Mapping[str, Any], key: str, path: str, *, minimum: int, default: int) -> int:
-    if key not in data:
-        return default
-    value = data[key]
+    given, value = _lookup(data, key, path, default)
+    if not given:
+        return int(value)
     if not _is_number(value):
         raise SpecError(path, f"must be an integer, got {_kind(value)}")
     if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
@@ -489,8 +497,10 @@ def _vector(
             raise SpecError(f"{path}[{index}]", f"must be finite, got {float(item)}")
     vector = tuple(float(item) for item in value)
     if unit:
-        length = math.sqrt(sum(c * c for c in vector))
-        if length == 0.0 or not math.isfinite(length):
+        length = math.hypot(*vector)
+        if not math.isfinite(length):
+            raise SpecError(path, f"is too long to normalise, got {list(value)}")
+        if length == 0.0:
             raise SpecError(path, f"must not be a zero-length vector, got {list(value)}")
         vector = tuple(c / length for c in vector)
     return vector
@@ -499,23 +509,23 @@ def _vector(
 def _choice(
     data: Mapping[str, Any], key: str, path: str, choices: tuple[str, ...], *, default: str
 ) -> str:
-    if key not in data:
-        return default
-    value = data[key]
-    if value not in choices or not isinstance(value, str):
+    given, value = _lookup(data, key, path, default)
+    if not given:
+        return str(value)
+    if not isinstance(value, str) or value not in choices:
         raise SpecError(path, f"must be one of {', '.join(choices)}; got {_kind(value)}")
     return value
 
 
 def _name(data: Mapping[str, Any], default: str | None) -> str:
-    if "name" not in data:
+    if data.get("name") is None:
         if default is None:
             raise SpecError("name", "is required here (no file name to default to)")
         return default
     value = data["name"]
     if not isinstance(value, str):
         raise SpecError("name", f"must be a string (quote it), got {_kind(value)}")
-    if not NAME_PATTERN.match(value) or set(value) == {"."}:
+    if not NAME_PATTERN.match(value):
         raise SpecError("name", f"must match [A-Za-z0-9._-]+ and not be only dots, got {value!r}")
     return value
 
@@ -540,7 +550,7 @@ def _bias(data: Any, rules: Mapping[str, Any]) -> Bias:
     if not isinstance(data, Mapping):
         raise SpecError("bias", f"must be a mapping or a rule name, got {_kind(data)}")
     kind = data.get("kind", "linear")
-    if kind not in rules:
+    if not isinstance(kind, str) or kind not in rules:
         raise SpecError(
             "bias.kind", f"unknown bias rule {_fmt(kind)}; expected one of: {', '.join(rules)}"
         )

@@ -18,8 +18,6 @@ from .options import (
     reports_errors,
 )
 
-UNIT_SUFFIX = {"mm": "mm", "cm": "cm", "m": "m", "in": "in"}
-
 
 def summary(result: dict[str, Any]) -> str:
     """The one-line summary of a built joint."""

@@ -92,6 +92,8 @@ def preview_command(
 
     started = time.perf_counter()
     require_matplotlib()
+    if output is not None and output.suffix.lower() != ".png":
+        raise click.BadParameter(f"{output}: pictures are written as .png", param_hint="-o")
     is_spec = source.suffix.lower() in SPEC_SUFFIXES
     if show_splines and not is_spec:
         raise click.UsageError("--show-splines needs a spec, not a mesh file")

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import OutputExists, SpecError
+from ..errors import OutputError, OutputExists, SpecError
 from ..typed import FloatArray, IntArray
 
 
@@ -37,6 +37,17 @@ class Surface:
 
 
 Exporter = Callable[[Surface, Mapping[str, Any]], bytes]
+
+
+def _read_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()
+"""The process's umask, read once at import (reading it means setting it, which is not safe
+while other threads create files); written files get the permissions ``0o666 & ~umask``."""
 
 
 def _stl(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
@@ -113,18 +124,22 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     ------
     OutputExists
         When ``path`` exists and ``overwrite`` is false; ``path`` is left untouched.
+    OutputError
+        When the folder of ``path`` does not exist.
     """
     target = Path(path)
     if not overwrite and target.exists():
         raise OutputExists(os.fspath(path))
     folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{os.fspath(path)}: folder {os.fspath(folder)} does not exist")
     handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
             stream.flush()
             os.fsync(stream.fileno())
-        os.chmod(temporary, 0o666 & ~_umask())
+        os.chmod(temporary, 0o666 & ~_UMASK)
         if overwrite:
             os.replace(temporary, target)
         else:
@@ -139,9 +154,3 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     finally:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(temporary)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
