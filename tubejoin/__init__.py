@@ -24,7 +24,14 @@ from ._version import __version__
 
 if TYPE_CHECKING:
     from .checks import CheckReport, check
-    from .errors import CheckFailed, OutputExists, SpecError, TubejoinError
+    from .errors import (
+        CheckFailed,
+        CheckTooLarge,
+        OutputError,
+        OutputExists,
+        SpecError,
+        TubejoinError,
+    )
     from .joint import Joint, build
     from .spec import Spec, TubeEnd, load_spec, parse_spec
 
@@ -39,6 +46,8 @@ _LAZY = {
     "CheckReport": "checks",
     "SpecError": "errors",
     "CheckFailed": "errors",
+    "CheckTooLarge": "errors",
+    "OutputError": "errors",
     "OutputExists": "errors",
     "TubejoinError": "errors",
 }
@@ -46,7 +55,9 @@ _LAZY = {
 __all__ = [
     "CheckFailed",
     "CheckReport",
+    "CheckTooLarge",
     "Joint",
+    "OutputError",
     "OutputExists",
     "Spec",
     "SpecError",

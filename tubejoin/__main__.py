@@ -1,0 +1,5 @@
+"""``python -m tubejoin``: the same command line as ``tubejoin``."""
+
+from .cli import main
+
+main(prog_name="tubejoin")
