@@ -157,7 +157,9 @@ def cell_size(triangles: FloatArray) -> float:
     return max(float(np.median(np.sqrt(area))), span * 1e-6, np.finfo(np.float64).tiny)
 
 
-def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatArray, IntArray]:
+def cover_boxes(
+    triangles: FloatArray, size: float, pieces: Pieces | None = None
+) -> tuple[FloatArray, FloatArray, IntArray]:
     r"""Boxes whose union covers every triangle, none much longer than ``size``.
 
     A triangle whose box is at most ``size`` long is its own box. A larger one, with :math:`A`
@@ -172,6 +174,8 @@ def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatAr
     ----------
     triangles : (m, 3, 3) float
     size : float
+    pieces : optional
+        :func:`_pieces` of the same triangles and size, when the caller has it already.
 
     Returns
     -------
@@ -181,7 +185,7 @@ def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatAr
         The triangle each box covers part of.
     """
     lower, upper = triangles.min(axis=1), triangles.max(axis=1)
-    large, small, (apex, b, c), n_s, n_u = _pieces(triangles, size)
+    large, small, (apex, b, c), n_s, n_u = pieces or _pieces(triangles, size)
     count = n_s * n_u
     which = np.repeat(np.arange(len(large)), count)
     local = np.arange(len(which)) - np.repeat(np.cumsum(count) - count, count)
@@ -203,9 +207,11 @@ def cover_boxes(triangles: FloatArray, size: float) -> tuple[FloatArray, FloatAr
     )
 
 
-def _pieces(
-    triangles: FloatArray, size: float
-) -> tuple[IntArray, IntArray, tuple[FloatArray, FloatArray, FloatArray], IntArray, IntArray]:
+Pieces = tuple[IntArray, IntArray, tuple[FloatArray, FloatArray, FloatArray], IntArray, IntArray]
+"""What :func:`_pieces` returns."""
+
+
+def _pieces(triangles: FloatArray, size: float) -> Pieces:
     """How :func:`cover_boxes` cuts the faces longer than ``size``, without cutting them.
 
     Returns
@@ -260,8 +266,10 @@ def candidate_pairs(
     upper = triangles.max(axis=1)
     origin = lower.min(axis=0)
     size = cell_size(triangles)
+    shifted = triangles - origin
     while True:
-        _, small, _, n_s, n_u = _pieces(triangles, SPLIT_CELLS * size)
+        pieces = _pieces(shifted, SPLIT_CELLS * size)
+        _, small, _, n_s, n_u = pieces
         boxes = len(small) + int((n_s * n_u).sum())
         dims = np.floor((upper - origin).max(axis=0) / size) + 1
         if boxes <= min(MAX_PIECES * len(triangles), MAX_BOXES) and dims.prod() < 2.0**62:
@@ -269,7 +277,8 @@ def candidate_pairs(
         size *= 2.0
     # every box takes at least one cell entry: refuse before the boxes are made
     _within_budget("cell entries", boxes, ENTRIES_PER_FACE, len(triangles))
-    box_lower, box_upper, parent = cover_boxes(triangles - origin, SPLIT_CELLS * size)
+    box_lower, box_upper, parent = cover_boxes(shifted, SPLIT_CELLS * size, pieces)
+    del shifted, pieces
     split = np.bincount(parent, minlength=len(triangles)) > 1
     first = np.floor(box_lower / size).astype(np.int64)
     span = np.floor(box_upper / size).astype(np.int64) - first + 1
