@@ -64,7 +64,7 @@ def box(low, high):
 def brute_force_intersections(vertices, faces):
     """Every intersecting pair of faces sharing no vertex, by testing all pairs.
 
-    Independent of :mod:`tubejoin.intersect`: two non-coplanar triangles meet iff an edge of
+    Independent of :mod:`tubejoin.checks.intersect`: two non-coplanar triangles meet iff an edge of
     one crosses the other, tested with signed tetrahedron volumes. Coplanar pairs are not
     handled (the meshes used here have none that meet).
     """

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from tubejoin.bias import RULES, resolve_parameters, slice_tangents
+from tubejoin.geometry.bias import RULES, resolve_parameters, slice_tangents
 
 # Two slices of a 90° bend: A on the start ring (t_s = +z), B on the end ring (t_e = +x).
 A = np.array([[10.0, 0.0, 0.0], [-10.0, 0.0, 0.0]])
@@ -95,7 +95,7 @@ def test_arc_bias_is_linear_for_a_straight_joint_and_doubles_for_a_u_turn() -> N
 
 def test_arc_slices_are_near_circular() -> None:
     # a quarter circle of radius 30 about (40, 0, 0): every sample at distance ~30
-    from tubejoin.hermite import hermite_points
+    from tubejoin.geometry.hermite import hermite_points
 
     start, end = np.array([[10.0, 0, 0]]), np.array([[40.0, 0, 30]])
     m0, m1 = slice_tangents("arc", start, end, T_S, T_E, {"scale": 1.0})

@@ -11,7 +11,7 @@ from click.testing import CliRunner
 from conftest import box
 
 from tubejoin.cli import main
-from tubejoin.joint import build
+from tubejoin.mesh.joint import build
 from tubejoin.spec import load_spec
 
 
@@ -103,7 +103,7 @@ def test_looping_joint_fails_build_and_writes_nothing(tmp_path):
 
 def test_volume_far_from_the_centreline_estimate_fails():
     from tubejoin.checks import check
-    from tubejoin.joint import check_volume
+    from tubejoin.mesh.joint import check_volume
 
     vertices, faces = box([0, 0, 0], [1, 1, 1])
     report = check(vertices, faces)

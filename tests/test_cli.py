@@ -15,7 +15,7 @@ from conftest import SAMPLES, SPEC_SAMPLES
 
 import tubejoin
 from tubejoin.cli import main
-from tubejoin.schema import spec_schema
+from tubejoin.spec.schema import spec_schema
 
 
 @pytest.fixture
@@ -93,8 +93,8 @@ def test_unknown_output_format_is_a_usage_error(runner: CliRunner, tmp_path: Pat
 def test_a_failed_check_exits_1_and_writes_nothing(
     runner: CliRunner, tmp_path: Path, monkeypatch
 ) -> None:
-    from tubejoin import joint as joint_module
     from tubejoin.checks import check
+    from tubejoin.mesh import joint as joint_module
 
     def open_mesh_check(vertices, faces, **kwargs):
         return check(vertices, faces[:-1], **kwargs)  # as if a face were missing
@@ -185,7 +185,7 @@ def test_help_imports_no_heavy_module() -> None:
 def test_unexpected_errors_are_one_line_unless_debug(
     runner: CliRunner, tmp_path: Path, monkeypatch
 ) -> None:
-    from tubejoin import joint as joint_module
+    from tubejoin.mesh import joint as joint_module
 
     def broken(spec):
         raise RuntimeError("kaboom")

@@ -9,14 +9,14 @@ import pytest
 from conftest import build_data, sample_data, with_changes
 from reference import transported_seam
 
-from tubejoin.frames import (
+from tubejoin.geometry.frames import (
     default_seam,
     minimal_rotation,
     ring_points,
     rotate_about,
     rotation_minimizing_frames,
 )
-from tubejoin.rings import joint_frame
+from tubejoin.mesh.rings import joint_frame
 from tubejoin.spec import parse_spec
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tubejoin.hermite import (
+from tubejoin.geometry.hermite import (
     biased_tangent,
     catmull_rom_tangents,
     hermite_basis,

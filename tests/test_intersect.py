@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 from conftest import box, brute_force_intersections
 
-from tubejoin.intersect import (
+from tubejoin.checks.intersect import (
     count_candidates,
     cover_boxes,
     self_intersections,
     triangle_pairs_intersect,
 )
-from tubejoin.joint import build, locate_faces
+from tubejoin.mesh.joint import build, locate_faces
 from tubejoin.spec import parse_spec
 
 ELBOW = {
@@ -112,8 +112,8 @@ def test_inputs_are_not_mutated():
 def test_slender_meshes_are_refused_within_a_budget_not_run_out_of_memory():
     import pytest
 
+    from tubejoin.checks.intersect import self_intersections
     from tubejoin.errors import CheckTooLarge
-    from tubejoin.intersect import self_intersections
 
     # 3000 segments × 3 samples: triangles 0.02 wide and 30 long
     spec = parse_spec({**ELBOW, "segments": 3000, "samples": 3}, default_name="slender")

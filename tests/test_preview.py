@@ -12,8 +12,8 @@ import pytest
 from click.testing import CliRunner
 
 import tubejoin
-from tubejoin.bias import chord_lengths, slice_tangents
 from tubejoin.cli import main
+from tubejoin.geometry.bias import chord_lengths, slice_tangents
 from tubejoin.preview import (
     MAX_SPLINES,
     VIEWS,
@@ -239,7 +239,7 @@ def test_cli_without_matplotlib(tmp_path: Path, monkeypatch) -> None:
 
 
 def test_batch_preview_writes_a_picture_beside_each_output(tmp_path: Path) -> None:
-    from tubejoin.joint import build
+    from tubejoin.mesh.joint import build
     from tubejoin.preview import preview_png
     from tubejoin.spec import load_spec
 

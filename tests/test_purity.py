@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from tubejoin import bias, frames, hermite, loft, slices
 from tubejoin.exchange.normals import split_by_groups
+from tubejoin.geometry import bias, frames, hermite
+from tubejoin.mesh import loft, slices
 
 
 def frozen(array) -> np.ndarray:

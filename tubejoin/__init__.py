@@ -32,7 +32,7 @@ if TYPE_CHECKING:
         SpecError,
         TubejoinError,
     )
-    from .joint import Joint, build
+    from .mesh.joint import Joint, build
     from .spec import Spec, TubeEnd, load_spec, parse_spec
 
 _LAZY = {
@@ -40,8 +40,8 @@ _LAZY = {
     "parse_spec": "spec",
     "Spec": "spec",
     "TubeEnd": "spec",
-    "build": "joint",
-    "Joint": "joint",
+    "build": "mesh.joint",
+    "Joint": "mesh.joint",
     "check": "checks",
     "CheckReport": "checks",
     "SpecError": "errors",

@@ -31,11 +31,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import TubejoinError
-from .hermite import normalize
+from .geometry.hermite import normalize
 from .typed import FloatArray
 
 if TYPE_CHECKING:
-    from .joint import Joint
+    from .mesh.joint import Joint
 
 Image = NDArray[np.uint8]
 """An ``(height, width, 4)`` RGBA picture."""
@@ -458,8 +458,8 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
         :math:`B_k - m_{1,k}/3` to :math:`B_k` (the Bézier handles of the hermite), coloured by
         their length :math:`\\lVert m \\rVert`.
     """
-    from .bias import slice_tangents
-    from .slices import slice_grid
+    from .geometry.bias import slice_tangents
+    from .mesh.slices import slice_grid
 
     spec, frame = joint.spec, joint.frame
     start_ring, end_ring = frame.rings(spec.start.radius, spec.end.radius, spec.segments)

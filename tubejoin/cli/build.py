@@ -62,7 +62,7 @@ def build_command(
 
     from ..errors import CheckFailed, OutputExists
     from ..exchange import format_of, write_atomic
-    from ..joint import build
+    from ..mesh.joint import build
     from ..spec import load_spec
 
     started = time.perf_counter()

@@ -20,7 +20,7 @@ def init_command(path: Path, overwrite: bool, debug: bool) -> None:
     """Write a commented starter spec to PATH (default: joint.yaml)."""
     from ..exchange import write_atomic
     from ..spec import default_name
-    from ..starter import STARTER_SPEC
+    from ..spec.starter import STARTER_SPEC
 
     text = STARTER_SPEC.format(name=default_name(path), filename=path)
     write_atomic(path, text.encode("utf-8"), overwrite=overwrite)

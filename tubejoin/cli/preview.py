@@ -98,7 +98,7 @@ def preview_command(
     if show_splines and not is_spec:
         raise click.UsageError("--show-splines needs a spec, not a mesh file")
     if is_spec:
-        from ..joint import build
+        from ..mesh.joint import build
         from ..spec import load_spec
 
         spec = load_spec(source)

@@ -14,6 +14,6 @@ def schema_command() -> None:
     Save it (tubejoin schema > tubejoin.schema.json) and point a YAML language server at it
     with "# yaml-language-server: $schema=tubejoin.schema.json" in a spec.
     """
-    from ..schema import spec_schema
+    from ..spec.schema import spec_schema
 
     echo_json(spec_schema())

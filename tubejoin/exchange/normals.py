@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..hermite import normalize
+from ..geometry.hermite import normalize
 from ..typed import FloatArray, IntArray
 
 

@@ -7,8 +7,8 @@ status check with a negative volume, and two bodies show as genus −1. A mesh p
 * its volume is positive (outward winding),
 * it is exactly one body, and
 * its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given, and
-* no two faces that share no vertex intersect (:mod:`tubejoin.intersect`): manifold3d's status
-  accepts a closed mesh that passes through itself.
+* no two faces that share no vertex intersect (:mod:`~tubejoin.checks.intersect`):
+  manifold3d's status accepts a closed mesh that passes through itself.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ class CheckReport:
         The first (at most :data:`MAX_LISTED`) intersecting pairs, by face index.
     expected_volume : float or None
         An independent estimate of the volume, when the caller has one (a joint's centreline
-        estimate, see :func:`tubejoin.joint.centreline_volume`).
+        estimate, see :func:`tubejoin.mesh.joint.centreline_volume`).
     """
 
     status: str
@@ -135,7 +135,7 @@ def check(
     expected_genus : int, optional
         0 for a solid joint, 1 for a hollow one; not checked when ``None``.
     self_check : bool
-        Look for intersecting faces (:func:`tubejoin.intersect.self_intersections`); skipping it
+        Look for intersecting faces (:func:`~.intersect.self_intersections`); skipping it
         is faster but lets a mesh that passes through itself pass.
     locate : callable, optional
         ``locate(face_indices) -> str`` describing where intersecting faces are, for the

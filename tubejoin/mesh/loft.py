@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .typed import FloatArray, IntArray
+from ..typed import FloatArray, IntArray
 
 
 def _read_only(array: IntArray) -> IntArray:

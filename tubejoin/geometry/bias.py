@@ -10,7 +10,7 @@ computed separately (S. Williams, 2007, "automatically biased tangents"):
 
 **Sign convention.** Each spec ``direction`` points out of its own tube toward the joint. The
 source paper prints the second tangent as ``normalize(p2 - p3) * |p2 - p1|`` (the second tube's
-outward axis); with the hermite basis of :mod:`tubejoin.hermite` that makes the joint arrive
+outward axis); with the hermite basis of :mod:`~.hermite` that makes the joint arrive
 backwards and fold. tubejoin uses the travel direction ``normalize(p3 - p2)``, as the method's
 reference implementation does, so :math:`t_e = -\,\text{end.direction}`.
 
@@ -46,8 +46,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..typed import FloatArray
 from .hermite import biased_tangent, normalize
-from .typed import FloatArray
 
 TangentRule = Callable[
     [FloatArray, FloatArray, FloatArray, FloatArray, Mapping[str, Any]],

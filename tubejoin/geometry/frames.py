@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..typed import FloatArray
 from .hermite import normalize
-from .typed import FloatArray
 
 _WORLD_AXES = np.eye(3)
 _WORLD_AXES.flags.writeable = False

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from .bias import RULES, Parameter
-from .spec import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS
+from ..geometry.bias import RULES, Parameter
+from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}

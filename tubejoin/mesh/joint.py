@@ -18,15 +18,15 @@ from typing import Any
 
 import numpy as np
 
-from .checks import CheckReport, check
-from .errors import CheckFailed, OutputExists, SpecError
-from .hermite import hermite_basis
-from .limits import MAX_VERTICES
+from ..checks import CheckReport, check
+from ..errors import CheckFailed, OutputExists, SpecError
+from ..geometry.hermite import hermite_basis
+from ..limits import MAX_VERTICES
+from ..spec import Spec
+from ..typed import FloatArray, IntArray
 from .loft import loft_hollow, loft_solid
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .slices import add_stubs, slice_grid
-from .spec import Spec
-from .typed import FloatArray, IntArray
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class Joint:
     def encode(self, fmt: str = "stl") -> bytes:
         """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
         ``ply``)."""
-        from .exchange import Surface, encode, format_of
+        from ..exchange import Surface, encode, format_of
 
         surface = Surface(self.vertices, self.faces, self.groups)
         return encode(surface, format_of("", fmt), self.metadata)
@@ -95,7 +95,7 @@ class Joint:
         str
             The path written.
         """
-        from .exchange import format_of, write_atomic
+        from ..exchange import format_of, write_atomic
 
         if self.report is not None and not self.report.passed:
             raise CheckFailed(self.report, self.name)
@@ -231,7 +231,7 @@ def locate_faces(spec: Spec, which: np.ndarray) -> str:
     Parameters
     ----------
     spec : Spec
-        The joint's spec (the grid layout follows from it, see :mod:`tubejoin.loft`).
+        The joint's spec (the grid layout follows from it, see :mod:`tubejoin.mesh.loft`).
     which : (k,) int
         Face indices.
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .typed import FloatArray
+from ..typed import FloatArray
 
 _BASIS = np.array(
     [

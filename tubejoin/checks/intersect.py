@@ -42,8 +42,8 @@ from collections.abc import Iterator
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import CheckTooLarge
-from .typed import FloatArray, IntArray
+from ..errors import CheckTooLarge
+from ..typed import FloatArray, IntArray
 
 SPLIT_CELLS = 2.0
 """Faces whose box is longer than this many cells are binned as pieces (:func:`cover_boxes`)."""

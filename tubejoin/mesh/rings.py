@@ -2,9 +2,9 @@ r"""Stage 2: the two end rings of a joint and their frames.
 
 The start frame is :math:`(t_s, u_s)` with :math:`t_s` = ``start.direction`` and :math:`u_s` the
 spec's ``seam`` projected into the start ring's plane (default:
-:func:`~tubejoin.frames.default_seam`).
+:func:`~tubejoin.geometry.frames.default_seam`).
 The end frame is :math:`(t_e, u_e)` with :math:`t_e = -` ``end.direction`` (the travel direction:
-see :mod:`tubejoin.bias`) and :math:`u_e` the start seam carried along the *centre curve* — the
+see :mod:`~..geometry.bias`) and :math:`u_e` the start seam carried along the *centre curve* — the
 hermite from ``start.center`` to ``end.center`` under the joint's own bias rule — by a
 rotation-minimizing frame, then turned by ``twist`` degrees counter-clockwise about :math:`t_e`.
 """
@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .bias import resolve_parameters, slice_tangents
-from .frames import (
+from ..geometry.bias import resolve_parameters, slice_tangents
+from ..geometry.frames import (
     default_seam,
     minimal_rotation,
     project_to_plane,
@@ -26,11 +26,11 @@ from .frames import (
     rotate_about,
     rotation_minimizing_frames,
 )
-from .hermite import hermite_derivatives, hermite_points, normalize
-from .typed import FloatArray
+from ..geometry.hermite import hermite_derivatives, hermite_points, normalize
+from ..typed import FloatArray
 
 if TYPE_CHECKING:
-    from .spec import Spec
+    from ..spec import Spec
 
 FRAME_SAMPLES = 257
 """Samples of the centre curve used to transport the frame; independent of ``spec.samples`` so

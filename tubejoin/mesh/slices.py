@@ -1,7 +1,7 @@
 r"""Stage 3: one cubic hermite spline per slice, sampled into a grid of rings.
 
 Slice :math:`k` runs from start-ring vertex :math:`A_k` to end-ring vertex :math:`B_k` with the end
-tangents of the joint's bias rule (:mod:`tubejoin.bias`) and is sampled at
+tangents of the joint's bias rule (:mod:`tubejoin.geometry.bias`) and is sampled at
 :math:`t_i = i / (S - 1)`, :math:`i = 0 \dots S - 1`. Optional straight stubs continue each tube
 behind its ring: a row :math:`A_k - t_s\,e_s` before the joint and :math:`B_k + t_e\,e_e` after it.
 """
@@ -12,9 +12,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .bias import slice_tangents
-from .hermite import hermite_points
-from .typed import FloatArray
+from ..geometry.bias import slice_tangents
+from ..geometry.hermite import hermite_points
+from ..typed import FloatArray
 
 
 def slice_grid(

@@ -1,0 +1,134 @@
+"""What a batch is made of: planned joints, tasks for workers, statuses and the summary."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..limits import MAX_VERTICES
+from ..spec import Spec
+
+STATUSES = ("ok", "skipped", "invalid", "failed", "error")
+"""Status of a joint in a batch report.
+
+``ok`` built and written; ``skipped`` every output existed already; ``invalid`` the spec is
+wrong (nothing built); ``failed`` the mesh failed its check (nothing written); ``error`` anything
+else went wrong (nothing written by that step).
+"""
+
+PROBLEMS = ("invalid", "failed", "error")
+"""Statuses that make a batch exit with code 1."""
+
+
+@dataclass(frozen=True)
+class BatchItem:
+    """One joint of a batch, as planned.
+
+    Attributes
+    ----------
+    name : str
+        The joint's name; for a joint whose name cannot be determined, ``"<file>#<index>"``.
+    source : str
+        The file it came from.
+    index : int or None
+        1-based position of the joint in a file holding several (a document, or an entry of a
+        fittings file's ``joints:``); ``None`` for a single-spec file.
+    spec : Spec or None
+        The validated spec; ``None`` when the joint is invalid.
+    error : str or None
+        Why the joint is invalid; ``None`` when it is valid.
+    outputs : tuple of (str, str)
+        ``(format, path)`` of every output, in the order of the requested formats; empty when the
+        joint is invalid.
+    """
+
+    name: str
+    source: str
+    index: int | None = None
+    spec: Spec | None = None
+    error: str | None = None
+    outputs: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def where(self) -> str:
+        """``"<file>"`` or ``"<file>#<index>"``: where the joint is, for messages and reports."""
+        return self.source if self.index is None else f"{self.source}#{self.index}"
+
+
+@dataclass(frozen=True)
+class BuildOptions:
+    """How every joint of a batch is built (see :func:`tubejoin.build`).
+
+    Attributes
+    ----------
+    max_vertices : int
+        Joints with more vertices are invalid.
+    self_check : bool
+        Look for self-intersection; skipping it is faster but unsafe.
+    """
+
+    max_vertices: int = MAX_VERTICES
+    self_check: bool = True
+
+
+@dataclass(frozen=True)
+class Task:
+    """What a worker process needs to build one joint: small and picklable.
+
+    Attributes
+    ----------
+    name, source : str
+    spec : Spec
+    outputs : tuple of (str, str)
+        ``(format, path)`` of every output of the joint.
+    kept : tuple of str
+        Those of ``outputs`` that exist already and are left alone.
+    overwrite : bool
+    options : BuildOptions
+    """
+
+    name: str
+    source: str
+    spec: Spec
+    outputs: tuple[tuple[str, str], ...]
+    kept: tuple[str, ...] = ()
+    overwrite: bool = False
+    options: BuildOptions = field(default_factory=BuildOptions)
+
+
+@dataclass
+class Summary:
+    """Counts and totals of a batch run."""
+
+    joints: int = 0
+    counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(STATUSES, 0))
+    not_run: int = 0
+    triangles: int = 0
+    seconds: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        """True when no joint is ``invalid``, ``failed`` or ``error``."""
+        return not any(self.counts[status] for status in PROBLEMS)
+
+    def line(self) -> str:
+        """One line, e.g. ``batch: 12 joints: 9 built, 2 skipped, 1 failed; 48,000 triangles;
+        3.2 s``."""
+        parts = [f"{self.counts['ok']} built", f"{self.counts['skipped']} skipped"]
+        parts += [f"{self.counts[status]} {status}" for status in PROBLEMS if self.counts[status]]
+        parts += [f"{self.not_run} not run"] if self.not_run else []
+        return (
+            f"batch: {self.joints} joints: {', '.join(parts)}; "
+            f"{self.triangles:,} triangles; {self.seconds:.1f} s"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The summary as JSON-ready data."""
+        return {
+            "joints": self.joints,
+            **self.counts,
+            "not_run": self.not_run,
+            "triangles": self.triangles,
+            "seconds": self.seconds,
+            "passed": self.passed,
+        }

@@ -1,0 +1,144 @@
+"""One joint of a batch: triage, build, check, encode and write it atomically; never raises."""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import CheckFailed, OutputExists, SpecError
+from .items import BatchItem, BuildOptions, Task
+from .plan import _message
+from .report import result
+
+
+def triage(
+    item: BatchItem, *, overwrite: bool = False, options: BuildOptions | None = None
+) -> Task | dict[str, Any]:
+    """A :class:`Task` for an item that needs building, or its final result when it does not
+    (``invalid``, or ``skipped`` because every output exists and ``overwrite`` is false)."""
+    if item.spec is None:
+        return result(item, "invalid", item.error or "invalid spec")
+    existing = () if overwrite else tuple(p for _, p in item.outputs if os.path.exists(p))
+    if len(existing) == len(item.outputs):
+        return result(item, "skipped", "outputs exist", outputs=list(existing))
+    return Task(
+        item.name,
+        item.where,
+        item.spec,
+        item.outputs,
+        existing,
+        overwrite,
+        options or BuildOptions(),
+    )
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A joint built, checked and encoded, its files not yet written."""
+
+    task: Task
+    encoded: list[tuple[str, bytes]]
+    values: dict[str, Any]
+    started: float
+
+
+def prepare_task(task: Task) -> Prepared | dict[str, Any]:
+    """Build, check and encode one joint; never raises.
+
+    Returns
+    -------
+    Prepared or dict
+        The encoded outputs (every format encoded before any is written), or the joint's final
+        report entry when it is ``invalid``, ``failed`` or an ``error``.
+    """
+    from ..mesh.joint import build
+
+    started = time.perf_counter()
+    values: dict[str, Any] = {}
+    try:
+        joint = build(
+            task.spec,
+            max_vertices=task.options.max_vertices,
+            self_check=task.options.self_check,
+        )
+        report = joint.report
+        assert report is not None
+        values = {"triangles": report.triangles, "volume": report.volume, "genus": report.genus}
+        if not report.passed:
+            raise CheckFailed(report)
+        encoded = [
+            (path, encode_output(joint, fmt))
+            for fmt, path in task.outputs
+            if path not in task.kept
+        ]
+        return Prepared(task, encoded, values, started)
+    except SpecError as error:
+        status, message = "invalid", _message(error)
+    except CheckFailed as error:
+        status, message = "failed", str(error)
+    except Exception as error:
+        status, message = "error", f"unexpected {type(error).__name__}: {error}"
+    seconds = time.perf_counter() - started
+    return result(task, status, message, seconds=seconds, **values)
+
+
+def write_prepared(prepared: Prepared | dict[str, Any]) -> dict[str, Any]:
+    """Write a prepared joint's files atomically and return its report entry; never raises."""
+    if isinstance(prepared, dict):
+        return prepared
+    task = prepared.task
+    try:
+        status, message = "ok", _write_outputs(task, prepared.encoded)
+    except Exception as error:
+        status, message = "error", f"unexpected {type(error).__name__}: {error}"
+    outputs = [path for _, path in task.outputs] if status == "ok" else []
+    seconds = time.perf_counter() - prepared.started
+    return result(task, status, message, outputs=outputs, seconds=seconds, **prepared.values)
+
+
+def build_task(task: Task) -> dict[str, Any]:
+    """Build, check, encode and atomically write one joint; never raises.
+
+    Returns
+    -------
+    dict
+        The joint's report entry (see :func:`result`).
+    """
+    return write_prepared(prepare_task(task))
+
+
+PREVIEW_FORMAT = "png"
+"""The output "format" of ``--preview``: a picture (:func:`tubejoin.preview.preview_png`)."""
+
+
+def encode_output(joint: Any, fmt: str) -> bytes:
+    """The bytes of one output of a joint: a mesh format, or the ``png`` preview."""
+    if fmt == PREVIEW_FORMAT:
+        from ..preview import preview_png
+
+        return preview_png(joint)
+    return bytes(joint.encode(fmt))
+
+
+def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:
+    from ..exchange import write_atomic
+
+    written, kept = [], list(task.kept)
+    for path, data in encoded:
+        try:
+            write_atomic(path, data, overwrite=task.overwrite)
+            written.append(path)
+        except OutputExists:  # appeared meanwhile, e.g. written by an overlapping run
+            kept.append(path)
+    message = f"wrote {', '.join(map(os.path.basename, written))}" if written else "wrote nothing"
+    if kept:
+        message += f"; kept existing {', '.join(map(os.path.basename, kept))}"
+    return message
+
+
+def _warm_up() -> None:
+    """Import the heavy modules (numpy, manifold3d, the exporters) once per worker process."""
+    from ..exchange import gltf, stl  # noqa: F401
+    from ..mesh import joint  # noqa: F401  (imports the geometry stages and the checker)

@@ -1,0 +1,24 @@
+"""What the user asked for: strict YAML reading, validation, and the spec's value objects.
+
+``reading`` (YAML → plain data, hardened) → ``parse`` (plain data → validated values, errors naming
+the field) → ``model`` (the frozen value objects). ``schema`` is the JSON Schema built from the
+same tables; ``starter`` the commented starter spec.
+"""
+
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS, Bias, Spec, TubeEnd
+from .parse import default_name, load_spec, parse_spec
+from .reading import read_yaml_documents
+
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "DEFAULT_SEGMENTS",
+    "NAME_PATTERN",
+    "UNITS",
+    "Bias",
+    "Spec",
+    "TubeEnd",
+    "default_name",
+    "load_spec",
+    "parse_spec",
+    "read_yaml_documents",
+]
