@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import textwrap
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 import tubejoin
 from tubejoin.errors import SpecError
-from tubejoin.spec import parse_spec
+from tubejoin.spec import Bias, Spec, TubeEnd, default_name, parse_spec
 
 GOOD = """
 start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}
@@ -177,9 +180,209 @@ def test_missing_file_names_the_file(tmp_path: Path) -> None:
         tubejoin.load_spec(tmp_path / "nope.yaml")
 
 
-def test_parse_spec_without_a_name_needs_one() -> None:
-    with pytest.raises(SpecError, match="name: is required"):
-        parse_spec({"start": {}, "end": {}})
+def test_parse_spec_without_a_name_is_named_joint() -> None:
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 2], "radius": 5},
+        "end": {"center": [0, 0, 30], "direction": [0, 0, -1], "radius": 5},
+    }
+    spec = parse_spec(data)
+    assert spec.name == "joint" and spec.source is None
+    assert spec.start.direction == (0.0, 0.0, 1.0)
+    assert parse_spec(data, default_name="given").name == "given"
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("segmnets: 64", r"segmnets: unknown key; did you mean 'segments'\? \(expected one of"),
+        (
+            "start: {center: [0, 0, 0], direction: [0, 0, 1], raduis: 10}",
+            "start.raduis: unknown key; did you mean 'radius'",
+        ),
+        (
+            "start: {center: [0, 0, 0], direction: [0, 0, 1], diameter: 20}",
+            r"start.diameter: unknown key; tube ends take radius \(half the diameter\)",
+        ),
+        ("bias: {kind: arcc}", "bias.kind: unknown bias rule 'arcc'; did you mean 'arc'"),
+        ("bias: {kind: exponential, powr: 3}", "bias.powr: unknown key; did you mean 'power'"),
+        ("units: mmm", "units: must be one of mm, cm, m, in; got string 'mmm' .did you mean 'mm'"),
+        (
+            "start: {center: [0, 0], direction: [0, 0, 1], radius: 10}",
+            "start.center: must be a list of 3 numbers, got 2 numbers$",
+        ),
+        ("seam: [1, 0, 0, 0]", "seam: must be a list of 3 numbers, got 4 numbers$"),
+        ("seam: [1, x]", "seam: must be a list of 3 numbers, got a list of 2 items$"),
+        ("seam: 1", "seam: must be a list of 3 numbers, got int 1$"),
+    ],
+)
+def test_typos_get_a_hint(tmp_path: Path, override: str, message: str) -> None:
+    path = write(tmp_path, _merge(GOOD, override))
+    with pytest.raises(SpecError, match=message):
+        tubejoin.load_spec(path)
+
+
+def test_unrelated_key_gets_no_guess(tmp_path: Path) -> None:
+    with pytest.raises(SpecError) as caught:
+        tubejoin.load_spec(write(tmp_path, _merge(GOOD, "colour: red")))
+    assert "did you mean" not in str(caught.value)
+
+
+# --- the value objects validate themselves, with the messages of the YAML path ---------------
+
+START = TubeEnd((0, 0, 0), (0, 0, 1), 10)
+END = TubeEnd((40, 0, 40), (-1, 0, 0), 10)
+
+LIBRARY_CASES = [
+    # (a spec built in Python, the same spec's override in YAML, the message of both)
+    (
+        lambda: Spec("x", START, TubeEnd((0, 0, 30), (0, 0, -1), -5)),
+        "end: {center: [0, 0, 30], direction: [0, 0, -1], radius: -5}",
+        "end.radius: must be > 0, got -5",
+    ),
+    (
+        lambda: Spec("x", TubeEnd((0, 0), (0, 0, 1), 10), END),
+        "start: {center: [0, 0], direction: [0, 0, 1], radius: 10}",
+        "start.center: must be a list of 3 numbers, got 2 numbers",
+    ),
+    (
+        lambda: Spec("x", TubeEnd((0, 0, 0), (0, 0, 0), 10), END),
+        "start: {center: [0, 0, 0], direction: [0, 0, 0], radius: 10}",
+        "start.direction: must not be a zero-length vector, got [0, 0, 0]",
+    ),
+    (
+        lambda: Spec("x", TubeEnd((0, 0, 0), (0, 0, 1), 10, extend=-2), END),
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10, extend: -2}",
+        "start.extend: must be >= 0, got -2",
+    ),
+    (
+        lambda: Spec("x", TubeEnd((0, 0, float("nan")), (0, 0, 1), 10), END),
+        "start: {center: [0, 0, .nan], direction: [0, 0, 1], radius: 10}",
+        "start.center[2]: must be finite, got nan",
+    ),
+    (lambda: Spec("x", START, END, segments=2), "segments: 2", "segments: must be >= 3, got 2"),
+    (
+        lambda: Spec("x", START, END, segments=64.5),
+        "segments: 64.5",
+        "segments: must be an integer, got 64.5",
+    ),
+    (lambda: Spec("x", START, END, samples=1), "samples: 1", "samples: must be >= 2, got 1"),
+    (
+        lambda: Spec("x", START, END, units="furlongs"),
+        "units: furlongs",
+        "units: must be one of mm, cm, m, in; got string 'furlongs'",
+    ),
+    (
+        lambda: Spec("x", START, END, wall=10),
+        "wall: 10",
+        "wall: must be smaller than both radii (10, 10), got 10",
+    ),
+    (lambda: Spec("x", START, END, wall=-1), "wall: -1", "wall: must be > 0, got -1"),
+    (
+        lambda: Spec("x", START, END, seam=(0, 0, 3)),
+        "seam: [0, 0, 3]",
+        "seam: must not be parallel to start.direction, got [0.0, 0.0, 1.0]",
+    ),
+    (
+        lambda: Spec("../up", START, END),
+        "name: ../up",
+        "name: must match [A-Za-z0-9._-]+ and not be only dots, got '../up'",
+    ),
+    (
+        lambda: Spec("x", START, END, twist="1:30"),
+        "twist: '1:30'",
+        "twist: must be a number, got string '1:30'",
+    ),
+    (
+        lambda: Spec("x", START, TubeEnd((0, 0, 0), (-1, 0, 0), 10)),
+        "end: {center: [0, 0, 0], direction: [-1, 0, 0], radius: 10}",
+        "end.center: coincides with start.center [0.0, 0.0, 0.0]",
+    ),
+    (
+        lambda: Spec("x", START, END, bias=Bias("constant")),
+        "bias: {kind: constant}",
+        "bias.length: is required",
+    ),
+    (
+        lambda: Spec("x", START, END, bias=Bias("exponential", {"mix": 2})),
+        "bias: {kind: exponential, mix: 2}",
+        "bias.mix: must be <= 1, got 2",
+    ),
+    (
+        lambda: Spec("x", START, END, bias=Bias("linear", {"scale": 0})),
+        "bias: {scale: 0}",
+        "bias.scale: must be > 0, got 0",
+    ),
+    (
+        lambda: Spec("x", START, END, bias="spline"),
+        "bias: spline",
+        "bias.kind: unknown bias rule 'spline'; expected one of: linear, exponential",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("make", "override", "message"), LIBRARY_CASES, ids=[m for _, _, m in LIBRARY_CASES]
+)
+def test_a_spec_built_in_python_obeys_the_file_rules(
+    tmp_path: Path, make: Any, override: str, message: str
+) -> None:
+    path = write(tmp_path, _merge(GOOD, override))
+    with pytest.raises(SpecError) as from_file:
+        tubejoin.load_spec(path)
+    assert str(from_file.value).startswith(f"{path}: {message}")
+    with pytest.raises(SpecError) as from_python:
+        make()
+    # the value object names the field by its own name (radius); inside a Spec, its path
+    field = message.split(": ", 1)[0]
+    assert from_python.value.message == from_file.value.message
+    assert field.endswith(from_python.value.field) and from_python.value.field
+    assert isinstance(from_python.value, ValueError)
+
+
+def test_build_of_a_library_spec_with_a_negative_radius_is_refused() -> None:
+    with pytest.raises(SpecError, match=r"^radius: must be > 0, got -5$"):
+        tubejoin.build(Spec("x", START, end=TubeEnd((0, 0, 30), (0, 0, -1), -5)))
+
+
+def test_replace_revalidates() -> None:
+    spec = Spec("x", START, END, wall=2)
+    with pytest.raises(SpecError, match="wall: must be smaller than both radii"):
+        replace(spec, wall=20)
+
+
+def test_value_objects_store_canonical_values() -> None:
+    end = TubeEnd([0, 0, 30], np.array([0.0, 0.0, -4.0]), 5)
+    assert end.center == (0.0, 0.0, 30.0) and isinstance(end.center, tuple)
+    assert end.direction == (0.0, 0.0, -1.0) and end.radius == 5.0
+    assert isinstance(end.radius, float)
+    spec = Spec("x", START, end, segments=16.0, seam=(2, 0, 0), bias="arc")
+    assert spec.segments == 16 and isinstance(spec.segments, int)
+    assert spec.seam == (1.0, 0.0, 0.0) and spec.bias == Bias("arc")
+    assert Bias("exponential", {"power": 3, "mix": None}).params == {"power": 3.0}
+
+
+def test_a_python_spec_builds_like_the_file(tmp_path: Path) -> None:
+    from_file = tubejoin.load_spec(write(tmp_path, GOOD, "x.yaml"))
+    spec = Spec("x", START, TubeEnd((40, 0, 40), (-2, 0, 0), 10))
+    assert replace(from_file, source=None) == spec
+    joint = tubejoin.build(spec)
+    assert joint.report.passed
+    np.testing.assert_array_equal(joint.vertices, tubejoin.build(from_file).vertices)
+
+
+@pytest.mark.parametrize(
+    ("file_name", "name"),
+    [
+        ("my elbow.yaml", "my-elbow"),
+        ("mön elbow.yaml", "mon-elbow"),
+        ("Ångström_tee.v2.yml", "Angstrom_tee.v2"),
+        ("ﬁtting (copy).yaml", "fitting-copy"),
+        ("弯头.yaml", "joint"),
+        ("...yaml", "joint"),
+    ],
+)
+def test_default_names(file_name: str, name: str) -> None:
+    assert default_name(file_name) == name
 
 
 def test_vertex_count_is_known_before_building(tmp_path: Path) -> None:

@@ -1,11 +1,13 @@
 """What the user asked for: strict YAML reading, validation, and the spec's value objects.
 
 ``reading`` (YAML → plain data, hardened) → ``parse`` (plain data → validated values, errors naming
-the field) → ``model`` (the frozen value objects). ``schema`` is the JSON Schema built from the
+the field) → ``model`` (the frozen value objects, which validate themselves with the one-per-kind
+validators of ``fields``). ``schema`` is the JSON Schema built from the
 same tables; ``starter`` the commented starter spec.
 """
 
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS, Bias, Spec, TubeEnd
+from .fields import NAME_PATTERN
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd
 from .parse import default_name, load_spec, parse_spec
 from .reading import read_yaml_documents
 
