@@ -3,13 +3,23 @@
 Planning (:func:`plan`) runs in the calling process before any work: it expands the inputs into a
 deterministic list of :class:`BatchItem`, validates every spec, rejects duplicate names and
 decides each joint's output paths. Running (:func:`run`) builds, checks and writes the joints that
-need it, in-process or in a pool of worker processes, and returns one small result per joint.
+need it, in chunks on an executor (in-process or a pool of worker processes), and returns one
+small result per joint.
 
 ``plan`` (inputs → :class:`BatchItem`), ``task`` (one joint: build, check, encode, write),
-``execute`` (:func:`run`: in-process or a process pool), ``report`` (entries and the JSON report).
+``execute`` (:func:`run`: chunks through one loop), ``executors`` (:class:`Workers`: where the
+chunks run), ``report`` (entries and the JSON report).
 """
 
-from .execute import CHUNK_TASKS, build_chunk, default_jobs, run
+from .execute import build_chunk, chunks, default_jobs, execute, run
+from .executors import (
+    CHUNK_TASKS,
+    InProcessExecutor,
+    Workers,
+    in_process,
+    local_workers,
+    process_pool,
+)
 from .items import PROBLEMS, STATUSES, BatchItem, BuildOptions, Summary, Task
 from .plan import (
     SPEC_SUFFIXES,
@@ -34,20 +44,27 @@ __all__ = [
     "STATUSES",
     "BatchItem",
     "BuildOptions",
+    "InProcessExecutor",
     "Summary",
     "Task",
+    "Workers",
     "build_chunk",
     "build_task",
+    "chunks",
     "deep_merge",
     "default_jobs",
     "duplicate_names",
     "encode_output",
+    "execute",
     "file_items",
+    "in_process",
     "is_fittings",
+    "local_workers",
     "output_paths",
     "parse_shard",
     "plan",
     "prepare_task",
+    "process_pool",
     "report",
     "result",
     "run",

@@ -1,15 +1,25 @@
-"""Running a batch's tasks: in this process or a pool of worker processes, in chunks."""
+"""Running a batch's tasks in chunks on :class:`~.executors.Workers`: one loop for every executor.
+
+:func:`run` triages the items (``invalid``, ``skipped`` or a :class:`Task`), then
+:func:`execute` submits the tasks in chunks (:func:`chunks`) to the workers' executor, keeps at
+most ``workers.in_flight`` chunks running and yields each chunk's report entries as it finishes.
+:func:`build_chunk` is the call a worker runs.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future
+from contextlib import AbstractContextManager
 from typing import Any
 
+from .executors import Workers, local_workers
 from .items import PROBLEMS, BatchItem, BuildOptions, Summary, Task
 from .report import result
-from .task import _warm_up, prepare_task, triage, write_prepared
+from .task import prepare_task, triage, write_prepared
 
 
 def default_jobs() -> int:
@@ -27,6 +37,7 @@ def run(
     fail_fast: bool = False,
     options: BuildOptions | None = None,
     on_result: Callable[[dict[str, Any]], None] | None = None,
+    workers: Workers | None = None,
 ) -> tuple[list[dict[str, Any]], Summary]:
     """Build every item that needs it and report on all of them.
 
@@ -36,7 +47,7 @@ def run(
         From :func:`plan`; their output folder must exist.
     jobs : int, optional
         Worker processes (default: :func:`default_jobs`); with 1 the joints are built in this
-        process.
+        process. Ignored when ``workers`` is given.
     overwrite : bool
         Rebuild and replace outputs that exist; otherwise a joint whose outputs all exist is
         ``skipped`` and one with some of them is built and only the missing ones written.
@@ -48,6 +59,9 @@ def run(
         The vertex cap and the self-intersection switch for every joint.
     on_result : callable, optional
         Called with each result as it arrives (for a progress bar).
+    workers : Workers, optional
+        Where to build (see :mod:`~.executors`); by default :func:`~.executors.local_workers`
+        with ``jobs``, opened only when there is something to build and closed on return.
 
     Returns
     -------
@@ -68,10 +82,11 @@ def run(
             notify(triaged)
     stop = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
     pending = [] if stop else tasks
-    jobs = min(jobs or default_jobs(), len(pending)) or 1
-    for entry in _execute(pending, jobs, fail_fast):
-        results.append(entry)
-        notify(entry)
+    if pending:
+        with _opened(workers, min(jobs or default_jobs(), len(pending))) as chosen:
+            for entry in execute(pending, chosen, fail_fast):
+                results.append(entry)
+                notify(entry)
     results.sort(key=lambda entry: entry["name"])
     summary = Summary(joints=len(items), not_run=len(items) - len(results))
     for entry in results:
@@ -82,19 +97,67 @@ def run(
     return results, summary
 
 
-def _execute(tasks: Sequence[Task], jobs: int, fail_fast: bool) -> Iterator[dict[str, Any]]:
-    if jobs > 1:
-        yield from _execute_pool(tasks, jobs, fail_fast)
-        return
-    for chunk in _chunks(tasks, 1):
-        entries = build_chunk(chunk, fail_fast)
-        yield from entries
-        if fail_fast and any(entry["status"] in PROBLEMS for entry in entries):
-            return
+def _opened(workers: Workers | None, jobs: int) -> AbstractContextManager[Workers]:
+    """``workers`` as they are (the caller closes them), else :func:`local_workers`."""
+    return local_workers(jobs) if workers is None else contextlib.nullcontext(workers)
+
+
+def execute(
+    tasks: Sequence[Task], workers: Workers, fail_fast: bool = False
+) -> Iterator[dict[str, Any]]:
+    """Report entries of ``tasks``, built in chunks on ``workers``, as the chunks finish.
+
+    Chunks are submitted in order, at most ``workers.in_flight`` at a time. Submitting stops
+    after a problem with ``fail_fast``, or when a lost worker leaves the workers unable to take
+    more; then the chunks already running are waited for and reported, and the rest of the tasks
+    are not run (and not reported). A chunk whose worker was lost reports each of its joints as
+    ``error``. Closing the generator early cancels the chunks not yet started.
+    """
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    queue = chunks(tasks, workers.parallel, workers.chunk_cap)
+    running: dict[Future[list[dict[str, Any]]], Sequence[Task]] = {}
+    stopping = False
+    try:
+        while True:
+            while not stopping and len(running) < workers.in_flight:
+                chunk = next(queue, None)
+                if chunk is None:
+                    break
+                try:
+                    running[workers.executor.submit(build_chunk, chunk, fail_fast)] = chunk
+                except Exception as error:
+                    message, stopping = _loss(workers, error)
+                    yield from (result(task, "error", f"not run: {message}") for task in chunk)
+            if not running:
+                return
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in sorted(done, key=lambda f: running[f][0].name):
+                chunk = running.pop(future)
+                try:
+                    entries = future.result()
+                except Exception as error:
+                    message, broken = _loss(workers, error)
+                    entries = [result(task, "error", message) for task in chunk]
+                    stopping = stopping or broken
+                for entry in entries:
+                    stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
+                    yield entry
+    finally:
+        for future in running:
+            future.cancel()
+
+
+def _loss(workers: Workers, error: Exception) -> tuple[str, bool]:
+    """``workers.lost(error)``, re-raising ``error`` when it is not a lost worker."""
+    loss = workers.lost(error)
+    if loss is None:
+        raise error
+    return loss
 
 
 def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[dict[str, Any]]:
-    """:func:`build_task` for each of ``tasks`` in turn, in one call.
+    """:func:`~.task.build_task` for each of ``tasks`` in turn, in one call.
 
     A writer thread writes (and flushes to disk) each joint's files while the next joint is
     built: flushing releases the GIL, and on this workload it is a fifth of a joint's time.
@@ -113,62 +176,10 @@ def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[dict[str
         return [future.result() for future in pending]
 
 
-CHUNK_TASKS = 16
-"""Most joints sent to a worker in one call; fewer when there are few per worker."""
-
-
-def _chunks(tasks: Sequence[Task], jobs: int) -> Iterator[Sequence[Task]]:
-    """Consecutive slices of ``tasks``: large enough that inter-process calls cost little next
-    to the builds, small enough that every worker gets several."""
-    size = max(1, min(CHUNK_TASKS, len(tasks) // (8 * jobs)))
+def chunks(tasks: Sequence[Task], parallel: int, cap: int) -> Iterator[Sequence[Task]]:
+    """Consecutive slices of ``tasks`` of ``max(1, min(cap, len(tasks) // (8 * parallel)))``:
+    large enough that a call's overhead costs little next to its builds, small enough that every
+    worker gets several."""
+    size = max(1, min(cap, len(tasks) // (8 * parallel)))
     for start in range(0, len(tasks), size):
         yield tasks[start : start + size]
-
-
-def _execute_pool(tasks: Sequence[Task], jobs: int, fail_fast: bool) -> Iterator[dict[str, Any]]:
-    """Run tasks in ``jobs`` spawned processes, in chunks, at most ``2 * jobs`` chunks in flight.
-
-    Chunks are submitted in order, so a stop (``fail_fast``, or a worker process that died and
-    broke the pool) leaves a suffix of the tasks not run, apart from the rest of the chunks that
-    were running.
-    """
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-    from concurrent.futures.process import BrokenProcessPool
-
-    queue = _chunks(tasks, jobs)
-    running: dict[Any, Sequence[Task]] = {}
-    stopping = False
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
-        try:
-            while True:
-                while not stopping and len(running) < 2 * jobs:
-                    chunk = next(queue, None)
-                    if chunk is None:
-                        break
-                    try:
-                        running[pool.submit(build_chunk, chunk, fail_fast)] = chunk
-                    except BrokenProcessPool:
-                        for task in chunk:
-                            yield result(task, "error", "not run: a worker process ended abruptly")
-                        stopping = True
-                if not running:
-                    return
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for future in sorted(done, key=lambda f: running[f][0].name):
-                    chunk = running.pop(future)
-                    try:
-                        entries = future.result()
-                    except BrokenProcessPool:
-                        entries = [
-                            result(task, "error", "a worker process ended abruptly")
-                            for task in chunk
-                        ]
-                        stopping = True
-                    for entry in entries:
-                        stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
-                        yield entry
-        finally:
-            for future in running:
-                future.cancel()

@@ -1,0 +1,112 @@
+"""Where a batch's chunks of joints run: a :class:`concurrent.futures.Executor` and how to feed it.
+
+:func:`~.execute.run` knows one interface, :class:`Workers`: an ``Executor`` that runs
+``build_chunk(chunk, fail_fast)`` calls, how many of them it runs at once, how many to keep in
+flight, the largest chunk, and which exceptions of a call mean that its worker was lost. Each
+way of running a batch is one function opening a :class:`Workers`:
+
+``in_process()``
+    Each chunk runs in the calling process as it is submitted (``-j 1``).
+``process_pool(jobs)``
+    ``jobs`` spawned worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterator
+from concurrent.futures import Executor, Future
+from dataclasses import dataclass
+from typing import Any
+
+CHUNK_TASKS = 16
+"""Most joints sent to a local worker process in one call; fewer when there are few per
+worker."""
+
+Loss = tuple[str, bool]
+"""Why a chunk's joints were not built: the message for each of them, and whether the workers
+can take no more chunks (the batch stops submitting)."""
+
+
+def _nothing_lost(error: BaseException) -> Loss | None:
+    return None
+
+
+@dataclass(frozen=True)
+class Workers:
+    """An executor for a batch's chunks, and how :func:`~.execute.run` feeds it.
+
+    Attributes
+    ----------
+    executor : Executor
+        Runs ``build_chunk(chunk, fail_fast)`` calls and returns their futures.
+    parallel : int
+        How many chunks it runs at the same time (processes, worker threads); chunks are sized
+        so that each of them gets several.
+    in_flight : int
+        Most chunks submitted and not yet finished: bounds memory, and how much work is already
+        started when the batch stops submitting (``--fail-fast``, a lost worker).
+    chunk_cap : int
+        Most joints in one chunk.
+    lost : callable
+        ``lost(error)`` for an exception raised by ``submit`` or a future's ``result``: a
+        :data:`Loss` when it means the chunk's worker was lost, ``None`` for any other error
+        (which propagates).
+    """
+
+    executor: Executor
+    parallel: int = 1
+    in_flight: int = 1
+    chunk_cap: int = CHUNK_TASKS
+    lost: Callable[[BaseException], Loss | None] = _nothing_lost
+
+
+class InProcessExecutor(Executor):
+    """Runs each submitted call at once, in the calling thread; its future is done on return.
+
+    Exceptions (``Exception``) are kept in the future, as a pool would; ``KeyboardInterrupt``
+    and other ``BaseException`` propagate from ``submit``.
+    """
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
+        future: Future[Any] = Future()
+        future.set_running_or_notify_cancel()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except Exception as error:
+            future.set_exception(error)
+        return future
+
+
+@contextlib.contextmanager
+def in_process() -> Iterator[Workers]:
+    """Chunks built one at a time in this process (the writer thread of each chunk aside)."""
+    yield Workers(InProcessExecutor())
+
+
+def _pool_lost(error: BaseException) -> Loss | None:
+    from concurrent.futures.process import BrokenProcessPool
+
+    if isinstance(error, BrokenProcessPool):
+        return "a worker process ended abruptly", True
+    return None
+
+
+@contextlib.contextmanager
+def process_pool(jobs: int) -> Iterator[Workers]:
+    """``jobs`` spawned processes, each importing the heavy modules once, at most ``2 * jobs``
+    chunks in flight. A process that dies breaks the pool: its chunk's joints are ``error`` and
+    no more chunks are submitted."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from .task import _warm_up
+
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
+        yield Workers(pool, parallel=jobs, in_flight=2 * jobs, lost=_pool_lost)
+
+
+def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:
+    """:func:`process_pool` for more than one job, else :func:`in_process`."""
+    return process_pool(jobs) if jobs > 1 else in_process()
