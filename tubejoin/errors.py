@@ -8,12 +8,13 @@ exception              exit code  meaning
 :class:`OutputError`   2          the output's folder does not exist
 :class:`CheckTooLarge` 2         the self-intersection test would exceed its budget
 :class:`CheckFailed`   1          the mesh was built but failed a check; not written
+:class:`Interrupted`   128 + N    signal N (SIGINT 130, SIGTERM 143) stopped the work
 =====================  =========  ==================================================
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .checks import CheckReport
@@ -88,3 +89,21 @@ class CheckFailed(TubejoinError):
         self.report = report
         prefix = f"{name}: " if name else ""
         super().__init__(f"{prefix}mesh check failed: {'; '.join(report.failures)}")
+
+
+class Interrupted(KeyboardInterrupt):
+    """Signal ``signum`` (SIGINT, SIGTERM) stopped the work; raised in the main thread so that
+    every ``finally`` runs and no temporary file is left behind.
+
+    A :class:`KeyboardInterrupt`, so code that handles Ctrl-C handles it too.
+    :func:`tubejoin.batch.run` raises it with :attr:`partial` set to ``(results, summary)`` of
+    the joints that finished.
+    """
+
+    def __init__(self, signum: int, partial: Any = None) -> None:
+        import signal
+
+        self.signum = signum
+        self.partial = partial
+        self.exit_code = 128 + signum
+        super().__init__(signal.Signals(signum).name)

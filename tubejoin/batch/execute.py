@@ -10,16 +10,22 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future
 from contextlib import AbstractContextManager
 from typing import Any
 
+from ..errors import Interrupted
 from .executors import Workers, local_workers
 from .items import PROBLEMS, BatchItem, BuildOptions, Summary, Task
 from .report import result
+from .stopping import StopRequest
 from .task import prepare_task, triage, write_prepared
+
+POLL_SECONDS = 0.1
+"""How often a batch that can be asked to stop looks at its :class:`~.stopping.StopRequest`."""
 
 
 def default_jobs() -> int:
@@ -38,6 +44,7 @@ def run(
     options: BuildOptions | None = None,
     on_result: Callable[[dict[str, Any]], None] | None = None,
     workers: Workers | None = None,
+    stop: StopRequest | None = None,
 ) -> tuple[list[dict[str, Any]], Summary]:
     """Build every item that needs it and report on all of them.
 
@@ -62,12 +69,24 @@ def run(
     workers : Workers, optional
         Where to build (see :mod:`~.executors`); by default :func:`~.executors.local_workers`
         with ``jobs``, opened only when there is something to build and closed on return.
+    stop : StopRequest, optional
+        Once set (see :func:`~.stopping.stopping_on_signals`), no more joints are started and the
+        running chunks are waited for; the joints not reported are counted as ``not_run`` and
+        the summary records why (:attr:`Summary.interrupted`).
 
     Returns
     -------
     results : list of dict
         One entry per joint that was looked at (see :func:`result`), sorted by name.
     summary : Summary
+
+    Raises
+    ------
+    Interrupted
+        On a :class:`KeyboardInterrupt` (Ctrl-C, a second stop signal, a stop whose grace period
+        ran out): the running chunks are aborted, their temporary files removed, and
+        :attr:`~tubejoin.errors.Interrupted.partial` holds ``(results, summary)`` of the joints
+        that finished.
     """
     started = time.perf_counter()
     notify = on_result or (lambda _: None)
@@ -80,21 +99,55 @@ def run(
         else:
             results.append(triaged)
             notify(triaged)
-    stop = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
-    pending = [] if stop else tasks
-    if pending:
-        with _opened(workers, min(jobs or default_jobs(), len(pending))) as chosen:
-            for entry in execute(pending, chosen, fail_fast):
-                results.append(entry)
-                notify(entry)
+    halted = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
+    pending = [] if halted or (stop is not None and stop.is_set()) else tasks
+    chosen: Workers | None = None
+    try:
+        if pending:
+            with _opened(workers, min(jobs or default_jobs(), len(pending))) as chosen:
+                try:
+                    for entry in execute(pending, chosen, fail_fast, stop=stop):
+                        results.append(entry)
+                        notify(entry)
+                except BaseException:
+                    chosen.abort()  # before closing the workers, which waits for running chunks
+                    raise
+    except KeyboardInterrupt as error:
+        if chosen is not None:
+            chosen.abort()  # interrupted while closing the workers
+        _remove_temporary_files(pending)
+        signum = getattr(error, "signum", signal.SIGINT)
+        summary = _summary(items, results, started, signal.Signals(signum).name)
+        raise Interrupted(signum, (results, summary)) from error
+    return results, _summary(items, results, started, None if stop is None else stop.reason)
+
+
+def _summary(
+    items: Sequence[BatchItem],
+    results: list[dict[str, Any]],
+    started: float,
+    interrupted: str | None,
+) -> Summary:
+    """Sort ``results`` by name and count them; the items without a result are ``not_run``."""
     results.sort(key=lambda entry: entry["name"])
-    summary = Summary(joints=len(items), not_run=len(items) - len(results))
+    summary = Summary(
+        joints=len(items), not_run=len(items) - len(results), interrupted=interrupted
+    )
     for entry in results:
         summary.counts[entry["status"]] += 1
         if entry["status"] == "ok":
             summary.triangles += entry["triangles"]
     summary.seconds = time.perf_counter() - started
-    return results, summary
+    return summary
+
+
+def _remove_temporary_files(tasks: Sequence[Task]) -> None:
+    """Remove what aborted writes of ``tasks``' outputs left behind."""
+    from ..exchange import temporary_files
+
+    for path in temporary_files(path for task in tasks for _, path in task.outputs):
+        with contextlib.suppress(FileNotFoundError):
+            path.unlink()
 
 
 def _opened(workers: Workers | None, jobs: int) -> AbstractContextManager[Workers]:
@@ -103,7 +156,11 @@ def _opened(workers: Workers | None, jobs: int) -> AbstractContextManager[Worker
 
 
 def execute(
-    tasks: Sequence[Task], workers: Workers, fail_fast: bool = False
+    tasks: Sequence[Task],
+    workers: Workers,
+    fail_fast: bool = False,
+    *,
+    stop: StopRequest | None = None,
 ) -> Iterator[dict[str, Any]]:
     """Report entries of ``tasks``, built in chunks on ``workers``, as the chunks finish.
 
@@ -111,15 +168,18 @@ def execute(
     after a problem with ``fail_fast``, or when a lost worker leaves the workers unable to take
     more; then the chunks already running are waited for and reported, and the rest of the tasks
     are not run (and not reported). A chunk whose worker was lost reports each of its joints as
-    ``error``. Closing the generator early cancels the chunks not yet started.
+    ``error``. Once ``stop`` is set no more chunks are submitted either (it is polled every
+    :data:`POLL_SECONDS`). Closing the generator early cancels the chunks not yet started.
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
     queue = chunks(tasks, workers.parallel, workers.chunk_cap)
     running: dict[Future[list[dict[str, Any]]], Sequence[Task]] = {}
     stopping = False
+    poll = None if stop is None else POLL_SECONDS
     try:
         while True:
+            stopping = stopping or (stop is not None and stop.is_set())
             while not stopping and len(running) < workers.in_flight:
                 chunk = next(queue, None)
                 if chunk is None:
@@ -131,7 +191,7 @@ def execute(
                     yield from (result(task, "error", f"not run: {message}") for task in chunk)
             if not running:
                 return
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: running[f][0].name):
                 chunk = running.pop(future)
                 try:

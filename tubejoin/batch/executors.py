@@ -52,6 +52,11 @@ class Workers:
         ``lost(error)`` for an exception raised by ``submit`` or a future's ``result``: a
         :data:`Loss` when it means the chunk's worker was lost, ``None`` for any other error
         (which propagates).
+    abort : callable
+        ``abort()`` stops the chunks that are running, at once, and returns when they have
+        stopped (the batch was interrupted; their joints are not run). Temporary files they
+        leave are removed by the caller. The default does nothing: an in-process chunk is
+        stopped by the exception that interrupts it.
     """
 
     executor: Executor
@@ -59,6 +64,7 @@ class Workers:
     in_flight: int = 1
     chunk_cap: int = CHUNK_TASKS
     lost: Callable[[BaseException], Loss | None] = _nothing_lost
+    abort: Callable[[], None] = lambda: None
 
 
 class InProcessExecutor(Executor):
@@ -100,11 +106,40 @@ def process_pool(jobs: int) -> Iterator[Workers]:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
+        yield Workers(
+            pool,
+            parallel=jobs,
+            in_flight=2 * jobs,
+            lost=_pool_lost,
+            abort=lambda: _kill_workers(pool),
+        )
+
+
+def _start_worker() -> None:
+    """A pool worker leaves SIGINT and SIGTERM to the main process, which decides when to stop
+    (a terminal's Ctrl-C and systemd signal every process of the group), then imports the heavy
+    modules once."""
+    import signal
+
     from .task import _warm_up
 
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
-        yield Workers(pool, parallel=jobs, in_flight=2 * jobs, lost=_pool_lost)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    _warm_up()
+
+
+def _kill_workers(pool: Any) -> None:
+    """SIGKILL every worker process of ``pool`` (they ignore SIGTERM) and wait for them to end,
+    so that no file is written after this returns."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.kill()
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.join(5.0)
 
 
 def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:

@@ -105,11 +105,14 @@ class Summary:
     not_run: int = 0
     triangles: int = 0
     seconds: float = 0.0
+    interrupted: str | None = None
+    """Why the batch stopped early (``SIGINT``, ``SIGTERM``, ``stop requested``), if it did."""
 
     @property
     def passed(self) -> bool:
-        """True when no joint is ``invalid``, ``failed`` or ``error``."""
-        return not any(self.counts[status] for status in PROBLEMS)
+        """True when no joint is ``invalid``, ``failed`` or ``error`` and the batch was not
+        interrupted."""
+        return self.interrupted is None and not any(self.counts[s] for s in PROBLEMS)
 
     def line(self) -> str:
         """One line, e.g. ``batch: 12 joints: 9 built, 2 skipped, 1 failed; 48,000 triangles;
@@ -117,6 +120,7 @@ class Summary:
         parts = [f"{self.counts['ok']} built", f"{self.counts['skipped']} skipped"]
         parts += [f"{self.counts[status]} {status}" for status in PROBLEMS if self.counts[status]]
         parts += [f"{self.not_run} not run"] if self.not_run else []
+        parts += [f"interrupted by {self.interrupted}"] if self.interrupted else []
         return (
             f"batch: {self.joints} joints: {', '.join(parts)}; "
             f"{self.triangles:,} triangles; {self.seconds:.1f} s"
@@ -131,4 +135,5 @@ class Summary:
             "triangles": self.triangles,
             "seconds": self.seconds,
             "passed": self.passed,
+            "interrupted": self.interrupted,
         }

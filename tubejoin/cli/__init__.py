@@ -13,11 +13,12 @@ from .batch import batch_command
 from .build import build_command
 from .check import check_command
 from .init import init_command
+from .options import InterruptibleGroup
 from .preview import preview_command
 from .schema import schema_command
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=InterruptibleGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="tubejoin")
 def main() -> None:
     """Procedural tube-joint meshes: two tube end rings in a YAML spec, joined by biased

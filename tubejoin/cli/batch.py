@@ -130,10 +130,9 @@ def batch_command(
     Exit codes: 0 every joint built or skipped; 1 a joint was invalid, failed its check or hit
     an error; 2 usage (bad option, duplicate names, no specs found).
     """
-    import json
-
-    from ..batch import PREVIEW_FORMAT, PROBLEMS, BuildOptions, default_jobs, plan, report, run
-    from ..exchange import write_atomic
+    from ..batch import PREVIEW_FORMAT, BuildOptions, default_jobs, plan, run
+    from ..batch.stopping import stopping_on_signals
+    from ..errors import Interrupted
 
     if preview:
         from ..preview import require_matplotlib
@@ -146,22 +145,55 @@ def batch_command(
         raise click.BadParameter(
             f"folder {report_path.parent} does not exist", param_hint="--report"
         )
-    items = plan(inputs, outdir, formats, shard=shard)
-    outdir.mkdir(parents=True, exist_ok=True)
-    jobs = jobs or default_jobs()
+    with stopping_on_signals() as stop:
+        items = plan(inputs, outdir, formats, shard=shard)
+        outdir.mkdir(parents=True, exist_ok=True)
+        jobs = jobs or default_jobs()
 
-    progress: Any = contextlib.nullcontext()
-    if sys.stderr.isatty() and items:
-        progress = click.progressbar(length=len(items), label="batch", file=sys.stderr)
-    with progress as bar:
-        results, summary = run(
-            items,
-            jobs=jobs,
-            overwrite=overwrite,
-            fail_fast=fail_fast,
-            options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
-            on_result=None if bar is None else lambda _: bar.update(1),
-        )
+        progress: Any = contextlib.nullcontext()
+        if sys.stderr.isatty() and items:
+            progress = click.progressbar(length=len(items), label="batch", file=sys.stderr)
+        with progress as bar:
+            try:
+                results, summary = run(
+                    items,
+                    jobs=jobs,
+                    overwrite=overwrite,
+                    fail_fast=fail_fast,
+                    options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
+                    on_result=None if bar is None else lambda _: bar.update(1),
+                    stop=stop,
+                )
+            except Interrupted as error:
+                if error.partial is None:
+                    raise
+                results, summary = error.partial
+                stop.set(error.signum)
+        stop.settle()
+        _finish(results, summary, report_path, as_json, shard, jobs, formats, outdir)
+    if stop.signum is not None:
+        raise Interrupted(stop.signum)
+    if not summary.passed:
+        click.get_current_context().exit(1)
+
+
+def _finish(
+    results: list[dict[str, Any]],
+    summary: Any,
+    report_path: Path | None,
+    as_json: bool,
+    shard: tuple[int, int],
+    jobs: int,
+    formats: tuple[str, ...],
+    outdir: Path,
+) -> None:
+    """Print each problem on stderr, write the report, print the summary line (or the report
+    with ``--json``)."""
+    import json
+
+    from ..batch import PROBLEMS, report
+    from ..exchange import write_atomic
+
     for entry in results:
         if entry["status"] in PROBLEMS:
             line = f"{entry['name']} ({entry['source']}): {entry['status']}: {entry['message']}"
@@ -181,5 +213,3 @@ def batch_command(
         echo_json(data)
     else:
         click.echo(summary.line())
-    if not summary.passed:
-        click.get_current_context().exit(1)

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import os
+import signal
 import sys
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 import click
@@ -54,7 +58,10 @@ def reports_errors(command: F) -> F:
     """Turn :class:`~tubejoin.errors.TubejoinError` into a one-line message and its exit code.
 
     Unexpected exceptions become exit code 1 with a one-line message, unless ``--debug`` was
-    given, which shows the traceback.
+    given, which shows the traceback. Ctrl-C (SIGINT) and SIGTERM stop the command cleanly (no
+    temporary file left) with ``tubejoin: interrupted`` and exit code 130, or ``tubejoin:
+    terminated`` and 143. A reader that closes the pipe early (``tubejoin … | head``) ends the
+    command quietly with exit code 141, as for the tools killed by SIGPIPE.
     """
 
     @functools.wraps(command)
@@ -63,15 +70,19 @@ def reports_errors(command: F) -> F:
 
         debug = kwargs.get("debug", False)
         try:
-            return command(*args, **kwargs)
+            with _raising_on_sigterm():
+                return command(*args, **kwargs)
         except (click.ClickException, click.exceptions.Exit, click.Abort):
             raise
         except TubejoinError as error:
             if debug:
                 raise
             raise TubejoinClickError(str(error), error.exit_code) from None
-        except KeyboardInterrupt:
-            raise click.Abort() from None
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+        except BrokenPipeError:
+            _silence_stdout()
+            raise click.exceptions.Exit(128 + signal.SIGPIPE) from None
         except Exception as error:
             if debug:
                 raise
@@ -79,6 +90,64 @@ def reports_errors(command: F) -> F:
             raise TubejoinClickError(message, 1) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+def interrupted(error: KeyboardInterrupt) -> click.exceptions.Exit:
+    """Say ``tubejoin: interrupted`` (SIGINT, Ctrl-C) or ``tubejoin: terminated`` (SIGTERM) on
+    stderr; the exit to raise, with code 128 + the signal's number."""
+    signum = getattr(error, "signum", signal.SIGINT)
+    word = "terminated" if signum == signal.SIGTERM else "interrupted"
+    click.echo(f"tubejoin: {word}", err=True)
+    return click.exceptions.Exit(128 + signum)
+
+
+class InterruptibleGroup(click.Group):
+    """A click group that ends on Ctrl-C with :func:`interrupted` (exit 130) rather than
+    click's ``Aborted!`` (exit 1), also while the arguments are parsed."""
+
+    def make_context(self, *args: Any, **kwargs: Any) -> click.Context:
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+
+
+@contextlib.contextmanager
+def _raising_on_sigterm() -> Iterator[None]:
+    """SIGTERM raises :class:`~tubejoin.errors.Interrupted` in the main thread (instead of ending
+    the process on the spot), so that writes in progress remove their temporary files."""
+
+    def handle(signum: int, frame: Any) -> None:
+        from ..errors import Interrupted
+
+        raise Interrupted(signum)
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous is signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGTERM, handle)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _silence_stdout() -> None:
+    """Point standard output at ``/dev/null``, so that flushing it at exit (after its reader
+    closed the pipe) raises no second BrokenPipeError."""
+    with contextlib.suppress(OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
 
 
 def echo_json(data: Any) -> None:

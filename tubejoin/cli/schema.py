@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import click
 
-from .options import echo_json
+from .options import echo_json, reports_errors
 
 
 @click.command("schema")
+@reports_errors
 def schema_command() -> None:
     """Print the JSON Schema of a joint spec, for editors and validators.
 

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -133,7 +134,9 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
         raise OutputError(f"{os.fspath(path)}: folder {os.fspath(folder)} does not exist")
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+    handle, temporary = tempfile.mkstemp(
+        prefix=_temporary_prefix(target), suffix=_TEMPORARY_SUFFIX, dir=folder
+    )
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
@@ -154,3 +157,35 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     finally:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(temporary)
+
+
+_TEMPORARY_SUFFIX = ".part"
+_TEMPORARY = re.compile(r"\.(?P<name>.+)\.[a-z0-9_]{8}\.part")
+"""The names :func:`tempfile.mkstemp` gives :func:`write_atomic`'s temporary files."""
+
+
+def _temporary_prefix(target: Path) -> str:
+    return f".{target.name}."
+
+
+def temporary_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """Temporary files :func:`write_atomic` left for any of ``paths`` when its process was killed
+    before it could remove them: ``.<name>.<8 random characters>.part`` beside each path.
+
+    Each folder is listed once, so this is cheap for a whole batch of outputs.
+    """
+    wanted: dict[Path, set[str]] = {}
+    for path in paths:
+        target = Path(path)
+        wanted.setdefault(target.parent, set()).add(target.name)
+    found = []
+    for folder, names in wanted.items():
+        try:
+            listing = os.listdir(folder)
+        except OSError:
+            continue
+        for entry in listing:
+            match = _TEMPORARY.fullmatch(entry)
+            if match and match["name"] in names:
+                found.append(folder / entry)
+    return sorted(found)
