@@ -27,11 +27,13 @@ if TYPE_CHECKING:
     from .errors import (
         CheckFailed,
         CheckTooLarge,
+        MeshError,
         OutputError,
         OutputExists,
         SpecError,
         TubejoinError,
     )
+    from .mesh.bridge import bridge
     from .mesh.joint import Joint, build
     from .spec import Spec, TubeEnd, load_spec, parse_spec
 
@@ -41,12 +43,14 @@ _LAZY = {
     "Spec": "spec",
     "TubeEnd": "spec",
     "build": "mesh.joint",
+    "bridge": "mesh.bridge",
     "Joint": "mesh.joint",
     "check": "checks",
     "CheckReport": "checks",
     "SpecError": "errors",
     "CheckFailed": "errors",
     "CheckTooLarge": "errors",
+    "MeshError": "errors",
     "OutputError": "errors",
     "OutputExists": "errors",
     "TubejoinError": "errors",
@@ -57,6 +61,7 @@ __all__ = [
     "CheckReport",
     "CheckTooLarge",
     "Joint",
+    "MeshError",
     "OutputError",
     "OutputExists",
     "Spec",
@@ -64,6 +69,7 @@ __all__ = [
     "TubeEnd",
     "TubejoinError",
     "__version__",
+    "bridge",
     "build",
     "check",
     "load_spec",

@@ -7,6 +7,7 @@ exception              exit code  meaning
 :class:`OutputExists`  2          the output exists and overwriting was not asked for
 :class:`OutputError`   2          the output's folder does not exist
 :class:`CheckTooLarge` 2         the self-intersection test would exceed its budget
+:class:`MeshError`     2          an input mesh cannot be used as asked (e.g. bridged)
 :class:`CheckFailed`   1          the mesh was built but failed a check; not written
 =====================  =========  ==================================================
 """
@@ -74,6 +75,15 @@ class CheckTooLarge(TubejoinError):
 
     Exit code 2: the mesh is not known to be bad, but its triangles are too slender (or too
     many) for the test; the caller can change the resolution or skip the test.
+    """
+
+    exit_code = 2
+
+
+class MeshError(TubejoinError, ValueError):
+    """An input mesh cannot be used as asked: its topology, or loops that cannot be bridged.
+
+    Exit code 2, like a bad spec: the input, not tubejoin, has to change.
     """
 
     exit_code = 2

@@ -10,6 +10,7 @@ import click
 
 from .._version import __version__
 from .batch import batch_command
+from .bridge import bridge_command
 from .build import build_command
 from .check import check_command
 from .init import init_command
@@ -29,6 +30,7 @@ def main() -> None:
 
 
 main.add_command(batch_command)
+main.add_command(bridge_command)
 main.add_command(build_command)
 main.add_command(check_command)
 main.add_command(init_command)

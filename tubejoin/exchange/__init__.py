@@ -29,11 +29,15 @@ class Surface:
         Outward-wound triangles sharing vertices.
     groups : (m,) int or None
         Smoothing group of each face, for formats that carry vertex normals.
+    double : bool
+        Store vertex coordinates as float64 where the format can (PLY); STL and glTF store
+        float32 whatever this says.
     """
 
     vertices: FloatArray
     faces: IntArray
     groups: IntArray | None = None
+    double: bool = False
 
 
 Exporter = Callable[[Surface, Mapping[str, Any]], bytes]

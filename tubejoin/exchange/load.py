@@ -16,27 +16,43 @@ class MeshLoadError(TubejoinError):
     exit_code = 1
 
 
-def merge_vertices(vertices: FloatArray, faces: IntArray) -> tuple[FloatArray, IntArray]:
+def merge_vertices(
+    vertices: FloatArray, faces: IntArray, *, keep_order: bool = False
+) -> tuple[FloatArray, IntArray]:
     """Merge vertices with exactly equal coordinates (an STL stores each corner separately).
 
     Parameters
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
+    keep_order : bool
+        Keep the distinct vertices in the order of their first appearance (so a mesh without
+        duplicates keeps its indices) instead of sorted.
 
     Returns
     -------
     vertices : (u, 3) float
-        The distinct vertices, sorted.
+        The distinct vertices, sorted or in first-appearance order; their coordinates are the
+        input's, bit for bit.
     faces : (m, 3) int
         Re-indexed into them.
     """
-    unique, inverse = np.unique(vertices, axis=0, return_inverse=True)
-    return unique, inverse.reshape(-1)[faces].astype(np.int64)
+    unique, first, inverse = np.unique(vertices, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    if keep_order:
+        order = np.argsort(first, kind="stable")
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        unique, inverse = vertices[first[order]], rank[inverse]
+    return unique, inverse[faces].astype(np.int64)
 
 
-def load_mesh(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
+def load_mesh(
+    path: str | os.PathLike[str], *, keep_order: bool = False
+) -> tuple[FloatArray, IntArray]:
     """Vertices and faces of an STL, GLB/glTF, OBJ or PLY file, duplicate vertices merged.
+
+    ``keep_order`` is passed to :func:`merge_vertices`.
 
     Raises
     ------
@@ -56,4 +72,19 @@ def load_mesh(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
     faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64)
     if faces.ndim != 2 or faces.shape[1] != 3 or not len(faces):
         raise MeshLoadError("holds no triangles")
-    return merge_vertices(vertices.reshape(-1, 3), faces)
+    return merge_vertices(vertices.reshape(-1, 3), faces, keep_order=keep_order)
+
+
+def stores_double(path: str | os.PathLike[str]) -> bool:
+    """Whether a mesh file stores its vertex coordinates in double precision: a PLY whose
+    header declares ``x`` as ``double`` (or ``float64``). STL and glTF store float32.
+    """
+    if os.fspath(path).lower().endswith(".ply"):
+        with open(path, "rb") as stream:
+            header = stream.read(4096).split(b"end_header", 1)[0]
+        return any(
+            line.split()[1:3] in ([b"double", b"x"], [b"float64", b"x"])
+            for line in header.splitlines()
+            if line.startswith(b"property")
+        )
+    return False

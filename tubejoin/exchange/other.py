@@ -33,7 +33,27 @@ def export_obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
 
 
 def export_ply(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
-    """Binary little-endian PLY."""
+    """Binary little-endian PLY: float32 vertices, or float64 when ``surface.double``."""
     import trimesh
 
+    if surface.double:
+        return _double_ply(surface)
     return bytes(trimesh.exchange.ply.export_ply(_mesh(surface), encoding="binary"))
+
+
+def _double_ply(surface: Surface) -> bytes:
+    """Binary little-endian PLY with ``double`` x, y, z (trimesh's exporter writes float32)."""
+    import numpy as np
+
+    vertices = np.ascontiguousarray(surface.vertices, dtype="<f8")
+    records = np.empty(len(surface.faces), dtype=[("count", "u1"), ("corners", "<i4", (3,))])
+    records["count"] = 3
+    records["corners"] = surface.faces
+    header = (
+        "ply\nformat binary_little_endian 1.0\n"
+        f"element vertex {len(vertices)}\n"
+        "property double x\nproperty double y\nproperty double z\n"
+        f"element face {len(records)}\n"
+        "property list uchar int vertex_indices\nend_header\n"
+    )
+    return header.encode("ascii") + vertices.tobytes() + records.tobytes()

@@ -1,0 +1,213 @@
+"""``tubejoin bridge MESH``: join the open ends of an existing mesh, keeping its vertices."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import click
+
+from .options import (
+    debug_option,
+    echo_json,
+    json_option,
+    max_vertices_option,
+    no_self_check_option,
+    overwrite_option,
+    reports_errors,
+)
+
+PAIRINGS = ("arclength", "normal", "distance")
+
+
+class LoopsType(click.ParamType):
+    """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
+
+    name = "I,J"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, ...]:
+        if isinstance(value, tuple):
+            return value
+        parts = [part.strip() for part in str(value).split(",")]
+        if all(part.isdigit() for part in parts) and len(parts) in (2, 4):
+            return tuple(int(part) for part in parts)
+        self.fail(f"{value!r} is not two or four loop indices such as 0,1", param, ctx)
+
+
+def summary(result: dict[str, Any]) -> str:
+    """The one-line summary of a bridged mesh."""
+    tubes = ", ".join(
+        f"{a}–{b} ({tube['slices']} slices × {tube['samples']} samples)"
+        for tube in result["tubes"]
+        for a, b in [tube["loops"]]
+    )
+    return (
+        f"{result['output']}: bridged loops {tubes}: +{result['triangles_added']:,} "
+        f"triangles, {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
+        f"volume {result['volume']:,.6g}, genus {result['genus']}, {result['seconds']:.2f} s"
+    )
+
+
+@click.command("bridge")
+@click.argument("mesh", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Output file (required unless --list); its extension picks the format: .stl, .glb, "
+    ".gltf, .obj, .ply.",
+)
+@click.option(
+    "--loops",
+    "loop_indices",
+    type=LoopsType(),
+    help="The loops to join, as --list numbers them: I,J, or I,J,K,L for two pairs (outer "
+    "to outer, bore to bore). Default: the mesh's only two loops, or its two annuli.",
+)
+@click.option(
+    "--list", "list_loops", is_flag=True, help="Print the mesh's boundary loops and exit."
+)
+@click.option(
+    "--bias",
+    "bias_kind",
+    default="linear",
+    show_default=True,
+    help="Bias rule: linear, exponential, catmull-rom, arc (with their default parameters).",
+)
+@click.option(
+    "--samples",
+    type=click.IntRange(min=2),
+    help="Rows along each tube, both loops included. Default: spaced like the loops' vertices.",
+)
+@click.option(
+    "--tolerance",
+    type=click.FloatRange(min=0, min_open=True),
+    help="Largest distance from the smooth surface, in mesh units, instead of --samples.",
+)
+@click.option(
+    "--pairing",
+    type=click.Choice(PAIRINGS),
+    default="arclength",
+    show_default=True,
+    help="Which vertex of one loop each slice joins to which of the other, for loops of "
+    "different sizes.",
+)
+@overwrite_option
+@json_option
+@max_vertices_option
+@no_self_check_option
+@debug_option
+@reports_errors
+def bridge_command(
+    mesh: Path,
+    output: Path | None,
+    loop_indices: tuple[int, ...] | None,
+    list_loops: bool,
+    bias_kind: str,
+    samples: int | None,
+    tolerance: float | None,
+    pairing: str,
+    overwrite: bool,
+    as_json: bool,
+    max_vertices: int,
+    no_self_check: bool,
+    debug: bool,
+) -> None:
+    """Join the open ends (boundary loops) of MESH with tubes and write the closed result.
+
+    The tubes' end rings are the loops' own vertices, so the original vertices and faces are
+    kept exactly (at the output format's precision: a double-precision PLY gives a
+    double-precision PLY). The result is checked like every build and never written when it
+    fails (exit 1). Exit 2 for an unreadable mesh, loops that cannot be bridged (the message
+    lists them), an existing output without --overwrite, or bad options.
+    """
+    if samples is not None and tolerance is not None:
+        raise click.UsageError("give --samples or --tolerance, not both")
+    if not list_loops and output is None:
+        raise click.UsageError("missing -o/--output (or use --list)")
+    import time
+
+    import numpy as np
+
+    from ..errors import CheckFailed, MeshError, OutputExists
+    from ..exchange import Surface, encode, format_of, write_atomic
+    from ..exchange.load import MeshLoadError, load_mesh, stores_double
+    from ..mesh.bridge import find_loops, plan, stitch
+    from ..spec.parse import default_name
+
+    started = time.perf_counter()
+    source = os.fspath(mesh)
+    try:
+        vertices, faces = load_mesh(mesh, keep_order=True)
+        loops = find_loops(vertices, faces)
+    except (MeshLoadError, MeshError) as error:
+        raise MeshError(f"{source}: {error}") from None
+    if list_loops:
+        if as_json:
+            echo_json([loop.to_dict() for loop in loops])
+        else:
+            for loop in loops:
+                click.echo(loop.describe())
+            if not loops:
+                click.echo(f"{source}: no boundary loops (the mesh is closed)")
+        return
+    assert output is not None
+    fmt = format_of(output)
+    if not overwrite and output.exists():
+        raise OutputExists(os.fspath(output))
+    if tolerance is not None:
+        raise MeshError("--tolerance needs the sections' tolerance rule, not available yet")
+    double = fmt == "ply" and (
+        stores_double(mesh)
+        or not np.array_equal(vertices.astype(np.float32).astype(np.float64), vertices)
+    )
+    name = default_name(output)
+    try:
+        _, tubes = plan(vertices, faces, loop_indices, bias=bias_kind, samples=samples, name=name)
+        joint = stitch(
+            vertices,
+            faces,
+            tubes,
+            self_check=not no_self_check,
+            precision="float64" if double else "float32",
+            max_vertices=max_vertices,
+        )
+    except MeshError as error:
+        raise MeshError(f"{source}: {error}") from None
+    report = joint.report
+    assert report is not None
+    result = {
+        "name": name,
+        "source": source,
+        "output": os.fspath(output),
+        "format": fmt,
+        "precision": "float64" if double else "float32",
+        "status": "ok" if report.passed else "failed",
+        "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
+        "tubes": [tube.to_dict() for tube in tubes],
+        "pairing": pairing,
+        "triangles_added": len(joint.faces) - len(faces),
+        "vertices_added": len(joint.vertices) - len(vertices),
+        "triangles": len(joint.faces),
+        "vertices": len(joint.vertices),
+        "volume": report.volume,
+        "area": report.area,
+        "genus": report.genus,
+        "bodies": report.bodies,
+        "check": report.to_dict(),
+        "seconds": 0.0,
+    }
+    if not report.passed:
+        if as_json:
+            result["output"] = None
+            result["seconds"] = time.perf_counter() - started
+            echo_json(result)
+        raise CheckFailed(report, f"{source}: bridge")
+    surface = Surface(joint.vertices, joint.faces, joint.groups, double=double)
+    write_atomic(output, encode(surface, fmt, joint.metadata), overwrite=overwrite)
+    result["seconds"] = time.perf_counter() - started
+    if as_json:
+        echo_json(result)
+    else:
+        click.echo(summary(result))

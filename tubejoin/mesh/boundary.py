@@ -1,0 +1,313 @@
+r"""The open ends of a triangle mesh: boundary half-edges, boundary loops and their shape.
+
+A *half-edge* is a face's directed edge :math:`(a, b)`; a *boundary half-edge* is one whose edge
+:math:`\{a, b\}` belongs to no other face. On an oriented surface the boundary half-edges around
+a hole join head to tail into a closed *loop*, so each loop's order and orientation come from the
+mesh's own winding: for an outward-wound mesh a loop runs clockwise seen from outside the hole,
+and its reverse runs counter-clockwise about the normal of the cap that would close the hole.
+
+Everything here is vectorised: loops are traced by pointer jumping over the successor map
+(:math:`\lceil \log_2 n \rceil` passes over arrays), not by walking vertex by vertex.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import MeshError
+from ..typed import FloatArray, IntArray
+
+
+def half_edges(faces: ArrayLike) -> IntArray:
+    """Every directed edge of every face.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+
+    Returns
+    -------
+    (3 m, 2) int
+        Face ``f``'s edges are rows ``f``, ``m + f`` and ``2 m + f``: :math:`(v_0, v_1)`,
+        :math:`(v_1, v_2)`, :math:`(v_2, v_0)`.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    return np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+
+
+def _edge_keys(edges: IntArray) -> IntArray:
+    """One int64 key per undirected edge :math:`\\{a, b\\}`."""
+    low, high = edges.min(axis=1), edges.max(axis=1)
+    return low * (int(edges.max(initial=0)) + 1) + high
+
+
+def boundary_half_edges(faces: ArrayLike) -> IntArray:
+    """The half-edges whose edge belongs to one face only, in their face's direction.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+
+    Returns
+    -------
+    (k, 2) int
+        Sorted by start vertex.
+
+    Raises
+    ------
+    MeshError
+        For an edge shared by more than two faces (not a surface there) or by two faces that
+        run it the same way (inconsistent winding), naming the edge.
+    """
+    edges = half_edges(faces)
+    keys = _edge_keys(edges)
+    _, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
+    per_edge = counts[inverse]
+    crowded = np.flatnonzero(per_edge > 2)
+    if len(crowded):
+        a, b = edges[crowded[0]]
+        raise MeshError(
+            f"edge ({a}, {b}) is shared by {per_edge[crowded[0]]} faces (the mesh is not a "
+            "surface there)"
+        )
+    directed, directed_counts = np.unique(edges, axis=0, return_counts=True)
+    if (directed_counts > 1).any():
+        a, b = directed[np.argmax(directed_counts > 1)]
+        raise MeshError(
+            f"edge ({a}, {b}) is run the same way by two faces (inconsistent winding: some "
+            "faces are flipped)"
+        )
+    boundary = edges[per_edge == 1]
+    return boundary[np.argsort(boundary[:, 0], kind="stable")]
+
+
+def _jump(successor: IntArray, values: IntArray, combine: np.ufunc) -> IntArray:
+    """Combine ``values`` over whole cycles of ``successor`` by pointer doubling.
+
+    After pass :math:`p`, ``values[i]`` combines positions :math:`i \\dots i + 2^p - 1` along
+    the cycle, so :math:`\\lceil \\log_2 n \\rceil` passes cover every cycle.
+    """
+    passes = max(1, int(np.ceil(np.log2(max(len(successor), 2)))))
+    jump = successor.copy()
+    for _ in range(passes):
+        values = combine(values, values[jump])
+        jump = jump[jump]
+    return values
+
+
+def boundary_loops(faces: ArrayLike) -> list[IntArray]:
+    """The boundary loops of a mesh, each in its half-edges' direction.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+        Indices into a vertex array whose exactly equal vertices are already merged.
+
+    Returns
+    -------
+    list of (n_i,) int
+        Vertex indices of each loop; loop ``i`` runs ``loop[0] → loop[1] → … → loop[0]`` along
+        its boundary half-edges and starts at its smallest vertex index. Loops are sorted by
+        that index, so the numbering depends on the mesh alone. Empty for a closed mesh.
+
+    Raises
+    ------
+    MeshError
+        For a vertex where two holes touch (two boundary half-edges leave it), naming it, and
+        for the conditions of :func:`boundary_half_edges`.
+    """
+    edges = boundary_half_edges(faces)
+    if not len(edges):
+        return []
+    starts, ends = edges[:, 0], edges[:, 1]
+    repeated = np.flatnonzero(starts[1:] == starts[:-1])
+    if len(repeated):
+        raise MeshError(
+            f"vertex {starts[repeated[0]]} is where two holes touch (it has "
+            f"{int((starts == starts[repeated[0]]).sum())} boundary edges leaving it); "
+            "separate them first"
+        )
+    successor = np.searchsorted(starts, ends)
+    if not np.array_equal(np.sort(ends), starts):
+        lone = np.setdiff1d(ends, starts)
+        lone = lone if len(lone) else np.setdiff1d(starts, ends)
+        raise MeshError(f"vertex {lone[0]} is where two holes touch; separate them first")
+    # each half-edge is a node (starts are sorted, so the smallest node index is the smallest
+    # vertex index); label every node with the smallest node of its cycle
+    nodes = np.arange(len(edges))
+    label = _jump(successor, nodes, np.minimum)
+    root = label == nodes
+    # steps from each node forward to its cycle's root, the root being made a sink
+    pointer = np.where(root, nodes, successor)
+    steps = (~root).astype(np.int64)
+    for _ in range(max(1, int(np.ceil(np.log2(max(len(edges), 2)))))):
+        steps = steps + steps[pointer]
+        pointer = pointer[pointer]
+    sizes = np.bincount(label, minlength=len(edges))[label]
+    position = (sizes - steps) % sizes
+    order = np.lexsort((position, label))
+    boundaries = np.flatnonzero(np.diff(label[order])) + 1
+    return [starts[part] for part in np.split(order, boundaries)]
+
+
+def euler_characteristic(faces: ArrayLike) -> int:
+    """:math:`\\chi = V - E + F` of the vertices used, the distinct edges and the faces.
+
+    Bridging two loops with a tube (an annulus, :math:`\\chi = 0`) glued along two circles
+    (:math:`\\chi = 0`) leaves :math:`\\chi` unchanged, so a closed, connected result has genus
+    :math:`g = 1 - \\chi / 2`.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    vertices = len(np.unique(faces))
+    edges = len(np.unique(_edge_keys(half_edges(faces))))
+    return vertices - edges + len(faces)
+
+
+@dataclass(frozen=True)
+class LoopShape:
+    """What a boundary loop looks like.
+
+    Attributes
+    ----------
+    centre : (3,) float
+        Length-weighted mean of the edge midpoints.
+    normal : (3,) float
+        Unit Newell normal of the *reversed* loop: the normal the cap closing the hole would
+        have (outward, for an outward-wound mesh).
+    area : float
+        The Newell area :math:`\\lVert N \\rVert` of the loop.
+    radius : float
+        Equal-area radius :math:`\\sqrt{A / \\pi}`.
+    length : float
+        Perimeter :math:`L`.
+    circularity : float
+        :math:`4 \\pi A / L^2`: 1 for a circle, about 0.9984 for a regular 64-gon, 0.785 for a
+        square.
+    planarity : float
+        Largest distance of a vertex from the plane through ``centre`` normal to ``normal``,
+        over ``radius``: 0 for a planar loop.
+    facing : float
+        Length-weighted mean of :math:`\\hat n_f \\cdot \\hat r_e` over the loop's edges, with
+        :math:`\\hat n_f` the unit normal of the face owning edge :math:`e` and :math:`\\hat r_e`
+        the unit direction from ``centre`` to the edge's midpoint within the loop's plane:
+        near +1 where the faces around the loop face away from its axis (the outside of a
+        tube), near −1 where they face it (a bore), near 0 for a hole in a flat sheet.
+    """
+
+    centre: FloatArray
+    normal: FloatArray
+    area: float
+    radius: float
+    length: float
+    circularity: float
+    planarity: float
+    facing: float
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready data."""
+        return {
+            "centre": self.centre.tolist(),
+            "normal": (self.normal + 0.0).tolist(),
+            "radius": self.radius,
+            "area": self.area,
+            "length": self.length,
+            "circularity": self.circularity,
+            "planarity": self.planarity,
+            "facing": self.facing,
+        }
+
+
+def newell_vector(points: ArrayLike) -> FloatArray:
+    r"""Area vector of a closed polygon (Newell's method).
+
+    .. math:: N = \tfrac12 \sum_i (p_i - \bar p) \times (p_{i+1} - \bar p)
+
+    (:math:`\bar p` the vertex mean, subtracted for accuracy far from the origin). ``N`` points
+    the way the polygon turns counter-clockwise about; :math:`\lVert N \rVert` is its area when
+    planar.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+
+    Returns
+    -------
+    (3,) float
+    """
+    points = np.asarray(points, dtype=np.float64)
+    local = points - points.mean(axis=0)
+    return 0.5 * np.cross(local, np.roll(local, -1, axis=0)).sum(axis=0)
+
+
+def loop_shape(vertices: ArrayLike, faces: ArrayLike, loop: ArrayLike) -> LoopShape:
+    r"""Centre, cap normal, equal-area radius and quality measures of one loop.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    loop : (k,) int
+        As returned by :func:`boundary_loops`.
+
+    Returns
+    -------
+    LoopShape
+        ``centre`` :math:`c = \sum_e \ell_e\,m_e / \sum_e \ell_e` over edges with lengths
+        :math:`\ell_e` and midpoints :math:`m_e`; ``normal`` :math:`-N / \lVert N \rVert` with
+        :math:`N` the :func:`newell_vector` of the loop in its own order; see
+        :class:`LoopShape` for the rest.
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    loop = np.asarray(loop, dtype=np.int64)
+    points = vertices[loop]
+    following = np.roll(points, -1, axis=0)
+    lengths = np.linalg.norm(following - points, axis=1)
+    midpoints = (points + following) / 2.0
+    length = float(lengths.sum())
+    centre = (lengths[:, None] * midpoints).sum(axis=0) / length
+    area_vector = -newell_vector(points)
+    area = float(np.linalg.norm(area_vector))
+    normal = area_vector / area if area > 0 else np.zeros(3)
+    radius = float(np.sqrt(area / np.pi))
+    height = np.abs((points - centre) @ normal)
+    planarity = float(height.max() / radius) if radius > 0 else float("inf")
+    circularity = 4.0 * np.pi * area / length**2
+    return LoopShape(
+        centre=centre,
+        normal=normal,
+        area=area,
+        radius=radius,
+        length=length,
+        circularity=float(circularity),
+        planarity=planarity,
+        facing=_facing(vertices, faces, loop, centre, normal, lengths),
+    )
+
+
+def _facing(
+    vertices: FloatArray,
+    faces: ArrayLike,
+    loop: IntArray,
+    centre: FloatArray,
+    normal: FloatArray,
+    lengths: FloatArray,
+) -> float:
+    """:attr:`LoopShape.facing` (see there)."""
+    faces = np.asarray(faces, dtype=np.int64)
+    edges = half_edges(faces)
+    size = int(edges.max()) + 1
+    keys = edges[:, 0] * size + edges[:, 1]
+    order = np.argsort(keys)
+    following = np.roll(loop, -1)
+    owners = order[np.searchsorted(keys[order], loop * size + following)] % len(faces)
+    triangles = vertices[faces[owners]]
+    face_normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    face_normals /= np.maximum(np.linalg.norm(face_normals, axis=1, keepdims=True), 1e-300)
+    midpoints = (vertices[loop] + vertices[following]) / 2.0 - centre
+    radial = midpoints - np.outer(midpoints @ normal, normal)
+    radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-300)
+    facing = np.einsum("ij,ij->i", face_normals, radial)
+    return float((lengths * facing).sum() / lengths.sum())
