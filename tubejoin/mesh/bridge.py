@@ -473,7 +473,8 @@ def plan(
     loops : optional
         See :func:`choose_pairs`.
     **tube_options
-        ``bias``, ``samples``, ``name``, ``units`` (see :func:`plan_tube`).
+        ``bias``, ``samples``, ``name``, ``units`` (see :func:`plan_tube`). Without
+        ``samples``, every tube gets the largest of their default row counts.
 
     Returns
     -------
@@ -484,6 +485,10 @@ def plan(
     found = find_loops(vertices, faces)
     pairs = choose_pairs(found, loops)
     tubes = [plan_tube(vertices, found[a], found[b], **tube_options) for a, b in pairs]
+    if tube_options.get("samples") is None and len(tubes) > 1:
+        # one row count for all, so the outer and the bore of a hollow bridge stay row by row
+        samples = max(tube.spec.samples for tube in tubes)
+        tubes = [replace(tube, spec=replace(tube.spec, samples=samples)) for tube in tubes]
     return found, tubes
 
 

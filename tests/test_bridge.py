@@ -1,0 +1,287 @@
+"""``tubejoin bridge``: joining the open ends of existing meshes, keeping their vertices."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import trimesh
+from bridge_meshes import END_CENTRE, elbow_pair, hollow_stub, joined, placed, stub
+from click.testing import CliRunner
+
+import tubejoin
+from tubejoin.cli import main
+from tubejoin.errors import MeshError
+from tubejoin.mesh.boundary import boundary_loops, euler_characteristic
+from tubejoin.mesh.bridge import find_loops, plan
+from tubejoin.spec import parse_spec
+
+
+def polygon_area(radius: float, sections: int) -> float:
+    return 0.5 * sections * math.sin(2 * math.pi / sections) * radius**2
+
+
+def canonical(faces: np.ndarray) -> set[tuple[int, int, int]]:
+    """Faces as a set, each rotated to start at its smallest index (winding kept)."""
+    faces = np.asarray(faces)
+    shift = np.argmin(faces, axis=1)
+    rolled = np.stack([np.roll(face, -s) for face, s in zip(faces, shift, strict=True)])
+    return set(map(tuple, rolled.tolist()))
+
+
+def elbow_spec(samples: int, sections: int = 16, wall: float | None = None):
+    """The spec of the joint the two stubs' ports describe (samples/elbow.yaml's geometry)."""
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": list(END_CENTRE), "direction": [-1, 0, 0], "radius": 10},
+        "segments": sections,
+        "samples": samples,
+    }
+    if wall is not None:
+        data["wall"] = wall
+    return parse_spec(data, default_name="elbow")
+
+
+def write_double_ply(path, vertices, faces) -> None:
+    """A binary PLY with double coordinates, written here independently of tubejoin."""
+    header = (
+        "ply\nformat binary_little_endian 1.0\n"
+        f"element vertex {len(vertices)}\n"
+        "property double x\nproperty double y\nproperty double z\n"
+        f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
+    )
+    records = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
+    records["n"], records["v"] = 3, faces
+    path.write_bytes(header.encode() + np.asarray(vertices, "<f8").tobytes() + records.tobytes())
+
+
+# --- loops ----------------------------------------------------------------------------------
+
+
+def test_loops_follow_the_boundary_half_edges() -> None:
+    vertices, faces = elbow_pair()
+    loops = boundary_loops(faces)
+    assert [len(loop) for loop in loops] == [16, 16]
+    edges = {
+        (a, b) for face in faces.tolist() for a, b in zip(face, face[1:] + face[:1], strict=True)
+    }
+    for loop in loops:
+        assert loop[0] == loop.min()
+        for a, b in zip(loop, np.roll(loop, -1), strict=True):
+            assert (a, b) in edges and (b, a) not in edges
+    # an open stub's loop runs clockwise seen from outside the hole: its reverse turns
+    # counter-clockwise about +z, the cap's outward normal
+    points = vertices[loops[0]]
+    assert (
+        np.cross(points - points.mean(0), np.roll(points, -1, 0) - points.mean(0))[:, 2].sum() < 0
+    )
+
+
+def test_loop_shape_and_list(tmp_path) -> None:
+    vertices, faces = elbow_pair()
+    loops = find_loops(vertices, faces)
+    area = polygon_area(10, 16)
+    perimeter = 16 * 2 * 10 * math.sin(math.pi / 16)
+    first, second = (loop.shape for loop in loops)
+    np.testing.assert_allclose(first.centre, [0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(first.normal, [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(second.centre, END_CENTRE, atol=1e-12)
+    np.testing.assert_allclose(second.normal, [-1, 0, 0], atol=1e-12)
+    assert first.radius == pytest.approx(math.sqrt(area / math.pi), rel=1e-12)
+    assert first.circularity == pytest.approx(4 * math.pi * area / perimeter**2, rel=1e-12)
+    assert first.planarity < 1e-12
+    path = tmp_path / "pair.stl"
+    trimesh.Trimesh(vertices, faces, process=False).export(path)
+    result = CliRunner().invoke(main, ["bridge", str(path), "--list"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert len(lines) == 2
+    assert lines[1].startswith("loop 1: 16 vertices, centre [40, ")
+    assert "normal [-1.0000, 0.0000, 0.0000], radius 9.87165, circularity 0.9871" in lines[1]
+    listed = json.loads(CliRunner().invoke(main, ["bridge", str(path), "--list", "--json"]).output)
+    assert [entry["vertices"] for entry in listed] == [16, 16]
+
+
+def test_euler_characteristic_of_stubs() -> None:
+    # an open stub is a disc (χ = 1), a hollow stub with its far rim an annulus (χ = 0)
+    assert euler_characteristic(elbow_pair()[1]) == 2
+    assert euler_characteristic(elbow_pair(maker=hollow_stub)[1]) == 0
+
+
+def test_touching_holes_name_the_vertex() -> None:
+    faces = np.array([[0, 1, 2], [0, 3, 4]])
+    with pytest.raises(MeshError, match=r"vertex 0 is where two holes touch"):
+        boundary_loops(faces)
+
+
+# --- the bridge -----------------------------------------------------------------------------
+
+
+def test_stubs_at_90_degrees_bridge_exactly() -> None:
+    vertices, faces = elbow_pair()
+    before = vertices.copy()
+    joint = tubejoin.bridge(vertices, faces)
+    assert joint.report is not None and joint.report.passed, joint.report
+    assert (joint.report.bodies, joint.report.genus) == (1, 0)
+    # the original vertices, bit for bit and at the same indices; the original faces
+    assert np.array_equal(joint.vertices[: len(vertices)], before)
+    assert canonical(faces) <= canonical(joint.faces)
+    result = trimesh.Trimesh(joint.vertices, joint.faces, process=False)
+    assert result.is_watertight and result.is_winding_consistent
+    assert result.euler_number == 2  # genus 0
+    # the tube is the joint the ports describe: samples/elbow.yaml's geometry at 16 segments
+    samples = joint.spec.samples
+    reference = tubejoin.build(elbow_spec(samples))
+    tube_rows = joint.vertices[len(vertices) :].reshape(samples - 2, 16, 3)
+    grid = reference.vertices[:-2].reshape(samples, 16, 3)[1:-1]
+    for row, expected in zip(tube_rows, grid, strict=True):
+        # the same ring, starting at the same vertex (seams aligned: no twist)
+        offset = np.argmin(np.linalg.norm(expected - row[0], axis=1))
+        np.testing.assert_allclose(np.roll(expected, -offset, axis=0), row, atol=1e-9)
+    # volume: two closed cylinders (their caps at the openings are planar) plus the elbow
+    cylinders = 2 * polygon_area(10, 16) * 30
+    assert joint.report.volume == pytest.approx(cylinders + reference.report.volume, rel=1e-7)
+
+
+def test_hollow_stubs_bridge_outer_to_outer_and_bore_to_bore() -> None:
+    vertices, faces = elbow_pair(maker=hollow_stub)
+    loops, tubes = plan(vertices, faces)
+    assert [loop.bore for loop in loops] == [False, True, False, True]
+    assert [(t.start.loop, t.end.loop, t.inward) for t in tubes] == [
+        (0, 2, False),
+        (1, 3, True),
+    ]
+    joint = tubejoin.bridge(vertices, faces)
+    assert joint.report is not None and joint.report.passed, joint.report
+    assert (joint.report.bodies, joint.report.genus) == (1, 1)
+    assert np.array_equal(joint.vertices[: len(vertices)], vertices)
+    assert canonical(faces) <= canonical(joint.faces)
+    # volume: two closed pipes plus the outer elbow minus the inner one (both built from specs)
+    samples = tubes[0].spec.samples
+    assert tubes[1].spec.samples == samples
+    outer = tubejoin.build(elbow_spec(samples)).report.volume
+    inner = tubejoin.build(
+        parse_spec(
+            {
+                "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 8},
+                "end": {"center": list(END_CENTRE), "direction": [-1, 0, 0], "radius": 8},
+                "segments": 16,
+                "samples": samples,
+            },
+            default_name="inner",
+        )
+    ).report.volume
+    pipes = 2 * (polygon_area(10, 16) - polygon_area(8, 16)) * 30
+    assert joint.report.volume == pytest.approx(pipes + outer - inner, rel=1e-7)
+
+
+def test_flipped_stub_is_a_clear_error_never_inside_out(tmp_path) -> None:
+    first = placed(stub(), [0, 0, 0], [0, 0, 1])
+    second = placed(stub(), END_CENTRE, [-1, 0, 0])
+    second.faces = second.faces[:, ::-1]
+    vertices, faces = joined(first, second)
+    with pytest.raises(MeshError, match=r"loops 0 and 1 cannot be bridged.*inside out"):
+        tubejoin.bridge(vertices, faces)
+    path = tmp_path / "flipped.stl"
+    trimesh.Trimesh(vertices, faces, process=False).export(path)
+    out = tmp_path / "out.stl"
+    result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out)])
+    assert result.exit_code == 2, result.output
+    assert "flipped.stl: loops 0 and 1 cannot be bridged" in result.output
+    assert not out.exists()
+    # the whole mesh wound inward: the tube follows it, the result is inside out and refused
+    whole = tmp_path / "inverted.stl"
+    pair_vertices, pair_faces = elbow_pair()
+    trimesh.Trimesh(pair_vertices, pair_faces[:, ::-1], process=False).export(whole)
+    result = CliRunner().invoke(main, ["bridge", str(whole), "-o", str(out)])
+    assert result.exit_code == 1, result.output
+    assert "inside out" in result.output
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("holes", [1, 3])
+def test_other_loop_counts_list_the_loops(tmp_path, holes) -> None:
+    meshes = [placed(stub(), [0, 0, 0], [0, 0, 1])]
+    if holes == 3:
+        meshes += [
+            placed(stub(), END_CENTRE, [-1, 0, 0]),
+            placed(stub(), [-40, 0, 40], [1, 0, 0]),
+        ]
+    vertices, faces = joined(*meshes)
+    path = tmp_path / "holes.stl"
+    trimesh.Trimesh(vertices, faces, process=False).export(path)
+    out = tmp_path / "out.stl"
+    result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out)])
+    assert result.exit_code == 2, result.output
+    assert f"has {holes} boundary loops" in result.output
+    assert "--loops" in result.output
+    for index in range(holes):
+        assert f"loop {index}: 16 vertices" in result.output
+    assert not out.exists()
+    listed = CliRunner().invoke(main, ["bridge", str(path), "--list"])
+    assert listed.exit_code == 0
+    assert len(listed.output.splitlines()) == holes
+    if holes == 3:
+        # two of three loops leave the third open
+        result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out), "--loops", "0,1"])
+        assert result.exit_code == 2
+        assert "leaves loop 2 open" in result.output
+
+
+def test_double_ply_in_gives_double_ply_out_bit_for_bit(tmp_path) -> None:
+    vertices, faces = elbow_pair()
+    # coordinates that float32 cannot hold
+    turn = trimesh.transformations.rotation_matrix(0.3, [1, 2, 3])[:3, :3]
+    vertices = vertices @ turn.T + [0.1, 0.2, 0.3]
+    assert not np.array_equal(vertices.astype(np.float32), vertices)
+    source, out = tmp_path / "stubs.ply", tmp_path / "bridged.ply"
+    write_double_ply(source, vertices, faces)
+    result = CliRunner().invoke(main, ["bridge", str(source), "-o", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert report["precision"] == "float64"
+    assert report["status"] == "ok" and report["genus"] == 0
+    assert report["triangles_added"] == report["triangles"] - len(faces) > 0
+    assert [tube["loops"] for tube in report["tubes"]] == [[0, 1]]
+    assert b"property double x" in out.read_bytes()[:400]
+    back = trimesh.load(out, process=False)
+    assert np.array_equal(np.asarray(back.vertices)[: len(vertices)], vertices)
+    assert canonical(faces) <= canonical(back.faces)
+    assert back.is_watertight and back.volume > 0
+    # STL stores float32: the originals come back rounded, no more
+    stl = tmp_path / "bridged.stl"
+    assert CliRunner().invoke(main, ["bridge", str(source), "-o", str(stl)]).exit_code == 0
+    check = CliRunner().invoke(main, ["check", str(stl)])
+    assert check.exit_code == 0, check.output
+
+
+def test_existing_output_and_options(tmp_path) -> None:
+    vertices, faces = elbow_pair()
+    source, out = tmp_path / "pair.stl", tmp_path / "out.obj"
+    trimesh.Trimesh(vertices, faces, process=False).export(source)
+    out.write_text("keep")
+    result = CliRunner().invoke(main, ["bridge", str(source), "-o", str(out)])
+    assert result.exit_code == 2 and "exists" in result.output
+    assert out.read_text() == "keep"
+    result = CliRunner().invoke(
+        main, ["bridge", str(source), "-o", str(out), "--overwrite", "--samples", "5"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "16 slices × 5 samples" in result.output
+    back = trimesh.load(out, process=False)
+    assert len(back.faces) == len(faces) + 2 * 4 * 16
+    for arguments, message in [
+        (["--samples", "5", "--tolerance", "0.1"], "not both"),
+        (["--loops", "0"], "two or four loop indices"),
+        (["--loops", "0,5"], "no loop 5"),
+        (["--bias", "wiggly"], "unknown bias rule"),
+    ]:
+        result = CliRunner().invoke(
+            main, ["bridge", str(source), "-o", str(tmp_path / "x.stl"), *arguments]
+        )
+        assert result.exit_code == 2, (arguments, result.output)
+        assert message in result.output, (arguments, result.output)
+    result = CliRunner().invoke(main, ["bridge", str(source)])
+    assert result.exit_code == 2 and "-o" in result.output
