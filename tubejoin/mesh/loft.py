@@ -1,20 +1,35 @@
-r"""Stage 4: loft sampled slices into a closed triangle mesh.
+r"""Stage 4: loft rows of vertices into a closed triangle mesh.
 
-The grid's rows are rings counter-clockwise about the travel direction and rows advance along it,
-so the quad :math:`(i, k), (i, k{+}1), (i{+}1, k{+}1), (i{+}1, k)` has its normal pointing away
-from the tube axis. Each quad becomes the two triangles :math:`(a, b, c)` and :math:`(a, c, d)`.
-Face index arrays depend only on the grid's shape; they are built once per shape (cached,
-read-only) and reused.
+A *tube* is a sequence of rows — closed rings of vertices, each counter-clockwise about the
+travel direction — and, between consecutive rows :math:`R` and :math:`R'`, a *strip*: a cyclic
+staircase of pairs :math:`(p_k, q_k)`, :math:`k = 0 \dots K - 1`, joining vertex :math:`p_k`
+of :math:`R` to vertex :math:`q_k` of :math:`R'` (see :mod:`tubejoin.geometry.pairing`). Each
+step :math:`k \to k{+}1` (cyclically) advances :math:`p`, :math:`q` or both by one and spans the
+quad
 
-Solid joints get flat caps: a fan around a centre vertex at each end, facing :math:`-t_s` and
-:math:`+t_e`. Hollow joints join the outer and the inner surface (wound inward) with annular rims.
+.. math:: a = R_{p_k},\; b = R_{p_{k+1}},\; c = R'_{q_{k+1}},\; d = R'_{q_k},
+
+split into the triangles :math:`(a, b, c)` and :math:`(a, c, d)`, whose normals point away from
+the tube axis. Where the step keeps :math:`p` (:math:`a = b`) the first triangle has no area and
+is left out, where it keeps :math:`q` (:math:`c = d`) the second one: the strip gets a triangle,
+not a zero-area quad. Rows of equal size joined by the identity staircase :math:`(k, k)` give the
+plain ``rows × segments`` quad grid. Face index arrays depend only on the tube's shape (row sizes
+and staircases); they are built once per shape (cached, read-only) and reused.
+
+Solid joints are closed by flat caps facing :math:`-t_s` and :math:`+t_e`: a fan around a
+centre vertex for a circle, the profile polygon's triangulation otherwise. Hollow joints join
+the outer tube and the inner one (wound inward) with planar rims — strips between each outer end
+row and the inner row of the same end.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..typed import FloatArray, IntArray
 
@@ -24,28 +39,121 @@ def _read_only(array: IntArray) -> IntArray:
     return array
 
 
-def tube_faces(rows: int, segments: int) -> IntArray:
-    """Triangles of a ``rows × segments`` grid closed around each row.
+def identity_pairs(count: int) -> IntArray:
+    """The staircase ``(k, k)`` of two rows of ``count`` vertices: ``(count, 2)`` int."""
+    k = np.arange(count, dtype=np.int64)
+    return np.stack([k, k], axis=1)
+
+
+def strip_faces(
+    lower_start: int, upper_start: int, pairs: ArrayLike
+) -> tuple[IntArray, IntArray]:
+    """The triangles of one strip between two rows (see the module docstring).
 
     Parameters
     ----------
-    rows, segments : int
-        Vertex ``(i, k)`` has index ``i * segments + k``.
+    lower_start, upper_start : int
+        Index of vertex 0 of the lower and of the upper row; each row's vertices are consecutive.
+    pairs : (K, 2) int
+        The cyclic staircase :math:`(p_k, q_k)`; consecutive pairs (and the last and the first)
+        differ by 0 or 1 in each index, modulo the row sizes, and never by 0 in both.
 
     Returns
     -------
-    (2 (rows - 1) segments, 3) int
-        Wound outward for rings counter-clockwise about a travel direction along which the rows
-        advance.
+    faces : (F, 3) int
+        :math:`K \\le F \\le 2K` triangles, step by step, the :math:`(a, b, c)` triangle first.
+    steps : (F,) int
+        The step :math:`k` of each face.
     """
-    k = np.arange(segments)
-    base = (np.arange(rows - 1) * segments)[:, None]
-    a = base + k
-    b = base + (k + 1) % segments
-    c = b + segments
-    d = a + segments
-    quads = np.stack([a, b, c, a, c, d], axis=-1).reshape(-1, 3)
-    return quads.astype(np.int64)
+    pairs = np.asarray(pairs, dtype=np.int64)
+    p, q = pairs[:, 0], pairs[:, 1]
+    p_next, q_next = np.roll(p, -1), np.roll(q, -1)
+    a, b = lower_start + p, lower_start + p_next
+    c, d = upper_start + q_next, upper_start + q
+    faces = np.stack([a, b, c, a, c, d], axis=-1).reshape(-1, 3)
+    keep = np.stack([p != p_next, q != q_next], axis=-1).reshape(-1)
+    steps = np.repeat(np.arange(len(pairs), dtype=np.int64), 2)
+    if keep.all():
+        return faces, steps
+    return faces[keep], steps[keep]
+
+
+@dataclass(frozen=True)
+class TubeShape:
+    """The shape of a tube: row sizes and the staircase of every strip.
+
+    Attributes
+    ----------
+    sizes : tuple of int
+        Vertices in each row; row ``r`` starts at ``sum(sizes[:r])``.
+    staircases : tuple of bytes
+        For strip ``r`` (rows ``r`` and ``r + 1``), its ``(K, 2)`` int64 pairs as bytes, or
+        empty bytes for the identity staircase of two rows of equal size. Bytes keep the shape
+        hashable, so face arrays are cached per shape.
+    """
+
+    sizes: tuple[int, ...]
+    staircases: tuple[bytes, ...]
+
+    @classmethod
+    def of(cls, sizes: Sequence[int], staircases: Sequence[IntArray | None]) -> TubeShape:
+        """From row sizes and one staircase (or ``None`` for the identity) per strip."""
+        if len(staircases) != len(sizes) - 1:
+            raise ValueError(f"{len(sizes)} rows need {len(sizes) - 1} strips")
+        return cls(
+            tuple(int(n) for n in sizes),
+            tuple(
+                b"" if s is None else np.ascontiguousarray(s, dtype=np.int64).tobytes()
+                for s in staircases
+            ),
+        )
+
+    @property
+    def starts(self) -> IntArray:
+        """``(rows + 1,)`` int: index of each row's vertex 0, then the vertex count."""
+        return np.concatenate([[0], np.cumsum(self.sizes)]).astype(np.int64)
+
+    def pairs(self, strip: int) -> IntArray:
+        """The ``(K, 2)`` staircase of ``strip``."""
+        data = self.staircases[strip]
+        if not data:
+            return identity_pairs(self.sizes[strip])
+        return np.frombuffer(data, dtype=np.int64).reshape(-1, 2)
+
+    @property
+    def vertex_count(self) -> int:
+        return int(sum(self.sizes))
+
+
+@lru_cache(maxsize=64)
+def tube_faces(shape: TubeShape) -> tuple[IntArray, IntArray, IntArray]:
+    """Outward-wound triangles of every strip of a tube, strip after strip.
+
+    Returns
+    -------
+    faces : (F, 3) int, read-only
+    strips : (F,) int, read-only
+        The strip (lower row) of each face.
+    steps : (F,) int, read-only
+        The staircase step of each face within its strip (the slice, for a joint's strips).
+    """
+    starts = shape.starts
+    if all(not s for s in shape.staircases) and len(set(shape.sizes)) == 1:
+        faces, steps = strip_faces(0, shape.sizes[0], identity_pairs(shape.sizes[0]))
+        rows = len(shape.sizes) - 1
+        offsets = (np.arange(rows, dtype=np.int64) * shape.sizes[0])[:, None, None]
+        all_faces = (faces[None] + offsets).reshape(-1, 3)
+        strips = np.repeat(np.arange(rows, dtype=np.int64), len(faces))
+        all_steps = np.tile(steps, rows)
+    else:
+        parts = [
+            strip_faces(int(starts[r]), int(starts[r + 1]), shape.pairs(r))
+            for r in range(len(shape.sizes) - 1)
+        ]
+        all_faces = np.concatenate([f for f, _ in parts])
+        all_steps = np.concatenate([s for _, s in parts])
+        strips = np.repeat(np.arange(len(parts), dtype=np.int64), [len(f) for f, _ in parts])
+    return _read_only(all_faces), _read_only(strips), _read_only(all_steps)
 
 
 def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: bool) -> IntArray:
@@ -72,23 +180,62 @@ def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: boo
     return np.stack(order, axis=-1).astype(np.int64)
 
 
-def rim_faces(
-    outer_start: int, inner_start: int, segments: int, *, facing_travel: bool
+def polygon_cap_faces(
+    profile: ArrayLike, ring_start: int, *, facing_travel: bool
 ) -> IntArray:
-    """An annulus between an outer ring and the inner ring of the same frame.
+    """A flat cap: the triangulation of a ring's profile polygon, no vertex added.
+
+    The polygon is triangulated by manifold3d (``triangulate``, ear clipping that handles
+    non-convex polygons); each triangle is then wound so that its normal, in the ring frame
+    where the profile is counter-clockwise about :math:`t`, is :math:`+t` (``facing_travel``,
+    end cap) or :math:`-t` (start cap).
+
+    Parameters
+    ----------
+    profile : (n, 2) float
+        The ring's vertices in its frame :math:`(u, v)`, counter-clockwise.
+    ring_start : int
+        Index of the ring's vertex 0 in the mesh.
+    facing_travel : bool
 
     Returns
     -------
-    (2 segments, 3) int
+    (n - 2, 3) int
     """
-    k = np.arange(segments)
-    o, o_next = outer_start + k, outer_start + (k + 1) % segments
-    i, i_next = inner_start + k, inner_start + (k + 1) % segments
+    import manifold3d
+
+    points = np.ascontiguousarray(profile, dtype=np.float64)
+    triangles = np.asarray(manifold3d.triangulate([points]), dtype=np.int64).reshape(-1, 3)
+    corners = points[triangles]
+    ab, ac = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    counter_clockwise = ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0] > 0
+    flip = counter_clockwise != facing_travel
+    triangles[flip] = triangles[flip][:, ::-1]
+    return ring_start + triangles
+
+
+def rim_faces(
+    outer_start: int, inner_start: int, pairs: ArrayLike, *, facing_travel: bool
+) -> IntArray:
+    """A planar annulus between an outer ring and the inner ring of the same end.
+
+    Parameters
+    ----------
+    outer_start, inner_start : int
+        Index of vertex 0 of each ring.
+    pairs : (K, 2) int
+        Staircase from outer vertex :math:`p_k` to inner vertex :math:`q_k`.
+    facing_travel : bool
+        End rim (faces :math:`+t_e`) or start rim (faces :math:`-t_s`).
+
+    Returns
+    -------
+    (F, 3) int
+    """
+    faces, _ = strip_faces(outer_start, inner_start, pairs)
     if facing_travel:
-        faces = np.stack([o, o_next, i_next, o, i_next, i], axis=-1)
-    else:
-        faces = np.stack([o, i_next, o_next, o, i, i_next], axis=-1)
-    return faces.reshape(-1, 3).astype(np.int64)
+        return faces
+    return faces[:, [0, 2, 1]]
 
 
 def _stack(parts: list[IntArray]) -> tuple[IntArray, IntArray]:
@@ -98,85 +245,169 @@ def _stack(parts: list[IntArray]) -> tuple[IntArray, IntArray]:
     return _read_only(faces), _read_only(groups.astype(np.int64))
 
 
-@lru_cache(maxsize=32)
-def solid_faces(rows: int, segments: int) -> tuple[IntArray, IntArray]:
-    """Faces of a capped solid over a ``rows × segments`` grid plus two centre vertices.
+@dataclass(frozen=True)
+class Cap:
+    """How one end of a solid is closed.
 
-    Vertex layout: the grid row-major, then the start centre (``rows·segments``) and the end
-    centre (``rows·segments + 1``).
+    Attributes
+    ----------
+    profile : (n, 2) float or None
+        The end row's profile polygon in its ring frame (triangulated); ``None`` for a centre
+        fan (a circle), whose centre vertex is the mean of the end row.
+    """
+
+    profile: FloatArray | None = None
+
+    @property
+    def fan(self) -> bool:
+        return self.profile is None
+
+
+FAN = Cap()
+"""A centre-fan cap (circles)."""
+
+
+def solid_faces(shape: TubeShape, start: Cap, end: Cap) -> tuple[IntArray, IntArray]:
+    """Faces of a capped solid over a tube, plus a centre vertex for each fan cap.
+
+    Vertex layout: the rows one after the other, then the start centre (if the start cap is a
+    fan) and the end centre (if the end cap is).
 
     Returns
     -------
-    faces : (2 (rows - 1) segments + 2 segments, 3) int, read-only
-    groups : (len(faces),) int, read-only
+    faces : (F, 3) int, read-only
+    groups : (F,) int, read-only
         Smoothing groups: 0 wall, 1 start cap, 2 end cap.
     """
-    grid = rows * segments
+    if start.fan and end.fan:
+        return _fan_solid_faces(shape)
+    count = shape.vertex_count
+    last = int(shape.starts[-2])
+    centre = count
+    caps = []
+    for cap, ring_start, size, facing in (
+        (start, 0, shape.sizes[0], False),
+        (end, last, shape.sizes[-1], True),
+    ):
+        if cap.fan:
+            caps.append(fan_faces(ring_start, centre, size, facing_travel=facing))
+            centre += 1
+        else:
+            caps.append(polygon_cap_faces(cap.profile, ring_start, facing_travel=facing))
+    return _stack([tube_faces(shape)[0], *caps])
+
+
+@lru_cache(maxsize=32)
+def _fan_solid_faces(shape: TubeShape) -> tuple[IntArray, IntArray]:
+    count = shape.vertex_count
+    last = int(shape.starts[-2])
     return _stack(
         [
-            tube_faces(rows, segments),
-            fan_faces(0, grid, segments, facing_travel=False),
-            fan_faces(grid - segments, grid + 1, segments, facing_travel=True),
+            tube_faces(shape)[0],
+            fan_faces(0, count, shape.sizes[0], facing_travel=False),
+            fan_faces(last, count + 1, shape.sizes[-1], facing_travel=True),
         ]
     )
 
 
 @lru_cache(maxsize=32)
-def hollow_faces(rows: int, segments: int) -> tuple[IntArray, IntArray]:
-    """Faces of a hollow joint over an outer then an inner ``rows × segments`` grid.
+def hollow_faces(
+    outer: TubeShape, inner: TubeShape, start_rim: bytes = b"", end_rim: bytes = b""
+) -> tuple[IntArray, IntArray]:
+    """Faces of a hollow joint over an outer then an inner tube.
+
+    Parameters
+    ----------
+    outer, inner : TubeShape
+        The inner tube's first and last rows have the outer tube's first and last row sizes.
+    start_rim, end_rim : bytes
+        ``(K, 2)`` int64 staircases (outer vertex, inner vertex) of the rims as bytes; empty
+        for the identity.
 
     Returns
     -------
-    faces : (4 (rows - 1) segments + 4 segments, 3) int, read-only
-    groups : (len(faces),) int, read-only
+    faces : (F, 3) int, read-only
+    groups : (F,) int, read-only
         Smoothing groups: 0 outer wall, 1 inner wall, 2 start rim, 3 end rim.
     """
-    grid = rows * segments
-    last = grid - segments
+    offset = outer.vertex_count
+    outer_last, inner_last = int(outer.starts[-2]), int(inner.starts[-2])
+
+    def rim(data: bytes, size: int) -> IntArray:
+        if not data:
+            return identity_pairs(size)
+        return np.frombuffer(data, dtype=np.int64).reshape(-1, 2)
+
     return _stack(
         [
-            tube_faces(rows, segments),
-            tube_faces(rows, segments)[:, ::-1] + grid,
-            rim_faces(0, grid, segments, facing_travel=False),
-            rim_faces(last, grid + last, segments, facing_travel=True),
+            tube_faces(outer)[0],
+            tube_faces(inner)[0][:, ::-1] + offset,
+            rim_faces(0, offset, rim(start_rim, outer.sizes[0]), facing_travel=False),
+            rim_faces(
+                outer_last,
+                offset + inner_last,
+                rim(end_rim, outer.sizes[-1]),
+                facing_travel=True,
+            ),
         ]
     )
 
 
-def loft_solid(grid: FloatArray) -> tuple[FloatArray, IntArray, IntArray]:
-    """A closed, outward-wound solid from a grid of rings, with flat end caps.
+def loft_solid(
+    rows: Sequence[FloatArray],
+    shape: TubeShape,
+    start: Cap = FAN,
+    end: Cap = FAN,
+) -> tuple[FloatArray, IntArray, IntArray]:
+    """A closed, outward-wound solid from a tube's rows, with flat end caps.
 
     Parameters
     ----------
-    grid : (R, N, 3) float
+    rows : sequence of (n_r, 3) float
+        The tube's rows, sizes as in ``shape``.
+    shape : TubeShape
+    start, end : Cap
 
     Returns
     -------
-    vertices : (R N + 2, 3) float
-    faces : (2 (R - 1) N + 2 N, 3) int
-    groups : (len(faces),) int
+    vertices : (Σ n_r + fans, 3) float
+    faces : (F, 3) int
+    groups : (F,) int
         Smoothing groups (see :func:`solid_faces`).
     """
-    rows, segments, _ = grid.shape
-    centres = grid[[0, -1]].mean(axis=1)
-    vertices = np.concatenate([grid.reshape(-1, 3), centres])
-    return (vertices, *solid_faces(rows, segments))
+    centres = [row.mean(axis=0)[None] for row, cap in ((rows[0], start), (rows[-1], end)) if cap.fan]
+    vertices = np.concatenate([*rows, *centres])
+    return (vertices, *solid_faces(shape, start, end))
 
 
-def loft_hollow(outer: FloatArray, inner: FloatArray) -> tuple[FloatArray, IntArray, IntArray]:
-    """A closed hollow joint from outer and inner grids of the same shape and frames.
+def loft_hollow(
+    outer: Sequence[FloatArray],
+    outer_shape: TubeShape,
+    inner: Sequence[FloatArray],
+    inner_shape: TubeShape,
+    start_rim: IntArray | None = None,
+    end_rim: IntArray | None = None,
+) -> tuple[FloatArray, IntArray, IntArray]:
+    """A closed hollow joint from an outer and an inner tube joined by rims.
 
     Parameters
     ----------
-    outer, inner : (R, N, 3) float
+    outer, inner : sequence of (n_r, 3) float
+        Rows of the two tubes.
+    outer_shape, inner_shape : TubeShape
+    start_rim, end_rim : (K, 2) int or None
+        Staircases (outer vertex, inner vertex) of the rims; ``None`` for the identity.
 
     Returns
     -------
-    vertices : (2 R N, 3) float
-    faces : (4 (R - 1) N + 4 N, 3) int
-    groups : (len(faces),) int
+    vertices : (Σ outer + Σ inner, 3) float
+    faces : (F, 3) int
+    groups : (F,) int
         Smoothing groups (see :func:`hollow_faces`).
     """
-    rows, segments, _ = outer.shape
-    vertices = np.concatenate([outer.reshape(-1, 3), inner.reshape(-1, 3)])
-    return (vertices, *hollow_faces(rows, segments))
+    vertices = np.concatenate([*outer, *inner])
+    rims = (
+        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
+        for rim in (start_rim, end_rim)
+    )
+    return (vertices, *hollow_faces(outer_shape, inner_shape, *rims))

@@ -1,0 +1,264 @@
+r"""A *segment*: the lofted surface between two placed sections.
+
+A segment joins start section :math:`A` (:math:`n_0` vertices) to end section :math:`B`
+(:math:`n_1`) along a cyclic staircase of pairs :math:`(i_k, j_k)`, :math:`k = 0 \dots K - 1`
+(:mod:`tubejoin.geometry.pairing`; :math:`\max(n_0, n_1) \le K \le n_0 + n_1`). Slice
+:math:`k` is one biased hermite from :math:`A_{i_k}` to :math:`B_{j_k}` with the bias rule's
+tangents (:mod:`tubejoin.geometry.bias`, :math:`d` the slice's own chord), sampled at
+:math:`t_r = r / (S - 1)`. Its rows are
+
+- row 0: the start ring :math:`A` itself (:math:`n_0` vertices),
+- rows :math:`1 \dots S - 2`: one vertex per slice (:math:`K` each),
+- row :math:`S - 1`: the end ring :math:`B` (:math:`n_1` vertices),
+
+and its strips (:mod:`tubejoin.mesh.loft`) the staircases :math:`(i_k, k)` from row 0 to row 1,
+the identity between interior rows and :math:`(k, j_k)` into the end ring — or :math:`(i_k,
+j_k)` itself when :math:`S = 2`. So where consecutive slices share a ring vertex the first and
+last strips get triangles, and the ring vertices are kept exactly. When :math:`n_0 = n_1` and
+the staircase is the identity, this is the plain ``S × n`` grid.
+
+Several segments make one tube when each one's end section is the next one's start
+(:func:`tube_rows`): the shared ring is one row.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..geometry.bias import slice_tangents
+from ..geometry.hermite import hermite_points
+from ..typed import FloatArray, IntArray
+from .loft import TubeShape, tube_faces
+from .sections import Section
+
+
+def is_identity(pairs: ArrayLike, start_count: int, end_count: int) -> bool:
+    """Whether ``pairs`` is the identity staircase ``(k, k)`` of two equal rings."""
+    pairs = np.asarray(pairs)
+    return (
+        start_count == end_count == len(pairs)
+        and bool((pairs[:, 0] == np.arange(len(pairs))).all())
+        and bool((pairs[:, 1] == pairs[:, 0]).all())
+    )
+
+
+def slice_samples(
+    start_points: FloatArray,
+    end_points: FloatArray,
+    start_tangent: FloatArray,
+    end_tangent: FloatArray,
+    bias_kind: str,
+    bias_params: Mapping[str, float | None],
+    samples: int,
+) -> FloatArray:
+    """Sample every slice's hermite at :math:`t_r = r / (S - 1)`.
+
+    Parameters
+    ----------
+    start_points, end_points : (K, 3) float
+        :math:`A_{i_k}` and :math:`B_{j_k}`.
+    start_tangent, end_tangent : (3,) float
+        Unit travel directions.
+    bias_kind : str
+    bias_params : mapping
+        Resolved rule parameters.
+    samples : int
+        :math:`S \\ge 2`.
+
+    Returns
+    -------
+    (S, K, 3) float
+        Row 0 is exactly ``start_points`` and row ``S - 1`` exactly ``end_points``.
+    """
+    m0, m1 = slice_tangents(
+        bias_kind, start_points, end_points, start_tangent, end_tangent, bias_params
+    )
+    grid = hermite_points(start_points, m0, end_points, m1, np.linspace(0.0, 1.0, samples))
+    grid[0], grid[-1] = start_points, end_points  # exact, so sleeves and caps meet them exactly
+    return grid
+
+
+def segment_staircases(
+    pairs: ArrayLike, start_count: int, end_count: int, samples: int
+) -> list[IntArray | None]:
+    """The staircases of a segment's ``samples − 1`` strips (``None`` = identity).
+
+    Parameters
+    ----------
+    pairs : (K, 2) int
+    start_count, end_count : int
+    samples : int
+
+    Returns
+    -------
+    list of (K, 2) int or None
+    """
+    pairs = np.asarray(pairs, dtype=np.int64)
+    if is_identity(pairs, start_count, end_count):
+        return [None] * (samples - 1)
+    if samples == 2:
+        return [pairs]
+    k = np.arange(len(pairs), dtype=np.int64)
+    first = np.stack([pairs[:, 0], k], axis=1)
+    last = np.stack([k, pairs[:, 1]], axis=1)
+    return [first, *([None] * (samples - 3)), last]
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """The surface between two placed sections (see the module docstring).
+
+    Attributes
+    ----------
+    start, end : Section
+    pairs : (K, 2) int
+        The staircase, starting at ``(0, 0)``.
+    bias_kind : str
+    bias_params : mapping
+        Resolved parameters of the bias rule.
+    samples : int
+        :math:`S \\ge 2`, rows including both rings.
+    """
+
+    start: Section
+    end: Section
+    pairs: IntArray
+    bias_kind: str
+    bias_params: Mapping[str, float | None]
+    samples: int
+
+    @property
+    def slices(self) -> int:
+        """:math:`K`, the number of slices."""
+        return len(self.pairs)
+
+    @cached_property
+    def ends(self) -> tuple[FloatArray, FloatArray]:
+        """:math:`A_{i_k}` and :math:`B_{j_k}`, ``(K, 3)`` each."""
+        return self.start.vertices[self.pairs[:, 0]], self.end.vertices[self.pairs[:, 1]]
+
+    @cached_property
+    def tangents(self) -> tuple[FloatArray, FloatArray]:
+        """Each slice's end tangents :math:`m_0, m_1`, ``(K, 3)`` each."""
+        return slice_tangents(
+            self.bias_kind, *self.ends, self.start.tangent, self.end.tangent, self.bias_params
+        )
+
+    @cached_property
+    def grid(self) -> FloatArray:
+        """``(S, K, 3)``: every slice sampled (rows 0 and ``S − 1`` repeat shared ring vertices)."""
+        return slice_samples(
+            *self.ends,
+            self.start.tangent,
+            self.end.tangent,
+            self.bias_kind,
+            self.bias_params,
+            self.samples,
+        )
+
+    def rows(self) -> list[FloatArray]:
+        """The segment's rows: the start ring, ``S − 2`` interior rows of ``K``, the end ring."""
+        if is_identity(self.pairs, self.start.count, self.end.count):
+            return list(self.grid)
+        return [self.start.vertices, *self.grid[1:-1], self.end.vertices]
+
+    def staircases(self) -> list[IntArray | None]:
+        """The staircase of each of the ``S − 1`` strips (see :func:`segment_staircases`)."""
+        return segment_staircases(self.pairs, self.start.count, self.end.count, self.samples)
+
+
+def tube_rows(
+    segments: Sequence[Segment], *, start_extend: float = 0.0, end_extend: float = 0.0
+) -> tuple[list[FloatArray], TubeShape]:
+    """Rows and shape of the tube through consecutive segments, with optional sleeves.
+
+    Segment ``s + 1`` starts at the section segment ``s`` ends at; that ring becomes one row.
+    A sleeve of length :math:`e > 0` adds the first ring moved by :math:`-e\\,t_s` before the
+    tube, or the last ring moved by :math:`+e\\,t_e` after it, joined by the identity.
+
+    Returns
+    -------
+    rows : list of (n_r, 3) float
+    shape : TubeShape
+    """
+    rows: list[FloatArray] = []
+    staircases: list[IntArray | None] = []
+    for number, segment in enumerate(segments):
+        segment_rows = segment.rows()
+        rows.extend(segment_rows if number == 0 else segment_rows[1:])
+        staircases.extend(segment.staircases())
+    if start_extend > 0:
+        rows.insert(0, rows[0] - segments[0].start.tangent * start_extend)
+        staircases.insert(0, None)
+    if end_extend > 0:
+        rows.append(rows[-1] + segments[-1].end.tangent * end_extend)
+        staircases.append(None)
+    return rows, TubeShape.of([len(row) for row in rows], staircases)
+
+
+def loft_rings(
+    start_ring: ArrayLike,
+    end_ring: ArrayLike,
+    start_tangent: ArrayLike,
+    end_tangent: ArrayLike,
+    pairs: ArrayLike,
+    *,
+    samples: int,
+    bias_kind: str = "linear",
+    bias_params: Mapping[str, float | None] | None = None,
+) -> tuple[FloatArray, IntArray]:
+    """An open tube between two given rings of 3D vertices, through a staircase.
+
+    The rings' own vertices are kept exactly: ``start_ring`` is ``vertices[:n0]`` and
+    ``end_ring`` is ``vertices[-n1:]``; the ``S − 2`` interior rows of ``K`` vertices (slice
+    ``k`` of row ``r`` at ``n0 + (r − 1) K + k``) are the slices' biased hermites from
+    ``start_ring[i_k]`` to ``end_ring[j_k]``. No caps: the two rings are the tube's open ends.
+
+    Parameters
+    ----------
+    start_ring : (n0, 3) float
+        Counter-clockwise about ``start_tangent`` (for outward faces).
+    end_ring : (n1, 3) float
+        Counter-clockwise about ``end_tangent``.
+    start_tangent, end_tangent : (3,) float, unit
+        Travel directions: leaving the start ring, arriving at the end ring.
+    pairs : (K, 2) int
+        The staircase from ``(0, 0)`` (:mod:`tubejoin.geometry.pairing`).
+    samples : int
+        :math:`S \\ge 2`, rows including both rings.
+    bias_kind : str
+        A bias rule (default ``linear``).
+    bias_params : mapping, optional
+        The rule's parameters with defaults resolved
+        (:func:`tubejoin.geometry.bias.resolve_parameters`); default: ``{"scale": 1}``.
+
+    Returns
+    -------
+    vertices : (n0 + (S − 2) K + n1, 3) float
+    faces : (F, 3) int
+        Outward-wound triangles of the strips.
+    """
+    start_ring = np.asarray(start_ring, dtype=np.float64)
+    end_ring = np.asarray(end_ring, dtype=np.float64)
+    pairs = np.asarray(pairs, dtype=np.int64)
+    params = {"scale": 1.0} if bias_params is None else bias_params
+    start_tangent = np.asarray(start_tangent, dtype=np.float64)
+    end_tangent = np.asarray(end_tangent, dtype=np.float64)
+    grid = slice_samples(
+        start_ring[pairs[:, 0]],
+        end_ring[pairs[:, 1]],
+        start_tangent,
+        end_tangent,
+        bias_kind,
+        params,
+        samples,
+    )
+    staircases = segment_staircases(pairs, len(start_ring), len(end_ring), samples)
+    rows = [start_ring, *grid[1:-1], end_ring]
+    shape = TubeShape.of([len(row) for row in rows], staircases)
+    return np.concatenate(rows), np.array(tube_faces(shape)[0])
