@@ -6,7 +6,7 @@ import numpy as np
 
 from tubejoin.exchange.normals import split_by_groups
 from tubejoin.geometry import bias, frames, hermite
-from tubejoin.mesh import loft, slices
+from tubejoin.mesh import loft, segment, slices
 
 
 def frozen(array) -> np.ndarray:
@@ -38,13 +38,19 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     frames.rotation_minimizing_frames(points, frozen(hermite.normalize(points)), seam)
     frames.ring_points(frozen([0, 0, 0.0]), t_s, seam, 2.0, 8)
     grid = frozen(slices.slice_grid(a, b, t_s, t_e, "linear", {"scale": 1.0}, 4))
-    slices.add_stubs(grid, t_s, t_e, 1.0, 2.0)
-    vertices, faces, groups = loft.loft_solid(grid)
-    loft.loft_hollow(grid, grid * 0.5)
+    shape = loft.TubeShape.of([6] * 4, [None] * 3)
+    vertices, faces, groups = loft.loft_solid(list(grid), shape)
+    loft.loft_hollow(list(grid), shape, [frozen(row * 0.5) for row in grid], shape)
+    square = frozen(np.array([[1.0, 0], [1, 1], [0, 1], [0, 0]])[::-1].copy())
+    loft.polygon_cap_faces(square, 0, facing_travel=True)
+    pairs = frozen(np.array([[0, 0], [0, 1], [1, 2], [2, 2]]))
+    segment.loft_rings(a[:3], b[:3], t_s, t_e, pairs, samples=3)
     split_by_groups(frozen(vertices), faces, groups)
 
 
 def test_cached_face_grids_are_read_only() -> None:
-    faces, groups = loft.solid_faces(4, 8)
+    shape = loft.TubeShape.of([8] * 4, [None] * 3)
+    faces, groups = loft.solid_faces(shape, loft.FAN, loft.FAN)
     assert not faces.flags.writeable and not groups.flags.writeable
-    assert loft.solid_faces(4, 8)[0] is faces  # built once per shape
+    again = loft.TubeShape.of([8] * 4, [None] * 3)
+    assert loft.solid_faces(again, loft.FAN, loft.FAN)[0] is faces  # built once per shape

@@ -24,9 +24,11 @@ from ..geometry.hermite import hermite_basis
 from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
-from .loft import loft_hollow, loft_solid
+from .layout import JointLayout
+from .loft import identity_pairs
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
-from .slices import add_stubs, slice_grid
+from .sections import Section, circle_section
+from .segment import Segment
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,9 @@ class Joint:
         ``None`` only when built with ``check=False``.
     seconds : float
         Time spent building and checking.
+    layout : JointLayout or None
+        The sections, segments and face blocks the mesh was made of (``None`` for a mesh not
+        made by :func:`build`).
     """
 
     spec: Spec
@@ -56,6 +61,7 @@ class Joint:
     groups: IntArray
     report: CheckReport | None
     seconds: float
+    layout: JointLayout | None = None
 
     @property
     def name(self) -> str:
@@ -112,43 +118,79 @@ class Joint:
         return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
 
 
-def surface_grid(
-    spec: Spec, frame: JointFrame, start_radius: float, end_radius: float
-) -> FloatArray:
-    """The ``(rows, segments, 3)`` grid of one surface of the joint, stubs included."""
-    start_ring, end_ring = frame.rings(start_radius, end_radius, spec.segments)
-    grid = slice_grid(
-        start_ring,
-        end_ring,
-        frame.start_tangent,
-        frame.end_tangent,
-        frame.bias_kind,
-        frame.bias_params,
-        spec.samples,
+def end_sections(
+    spec: Spec, frame: JointFrame, start_segments: int, end_segments: int, *, inner: bool = False
+) -> tuple[Section, Section]:
+    """The start and end sections of the joint's outer (or, for a hollow joint, inner) surface.
+
+    A circle end is the historical ring (:func:`~.sections.circle_section`); the inner circle
+    has radius :math:`r - w`.
+    """
+    wall = spec.wall if inner and spec.wall is not None else 0.0
+    return (
+        circle_section(
+            spec.start.radius - wall,
+            start_segments,
+            frame.start_center,
+            frame.start_tangent,
+            frame.start_seam,
+        ),
+        circle_section(
+            spec.end.radius - wall,
+            end_segments,
+            frame.end_center,
+            frame.end_tangent,
+            frame.end_seam,
+        ),
     )
-    return add_stubs(
-        grid, frame.start_tangent, frame.end_tangent, spec.start.extend, spec.end.extend
-    )
 
 
-def build_mesh(spec: Spec) -> tuple[JointFrame, FloatArray, IntArray, IntArray]:
-    """Frames, vertices, faces and smoothing groups of a joint, unchecked.
+def joint_layout(
+    spec: Spec,
+    frame: JointFrame,
+    *,
+    start_segments: int | None = None,
+    end_segments: int | None = None,
+    samples: int | None = None,
+) -> JointLayout:
+    """The sections, staircases and segments of ``spec``'s joint (see :mod:`.layout`).
 
-    Solid: one surface of radii ``start.radius → end.radius`` with flat caps (genus 0). Hollow:
-    that outer surface and an inner one of radii ``r − wall`` built with the same frames and the
-    same resolved bias parameters (so the exponential ``L`` is the outer one's), joined by rims
-    (genus 1).
+    The counts default to the spec's. Solid: one segment between the outer sections. Hollow:
+    also the inner segment between the inner sections, built with the same frames and the same
+    resolved bias parameters (so the exponential ``L`` is the outer one's), and rims joining
+    each outer ring to the inner ring of its end.
+    """
+    start_segments = spec.segments if start_segments is None else start_segments
+    end_segments = spec.segments if end_segments is None else end_segments
+    samples = spec.samples if samples is None else samples
+
+    def segment(start: Section, end: Section) -> Segment:
+        pairs = staircase(start, end)
+        return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
+
+    outer = segment(*end_sections(spec, frame, start_segments, end_segments))
+    inner = None
+    if spec.wall is not None:
+        inner = segment(*end_sections(spec, frame, start_segments, end_segments, inner=True))
+    return JointLayout(outer, inner, start_extend=spec.start.extend, end_extend=spec.end.extend)
+
+
+def staircase(start: Section, end: Section) -> IntArray:
+    """The slices' pairs from ``start`` to ``end``: the identity for equal vertex counts."""
+    if start.count == end.count:
+        return identity_pairs(start.count)
+    raise NotImplementedError("different vertex counts")
+
+
+def build_mesh(spec: Spec) -> tuple[JointFrame, JointLayout, FloatArray, IntArray, IntArray]:
+    """Frames, layout, vertices, faces and smoothing groups of a joint, unchecked.
+
+    Solid: one surface with flat caps (genus 0). Hollow: the outer and the inner surface joined
+    by rims (genus 1). See :func:`joint_layout`.
     """
     frame = joint_frame(spec)
-    outer = surface_grid(spec, frame, spec.start.radius, spec.end.radius)
-    if spec.wall is None:
-        vertices, faces, groups = loft_solid(outer)
-    else:
-        inner = surface_grid(
-            spec, frame, spec.start.radius - spec.wall, spec.end.radius - spec.wall
-        )
-        vertices, faces, groups = loft_hollow(outer, inner)
-    return frame, vertices, faces, groups
+    layout = joint_layout(spec, frame)
+    return (frame, layout, *layout.mesh())
 
 
 def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:
@@ -176,29 +218,26 @@ The sample joints lie within 0.65 (``u-turn``, whose rings flatten at the apex) 
 (``paper-exponential``); a joint folded into a bow-tie or turned inside out falls outside."""
 
 
-def polygon_area(radius: np.ndarray, segments: int) -> np.ndarray:
-    r"""Area of the regular ``segments``-gon of circumradius ``radius``:
-    :math:`\tfrac{N}{2} \sin(2\pi / N)\, r^2`."""
-    return 0.5 * segments * np.sin(2.0 * np.pi / segments) * np.asarray(radius) ** 2
-
-
-def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLES) -> float:
+def centreline_volume(
+    layout: JointLayout, frame: JointFrame, samples: int = FRAME_SAMPLES
+) -> float:
     r"""The volume a joint should have: its cross-section swept along the centre curve.
 
     .. math::
 
-        V_c = \int_0^1 A(r(t))\,\lVert c'(t) \rVert\,dt
-              + A(r_s)\,e_s + A(r_e)\,e_e,
-        \qquad r(t) = h_{00}(t)\,r_s + h_{01}(t)\,r_e,
+        V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,\lVert c'(t) \rVert\,dt
+              + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
 
-    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`r` interpolated by
-    the same hermite weights as the slices' end points, :math:`e_s, e_e` the stub lengths and
-    :math:`A` the area of the lofted ``segments``-gon (:func:`polygon_area`), for a hollow joint
-    :math:`A(r) - A(r - w)`. The integral is the trapezoid rule over ``samples`` points.
+    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`\mathcal A(a,
+    b)` the area of the paired ring polygons blended by the hermite weights of the slices' end
+    points (:meth:`~.segment.Segment.blend_areas`; for two circles the regular polygon of
+    radius :math:`h_{00} r_s + h_{01} r_e`), :math:`\mathcal A_s, \mathcal A_e` the end ring
+    polygons' areas and :math:`e_s, e_e` the sleeve lengths; for a hollow joint the inner
+    surface's areas are subtracted. The integral is the trapezoid rule over ``samples`` points.
 
     Parameters
     ----------
-    spec : Spec
+    layout : JointLayout
     frame : JointFrame
     samples : int
 
@@ -207,70 +246,25 @@ def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLE
     float
     """
     _, derivatives = frame.centre_curve(samples)
-    weights = hermite_basis(np.linspace(0.0, 1.0, samples))
-    radius = weights[:, 0] * spec.start.radius + weights[:, 2] * spec.end.radius
-
-    def area(r: Any) -> Any:
-        inner = (
-            0.0 if spec.wall is None else polygon_area(np.asarray(r) - spec.wall, spec.segments)
-        )
-        return polygon_area(r, spec.segments) - inner
-
-    swept = area(radius) * np.linalg.norm(derivatives, axis=1)
+    weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
+    ends = np.array([[1.0, 0.0], [0.0, 1.0]])
+    surfaces = [(layout.outer, 1.0)]
+    if layout.inner is not None:
+        surfaces.append((layout.inner, -1.0))
+    area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
+    end_areas = sum(sign * segment.blend_areas(ends) for segment, sign in surfaces)
+    swept = area * np.linalg.norm(derivatives, axis=1)
     body = float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
     return (
-        body
-        + float(area(spec.start.radius)) * spec.start.extend
-        + float(area(spec.end.radius)) * spec.end.extend
+        body + float(end_areas[0]) * layout.start_extend + float(end_areas[1]) * layout.end_extend
     )
 
 
 def locate_faces(spec: Spec, which: np.ndarray) -> str:
-    """Where faces of a joint's mesh are, by surface, slice and sample.
-
-    Parameters
-    ----------
-    spec : Spec
-        The joint's spec (the grid layout follows from it, see :mod:`tubejoin.mesh.loft`).
-    which : (k,) int
-        Face indices.
-
-    Returns
-    -------
-    str
-        e.g. ``"outer wall slices 10–14, samples 20–25; start cap"``. Samples count the rings of
-        the joint from 0 at the start ring; stub rows are called sleeves.
-    """
-    which = np.unique(np.asarray(which, dtype=np.int64))
-    first = int(spec.start.extend > 0)
-    rows = spec.samples + first + int(spec.end.extend > 0)
-    segments = spec.segments
-    wall = 2 * (rows - 1) * segments
-    walls = ("outer wall", "inner wall") if spec.hollow else ("wall",)
-    ends = ("start rim", "end rim") if spec.hollow else ("start cap", "end cap")
-    ends_size = 2 * segments if spec.hollow else segments
-    parts = []
-    for number, surface in enumerate(walls):
-        quads = which[(which >= number * wall) & (which < (number + 1) * wall)] - number * wall
-        if not len(quads):
-            continue
-        row, column = np.divmod(quads // 2, segments)
-        sample = row - first
-        text = f"{surface} slices {column.min()}–{column.max()}"
-        inside = sample[(sample >= 0) & (sample < spec.samples - 1)]
-        if len(inside):
-            text += f", samples {inside.min()}–{inside.max() + 1}"
-        if (sample < 0).any():
-            text += ", start sleeve"
-        if (sample >= spec.samples - 1).any():
-            text += ", end sleeve"
-        parts.append(text)
-    offset = len(walls) * wall
-    for number, name in enumerate(ends):
-        low = offset + number * ends_size
-        if ((which >= low) & (which < low + ends_size)).any():
-            parts.append(name)
-    return "; ".join(parts)
+    """Where faces of ``spec``'s joint are, by surface, slice and sample
+    (:meth:`JointLayout.locate`)."""
+    _, layout, _, _, groups = build_mesh(spec)
+    return layout.locate(which, groups)
 
 
 def build(
@@ -310,7 +304,7 @@ def build(
     check_size(spec, max_vertices)
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
-        frame, vertices, faces, groups = build_mesh(spec)
+        frame, layout, vertices, faces, groups = build_mesh(spec)
     if not np.isfinite(vertices).all():
         raise SpecError(
             "",
@@ -326,12 +320,14 @@ def build(
             faces,
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
-            locate=lambda which: locate_faces(spec, which),
+            locate=lambda which: layout.locate(which, groups),
         )
-        report = check_volume(report, centreline_volume(spec, frame))
+        report = check_volume(report, centreline_volume(layout, frame))
         if not report.passed:
             report = replace(report, failures=[*report.failures, *direction_hints(spec)])
-    return Joint(spec, frame, vertices, faces, groups, report, time.perf_counter() - started)
+    return Joint(
+        spec, frame, vertices, faces, groups, report, time.perf_counter() - started, layout
+    )
 
 
 def direction_hints(spec: Spec) -> list[str]:

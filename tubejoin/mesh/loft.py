@@ -45,9 +45,7 @@ def identity_pairs(count: int) -> IntArray:
     return np.stack([k, k], axis=1)
 
 
-def strip_faces(
-    lower_start: int, upper_start: int, pairs: ArrayLike
-) -> tuple[IntArray, IntArray]:
+def strip_faces(lower_start: int, upper_start: int, pairs: ArrayLike) -> tuple[IntArray, IntArray]:
     """The triangles of one strip between two rows (see the module docstring).
 
     Parameters
@@ -180,9 +178,7 @@ def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: boo
     return np.stack(order, axis=-1).astype(np.int64)
 
 
-def polygon_cap_faces(
-    profile: ArrayLike, ring_start: int, *, facing_travel: bool
-) -> IntArray:
+def polygon_cap_faces(profile: ArrayLike, ring_start: int, *, facing_travel: bool) -> IntArray:
     """A flat cap: the triangulation of a ring's profile polygon, no vertex added.
 
     The polygon is triangulated by manifold3d (``triangulate``, ear clipping that handles
@@ -375,7 +371,9 @@ def loft_solid(
     groups : (F,) int
         Smoothing groups (see :func:`solid_faces`).
     """
-    centres = [row.mean(axis=0)[None] for row, cap in ((rows[0], start), (rows[-1], end)) if cap.fan]
+    centres = [
+        row.mean(axis=0)[None] for row, cap in ((rows[0], start), (rows[-1], end)) if cap.fan
+    ]
     vertices = np.concatenate([*rows, *centres])
     return (vertices, *solid_faces(shape, start, end))
 

@@ -13,7 +13,7 @@ build byte-identically.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -72,8 +72,6 @@ class Section:
     radius : float or None
         Set for a circle: its vertices are placed as :func:`ring_points` places them and its
         cap is a centre fan.
-    area : float
-        Area enclosed by the *sampled* polygon (what the mesh encloses).
     """
 
     points: FloatArray
@@ -83,7 +81,6 @@ class Section:
     tangent: FloatArray
     seam: FloatArray
     radius: float | None = None
-    area: float = field(default=0.0)
 
     @property
     def count(self) -> int:
@@ -92,6 +89,11 @@ class Section:
     @property
     def circle(self) -> bool:
         return self.radius is not None
+
+    @cached_property
+    def area(self) -> float:
+        """Area enclosed by the *sampled* polygon (what the mesh encloses)."""
+        return polygon_area(self.points)
 
     @property
     def v(self) -> FloatArray:
@@ -134,7 +136,6 @@ def circle_section(
         tangent=np.asarray(tangent, dtype=np.float64),
         seam=np.asarray(seam, dtype=np.float64),
         radius=float(radius),
-        area=0.5 * segments * np.sin(2.0 * np.pi / segments) * radius**2,
     )
 
 
@@ -155,5 +156,4 @@ def profile_section(
         center=np.asarray(center, dtype=np.float64),
         tangent=np.asarray(tangent, dtype=np.float64),
         seam=np.asarray(seam, dtype=np.float64),
-        area=polygon_area(points),
     )

@@ -31,10 +31,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..geometry.bias import slice_tangents
-from ..geometry.hermite import hermite_points
 from ..typed import FloatArray, IntArray
 from .loft import TubeShape, tube_faces
 from .sections import Section
+from .slices import slice_grid
 
 
 def is_identity(pairs: ArrayLike, start_count: int, end_count: int) -> bool:
@@ -45,42 +45,6 @@ def is_identity(pairs: ArrayLike, start_count: int, end_count: int) -> bool:
         and bool((pairs[:, 0] == np.arange(len(pairs))).all())
         and bool((pairs[:, 1] == pairs[:, 0]).all())
     )
-
-
-def slice_samples(
-    start_points: FloatArray,
-    end_points: FloatArray,
-    start_tangent: FloatArray,
-    end_tangent: FloatArray,
-    bias_kind: str,
-    bias_params: Mapping[str, float | None],
-    samples: int,
-) -> FloatArray:
-    """Sample every slice's hermite at :math:`t_r = r / (S - 1)`.
-
-    Parameters
-    ----------
-    start_points, end_points : (K, 3) float
-        :math:`A_{i_k}` and :math:`B_{j_k}`.
-    start_tangent, end_tangent : (3,) float
-        Unit travel directions.
-    bias_kind : str
-    bias_params : mapping
-        Resolved rule parameters.
-    samples : int
-        :math:`S \\ge 2`.
-
-    Returns
-    -------
-    (S, K, 3) float
-        Row 0 is exactly ``start_points`` and row ``S - 1`` exactly ``end_points``.
-    """
-    m0, m1 = slice_tangents(
-        bias_kind, start_points, end_points, start_tangent, end_tangent, bias_params
-    )
-    grid = hermite_points(start_points, m0, end_points, m1, np.linspace(0.0, 1.0, samples))
-    grid[0], grid[-1] = start_points, end_points  # exact, so sleeves and caps meet them exactly
-    return grid
 
 
 def segment_staircases(
@@ -151,8 +115,9 @@ class Segment:
 
     @cached_property
     def grid(self) -> FloatArray:
-        """``(S, K, 3)``: every slice sampled (rows 0 and ``S − 1`` repeat shared ring vertices)."""
-        return slice_samples(
+        """``(S, K, 3)``: every slice sampled (rows 0 and ``S − 1`` repeat shared ring
+        vertices)."""
+        return slice_grid(
             *self.ends,
             self.start.tangent,
             self.end.tangent,
@@ -160,6 +125,42 @@ class Segment:
             self.bias_params,
             self.samples,
         )
+
+    def blend_areas(self, weights: ArrayLike) -> FloatArray:
+        r"""Areas of the blended cross-sections :math:`a\,X + b\,Y` of the paired profiles.
+
+        With :math:`X_k, Y_k` the 2D profile points of :math:`A_{i_k}` and :math:`B_{j_k}` in
+        their own ring frames and :math:`X \times Y = x_X y_Y - y_X x_Y`, the polygon
+        :math:`a X_k + b Y_k` has the area
+
+        .. math:: \mathcal A(a, b) = a^2 \mathcal A_X + a b\,(C_{XY} + C_{YX})
+                  + b^2 \mathcal A_Y, \qquad
+                  C_{XY} = \tfrac12 \textstyle\sum_k X_k \times Y_{k+1},
+
+        where :math:`\mathcal A_X, \mathcal A_Y` are the two ring polygons' areas (a vertex
+        repeated by the staircase adds nothing). For two circles paired by the identity this
+        is the area of the regular polygon of radius :math:`a r_0 + b r_1`.
+
+        Parameters
+        ----------
+        weights : (s, 2) float
+            :math:`(a, b)` per cross-section.
+
+        Returns
+        -------
+        (s,) float
+        """
+        x = self.start.points[self.pairs[:, 0]]
+        y = self.end.points[self.pairs[:, 1]]
+
+        def cross_sum(first: FloatArray, second: FloatArray) -> float:
+            after = np.roll(second, -1, axis=0)
+            return 0.5 * float(np.sum(first[:, 0] * after[:, 1] - first[:, 1] * after[:, 0]))
+
+        weights = np.asarray(weights, dtype=np.float64)
+        a, b = weights[:, 0], weights[:, 1]
+        mixed = cross_sum(x, y) + cross_sum(y, x)
+        return a**2 * cross_sum(x, x) + a * b * mixed + b**2 * cross_sum(y, y)
 
     def rows(self) -> list[FloatArray]:
         """The segment's rows: the start ring, ``S − 2`` interior rows of ``K``, the end ring."""
@@ -249,7 +250,7 @@ def loft_rings(
     params = {"scale": 1.0} if bias_params is None else bias_params
     start_tangent = np.asarray(start_tangent, dtype=np.float64)
     end_tangent = np.asarray(end_tangent, dtype=np.float64)
-    grid = slice_samples(
+    grid = slice_grid(
         start_ring[pairs[:, 0]],
         end_ring[pairs[:, 1]],
         start_tangent,

@@ -1,0 +1,148 @@
+r"""How a joint's mesh is made: its sections, segments, tubes, caps and rims.
+
+A solid joint is one segment (:mod:`.segment`) from the start section to the end section,
+optional sleeves, and two flat caps. A hollow joint adds the inner segment between the two
+inner sections (each end's profile offset inward by that end's wall, same vertex count) and two
+planar rims joining each outer ring to the inner ring of its end. :class:`JointLayout` keeps
+these pieces so that later stages — the check's locator, the deviation measure, exporters'
+texture coordinates — can ask which face is where.
+
+Face blocks, in order: solid — wall, start cap, end cap; hollow — outer wall, inner wall,
+start rim, end rim (the smoothing groups ``0, 1, 2 [, 3]``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..typed import FloatArray, IntArray
+from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
+from .sections import Section
+from .segment import Segment, tube_rows
+
+
+def cap_of(section: Section) -> Cap:
+    """A centre fan for a circle, the profile's triangulation otherwise."""
+    return FAN if section.circle else Cap(section.points)
+
+
+@dataclass(frozen=True, eq=False)
+class JointLayout:
+    """The pieces of one joint's mesh.
+
+    Attributes
+    ----------
+    outer : Segment
+    inner : Segment or None
+        The inner surface of a hollow joint.
+    start_extend, end_extend : float
+        Sleeve lengths (0: none).
+    start_rim, end_rim : (K, 2) int or None
+        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    """
+
+    outer: Segment
+    inner: Segment | None = None
+    start_extend: float = 0.0
+    end_extend: float = 0.0
+    start_rim: IntArray | None = None
+    end_rim: IntArray | None = None
+
+    @property
+    def hollow(self) -> bool:
+        return self.inner is not None
+
+    @property
+    def start_segments(self) -> int:
+        return self.outer.start.count
+
+    @property
+    def end_segments(self) -> int:
+        return self.outer.end.count
+
+    @property
+    def samples(self) -> int:
+        return self.outer.samples
+
+    @property
+    def sleeves(self) -> tuple[bool, bool]:
+        return self.start_extend > 0, self.end_extend > 0
+
+    @cached_property
+    def outer_tube(self) -> tuple[list[FloatArray], TubeShape]:
+        return tube_rows([self.outer], start_extend=self.start_extend, end_extend=self.end_extend)
+
+    @cached_property
+    def inner_tube(self) -> tuple[list[FloatArray], TubeShape] | None:
+        if self.inner is None:
+            return None
+        return tube_rows([self.inner], start_extend=self.start_extend, end_extend=self.end_extend)
+
+    def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
+        """Vertices ``(n, 3)``, faces ``(m, 3)`` and smoothing groups ``(m,)``."""
+        rows, shape = self.outer_tube
+        if self.inner_tube is None:
+            return loft_solid(rows, shape, cap_of(self.outer.start), cap_of(self.outer.end))
+        inner_rows, inner_shape = self.inner_tube
+        return loft_hollow(rows, shape, inner_rows, inner_shape, self.start_rim, self.end_rim)
+
+    @property
+    def vertex_count(self) -> int:
+        """Vertices of :meth:`mesh`, from the shapes alone."""
+        shape = self.outer_tube[1]
+        if self.inner_tube is None:
+            fans = int(self.outer.start.circle) + int(self.outer.end.circle)
+            return shape.vertex_count + fans
+        return shape.vertex_count + self.inner_tube[1].vertex_count
+
+    def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:
+        """Each wall's name, strip and step per face (see :func:`~.loft.tube_faces`)."""
+        walls = [("outer wall" if self.hollow else "wall", self.outer_tube[1])]
+        if self.inner_tube is not None:
+            walls.append(("inner wall", self.inner_tube[1]))
+        return [(name, *tube_faces(shape)[1:]) for name, shape in walls]
+
+    def locate(self, which: np.ndarray, groups: IntArray) -> str:
+        """Where faces are, by surface, slice and sample.
+
+        Parameters
+        ----------
+        which : (k,) int
+            Face indices.
+        groups : (m,) int
+            The mesh's smoothing groups (from :meth:`mesh`), which tell caps and rims apart.
+
+        Returns
+        -------
+        str
+            e.g. ``"outer wall slices 10–14, samples 20–25; start cap"``. Samples count the
+            rings of the joint from 0 at the start ring; sleeve rows are called sleeves.
+        """
+        which = np.unique(np.asarray(which, dtype=np.int64))
+        first = int(self.start_extend > 0)
+        samples = self.samples
+        parts = []
+        offset = 0
+        for name, strips, steps in self.wall_faces():
+            inside = which[(which >= offset) & (which < offset + len(strips))] - offset
+            offset += len(strips)
+            if not len(inside):
+                continue
+            sample, column = strips[inside] - first, steps[inside]
+            text = f"{name} slices {column.min()}–{column.max()}"
+            joint = sample[(sample >= 0) & (sample < samples - 1)]
+            if len(joint):
+                text += f", samples {joint.min()}–{joint.max() + 1}"
+            if (sample < 0).any():
+                text += ", start sleeve"
+            if (sample >= samples - 1).any():
+                text += ", end sleeve"
+            parts.append(text)
+        ends = ("start rim", "end rim") if self.hollow else ("start cap", "end cap")
+        present = set(np.unique(groups[which[which >= offset]]).tolist())
+        first_end = len(self.wall_faces())
+        parts.extend(name for number, name in enumerate(ends) if first_end + number in present)
+        return "; ".join(parts)
