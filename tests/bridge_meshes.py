@@ -59,3 +59,22 @@ def elbow_pair(sections=(16, 16), maker=stub) -> tuple[np.ndarray, np.ndarray]:
         placed(maker(sections=sections[0]), [0, 0, 0], [0, 0, 1]),
         placed(maker(sections=sections[1]), END_CENTRE, [-1, 0, 0]),
     )
+
+
+SAMPLE_SECTIONS = (32, 32)
+"""``samples/stubs.ply``: two 32-sided stubs of radius 10 and length 30 at 90°."""
+
+
+def write_sample(path) -> None:
+    """Write ``samples/stubs.ply`` (double-precision binary PLY) from :func:`elbow_pair`."""
+    from tubejoin.exchange import Surface, encode, write_atomic
+
+    vertices, faces = elbow_pair(SAMPLE_SECTIONS)
+    surface = Surface(vertices, faces, double=True)
+    write_atomic(path, encode(surface, "ply", {"name": "stubs"}), overwrite=True)
+
+
+if __name__ == "__main__":  # python tests/bridge_meshes.py regenerates the sample
+    from pathlib import Path
+
+    write_sample(Path(__file__).resolve().parent.parent / "samples" / "stubs.ply")

@@ -285,3 +285,24 @@ def test_existing_output_and_options(tmp_path) -> None:
         assert message in result.output, (arguments, result.output)
     result = CliRunner().invoke(main, ["bridge", str(source)])
     assert result.exit_code == 2 and "-o" in result.output
+
+
+def test_sample_stubs(tmp_path) -> None:
+    """samples/stubs.ply is what tests/bridge_meshes.py makes, and bridges to the elbow."""
+    from bridge_meshes import SAMPLE_SECTIONS
+    from conftest import SAMPLES
+
+    path = SAMPLES / "stubs.ply"
+    vertices, faces = elbow_pair(SAMPLE_SECTIONS)
+    stored = trimesh.load(path, process=False)
+    assert np.array_equal(np.asarray(stored.vertices), vertices)
+    assert np.array_equal(np.asarray(stored.faces), faces)
+    out = tmp_path / "bridged.ply"
+    result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert (report["genus"], report["bodies"], report["precision"]) == (0, 1, "float64")
+    samples = report["tubes"][0]["samples"]
+    elbow = tubejoin.build(elbow_spec(samples, sections=32)).report.volume
+    cylinders = 2 * polygon_area(10, 32) * 30
+    assert report["volume"] == pytest.approx(cylinders + elbow, rel=1e-7)

@@ -54,9 +54,9 @@ from ..spec import Spec, parse_spec
 from ..typed import FloatArray, IntArray
 from .boundary import LoopShape, boundary_loops, euler_characteristic, loop_shape
 from .joint import Joint
-from .loft import tube_faces
+from .loft import identity_pairs
 from .rings import JointFrame, joint_frame
-from .slices import slice_grid
+from .segment import loft_rings
 
 BORE_FACING = -0.5
 """A loop whose :attr:`~tubejoin.mesh.boundary.LoopShape.facing` is below this is a bore (its
@@ -88,7 +88,11 @@ class Loop:
     def describe(self) -> str:
         """One line: index, vertex count, centre, normal, radius, circularity, planarity."""
         shape = self.shape
-        centre = ", ".join(f"{x:.6g}" for x in shape.centre)
+        # rounding noise far below the loop's size is shown as 0
+        noise = 1e-12 * (shape.radius + float(np.abs(shape.centre).max()))
+        centre = ", ".join(
+            f"{x:.6g}" for x in np.where(np.abs(shape.centre) < noise, 0.0, shape.centre)
+        )
         normal = ", ".join(f"{x:.4f}" for x in shape.normal + 0.0)
         return (
             f"loop {self.index}: {len(self.vertices)} vertices, centre [{centre}], normal "
@@ -278,8 +282,11 @@ class Tube:
         Wound toward its axis (between bores) rather than outward.
     spec : Spec
         The joint a spec would describe: the ports' centres, directions and radii, the start
-        seam, ``segments`` the ring size and ``samples`` rows.
+        seam, ``segments`` the start ring's size and ``samples`` rows.
     frame : JointFrame
+    pairs : (K, 2) int
+        The slices: start-ring vertex ``i`` to end-ring vertex ``j``, a staircase from
+        ``(0, 0)``.
     """
 
     start: Port
@@ -287,11 +294,12 @@ class Tube:
     inward: bool
     spec: Spec
     frame: JointFrame
+    pairs: IntArray
 
     @property
     def slices(self) -> int:
         """Slice splines of the tube."""
-        return len(self.start.ring)
+        return len(self.pairs)
 
     @property
     def new_vertices(self) -> int:
@@ -385,7 +393,7 @@ def plan_tube(
         length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
         spacing = (_vertex_spacing(vertices, start) + _vertex_spacing(vertices, end)) / 2.0
         spec = replace(spec, samples=max(2, round(length / spacing) + 1))
-    return Tube(start, end, first.bore, spec, frame)
+    return Tube(start, end, first.bore, spec, frame, identity_pairs(len(start.ring)))
 
 
 def _end_data(port: Port) -> dict[str, Any]:
@@ -408,6 +416,9 @@ def _turn_to_seam(vertices: FloatArray, port: Port, frame: JointFrame) -> IntArr
 def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArray, IntArray]:
     """The tube's new vertices and its faces, indexing the original vertices at both ends.
 
+    The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ports' rings; its
+    ring vertices are replaced by the loops' own vertex indices.
+
     Parameters
     ----------
     vertices : (n, 3) float
@@ -418,29 +429,28 @@ def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArr
 
     Returns
     -------
-    new_vertices : ((S - 2) N, 3) float
-        Rows 1 … S − 2 of the slice grid, row-major.
-    faces : (2 (S - 1) N, 3) int
-        Into the original vertices followed by the new ones.
+    new_vertices : ((S - 2) K, 3) float
+        The interior rows of the tube, row-major (``K`` slices).
+    faces : (F, 3) int
+        Into the original vertices followed by the new ones; outward for a tube between outer
+        loops, inward between bores.
     """
     vertices = np.asarray(vertices, dtype=np.float64)
-    spec, frame = tube.spec, tube.frame
-    grid = slice_grid(
-        vertices[tube.start.ring],
-        vertices[tube.end.ring],
+    frame, start, end = tube.frame, tube.start.ring, tube.end.ring
+    lofted, faces = loft_rings(
+        vertices[start],
+        vertices[end],
         frame.start_tangent,
         frame.end_tangent,
-        frame.bias_kind,
-        frame.bias_params,
-        spec.samples,
+        tube.pairs,
+        samples=tube.spec.samples,
+        bias_kind=frame.bias_kind,
+        bias_params=frame.bias_params,
     )
-    rows, segments = grid.shape[:2]
-    interior = first_new + np.arange((rows - 2) * segments).reshape(rows - 2, segments)
-    index = np.concatenate([tube.start.ring[None], interior, tube.end.ring[None]])
-    faces = index.reshape(-1)[tube_faces(rows, segments)]
-    if tube.inward:
-        faces = faces[:, ::-1]
-    return grid[1:-1].reshape(-1, 3), faces
+    interior = len(lofted) - len(start) - len(end)
+    index = np.concatenate([start, first_new + np.arange(interior), end])
+    faces = index[faces]
+    return lofted[len(start) : len(start) + interior], faces[:, ::-1] if tube.inward else faces
 
 
 def expected_genus(faces: ArrayLike) -> int:
