@@ -11,6 +11,7 @@ import click
 from .options import (
     debug_option,
     echo_json,
+    finish_build,
     json_option,
     max_vertices_option,
     no_self_check_option,
@@ -130,7 +131,7 @@ def bridge_command(
 
     import numpy as np
 
-    from ..errors import CheckFailed, MeshError, OutputExists
+    from ..errors import MeshError, OutputExists
     from ..exchange import Surface, encode, format_of, write_atomic
     from ..exchange.load import MeshLoadError, load_mesh, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
@@ -198,16 +199,15 @@ def bridge_command(
         "check": report.to_dict(),
         "seconds": 0.0,
     }
-    if not report.passed:
-        if as_json:
-            result["output"] = None
-            result["seconds"] = time.perf_counter() - started
-            echo_json(result)
-        raise CheckFailed(report, f"{source}: bridge")
     surface = Surface(joint.vertices, joint.faces, joint.groups, double=double)
-    write_atomic(output, encode(surface, fmt, joint.metadata), overwrite=overwrite)
-    result["seconds"] = time.perf_counter() - started
-    if as_json:
-        echo_json(result)
-    else:
-        click.echo(summary(result))
+    finish_build(
+        result,
+        report,
+        started,
+        as_json=as_json,
+        write=lambda: write_atomic(
+            output, encode(surface, fmt, joint.metadata), overwrite=overwrite
+        ),
+        summary=summary,
+        name=f"{source}: bridge",
+    )

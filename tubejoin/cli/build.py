@@ -10,7 +10,7 @@ import click
 
 from .options import (
     debug_option,
-    echo_json,
+    finish_build,
     json_option,
     max_vertices_option,
     no_self_check_option,
@@ -60,7 +60,7 @@ def build_command(
     """
     import time
 
-    from ..errors import CheckFailed, OutputExists
+    from ..errors import OutputExists
     from ..exchange import format_of, write_atomic
     from ..mesh.joint import build
     from ..spec import load_spec
@@ -90,15 +90,12 @@ def build_command(
         "check": report.to_dict(),
         "seconds": 0.0,
     }
-    if not report.passed:
-        if as_json:
-            result["output"] = None
-            result["seconds"] = time.perf_counter() - started
-            echo_json(result)
-        raise CheckFailed(report, f"{spec}: {joint.name}")
-    write_atomic(target, joint.encode(fmt), overwrite=overwrite)
-    result["seconds"] = time.perf_counter() - started
-    if as_json:
-        echo_json(result)
-    else:
-        click.echo(summary(result))
+    finish_build(
+        result,
+        report,
+        started,
+        as_json=as_json,
+        write=lambda: write_atomic(target, joint.encode(fmt), overwrite=overwrite),
+        summary=summary,
+        name=f"{spec}: {joint.name}",
+    )

@@ -87,3 +87,38 @@ def echo_json(data: Any) -> None:
 
     json.dump(data, sys.stdout, indent=2, sort_keys=False)
     sys.stdout.write("\n")
+
+
+def finish_build(
+    result: dict[str, Any],
+    report: Any,
+    started: float,
+    *,
+    as_json: bool,
+    write: Callable[[], Any],
+    summary: Callable[[dict[str, Any]], str],
+    name: str,
+) -> None:
+    """Write a checked mesh and report it, or report its failure and raise.
+
+    A mesh that failed its check is not written: with ``as_json`` its result is printed with
+    ``output: null``, then :class:`~tubejoin.errors.CheckFailed` names ``name`` and the
+    failures (exit 1). Otherwise ``write()`` runs and the result is printed, as JSON or as the
+    ``summary`` line; ``seconds`` is filled in from ``started`` (a ``perf_counter`` value).
+    """
+    import time
+
+    from ..errors import CheckFailed
+
+    if not report.passed:
+        if as_json:
+            result["output"] = None
+            result["seconds"] = time.perf_counter() - started
+            echo_json(result)
+        raise CheckFailed(report, name)
+    write()
+    result["seconds"] = time.perf_counter() - started
+    if as_json:
+        echo_json(result)
+    else:
+        click.echo(summary(result))
