@@ -1,0 +1,300 @@
+r"""Pairing: which start-ring vertex each slice joins to which end-ring vertex.
+
+With :math:`n_0` start vertices and :math:`n_1` end vertices the slices form a **monotone cyclic
+staircase** of pairs :math:`(i, j)`: it starts at the seam pair :math:`(0, 0)`, each step
+advances :math:`i`, :math:`j` or both by one, and it ends back at :math:`(0, 0)` — so it has
+between :math:`\max(n_0, n_1)` and :math:`n_0 + n_1` pairs. Unrolled, it is a monotone lattice
+path from :math:`(0, 0)` to :math:`(n_0, n_1)` whose cell :math:`(i, j)` stands for the pair
+:math:`(i \bmod n_0, j \bmod n_1)`; the last cell is the first one again and is not repeated.
+
+The staircase is the path of least total cost :math:`\sum_{(i,j)} c_{ij}` (:func:`staircase`), by
+dynamic programming over the unrolled grid:
+
+.. math:: D_{ij} = c_{i \bmod n_0,\, j \bmod n_1}
+          + \min(D_{i-1,j-1},\; D_{i-1,j},\; D_{i,j-1}), \qquad D_{00} = c_{00},
+
+ties going to the diagonal step, then to advancing :math:`i`. Every cell of an anti-diagonal
+:math:`i + j = d` depends only on diagonals :math:`d - 1` and :math:`d - 2`, so the sweep is
+vectorised one anti-diagonal at a time (:math:`n_0 + n_1` numpy steps, :math:`O(n_0 n_1)` work,
+one byte per cell for the choices); the path is then read back from :math:`(n_0, n_1)`.
+
+The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:`j`:
+
+``arclength`` (default)
+    :math:`c_{ij} = \min(\lvert s_i - s_j\rvert,\, 1 - \lvert s_i - s_j\rvert)`, the cyclic
+    difference of the arc-length fractions from the seam. Equal counts on equal shapes give
+    :math:`c_{ii} = 0` and the identity pairing exactly.
+``normal``
+    :math:`c_{ij} = \max\bigl(0,\ \angle(n_i, n_j) - \sigma_i - \sigma_j\bigr)
+    + 10^{-6} c^{\text{arclength}}_{ij}`: the angle between the outward profile normals, each in
+    its own ring frame, less the half-angles :math:`\sigma` of the normal cones of sharp corners
+    (0 on smooth points) — a corner faces every direction between its two sides' normals. For a
+    rectangle into a circle, each flat side fans to the circle point facing the same way and each
+    corner to the quarter arc between its sides' normals: the sheet-metal square-to-round, whose
+    flat faces stay (nearly) developable. The tiny arc-length term only settles ties, so equal
+    profiles still pair one to one.
+``distance``
+    :math:`c_{ij} = \lVert A_i - B_j\rVert`, the 3-D distance (shortest connecting edges).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..typed import FloatArray, IntArray
+from .profiles import ProfileSamples
+
+CostFunction = Callable[[ProfileSamples, ProfileSamples, FloatArray, FloatArray], FloatArray]
+
+
+@dataclass(frozen=True)
+class PairingRule:
+    """A named cost rule: ``costs(start, end, start_points, end_points)`` → ``(n0, n1)``."""
+
+    name: str
+    summary: str
+    costs: CostFunction
+
+
+def arclength_costs(start_fractions: ArrayLike, end_fractions: ArrayLike) -> FloatArray:
+    r"""Cyclic arc-length differences :math:`\min(\lvert\Delta s\rvert, 1 - \lvert\Delta s\rvert)`.
+
+    Parameters
+    ----------
+    start_fractions : (n0,) float
+    end_fractions : (n1,) float
+        Arc-length fractions from the seam, in :math:`[0, 1)`.
+
+    Returns
+    -------
+    (n0, n1) float
+    """
+    difference = np.abs(
+        np.asarray(start_fractions, dtype=np.float64)[:, None]
+        - np.asarray(end_fractions, dtype=np.float64)[None, :]
+    )
+    return np.minimum(difference, 1.0 - difference)
+
+
+def normal_costs(
+    start_normals: ArrayLike,
+    end_normals: ArrayLike,
+    start_spread: ArrayLike | None = None,
+    end_spread: ArrayLike | None = None,
+) -> FloatArray:
+    r"""Angles between normal cones, :math:`\max(0, \angle(n_i, n_j) - \sigma_i - \sigma_j)`.
+
+    Parameters
+    ----------
+    start_normals : (n0, 2) float
+    end_normals : (n1, 2) float
+        Outward unit normals in each ring's own :math:`(u, v)` frame.
+    start_spread, end_spread : (n0,) and (n1,) float, optional
+        Half-angles :math:`\sigma` of the normal cones (0, the default, on smooth points).
+
+    Returns
+    -------
+    (n0, n1) float
+        Radians in :math:`[0, \pi]`.
+    """
+    a = np.asarray(start_normals, dtype=np.float64)
+    b = np.asarray(end_normals, dtype=np.float64)
+    alpha = np.arctan2(a[:, 1], a[:, 0])[:, None]
+    beta = np.arctan2(b[:, 1], b[:, 0])[None, :]
+    angle = np.abs(np.pi - np.mod(np.pi - (alpha - beta), 2.0 * np.pi))
+    spread = np.zeros(1) if start_spread is None else np.asarray(start_spread, dtype=np.float64)
+    spread_end = np.zeros(1) if end_spread is None else np.asarray(end_spread, dtype=np.float64)
+    return np.maximum(angle - spread[:, None] - spread_end[None, :], 0.0)
+
+
+def distance_costs(start_points: ArrayLike, end_points: ArrayLike, chunk: int = 256) -> FloatArray:
+    r""":math:`\lVert A_i - B_j \rVert`, exactly (``chunk`` start vertices at a time).
+
+    Parameters
+    ----------
+    start_points : (n0, 3) float
+    end_points : (n1, 3) float
+
+    Returns
+    -------
+    (n0, n1) float
+    """
+    a = np.asarray(start_points, dtype=np.float64)
+    b = np.asarray(end_points, dtype=np.float64)
+    out = np.empty((len(a), len(b)))
+    for first in range(0, len(a), chunk):  # row blocks bound the (chunk, n1, 3) temporary
+        block = a[first : first + chunk, None, :] - b[None, :, :]
+        out[first : first + chunk] = np.sqrt(np.einsum("ijk,ijk->ij", block, block))
+    return out
+
+
+NORMAL_TIE_BREAK = 1e-6
+"""Weight of the arc-length cost added to the ``normal`` rule to settle exact ties."""
+
+RULES: dict[str, PairingRule] = {
+    "arclength": PairingRule(
+        "arclength",
+        "|s_i − s_j|, arc-length fractions from the seam (identity for equal shapes)",
+        lambda start, end, a, b: arclength_costs(start.fractions, end.fractions),
+    ),
+    "normal": PairingRule(
+        "normal",
+        "angle between outward profile normals (sheet-metal fans, e.g. square-to-round)",
+        lambda start, end, a, b: (
+            normal_costs(start.normals, end.normals, start.normal_spread, end.normal_spread)
+            + NORMAL_TIE_BREAK * arclength_costs(start.fractions, end.fractions)
+        ),
+    ),
+    "distance": PairingRule(
+        "distance",
+        "‖A_i − B_j‖, shortest connecting edges",
+        lambda start, end, a, b: distance_costs(a, b),
+    ),
+}
+"""The pairing rules by name. Adding a rule touches only this table."""
+
+
+def pair(
+    rule: str,
+    start: ProfileSamples,
+    end: ProfileSamples,
+    start_points: ArrayLike,
+    end_points: ArrayLike,
+    *,
+    keys: ArrayLike | None = None,
+) -> IntArray:
+    """The staircase of ``rule`` between two sampled rings.
+
+    Parameters
+    ----------
+    rule : str
+        A key of :data:`RULES`.
+    start, end : ProfileSamples
+        The two rings' profile samples (:func:`~.profiles.sampling`).
+    start_points : (n0, 3) float
+    end_points : (n1, 3) float
+        The same vertices placed in space (used by ``distance``).
+    keys : (m, 2) int, optional
+        Pairs the staircase must pass through (see :func:`staircase`).
+
+    Returns
+    -------
+    (k, 2) int
+    """
+    costs = RULES[rule].costs(
+        start, end, np.asarray(start_points, np.float64), np.asarray(end_points, np.float64)
+    )
+    return staircase(costs, keys=keys)
+
+
+def _checked_keys(keys: ArrayLike | None, n0: int, n1: int) -> IntArray:
+    """Keys as ``(m, 2)`` int sorted along the staircase; ``ValueError`` if they cannot all lie
+    on one."""
+    if keys is None:
+        return np.zeros((0, 2), dtype=np.int64)
+    raw = np.asarray(keys)
+    if raw.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if raw.ndim != 2 or raw.shape[1] != 2 or not np.issubdtype(raw.dtype, np.integer):
+        raise ValueError(f"keys: must be a list of [i, j] integer pairs, got {raw.tolist()!r}")
+    raw = raw.astype(np.int64)
+    outside = (raw[:, 0] < 0) | (raw[:, 0] >= n0) | (raw[:, 1] < 0) | (raw[:, 1] >= n1)
+    if outside.any():
+        k = int(np.argmax(outside))
+        raise ValueError(f"keys[{k}]: {raw[k].tolist()} is outside the rings (i < {n0}, j < {n1})")
+    order = np.lexsort((raw[:, 1], raw[:, 0]))
+    ordered = np.unique(raw[order], axis=0)
+    back = np.flatnonzero(np.diff(ordered[:, 1]) < 0)
+    if back.size:
+        first, second = ordered[back[0]].tolist(), ordered[back[0] + 1].tolist()
+        raise ValueError(
+            f"keys: {first} and {second} cross: one monotone staircase cannot pass through both"
+        )
+    return ordered
+
+
+def staircase(costs: ArrayLike, *, keys: ArrayLike | None = None) -> IntArray:
+    """The minimum-cost monotone cyclic staircase through a cost matrix.
+
+    Parameters
+    ----------
+    costs : (n0, n1) float
+        :math:`c_{ij} \\ge 0` (any finite values work), the cost of pairing start vertex ``i``
+        with end vertex ``j``.
+    keys : (m, 2) int, optional
+        Pairs ``[i, j]`` the staircase must pass through, in any order; they must be monotone
+        (sorted by ``i``, their ``j`` never decreases), else ``ValueError``.
+
+    Returns
+    -------
+    (k, 2) int
+        The pairs in order, starting with ``(0, 0)``; ``max(n0, n1) <= k <= n0 + n1``; each row
+        advances ``i``, ``j`` or both by one from the previous (mod ``n0``, ``n1``), and the step
+        from the last row back to ``(0, 0)`` does too.
+    """
+    costs = np.asarray(costs, dtype=np.float64)
+    if costs.ndim != 2 or min(costs.shape) < 1:
+        raise ValueError(f"costs: must be an (n0, n1) array, got shape {costs.shape}")
+    n0, n1 = costs.shape
+    waypoints = np.concatenate([[[0, 0]], _checked_keys(keys, n0, n1), [[n0, n1]]]).astype(
+        np.int64
+    )
+    waypoints = waypoints[np.concatenate([[True], np.any(np.diff(waypoints, axis=0), axis=1)])]
+    legs = [
+        _cheapest_path(costs, waypoints[k], waypoints[k + 1])[1:]
+        for k in range(len(waypoints) - 1)  # one leg per key: a few, not per vertex
+    ]
+    path = np.concatenate([waypoints[:1], *legs])[:-1]
+    return path % np.array([n0, n1])
+
+
+_DIAGONAL, _ALONG_I, _ALONG_J = 0, 1, 2
+
+
+def _cheapest_path(costs: FloatArray, start: IntArray, stop: IntArray) -> IntArray:
+    """Cells of the cheapest monotone path from ``start`` to ``stop`` (unrolled coordinates,
+    both included), by the anti-diagonal DP of the module docstring.
+
+    Returns
+    -------
+    (k, 2) int
+    """
+    n0, n1 = costs.shape
+    rows, cols = int(stop[0] - start[0]), int(stop[1] - start[1])
+    swap = rows > cols  # sweep with the shorter side along each anti-diagonal
+    if swap:
+        costs, rows, cols = costs.T, cols, rows
+        start, stop = start[::-1], stop[::-1]
+        n0, n1 = n1, n0
+    inf = np.inf
+    choice = np.zeros((rows + 1, cols + 1), dtype=np.int8)
+    before = np.full(rows + 2, inf)  # D on diagonal d - 2, indexed by i + 1 (slot 0: i = -1)
+    last = np.full(rows + 2, inf)  # D on diagonal d - 1
+    last[1] = costs[start[0] % n0, start[1] % n1]
+    for d in range(1, rows + cols + 1):  # anti-diagonals, each one vectorised
+        i = np.arange(max(0, d - cols), min(rows, d) + 1)
+        j = d - i
+        cell = costs[(start[0] + i) % n0, (start[1] + j) % n1]
+        options = np.stack([before[i], last[i], last[i + 1]])  # diagonal, along i, along j
+        options[2, j == 0] = inf  # (i, j - 1) does not exist on the first column
+        best = np.argmin(options, axis=0)  # first minimum: diagonal, then along i
+        current = np.full(rows + 2, inf)
+        current[i + 1] = cell + options[best, np.arange(len(i))]
+        choice[i, j] = best
+        before, last = last, current
+    steps = np.array([[1, 1], [1, 0], [0, 1]])
+    cells = [(rows, cols)]
+    r, c = rows, cols
+    while r or c:  # reading back the path: one step per slice, O(n0 + n1) scalar steps
+        dr, dc = steps[choice[r, c]]
+        r, c = r - dr, c - dc
+        cells.append((r, c))
+    path = np.array(cells[::-1], dtype=np.int64)
+    if swap:
+        path = path[:, ::-1]
+        start = start[::-1]
+    return path + start

@@ -1,0 +1,791 @@
+r"""Profile shapes: closed 2-D curves in a ring's frame, and how ring vertices are placed on them.
+
+A profile lives in the ring frame :math:`(u, v)`: :math:`u` is the ring's seam and
+:math:`v = t \times u`, so counter-clockwise in :math:`(u, v)` is counter-clockwise about the
+travel direction :math:`t`. Every shape is centred on the origin (the ring's centre); ``points``
+are taken as given. The shapes:
+
+``circle {radius}``
+    :math:`(r\cos\varphi, r\sin\varphi)`.
+``ellipse {width, height}``
+    :math:`(a\cos\tau, b\sin\tau)`, :math:`a = \text{width}/2` along :math:`u`,
+    :math:`b = \text{height}/2`.
+``rectangle {width, height, corner}``
+    Axis-aligned, ``corner`` :math:`c` the radius of the four corner arcs,
+    :math:`0 \le c \le \min(w, h)/2` (:math:`c = 0`: four sharp corners).
+``polygon {sides, radius}``
+    Regular, circumradius :math:`R`, vertex :math:`k` at :math:`R(\cos 2\pi k/n, \sin 2\pi k/n)`
+    (a vertex on :math:`+u`).
+``points {points}``
+    A closed simple polygon through the given :math:`(u, v)` points, either orientation
+    (normalised to counter-clockwise, keeping the first point first), at least 3 distinct points;
+    a repeated closing point (last = first) is dropped.
+
+**Vertex placement** (:func:`sample`). Vertex 0 is the *seam point*, where the ray from the centre
+along :math:`+u` meets the profile (``points``: the first point). Walking counter-clockwise from
+it, the curve carries the *placement measure*
+
+.. math:: d\mu = \frac{ds}{P} + \frac{\lvert d\theta\rvert}{2\pi},
+
+arc length :math:`s` over the perimeter :math:`P` plus smooth turning :math:`\theta` of the
+tangent over a full turn — so a flat stretch gets vertices by its length, a curved stretch by its
+length *and* its turning (a rounded corner of a 40 × 24 rectangle with ``corner: 3`` carries about
+0.14 of the measure, a long flat side 0.14 as well), and a circle gets equal angles. The turning
+at a sharp corner is not part of :math:`\mu`: the seam point and every sharp corner (a
+rectangle's four with ``corner: 0``, a polygon's vertices, every given point) are *pinned* and get
+a vertex exactly. Between consecutive pinned points (a *run* of measure :math:`M_r`) the run gets
+:math:`k_r \ge 1` equal-measure intervals, with :math:`\sum k_r = N` chosen to minimise the
+largest interval :math:`\max_r M_r / k_r` (Adams' apportionment:
+:math:`k_r = \lceil M_r/\lambda \rceil` for the smallest feasible :math:`\lambda`, ties to the
+earlier run). A circle is special only in being exact: :math:`\varphi_k = 2\pi k/N` computed as
+:func:`tubejoin.geometry.frames.ring_points` does, so :func:`to_ring` reproduces today's rings bit
+for bit.
+
+**Errors.** Invalid parameters raise :class:`ProfileError` (a :class:`ValueError`) whose ``field``
+is the parameter's path inside the profile (``"corner"``, ``"points[3]"``, ``"segments"``) and
+whose ``message`` is one line; a spec reader prefixes its own path (``end.profile.corner``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..typed import FloatArray
+
+TWO_PI = 2.0 * math.pi
+
+
+class ProfileError(ValueError):
+    """A profile parameter is wrong.
+
+    Attributes
+    ----------
+    field : str
+        The parameter's path inside the profile, e.g. ``"corner"`` or ``"points[3]"``
+        (``""`` for the profile as a whole).
+    message : str
+        One line: what is wrong, with the value found.
+    """
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.message = message
+        super().__init__(f"{field}: {message}" if field else message)
+
+
+@dataclass(frozen=True)
+class ShapeParameter:
+    """One parameter of a profile shape, described once for the validator and the JSON Schema.
+
+    ``kind`` is ``"number"``, ``"integer"`` or ``"points"`` (a list of ``[u, v]`` pairs).
+    ``diameter`` names an alternative spelling giving twice the value (``radius`` ↔
+    ``diameter``); giving both is an error for the spec reader to report.
+    """
+
+    description: str
+    kind: Literal["number", "integer", "points"] = "number"
+    required: bool = True
+    default: float | None = None
+    minimum: float | None = None
+    exclusive_minimum: float | None = None
+    diameter: str | None = None
+
+
+# --- the outline: what every shape reduces to -------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Outline:
+    """A closed counter-clockwise curve as a function of the placement measure.
+
+    ``pinned`` are the measures of the seam (0) and of every sharp corner, increasing, in
+    ``[0, total)``; ``pinned_turn`` the signed turning of the tangent there (0 at a smooth seam).
+    ``evaluate(m)`` gives points, outward unit normals and arc length from the seam at measures
+    ``m`` (``(k,)`` → ``(k, 2)``, ``(k, 2)``, ``(k,)``), the normal at a pinned corner being that
+    of the piece that starts there.
+    """
+
+    total: float
+    perimeter: float
+    pinned: FloatArray
+    pinned_turn: FloatArray
+    evaluate: Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]
+
+
+def _pieces_outline(
+    starts: FloatArray,
+    ends: FloatArray,
+    centres: FloatArray,
+    sweeps: FloatArray,
+    *,
+    pin_all: bool = False,
+) -> _Outline:
+    """Outline of a chain of straight pieces (``sweep == 0``) and counter-clockwise arcs.
+
+    Piece ``p`` runs from ``starts[p]`` to ``ends[p]``; an arc turns by ``sweeps[p] > 0`` about
+    ``centres[p]``. Piece 0 starts at the seam. A corner is pinned where the tangent jumps (and
+    every piece's start with ``pin_all``).
+    """
+    is_arc = sweeps > 0
+    chord = ends - starts
+    radius = np.where(is_arc, np.linalg.norm(starts - centres, axis=1), 0.0)
+    length = np.where(is_arc, radius * sweeps, np.linalg.norm(chord, axis=1))
+    angle0 = np.arctan2(starts[:, 1] - centres[:, 1], starts[:, 0] - centres[:, 0])
+    # tangent directions at each piece's start and end
+    line_dir = np.arctan2(chord[:, 1], chord[:, 0])
+    dir_start = np.where(is_arc, angle0 + np.pi / 2, line_dir)
+    dir_end = np.where(is_arc, angle0 + sweeps + np.pi / 2, line_dir)
+    turn = _wrap(dir_start - np.roll(dir_end, 1))  # at the start of each piece
+    sharp = np.abs(turn) > 1e-12
+    sharp[0] = True  # the seam is always pinned
+    sharp |= pin_all
+    perimeter = float(length.sum())
+    measure = length / perimeter + sweeps / TWO_PI
+    cumulative = np.concatenate([[0.0], np.cumsum(measure)])
+    arc_before = np.concatenate([[0.0], np.cumsum(length)])
+    total = float(cumulative[-1])
+
+    def evaluate(m: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        p = np.clip(np.searchsorted(cumulative, m, side="right") - 1, 0, len(measure) - 1)
+        t = (m - cumulative[p]) / measure[p]
+        angle = angle0[p] + t * sweeps[p]
+        radial = np.stack([np.cos(angle), np.sin(angle)], axis=1)
+        on_line = starts[p] + t[:, None] * chord[p]
+        on_arc = centres[p] + radius[p, None] * radial
+        line_normal = np.stack([np.sin(line_dir[p]), -np.cos(line_dir[p])], axis=1)
+        arc = is_arc[p, None]
+        points = np.where(arc, on_arc, on_line)
+        normals = np.where(arc, radial, line_normal)
+        return points, normals, arc_before[p] + t * length[p]
+
+    return _Outline(total, perimeter, cumulative[:-1][sharp], turn[sharp], evaluate)
+
+
+def _polygon_outline(vertices: FloatArray) -> _Outline:
+    """Outline of a counter-clockwise polygon, every vertex pinned (vertex 0 is the seam)."""
+    vertices = np.asarray(vertices, dtype=np.float64)
+    ends = np.roll(vertices, -1, axis=0)
+    return _pieces_outline(vertices, ends, vertices, np.zeros(len(vertices)), pin_all=True)
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    """Angles wrapped into :math:`(-\\pi, \\pi]`."""
+    return np.pi - np.mod(np.pi - angle, TWO_PI)
+
+
+# --- the shapes --------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Circle:
+    r"""``circle``: :math:`(r\cos\varphi, r\sin\varphi)`; area :math:`\pi r^2`, perimeter
+    :math:`2\pi r`."""
+
+    radius: float
+    shape: ClassVar[str] = "circle"
+
+    def area(self) -> float:
+        return math.pi * self.radius**2
+
+    def perimeter(self) -> float:
+        return TWO_PI * self.radius
+
+    def _outline(self) -> _Outline:
+        r = self.radius
+
+        def evaluate(m: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+            phi = np.pi * m  # total measure 2: one for the length, one for the turn
+            normals = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+            return r * normals, normals, r * phi
+
+        return _Outline(2.0, self.perimeter(), np.zeros(1), np.zeros(1), evaluate)
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    r"""``ellipse``: :math:`(a\cos\tau, b\sin\tau)`, :math:`a` = width/2 along :math:`u`.
+
+    ``inset`` :math:`w` (internal; made by :func:`offset`) moves every point inward along its
+    normal: the exact parallel curve :math:`p(\tau) - w\,n(\tau)`, valid for :math:`w` below the
+    smallest curvature radius :math:`\min(a, b)^2 / \max(a, b)`. Area
+    :math:`\pi ab - wP_0 + \pi w^2` and perimeter :math:`P_0 - 2\pi w` (Steiner), where
+    :math:`P_0 = 4a\,E(e)` is the ellipse's perimeter, computed exactly with the
+    arithmetic–geometric mean:
+
+    .. math:: P_0 = \frac{2\pi}{\mathrm{AGM}(a, b)}
+              \Bigl(\frac{a^2 + b^2}{2} - \sum_{n \ge 1} 2^{n-1} c_n^2\Bigr),
+              \qquad c_{n+1} = \tfrac12 (a_n - b_n).
+    """
+
+    width: float
+    height: float
+    inset: float = 0.0
+    shape: ClassVar[str] = "ellipse"
+
+    DENSE: ClassVar[int] = 8192
+    """Samples of :math:`\\tau` on which the placement measure is tabulated and inverted; the
+    vertices themselves are exact points of the curve."""
+
+    def _ellipse_perimeter(self) -> float:
+        a, b = self.width / 2.0, self.height / 2.0
+        total = (a * a + b * b) / 2.0
+        power = 1.0
+        while abs(a - b) > 1e-15 * a:
+            a, b, c = (a + b) / 2.0, math.sqrt(a * b), (a - b) / 2.0
+            total -= power * c * c
+            power *= 2.0
+        return TWO_PI * total / a
+
+    def area(self) -> float:
+        w = self.inset
+        return (
+            math.pi * self.width * self.height / 4.0
+            - w * self._ellipse_perimeter()
+            + (math.pi * w * w)
+        )
+
+    def perimeter(self) -> float:
+        return self._ellipse_perimeter() - TWO_PI * self.inset
+
+    def _curve(self, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
+        a, b = self.width / 2.0, self.height / 2.0
+        cos, sin = np.cos(tau), np.sin(tau)
+        normal = np.stack([b * cos, a * sin], axis=1)
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        points = np.stack([a * cos, b * sin], axis=1) - self.inset * normal
+        return points, normal
+
+    def _outline(self) -> _Outline:
+        a, b, w = self.width / 2.0, self.height / 2.0, self.inset
+        tau = np.linspace(0.0, TWO_PI, self.DENSE + 1)
+        q = a * a * np.sin(tau) ** 2 + b * b * np.cos(tau) ** 2
+        turning = a * b / q  # dθ/dτ
+        speed = np.sqrt(q) - w * turning  # |p'(τ)| of the parallel curve
+        step = np.diff(tau)
+        arc = np.concatenate([[0.0], np.cumsum((speed[1:] + speed[:-1]) / 2 * step)])
+        # the turning angle integrates exactly: θ(τ) = atan2(a sin τ, b cos τ), unwrapped
+        theta = np.unwrap(np.arctan2(a * np.sin(tau), b * np.cos(tau)))
+        theta -= theta[0]
+        perimeter = self.perimeter()
+        arc *= perimeter / arc[-1]
+        measure = arc / perimeter + theta / TWO_PI
+
+        def evaluate(m: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+            at = np.interp(m, measure, tau)
+            points, normals = self._curve(at)
+            return points, normals, np.interp(m, measure, arc)
+
+        return _Outline(2.0, perimeter, np.zeros(1), np.zeros(1), evaluate)
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    r"""``rectangle``: :math:`w \times h`, corner arcs of radius :math:`c`.
+
+    Area :math:`wh - (4 - \pi)c^2`, perimeter :math:`2(w + h) - (8 - 2\pi)c`. The seam point is
+    :math:`(w/2, 0)`, the middle of the :math:`+u` side; with :math:`c = 0` the four corners are
+    pinned.
+    """
+
+    width: float
+    height: float
+    corner: float = 0.0
+    shape: ClassVar[str] = "rectangle"
+
+    def area(self) -> float:
+        return self.width * self.height - (4.0 - math.pi) * self.corner**2
+
+    def perimeter(self) -> float:
+        return 2.0 * (self.width + self.height) - (8.0 - TWO_PI) * self.corner
+
+    def _outline(self) -> _Outline:
+        x, y, c = self.width / 2.0, self.height / 2.0, self.corner
+        if c == 0.0:
+            corners = np.array([[x, y], [-x, y], [-x, -y], [x, -y]])
+            return _polygon_outline(np.concatenate([[[x, 0.0]], corners]))
+        # arc centres, counter-clockwise from the (+u, +v) corner
+        centres = np.array([[x - c, y - c], [-x + c, y - c], [-x + c, -y + c], [x - c, -y + c]])
+        out = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])  # side normals
+        starts, ends, pivots, sweeps = [], [], [], []
+        for k in range(4):  # four sides and four arcs; not a per-vertex loop
+            side_start = centres[k - 1] + c * out[k]
+            side_end = centres[k] + c * out[k]
+            if k == 0:  # the +u side starts at the seam point
+                side_start = np.array([x, 0.0])
+            starts += [side_start, side_end]
+            ends += [side_end, centres[k] + c * out[(k + 1) % 4]]
+            pivots += [side_start, centres[k]]
+            sweeps += [0.0, np.pi / 2]
+        starts.append(centres[3] + c * out[0])
+        ends.append(np.array([x, 0.0]))
+        pivots.append(starts[-1])
+        sweeps.append(0.0)
+        arrays = [np.array(a, dtype=np.float64) for a in (starts, ends, pivots, sweeps)]
+        keep = (arrays[3] > 0) | (np.linalg.norm(arrays[1] - arrays[0], axis=1) > 0)
+        return _pieces_outline(*(a[keep] for a in arrays))
+
+
+@dataclass(frozen=True)
+class Polygon:
+    r"""``polygon``: regular, :math:`n` sides, circumradius :math:`R`, a vertex on :math:`+u`.
+
+    Area :math:`\tfrac{n}{2}R^2\sin(2\pi/n)`, perimeter :math:`2nR\sin(\pi/n)`.
+    """
+
+    sides: int
+    radius: float
+    shape: ClassVar[str] = "polygon"
+
+    def vertices(self) -> FloatArray:
+        """``(sides, 2)`` float: :math:`R(\\cos 2\\pi k/n, \\sin 2\\pi k/n)`."""
+        angles = TWO_PI * np.arange(self.sides) / self.sides
+        return self.radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+
+    def area(self) -> float:
+        return self.sides / 2.0 * self.radius**2 * math.sin(TWO_PI / self.sides)
+
+    def perimeter(self) -> float:
+        return 2.0 * self.sides * self.radius * math.sin(math.pi / self.sides)
+
+    def _outline(self) -> _Outline:
+        return _polygon_outline(self.vertices())
+
+
+@dataclass(frozen=True)
+class Points:
+    r"""``points``: a simple polygon through the given points, counter-clockwise.
+
+    Area by the shoelace formula :math:`\tfrac12\sum (x_k y_{k+1} - x_{k+1} y_k)`, perimeter the
+    sum of edge lengths. Build it with :func:`make_profile` (which validates and normalises).
+    """
+
+    points: tuple[tuple[float, float], ...]
+    shape: ClassVar[str] = "points"
+
+    def vertices(self) -> FloatArray:
+        """``(n, 2)`` float, counter-clockwise, as normalised."""
+        return np.array(self.points, dtype=np.float64)
+
+    def area(self) -> float:
+        return _signed_area(self.vertices())
+
+    def perimeter(self) -> float:
+        v = self.vertices()
+        return float(np.linalg.norm(np.roll(v, -1, axis=0) - v, axis=1).sum())
+
+    def _outline(self) -> _Outline:
+        return _polygon_outline(self.vertices())
+
+
+Profile = Circle | Ellipse | Rectangle | Polygon | Points
+"""Any profile shape."""
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A named shape: its parameters (for validators and the JSON Schema) and its constructor."""
+
+    name: str
+    summary: str
+    parameters: Mapping[str, ShapeParameter]
+    make: Callable[[Mapping[str, Any]], Profile] = field(repr=False)
+
+
+def _signed_area(vertices: FloatArray) -> float:
+    x, y = vertices[:, 0], vertices[:, 1]
+    return float(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _positive(params: Mapping[str, Any], name: str) -> float:
+    value = params[name]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ProfileError(name, f"must be a finite number, got {value!r}")
+    if value <= 0:
+        raise ProfileError(name, f"must be > 0, got {value:g}")
+    return float(value)
+
+
+def _make_circle(params: Mapping[str, Any]) -> Circle:
+    return Circle(_positive(params, "radius"))
+
+
+def _make_ellipse(params: Mapping[str, Any]) -> Ellipse:
+    return Ellipse(_positive(params, "width"), _positive(params, "height"))
+
+
+def _make_rectangle(params: Mapping[str, Any]) -> Rectangle:
+    width, height = _positive(params, "width"), _positive(params, "height")
+    corner = params.get("corner", 0.0)
+    if isinstance(corner, bool) or not isinstance(corner, (int, float)):
+        raise ProfileError("corner", f"must be a number, got {corner!r}")
+    if not 0 <= corner <= min(width, height) / 2:
+        raise ProfileError(
+            "corner",
+            f"must be between 0 and half the smaller side ({min(width, height) / 2:g}), "
+            f"got {corner:g}",
+        )
+    return Rectangle(width, height, float(corner))
+
+
+def _make_polygon(params: Mapping[str, Any]) -> Polygon:
+    sides = params["sides"]
+    if isinstance(sides, bool) or not isinstance(sides, int) or sides < 3:
+        raise ProfileError("sides", f"must be an integer ≥ 3, got {sides!r}")
+    return Polygon(sides, _positive(params, "radius"))
+
+
+def _make_points(params: Mapping[str, Any]) -> Points:
+    raw = params["points"]
+    if not isinstance(raw, Sequence) or isinstance(raw, str):
+        raise ProfileError("points", f"must be a list of [u, v] pairs, got {raw!r}")
+    for k, point in enumerate(raw):
+        if (
+            not isinstance(point, Sequence)
+            or isinstance(point, str)
+            or len(point) != 2
+            or not all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                for x in point
+            )
+        ):
+            raise ProfileError(f"points[{k}]", f"must be a pair of finite numbers, got {point!r}")
+    vertices = np.array(raw, dtype=np.float64).reshape(-1, 2)
+    if len(vertices) > 3 and np.array_equal(vertices[0], vertices[-1]):
+        vertices = vertices[:-1]  # an explicitly closed list
+    if len(vertices) < 3:
+        raise ProfileError("points", f"needs at least 3 distinct points, got {len(vertices)}")
+    step = np.linalg.norm(np.roll(vertices, -1, axis=0) - vertices, axis=1)
+    if np.any(step == 0):
+        k = int(np.argmax(step == 0))
+        raise ProfileError(
+            f"points[{(k + 1) % len(vertices)}]", f"repeats points[{k}] {vertices[k].tolist()}"
+        )
+    crossing = _first_crossing(vertices)
+    if crossing is not None:
+        a, b = crossing
+        raise ProfileError(
+            "points",
+            f"the polygon intersects itself: edge points[{a}]–points[{(a + 1) % len(vertices)}] "
+            f"meets edge points[{b}]–points[{(b + 1) % len(vertices)}]",
+        )
+    area = _signed_area(vertices)
+    scale = float(np.ptp(vertices, axis=0).max())
+    if abs(area) <= 1e-12 * scale * scale:
+        raise ProfileError("points", "the polygon has zero area")
+    if area < 0:  # clockwise: reverse, keeping the first point first
+        vertices = np.concatenate([vertices[:1], vertices[:0:-1]])
+    return Points(tuple((float(x), float(y)) for x, y in vertices))
+
+
+def _first_crossing(vertices: FloatArray, chunk: int = 512) -> tuple[int, int] | None:
+    """The first pair of edges ``(a, b)``, ``a < b``, of a closed polygon that touch or cross,
+    other than neighbours meeting at their shared vertex; ``None`` if the polygon is simple.
+
+    Vectorised orientation tests over all edge pairs, ``chunk`` rows at a time: two segments meet
+    iff each one's end points are not strictly on the same side of the other (with the collinear
+    case decided by overlap of their projections).
+    """
+    n = len(vertices)
+    p, q = vertices, np.roll(vertices, -1, axis=0)
+    scale = float(np.abs(vertices).max()) or 1.0
+    eps = 1e-12 * scale * scale
+    for first in range(0, n, chunk):  # chunks of edges, not vertices: bounded memory
+        a = np.arange(first, min(first + chunk, n))[:, None]
+        b = np.arange(n)[None, :]
+        p1, q1, p2, q2 = p[a], q[a], p[b], q[b]
+
+        def orient(o: FloatArray, s: FloatArray, t: FloatArray) -> FloatArray:
+            return (s[..., 0] - o[..., 0]) * (t[..., 1] - o[..., 1]) - (s[..., 1] - o[..., 1]) * (
+                t[..., 0] - o[..., 0]
+            )
+
+        d1, d2 = orient(p2, q2, p1), orient(p2, q2, q1)
+        d3, d4 = orient(p1, q1, p2), orient(p1, q1, q2)
+        proper = (d1 * d2 < -eps * eps) & (d3 * d4 < -eps * eps)
+        touch = np.zeros_like(proper)
+        for d, point, s, t in (
+            (d1, p1, p2, q2),
+            (d2, q1, p2, q2),
+            (d3, p2, p1, q1),
+            (d4, q2, p1, q1),
+        ):
+            lo, hi = np.minimum(s, t), np.maximum(s, t)
+            inside = np.all((point >= lo - 1e-12 * scale) & (point <= hi + 1e-12 * scale), axis=-1)
+            touch |= (np.abs(d) <= eps) & inside
+        neighbours = (b == (a + 1) % n) | (a == (b + 1) % n)
+        # neighbours share one vertex; they only conflict if they fold back onto each other
+        e1, e2 = q1 - p1, q2 - p2
+        fold = (np.abs(e1[..., 0] * e2[..., 1] - e1[..., 1] * e2[..., 0]) <= eps) & (
+            np.sum(e1 * e2, axis=-1) < 0
+        )
+        bad = np.where(neighbours, fold, proper | touch) & (b > a)
+        if bad.any():
+            row, col = np.argwhere(bad)[0]
+            return int(a[row, 0]), int(col)
+    return None
+
+
+_RADIUS = ShapeParameter("radius", exclusive_minimum=0.0, diameter="diameter")
+
+SHAPES: dict[str, Shape] = {
+    "circle": Shape("circle", "a circle", {"radius": _RADIUS}, _make_circle),
+    "ellipse": Shape(
+        "ellipse",
+        "an ellipse, width along u",
+        {
+            "width": ShapeParameter("full extent along u", exclusive_minimum=0.0),
+            "height": ShapeParameter("full extent along v", exclusive_minimum=0.0),
+        },
+        _make_ellipse,
+    ),
+    "rectangle": Shape(
+        "rectangle",
+        "a rectangle, width along u, optional rounded corners",
+        {
+            "width": ShapeParameter("full extent along u", exclusive_minimum=0.0),
+            "height": ShapeParameter("full extent along v", exclusive_minimum=0.0),
+            "corner": ShapeParameter(
+                "corner radius, at most half the smaller side; 0 = sharp",
+                required=False,
+                default=0.0,
+                minimum=0.0,
+            ),
+        },
+        _make_rectangle,
+    ),
+    "polygon": Shape(
+        "polygon",
+        "a regular polygon with a vertex on u",
+        {
+            "sides": ShapeParameter("number of sides", kind="integer", minimum=3),
+            "radius": ShapeParameter(
+                "circumradius (centre to vertex)", exclusive_minimum=0.0, diameter="diameter"
+            ),
+        },
+        _make_polygon,
+    ),
+    "points": Shape(
+        "points",
+        "a closed simple polygon through [u, v] points, either orientation",
+        {"points": ShapeParameter("the polygon's vertices [[u, v], ...], ≥ 3", kind="points")},
+        _make_points,
+    ),
+}
+"""The profile shapes by name. Adding a shape touches only this table and its class."""
+
+
+def make_profile(shape: str, params: Mapping[str, Any]) -> Profile:
+    """Validate ``params`` for ``shape`` and build the profile.
+
+    Parameters
+    ----------
+    shape : str
+        A key of :data:`SHAPES`.
+    params : mapping
+        The shape's parameters (``diameter`` spellings already turned into ``radius``); missing
+        optional ones take their defaults.
+
+    Raises
+    ------
+    ProfileError
+        ``field`` ``"shape"`` for an unknown shape, else the offending parameter's path.
+    """
+    if shape not in SHAPES:
+        raise ProfileError("shape", f"must be one of {', '.join(SHAPES)}, got {shape!r}")
+    entry = SHAPES[shape]
+    unknown = sorted(set(params) - set(entry.parameters))
+    if unknown:
+        raise ProfileError(unknown[0], f"is not a parameter of a {shape}")
+    for name, parameter in entry.parameters.items():
+        if parameter.required and params.get(name) is None:
+            raise ProfileError(name, f"is required for a {shape}")
+    filled = {
+        name: params[name] if params.get(name) is not None else parameter.default
+        for name, parameter in entry.parameters.items()
+    }
+    return entry.make(filled)
+
+
+# --- sampling ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ProfileSamples:
+    """The ``N`` vertices of a ring placed on a profile, and what pairing rules need of them.
+
+    Attributes
+    ----------
+    points : (N, 2) float
+        Counter-clockwise in :math:`(u, v)`; ``points[0]`` is the seam point.
+    normals : (N, 2) float
+        Outward unit normals. At a sharp corner: the bisector of the two sides' normals.
+    normal_spread : (N,) float
+        Half the angle of the corner's normal cone, :math:`\\lvert\\Delta\\theta\\rvert / 2` for a
+        corner turning by :math:`\\Delta\\theta`; 0 on smooth points. The outward directions of a
+        corner are the normals within ``normal_spread`` of ``normals``.
+    fractions : (N,) float
+        Arc length from the seam over the perimeter, :math:`s_k \\in [0, 1)`, increasing.
+    corners : (N,) bool
+        The vertex is a sharp corner (or a given point of a ``points`` profile).
+    """
+
+    points: FloatArray
+    normals: FloatArray
+    normal_spread: FloatArray
+    fractions: FloatArray
+    corners: NDArray[np.bool_]
+
+
+def corner_count(profile: Profile) -> int:
+    """The number of sharp corners, each of which gets a vertex exactly.
+
+    0 for a circle, an ellipse and a rounded rectangle; 4 for a sharp rectangle; ``sides`` for a
+    polygon; the number of points for ``points``.
+    """
+    if isinstance(profile, Points):
+        return len(profile.points)
+    return int(np.count_nonzero(np.abs(profile._outline().pinned_turn) > 1e-12))
+
+
+def minimum_segments(profile: Profile) -> int:
+    """The fewest vertices :func:`sample` accepts: every pinned point (the seam and each sharp
+    corner) and at least 3."""
+    return max(3, len(profile._outline().pinned))
+
+
+def check_segments(profile: Profile, count: int) -> None:
+    """Raise :class:`ProfileError` (field ``"segments"``) if ``count`` cannot hold the corners."""
+    needed = minimum_segments(profile)
+    if count < needed:
+        corners = corner_count(profile)
+        raise ProfileError(
+            "segments",
+            f"{count} is fewer than the {needed} vertices a {profile.shape} with {corners} sharp "
+            f"corner{'s' if corners != 1 else ''} needs"
+            + ("" if needed == corners or needed == 3 else " (its corners and the seam point)"),
+        )
+
+
+def _apportion(measures: FloatArray, count: int) -> FloatArray:
+    """Intervals per run: ``k_r ≥ 1``, ``Σ k_r = count``, minimising ``max M_r / k_r``.
+
+    Adams' method, :math:`k_r = \\lceil M_r / \\lambda \\rceil` with :math:`\\lambda` found by
+    bisection; intervals left over by ties go to the runs with the largest :math:`M_r/k_r`,
+    earlier runs first. Returns ``(R,)`` int.
+    """
+    runs = len(measures)
+    if runs == count:
+        return np.ones(runs, dtype=np.int64)
+    lo, hi = 0.0, float(measures.max())  # count(hi) = runs ≤ count; count(lo⁺) = ∞
+    for _ in range(200):
+        mid = (lo + hi) / 2.0
+        if mid <= lo or mid >= hi:
+            break
+        if np.ceil(measures / mid).sum() <= count:
+            hi = mid
+        else:
+            lo = mid
+    intervals = np.ceil(measures / hi).astype(np.int64)
+    while (left := count - int(intervals.sum())) > 0:  # at most a couple of passes
+        order = np.argsort(-(measures / intervals), kind="stable")
+        intervals[order[:left]] += 1
+    return intervals
+
+
+def sample(profile: Profile, count: int) -> FloatArray:
+    """The ``count`` ring vertices on ``profile``, by the placement rule of the module docstring.
+
+    Parameters
+    ----------
+    profile : Profile
+    count : int
+        :math:`N \\ge` :func:`minimum_segments`.
+
+    Returns
+    -------
+    (N, 2) float
+        Counter-clockwise in :math:`(u, v)`, vertex 0 the seam point, every sharp corner exactly
+        present. A circle gives :math:`r(\\cos 2\\pi k/N, \\sin 2\\pi k/N)` exactly as
+        :func:`~tubejoin.geometry.frames.ring_points`.
+    """
+    return sampling(profile, count).points
+
+
+def sampling(profile: Profile, count: int) -> ProfileSamples:
+    """:func:`sample` with the normals, corner spreads and arc-length fractions of each vertex.
+
+    Returns
+    -------
+    ProfileSamples
+    """
+    check_segments(profile, count)
+    if isinstance(profile, Circle):  # exactly today's ring
+        angles = 2.0 * np.pi * np.arange(count) / count
+        cos, sin = np.cos(angles), np.sin(angles)
+        return ProfileSamples(
+            points=np.stack([profile.radius * cos, profile.radius * sin], axis=1),
+            normals=np.stack([cos, sin], axis=1),
+            normal_spread=np.zeros(count),
+            fractions=np.arange(count) / count,
+            corners=np.zeros(count, dtype=bool),
+        )
+    outline = profile._outline()
+    pinned = outline.pinned
+    runs = np.diff(np.append(pinned, outline.total))
+    intervals = _apportion(runs, count)
+    run = np.repeat(np.arange(len(runs)), intervals)
+    first = np.repeat(np.cumsum(intervals) - intervals, intervals)
+    step = np.arange(count) - first
+    measure = pinned[run] + runs[run] * step / intervals[run]
+    points, normals, arc = outline.evaluate(measure)
+    at_pin = step == 0
+    turn = np.zeros(count)
+    turn[at_pin] = outline.pinned_turn
+    # at a corner, the piece that starts there gave its normal; turn it back by half the corner
+    half = -turn / 2.0
+    cos, sin = np.cos(half), np.sin(half)
+    normals = np.stack(
+        [cos * normals[:, 0] - sin * normals[:, 1], sin * normals[:, 0] + cos * normals[:, 1]],
+        axis=1,
+    )
+    corners = np.abs(turn) > 1e-12
+    if isinstance(profile, Points):
+        corners = at_pin.copy()
+    return ProfileSamples(
+        points=points,
+        normals=normals,
+        normal_spread=np.abs(turn) / 2.0,
+        fractions=arc / outline.perimeter,
+        corners=corners,
+    )
+
+
+def to_ring(
+    points: ArrayLike, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
+) -> FloatArray:
+    r"""Place profile points in space: :math:`c + x\,u + y\,v`, :math:`v = t \times u`.
+
+    Evaluated as ``center + x[:, None] * u + y[:, None] * v``, the same operations as
+    :func:`~tubejoin.geometry.frames.ring_points`, so a circle's ring is bit-identical to it.
+
+    Parameters
+    ----------
+    points : (N, 2) float
+    center : (3,) float
+    tangent : (3,) float, unit
+    seam : (3,) float, unit, perpendicular to ``tangent``
+
+    Returns
+    -------
+    (N, 3) float
+    """
+    points = np.asarray(points, dtype=np.float64)
+    u = np.asarray(seam, dtype=np.float64)
+    v = np.cross(np.asarray(tangent, dtype=np.float64), u)
+    return np.asarray(center, dtype=np.float64) + points[:, 0, None] * u + points[:, 1, None] * v
