@@ -306,3 +306,27 @@ def test_sample_stubs(tmp_path) -> None:
     elbow = tubejoin.build(elbow_spec(samples, sections=32)).report.volume
     cylinders = 2 * polygon_area(10, 32) * 30
     assert report["volume"] == pytest.approx(cylinders + elbow, rel=1e-7)
+
+
+@pytest.mark.parametrize("pairing", ["arclength", "normal", "distance"])
+def test_16_to_24_vertex_loops(pairing) -> None:
+    vertices, faces = elbow_pair((16, 24))
+    _, (tube,) = plan(vertices, faces, pairing=pairing)
+    assert 24 <= tube.slices <= 40
+    steps = np.diff(np.vstack([tube.pairs, tube.pairs[:1]]), axis=0) % [16, 24]
+    assert set(map(tuple, steps.tolist())) <= {(1, 0), (0, 1), (1, 1)}  # a cyclic staircase
+    if pairing == "arclength":
+        # the start ring's vertex i sits at fraction i/16, the end ring's j at j/24 (both
+        # regular, seams aligned): no slice joins vertices further apart than one start step
+        gap = np.abs(tube.pairs[:, 0] / 16 - tube.pairs[:, 1] / 24)
+        assert np.minimum(gap, 1 - gap).max() <= 1 / 16 + 1e-12
+    joint = tubejoin.bridge(vertices, faces, pairing=pairing)
+    assert joint.report is not None and joint.report.passed, joint.report.failures
+    assert (joint.report.bodies, joint.report.genus) == (1, 0)
+    assert np.array_equal(joint.vertices[: len(vertices)], vertices)
+    assert canonical(faces) <= canonical(joint.faces)
+    result = trimesh.Trimesh(joint.vertices, joint.faces, process=False)
+    assert result.is_watertight and result.is_winding_consistent and result.volume > 0
+    # interior strips of 2 K triangles; the end strips lose one where a ring vertex is shared
+    samples, slices = tube.spec.samples, tube.slices
+    assert len(joint.faces) - len(faces) == 2 * slices * (samples - 2) + 16 + 24

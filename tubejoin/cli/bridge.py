@@ -187,7 +187,6 @@ def bridge_command(
         "status": "ok" if report.passed else "failed",
         "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
         "tubes": [tube.to_dict() for tube in tubes],
-        "pairing": pairing,
         "triangles_added": len(joint.faces) - len(faces),
         "vertices_added": len(joint.vertices) - len(vertices),
         "triangles": len(joint.faces),

@@ -49,12 +49,14 @@ from numpy.typing import ArrayLike
 from ..checks import check
 from ..errors import MeshError, SpecError
 from ..geometry.hermite import normalize
+from ..geometry.pairing import RULES as PAIRING_RULES
+from ..geometry.pairing import pair
+from ..geometry.profiles import ProfileSamples
 from ..limits import MAX_VERTICES
 from ..spec import Spec, parse_spec
 from ..typed import FloatArray, IntArray
 from .boundary import LoopShape, boundary_loops, euler_characteristic, loop_shape
 from .joint import Joint
-from .loft import identity_pairs
 from .rings import JointFrame, joint_frame
 from .segment import loft_rings
 
@@ -287,6 +289,8 @@ class Tube:
     pairs : (K, 2) int
         The slices: start-ring vertex ``i`` to end-ring vertex ``j``, a staircase from
         ``(0, 0)``.
+    pairing : str
+        The rule that chose them.
     """
 
     start: Port
@@ -295,6 +299,7 @@ class Tube:
     spec: Spec
     frame: JointFrame
     pairs: IntArray
+    pairing: str = "arclength"
 
     @property
     def slices(self) -> int:
@@ -311,6 +316,8 @@ class Tube:
         return {
             "loops": [self.start.loop, self.end.loop],
             "inward": self.inward,
+            "vertices": [len(self.start.ring), len(self.end.ring)],
+            "pairing": self.pairing,
             "slices": self.slices,
             "samples": self.spec.samples,
             "seams": [self.start.seam, self.end.seam],
@@ -330,6 +337,7 @@ def plan_tube(
     *,
     bias: str | Mapping[str, Any] | None = None,
     samples: int | None = None,
+    pairing: str = "arclength",
     name: str = "bridge",
     units: str = "mm",
 ) -> Tube:
@@ -345,6 +353,8 @@ def plan_tube(
         Rows of the tube, both loops included (as a spec's ``samples``). Default: rows spaced
         like the loops' vertices, :math:`S = \\max(2, \\operatorname{round}(\\ell / h) + 1)` with
         :math:`\\ell` the centre curve's length and :math:`h` the mean edge length of both loops.
+    pairing : str
+        A rule of :data:`tubejoin.geometry.pairing.RULES` (see :func:`ring_pairs`).
     name, units : str
 
     Returns
@@ -354,8 +364,8 @@ def plan_tube(
     Raises
     ------
     MeshError
-        For loops that cannot be bridged: different vertex counts, or one a bore and the other
-        not (one part of the mesh wound inside out, or an outer loop paired with a bore).
+        For loops that cannot be bridged: one a bore and the other not (one part of the mesh
+        wound inside out, or an outer loop paired with a bore).
     SpecError
         For a bad ``bias`` or ``samples``, naming the field.
     """
@@ -368,11 +378,10 @@ def plan_tube(
             f"it (a part of the mesh is wound inside out, or a bore is paired with an outer "
             f"loop)"
         )
-    if len(first.vertices) != len(second.vertices):
-        raise MeshError(
-            f"loops {first.index} and {second.index} have {len(first.vertices)} and "
-            f"{len(second.vertices)} vertices; bridging loops of different sizes needs the "
-            "pairing staircase"
+    if pairing not in PAIRING_RULES:
+        raise SpecError(
+            "pairing",
+            f"unknown pairing rule {pairing!r}; expected one of: {', '.join(PAIRING_RULES)}",
         )
     start, end = make_port(first, at_start=True), make_port(second, at_start=False)
     data = {
@@ -393,7 +402,68 @@ def plan_tube(
         length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
         spacing = (_vertex_spacing(vertices, start) + _vertex_spacing(vertices, end)) / 2.0
         spec = replace(spec, samples=max(2, round(length / spacing) + 1))
-    return Tube(start, end, first.bore, spec, frame, identity_pairs(len(start.ring)))
+    pairs = ring_pairs(pairing, vertices[start.ring], vertices[end.ring], frame)
+    return Tube(start, end, first.bore, spec, frame, pairs, pairing)
+
+
+def ring_samples(
+    points: ArrayLike, centre: ArrayLike, tangent: ArrayLike, seam: ArrayLike
+) -> ProfileSamples:
+    r"""What the pairing rules need of a ring of given 3-D vertices.
+
+    The ring is projected into its frame: :math:`x_k = ((p_k - c) \cdot u, (p_k - c) \cdot v)`
+    with :math:`u` the seam and :math:`v = t \times u`. ``fractions`` are the arc length from
+    vertex 0 over the perimeter, ``normals`` the unit bisectors of the two edges' outward normals
+    :math:`(\Delta y, -\Delta x)` at each vertex. A loop's vertices sample a smooth curve, so no
+    vertex is a sharp corner (``normal_spread`` 0).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Counter-clockwise about ``tangent``.
+    centre, tangent, seam : (3,) float
+        ``tangent`` and ``seam`` unit and perpendicular.
+
+    Returns
+    -------
+    ProfileSamples
+    """
+    offsets = np.asarray(points, dtype=np.float64) - centre
+    u = np.asarray(seam, dtype=np.float64)
+    flat = np.stack([offsets @ u, offsets @ np.cross(tangent, u)], axis=1)
+    edges = np.roll(flat, -1, axis=0) - flat
+    lengths = np.linalg.norm(edges, axis=1)
+    outward = normalize(np.stack([edges[:, 1], -edges[:, 0], np.zeros(len(edges))], axis=1))
+    normals = normalize(outward + np.roll(outward, 1, axis=0))[:, :2]
+    fractions = np.concatenate([[0.0], np.cumsum(lengths)[:-1]]) / lengths.sum()
+    return ProfileSamples(flat, normals, np.zeros(len(flat)), fractions, np.zeros(len(flat), bool))
+
+
+def ring_pairs(
+    rule: str, start_points: ArrayLike, end_points: ArrayLike, frame: JointFrame
+) -> IntArray:
+    r"""The staircase of pairing ``rule`` between a tube's two rings of given vertices.
+
+    Parameters
+    ----------
+    rule : str
+        ``arclength`` (default: equal loops pair one to one), ``normal`` or ``distance``
+        (:mod:`tubejoin.geometry.pairing`).
+    start_points : (n0, 3) float
+    end_points : (n1, 3) float
+        The rings, vertex 0 first, counter-clockwise about the frame's tangents.
+    frame : JointFrame
+        The tube's frame; the rings are seen in ``(start_seam, start_tangent × start_seam)``
+        and ``(end_seam, end_tangent × end_seam)``.
+
+    Returns
+    -------
+    (K, 2) int
+        From ``(0, 0)``; :math:`\max(n_0, n_1) \le K \le n_0 + n_1`.
+    """
+    start = ring_samples(start_points, frame.start_center, frame.start_tangent, frame.start_seam)
+    end = ring_samples(end_points, frame.end_center, frame.end_tangent, frame.end_seam)
+    return pair(rule, start, end, start_points, end_points)
 
 
 def _end_data(port: Port) -> dict[str, Any]:
@@ -483,7 +553,7 @@ def plan(
     loops : optional
         See :func:`choose_pairs`.
     **tube_options
-        ``bias``, ``samples``, ``name``, ``units`` (see :func:`plan_tube`). Without
+        ``bias``, ``samples``, ``pairing``, ``name``, ``units`` (see :func:`plan_tube`). Without
         ``samples``, every tube gets the largest of their default row counts.
 
     Returns
@@ -531,7 +601,8 @@ def bridge(
     max_vertices : int
         Refuse a result with more vertices than this, before building it.
     **joint_options
-        ``bias`` (rule name or mapping, default ``linear``), ``samples``, ``name``, ``units``.
+        ``bias`` (rule name or mapping, default ``linear``), ``samples``, ``pairing``
+        (default ``arclength``), ``name``, ``units``.
 
     Returns
     -------
