@@ -105,13 +105,16 @@ def run(
     try:
         if pending:
             with _opened(workers, min(jobs or default_jobs(), len(pending))) as chosen:
+                entries = execute(pending, chosen, fail_fast, stop=stop)
                 try:
-                    for entry in execute(pending, chosen, fail_fast, stop=stop):
+                    for entry in entries:
                         results.append(entry)
                         notify(entry)
                 except BaseException:
                     chosen.abort()  # before closing the workers, which waits for running chunks
                     raise
+                finally:
+                    entries.close()  # after aborting: no chunk is cancelled while it runs
     except KeyboardInterrupt as error:
         if chosen is not None:
             chosen.abort()  # interrupted while closing the workers
@@ -169,7 +172,8 @@ def execute(
     more; then the chunks already running are waited for and reported, and the rest of the tasks
     are not run (and not reported). A chunk whose worker was lost reports each of its joints as
     ``error``. Once ``stop`` is set no more chunks are submitted either (it is polled every
-    :data:`POLL_SECONDS`). Closing the generator early cancels the chunks not yet started.
+    :data:`POLL_SECONDS`). Closing the generator early cancels the chunks not yet started; an
+    exception while it waits (a :class:`KeyboardInterrupt`) aborts the running ones.
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
@@ -203,6 +207,11 @@ def execute(
                 for entry in entries:
                     stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
                     yield entry
+    except GeneratorExit:
+        raise
+    except BaseException:
+        workers.abort()  # interrupted while waiting: stop the running chunks first
+        raise
     finally:
         for future in running:
             future.cancel()

@@ -131,8 +131,9 @@ def _start_worker() -> None:
 
 
 def _kill_workers(pool: Any) -> None:
-    """SIGKILL every worker process of ``pool`` (they ignore SIGTERM) and wait for them to end,
-    so that no file is written after this returns."""
+    """SIGKILL every worker process of ``pool`` (they ignore SIGTERM) and wait until they have
+    ended and the pool has failed their chunks' futures, so that no file is written after this
+    returns and no future is left for a later ``cancel()`` to race with."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
     for process in processes:
         with contextlib.suppress(Exception):
@@ -140,6 +141,9 @@ def _kill_workers(pool: Any) -> None:
     for process in processes:
         with contextlib.suppress(Exception):
             process.join(5.0)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(5.0)
 
 
 def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:
