@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from tubejoin.geometry.pairing import (
     RULES,
     arclength_costs,
+    complete_fans,
     distance_costs,
     normal_costs,
     pair,
@@ -160,9 +161,12 @@ def test_normal_pairing_fans_square_sides_and_corners_to_the_circle() -> None:
         # every vertex strictly inside a side pairs only with the circle point facing that side
         for i in ((np.arange(-1, 2) + 4 * side) % 16).tolist():
             assert partners[i] == {facing}, (i, partners[i])
-        # each corner fans to the circle points of its quarter arc (between the facing points)
+        # each corner fans to its closed quarter arc, from one facing point to the next
         corner = 4 * side + 2
-        assert partners[corner] == set(range(facing + 1, facing + 6)), (corner, partners[corner])
+        arc = {j % 24 for j in range(facing, facing + 7)}
+        assert partners[corner] == arc, (corner, partners[corner])
+    # so every slice is a triangle's edge: no step advances both rings
+    assert len(path) == 16 + 24
 
 
 def test_normal_costs_of_cones() -> None:
@@ -204,3 +208,16 @@ def test_pairing_functions_do_not_mutate_their_inputs() -> None:
     normal_costs(normals, normals, spread, spread)
     costs = frozen(distance_costs(ring, ring))
     staircase(costs, keys=frozen([[3, 3]]))
+
+
+def test_fans_are_completed_only_at_lone_corners() -> None:
+    costs = np.array([[0.0, 1.0, 2.0], [0.5, 0.0, 1.0], [2.0, 1.0, 0.0]])
+    identity = np.array([[0, 0], [1, 1], [2, 2]])
+    none = np.zeros(3, dtype=bool)
+    assert complete_fans(identity, costs, none, none).tolist() == identity.tolist()
+    both = np.array([False, True, False])  # a corner on each ring at vertex 1: left as quads
+    assert complete_fans(identity, costs, both, both).tolist() == identity.tolist()
+    # a corner only at start vertex 1: steps (0,0)→(1,1) and (1,1)→(2,2) split via the cheaper
+    # middle pair — (1, 0) costs 0.5 < (0, 1) 1.0; (2, 1) and (1, 2) tie at 1.0: along i first
+    split = complete_fans(identity, costs, both, none)
+    assert split.tolist() == [[0, 0], [1, 0], [1, 1], [2, 1], [2, 2]]

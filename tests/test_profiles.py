@@ -267,3 +267,189 @@ def test_parameter_tables_describe_every_shape() -> None:
     assert profiles.SHAPES["circle"].parameters["radius"].diameter == "diameter"
     assert profiles.SHAPES["polygon"].parameters["radius"].diameter == "diameter"
     assert profiles.SHAPES["rectangle"].parameters["corner"].default == 0.0
+
+
+# --- offset ------------------------------------------------------------------------------------
+
+
+def dense_outline(profile, count: int = 4000) -> np.ndarray:
+    return sample(profile, count)
+
+
+def distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Distance of each point from a closed polygon's edges, independently of the code."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    edge = b - a
+    out = np.full(len(points), np.inf)
+    for chunk in np.array_split(np.arange(len(points)), max(1, len(points) // 1000)):
+        p = points[chunk, None, :]
+        t = np.clip(np.sum((p - a) * edge, axis=-1) / np.sum(edge * edge, axis=-1), 0, 1)
+        out[chunk] = np.linalg.norm(p - a - t[..., None] * edge, axis=-1).min(axis=1)
+    return out
+
+
+@pytest.mark.parametrize(
+    ("shape", "params", "wall", "area"),
+    [
+        ("circle", {"radius": 12}, 2.0, math.pi * 100),
+        ("rectangle", {"width": 40, "height": 24, "corner": 3}, 1.5,
+         37 * 21 - (4 - math.pi) * 1.5**2),
+        ("rectangle", {"width": 40, "height": 24, "corner": 1}, 1.5, 37 * 21),  # corner → sharp
+        ("rectangle", {"width": 40, "height": 24}, 2.0, 36 * 20),
+        ("polygon", {"sides": 6, "radius": 10}, 1.0,
+         2 * math.sqrt(3) * (5 * math.sqrt(3) - 1) ** 2),  # apothem 5√3 − 1
+    ],
+)  # fmt: skip
+def test_offsets_by_formula(shape: str, params: dict, wall: float, area: float) -> None:
+    inner = profiles.offset(make_profile(shape, params), wall)
+    assert inner.area() == pytest.approx(area, rel=1e-12)
+    assert sample(inner, 40)[0, 1] == 0 and sample(inner, 40)[0, 0] > 0  # seam on the +u ray
+
+
+@pytest.mark.parametrize(
+    ("shape", "params", "wall"),
+    [
+        ("rectangle", {"width": 40, "height": 24, "corner": 3}, 1.5),
+        ("ellipse", {"width": 40, "height": 20}, 2.0),
+        ("ellipse", {"width": 12, "height": 30}, 2.0),
+        ("polygon", {"sides": 5, "radius": 10}, 1.0),
+        ("points", {"points": [[0, 0], [10, 0], [10, 10], [5, 2], [0, 10]]}, 0.5),
+    ],
+)
+def test_inner_profile_is_the_wall_away_from_the_outer(
+    shape: str, params: dict, wall: float
+) -> None:
+    outer = make_profile(shape, params)
+    inner = profiles.offset(outer, wall)
+    probes = sample(inner, 120)
+    distance = distance_to_polygon(probes, dense_outline(outer))
+    tolerance = 1e-5 * math.sqrt(outer.area())
+    assert distance.min() == pytest.approx(wall, abs=tolerance)
+    if shape != "points":  # a mitre at a reflex corner is farther than the wall from its vertex
+        assert distance.max() == pytest.approx(wall, abs=tolerance)
+    # the inner profile's exact area against its own sampled polygon
+    assert polygon_area(sample(inner, 4000)) == pytest.approx(inner.area(), rel=1e-5)
+
+
+def test_points_offset_is_manifolds_mitred_offset() -> None:
+    from manifold3d import CrossSection, JoinType
+
+    given = [[0, 0], [10, 0], [10, 10], [5, 2], [0, 10]]
+    inner = profiles.offset(make_profile("points", {"points": given}), 0.5)
+    reference = CrossSection([given]).offset(-0.5, JoinType.Miter, 100.0)
+    assert reference.num_contour() == 1
+    assert inner.area() == pytest.approx(reference.area(), rel=1e-9)
+    assert len(inner.points) == 5 and inner.points[0] == pytest.approx((0.5, 0.5))
+
+
+def test_ellipse_offset_area_is_steiners() -> None:
+    a, b, w = 20.0, 10.0, 2.0
+    ellipse = make_profile("ellipse", {"width": 2 * a, "height": 2 * b})
+    inner = profiles.offset(ellipse, w)
+    assert inner.area() == pytest.approx(
+        math.pi * a * b - w * ellipse.perimeter() + math.pi * w**2
+    )
+    assert inner.perimeter() == pytest.approx(ellipse.perimeter() - 2 * math.pi * w)
+    assert sample(inner, 16)[0].tolist() == [a - w, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("shape", "params", "wall", "message"),
+    [
+        ("circle", {"radius": 2}, 2.0, "leaves no inside: the circle's radius is 2"),
+        ("rectangle", {"width": 10, "height": 4}, 2.0, "the rectangle's smaller side is 4"),
+        ("polygon", {"sides": 4, "radius": 2}, 1.5, "apothem"),
+        ("ellipse", {"width": 20, "height": 10}, 2.5, "smallest curvature radius is 2.5"),
+        ("points", {"points": [[0, 0], [10, 0], [10, 10], [5, 2], [0, 10]]}, 3.0, "vanishes"),
+        ("circle", {"radius": 2}, -1.0, "must be > 0"),
+    ],
+)
+def test_offsets_that_vanish_are_errors(
+    shape: str, params: dict, wall: float, message: str
+) -> None:
+    with pytest.raises(ProfileError, match=message) as caught:
+        profiles.offset(make_profile(shape, params), wall)
+    assert caught.value.field == "wall" and "\n" not in str(caught.value)
+
+
+def test_points_offset_that_splits_is_an_error() -> None:
+    # a dumbbell: two 10 × 10 squares joined by a 1-wide neck; a 0.75 wall pinches the neck
+    given = [[0, 0], [10, 0], [10, 4.5], [14, 4.5], [14, 0], [24, 0], [24, 10], [14, 10],
+             [14, 5.5], [10, 5.5], [10, 10], [0, 10]]  # fmt: skip
+    with pytest.raises(ProfileError, match=r"wall: 0\.75 is too thick"):
+        profiles.offset(make_profile("points", {"points": given}), 0.75)
+    assert len(profiles.offset(make_profile("points", {"points": given}), 0.25).points) == 12
+
+
+# --- resolution by tolerance ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("radius", "tolerance"), [(10, 0.05), (10, 0.001), (0.5, 0.2), (1, 3)])
+def test_circle_segments_for_tolerance_is_the_formula(radius: float, tolerance: float) -> None:
+    count = profiles.segments_for_tolerance(make_profile("circle", {"radius": radius}), tolerance)
+    cosine = 1 - tolerance / radius
+    expected = max(3, math.ceil(math.pi / math.acos(cosine))) if cosine > -1 else 3
+    assert count == expected
+    assert radius * (1 - math.cos(math.pi / count)) <= tolerance * (1 + 1e-12)
+
+
+def exact_rounded_rectangle(width: float, height: float, corner: float) -> np.ndarray:
+    """A dense outline by explicit formulas: four arcs and the sides between them."""
+    x, y, c = width / 2 - corner, height / 2 - corner, corner
+    parts = []
+    for k, (cx, cy) in enumerate([(x, y), (-x, y), (-x, -y), (x, -y)]):
+        angle = np.linspace(k * math.pi / 2, (k + 1) * math.pi / 2, 2000)
+        parts.append(np.stack([cx + c * np.cos(angle), cy + c * np.sin(angle)], axis=1))
+    return np.concatenate(parts)
+
+
+@pytest.mark.parametrize("tolerance", [0.1, 0.01])
+def test_rounded_rectangle_segments_for_tolerance_meet_it(tolerance: float) -> None:
+    profile = make_profile("rectangle", {"width": 40, "height": 24, "corner": 3})
+    count = profiles.segments_for_tolerance(profile, tolerance)
+    exact = exact_rounded_rectangle(40, 24, 3)
+    assert distance_to_polygon(exact, sample(profile, count)).max() <= tolerance
+    assert distance_to_polygon(exact, sample(profile, count - 1)).max() > tolerance
+    # the four quarter arcs alone need 4·ceil((π/2) / (2 acos(1 − tol/3))) intervals
+    needed = 4 * math.ceil(math.pi / 2 / (2 * math.acos(1 - tolerance / 3)))
+    assert count >= needed
+
+
+def test_ellipse_segments_for_tolerance_meet_it() -> None:
+    profile = make_profile("ellipse", {"width": 40, "height": 8})
+    count = profiles.segments_for_tolerance(profile, 0.01)
+    t = np.linspace(0, 2 * math.pi, 8000)
+    exact = np.stack([20 * np.cos(t), 4 * np.sin(t)], axis=1)
+    assert distance_to_polygon(exact, sample(profile, count)).max() <= 0.01
+    assert distance_to_polygon(exact, sample(profile, count - 1)).max() > 0.01
+    assert profiles.chord_error(profile, count) <= 0.01
+
+
+def test_flat_profiles_need_only_their_corners() -> None:
+    for shape, params, count in [
+        ("rectangle", {"width": 4, "height": 3}, 5),
+        ("polygon", {"sides": 7, "radius": 3}, 7),
+        ("points", {"points": [[0, 0], [3, 0], [0, 3]]}, 3),
+    ]:
+        assert profiles.segments_for_tolerance(make_profile(shape, params), 1e-6) == count
+
+
+def test_points_at_fractions_are_on_the_profile() -> None:
+    profile = make_profile("rectangle", {"width": 40, "height": 24, "corner": 3})
+    s = sampling(profile, 48)
+    points, _ = profiles.points_at(profile, s.fractions)
+    np.testing.assert_allclose(points, s.points, atol=1e-12)
+    half = profiles.points_at(profile, [0.5])[0][0]
+    np.testing.assert_allclose(half, [-20, 0], atol=1e-12)  # halfway round is the −u side
+
+
+def test_profile_functions_do_not_mutate_their_inputs() -> None:
+    fractions = np.linspace(0, 0.9, 5)
+    fractions.flags.writeable = False
+    given = np.array([[0.0, 0], [4, 0], [0, 3]])
+    given.flags.writeable = False
+    profile = make_profile("points", {"points": given.tolist()})
+    profiles.points_at(profile, fractions)
+    points = sample(profile, 6)
+    points.flags.writeable = False
+    profiles.to_ring(points, np.zeros(3), np.array([0.0, 0, 1]), np.array([1.0, 0, 0]))

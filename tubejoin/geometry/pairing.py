@@ -28,11 +28,14 @@ The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:
     :math:`c_{ij} = \max\bigl(0,\ \angle(n_i, n_j) - \sigma_i - \sigma_j\bigr)
     + 10^{-6} c^{\text{arclength}}_{ij}`: the angle between the outward profile normals, each in
     its own ring frame, less the half-angles :math:`\sigma` of the normal cones of sharp corners
-    (0 on smooth points) — a corner faces every direction between its two sides' normals. For a
-    rectangle into a circle, each flat side fans to the circle point facing the same way and each
-    corner to the quarter arc between its sides' normals: the sheet-metal square-to-round, whose
-    flat faces stay (nearly) developable. The tiny arc-length term only settles ties, so equal
-    profiles still pair one to one.
+    (0 on smooth points) — a corner faces every direction between its two sides' normals. The
+    tiny arc-length term only settles ties, so equal profiles still pair one to one. Then every
+    diagonal step whose four vertices include exactly one sharp corner (a corner against a smooth
+    or flat stretch) is split into two single steps through the cheaper of its two intermediate
+    pairs (:func:`complete_fans`), so a corner's fan reaches the vertices where its neighbouring
+    sides' fans begin. For a rectangle into a circle this is the sheet-metal square-to-round:
+    each flat side fans to the circle point facing it, each corner to the closed quarter arc
+    between those points, and the flat faces stay (nearly) developable.
 ``distance``
     :math:`c_{ij} = \lVert A_i - B_j\rVert`, the 3-D distance (shortest connecting edges).
 """
@@ -53,11 +56,13 @@ CostFunction = Callable[[ProfileSamples, ProfileSamples, FloatArray, FloatArray]
 
 @dataclass(frozen=True)
 class PairingRule:
-    """A named cost rule: ``costs(start, end, start_points, end_points)`` → ``(n0, n1)``."""
+    """A named cost rule: ``costs(start, end, start_points, end_points)`` → ``(n0, n1)``;
+    ``fans``: split diagonal steps at lone corners afterwards (:func:`complete_fans`)."""
 
     name: str
     summary: str
     costs: CostFunction
+    fans: bool = False
 
 
 def arclength_costs(start_fractions: ArrayLike, end_fractions: ArrayLike) -> FloatArray:
@@ -148,6 +153,7 @@ RULES: dict[str, PairingRule] = {
             normal_costs(start.normals, end.normals, start.normal_spread, end.normal_spread)
             + NORMAL_TIE_BREAK * arclength_costs(start.fractions, end.fractions)
         ),
+        fans=True,
     ),
     "distance": PairingRule(
         "distance",
@@ -185,10 +191,57 @@ def pair(
     -------
     (k, 2) int
     """
-    costs = RULES[rule].costs(
+    chosen = RULES[rule]
+    costs = chosen.costs(
         start, end, np.asarray(start_points, np.float64), np.asarray(end_points, np.float64)
     )
-    return staircase(costs, keys=keys)
+    pairs = staircase(costs, keys=keys)
+    if chosen.fans:
+        pairs = complete_fans(pairs, costs, start.corners, end.corners)
+    return pairs
+
+
+def complete_fans(
+    pairs: ArrayLike, costs: ArrayLike, start_corners: ArrayLike, end_corners: ArrayLike
+) -> IntArray:
+    r"""Split each diagonal step with exactly one sharp corner among its four vertices.
+
+    The step from :math:`(i, j)` to :math:`(i', j')` (both advanced) becomes
+    :math:`(i, j), (i', j), (i', j')` if :math:`c_{i'j} \le c_{ij'}`, else
+    :math:`(i, j), (i, j'), (i', j')`; the closing step back to :math:`(0, 0)` likewise. The
+    result is still a monotone cyclic staircase through every original pair (so through every
+    key), with at most :math:`n_0 + n_1` pairs.
+
+    Parameters
+    ----------
+    pairs : (k, 2) int
+    costs : (n0, n1) float
+    start_corners : (n0,) bool
+    end_corners : (n1,) bool
+
+    Returns
+    -------
+    (k', 2) int
+    """
+    pairs = np.asarray(pairs, dtype=np.int64)
+    costs = np.asarray(costs, dtype=np.float64)
+    start_corners = np.asarray(start_corners, dtype=bool)
+    end_corners = np.asarray(end_corners, dtype=bool)
+    i, j = pairs[:, 0], pairs[:, 1]
+    i_next, j_next = np.roll(i, -1), np.roll(j, -1)
+    corners = (
+        start_corners[i].astype(int) + start_corners[i_next] + end_corners[j] + end_corners[j_next]
+    )
+    split = np.flatnonzero((i != i_next) & (j != j_next) & (corners == 1))
+    if split.size == 0:
+        return pairs
+    along_i = costs[i_next[split], j[split]] <= costs[i[split], j_next[split]]
+    middle = np.where(
+        along_i[:, None],
+        np.stack([i_next[split], j[split]], axis=1),
+        np.stack([i[split], j_next[split]], axis=1),
+    )
+    return np.insert(pairs, split + 1, middle, axis=0)
 
 
 def _checked_keys(keys: ArrayLike | None, n0: int, n1: int) -> IntArray:

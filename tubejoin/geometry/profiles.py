@@ -48,6 +48,7 @@ whose ``message`` is one line; a spec reader prefixes its own path (``end.profil
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -108,7 +109,10 @@ class _Outline:
     ``[0, total)``; ``pinned_turn`` the signed turning of the tangent there (0 at a smooth seam).
     ``evaluate(m)`` gives points, outward unit normals and arc length from the seam at measures
     ``m`` (``(k,)`` → ``(k, 2)``, ``(k, 2)``, ``(k,)``), the normal at a pinned corner being that
-    of the piece that starts there.
+    of the piece that starts there. ``curved`` lists the curved stretches as rows
+    ``[measure, turning θ, curvature radius ρ]`` (``(S, 3)``; an ellipse's in short pieces).
+    ``arc_nodes`` / ``measure_nodes`` are matching increasing tables (arc length is piecewise
+    linear in the measure between them), used to find the measure of an arc length.
     """
 
     total: float
@@ -116,6 +120,9 @@ class _Outline:
     pinned: FloatArray
     pinned_turn: FloatArray
     evaluate: Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]
+    curved: FloatArray
+    arc_nodes: FloatArray
+    measure_nodes: FloatArray
 
 
 def _pieces_outline(
@@ -164,7 +171,17 @@ def _pieces_outline(
         normals = np.where(arc, radial, line_normal)
         return points, normals, arc_before[p] + t * length[p]
 
-    return _Outline(total, perimeter, cumulative[:-1][sharp], turn[sharp], evaluate)
+    curved = np.stack([measure, sweeps, radius], axis=1)[is_arc]
+    return _Outline(
+        total,
+        perimeter,
+        cumulative[:-1][sharp],
+        turn[sharp],
+        evaluate,
+        curved,
+        arc_before,
+        cumulative,
+    )
 
 
 def _polygon_outline(vertices: FloatArray) -> _Outline:
@@ -204,7 +221,18 @@ class Circle:
             normals = np.stack([np.cos(phi), np.sin(phi)], axis=1)
             return r * normals, normals, r * phi
 
-        return _Outline(2.0, self.perimeter(), np.zeros(1), np.zeros(1), evaluate)
+        curved = np.array([[2.0, TWO_PI, r]])
+        ends = np.array([0.0, 2.0])
+        return _Outline(
+            2.0,
+            self.perimeter(),
+            np.zeros(1),
+            np.zeros(1),
+            evaluate,
+            curved,
+            ends * np.pi * r,
+            ends,
+        )
 
 
 @dataclass(frozen=True)
@@ -281,7 +309,14 @@ class Ellipse:
             points, normals = self._curve(at)
             return points, normals, np.interp(m, measure, arc)
 
-        return _Outline(2.0, perimeter, np.zeros(1), np.zeros(1), evaluate)
+        pieces = 512  # curved stretches for the tolerance estimate, ρ at each one's middle
+        edges = np.linspace(0, self.DENSE, pieces + 1).astype(np.int64)
+        middle = (edges[1:] + edges[:-1]) // 2
+        curved = np.stack(
+            [np.diff(measure[edges]), np.diff(theta[edges]), q[middle] ** 1.5 / (a * b) - w],
+            axis=1,
+        )
+        return _Outline(2.0, perimeter, np.zeros(1), np.zeros(1), evaluate, curved, arc, measure)
 
 
 @dataclass(frozen=True)
@@ -642,6 +677,12 @@ class ProfileSamples:
     corners: NDArray[np.bool_]
 
 
+@functools.lru_cache(maxsize=64)
+def _outline_of(profile: Profile) -> _Outline:
+    """The profile's outline, built once per profile value."""
+    return profile._outline()
+
+
 def corner_count(profile: Profile) -> int:
     """The number of sharp corners, each of which gets a vertex exactly.
 
@@ -650,13 +691,13 @@ def corner_count(profile: Profile) -> int:
     """
     if isinstance(profile, Points):
         return len(profile.points)
-    return int(np.count_nonzero(np.abs(profile._outline().pinned_turn) > 1e-12))
+    return int(np.count_nonzero(np.abs(_outline_of(profile).pinned_turn) > 1e-12))
 
 
 def minimum_segments(profile: Profile) -> int:
     """The fewest vertices :func:`sample` accepts: every pinned point (the seam and each sharp
     corner) and at least 3."""
-    return max(3, len(profile._outline().pinned))
+    return max(3, len(_outline_of(profile).pinned))
 
 
 def check_segments(profile: Profile, count: int) -> None:
@@ -717,6 +758,17 @@ def sample(profile: Profile, count: int) -> FloatArray:
     return sampling(profile, count).points
 
 
+def _placement(outline: _Outline, count: int) -> tuple[FloatArray, FloatArray]:
+    """Measures of the ``count`` vertices, and each one's index within its run (0 = pinned)."""
+    pinned = outline.pinned
+    runs = np.diff(np.append(pinned, outline.total))
+    intervals = _apportion(runs, count)
+    run = np.repeat(np.arange(len(runs)), intervals)
+    first = np.repeat(np.cumsum(intervals) - intervals, intervals)
+    step = np.arange(count) - first
+    return pinned[run] + runs[run] * step / intervals[run], step
+
+
 def sampling(profile: Profile, count: int) -> ProfileSamples:
     """:func:`sample` with the normals, corner spreads and arc-length fractions of each vertex.
 
@@ -735,14 +787,8 @@ def sampling(profile: Profile, count: int) -> ProfileSamples:
             fractions=np.arange(count) / count,
             corners=np.zeros(count, dtype=bool),
         )
-    outline = profile._outline()
-    pinned = outline.pinned
-    runs = np.diff(np.append(pinned, outline.total))
-    intervals = _apportion(runs, count)
-    run = np.repeat(np.arange(len(runs)), intervals)
-    first = np.repeat(np.cumsum(intervals) - intervals, intervals)
-    step = np.arange(count) - first
-    measure = pinned[run] + runs[run] * step / intervals[run]
+    outline = _outline_of(profile)
+    measure, step = _placement(outline, count)
     points, normals, arc = outline.evaluate(measure)
     at_pin = step == 0
     turn = np.zeros(count)
@@ -764,6 +810,27 @@ def sampling(profile: Profile, count: int) -> ProfileSamples:
         fractions=arc / outline.perimeter,
         corners=corners,
     )
+
+
+def points_at(profile: Profile, fractions: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    r"""Exact points and outward normals of the profile at arc-length fractions from the seam.
+
+    Parameters
+    ----------
+    profile : Profile
+    fractions : (k,) float
+        :math:`s \in [0, 1]` (taken modulo 1), as in :attr:`ProfileSamples.fractions`.
+
+    Returns
+    -------
+    points, normals : (k, 2) float
+        At a sharp corner the normal is that of the side after it.
+    """
+    outline = _outline_of(profile)
+    s = np.mod(np.asarray(fractions, dtype=np.float64).ravel(), 1.0)
+    measure = np.interp(s * outline.perimeter, outline.arc_nodes, outline.measure_nodes)
+    points, normals, _ = outline.evaluate(measure)
+    return points, normals
 
 
 def to_ring(
@@ -789,3 +856,172 @@ def to_ring(
     u = np.asarray(seam, dtype=np.float64)
     v = np.cross(np.asarray(tangent, dtype=np.float64), u)
     return np.asarray(center, dtype=np.float64) + points[:, 0, None] * u + points[:, 1, None] * v
+
+
+# --- chord error and resolution by tolerance ---------------------------------------------------
+
+CHORD_PROBES = 32
+"""Points per interval at which :func:`chord_error` measures the curve's distance from the
+polygon's edge (the largest sagitta of an arc interval is found to about 0.1 %)."""
+
+
+def chord_error(profile: Profile, count: int) -> float:
+    r"""The largest distance of the profile from the ``count``-vertex polygon :func:`sample` gives.
+
+    Measured: :data:`CHORD_PROBES` points of the exact curve inside every interval, each one's
+    distance to that interval's chord. A circle's is :math:`r(1 - \cos(\pi/N))`.
+    """
+    if isinstance(profile, Circle):
+        return profile.radius * (1.0 - math.cos(math.pi / count))
+    check_segments(profile, count)
+    outline = _outline_of(profile)
+    measure, _ = _placement(outline, count)
+    end = np.append(measure[1:], outline.total)
+    fraction = (np.arange(CHORD_PROBES) + 0.5) / CHORD_PROBES
+    probes = measure[:, None] + (end - measure)[:, None] * fraction[None, :]
+    curve = outline.evaluate(probes.ravel())[0].reshape(count, CHORD_PROBES, 2)
+    a = outline.evaluate(measure)[0]
+    b = np.roll(a, -1, axis=0)
+    return float(_segment_distance(curve, a[:, None, :], b[:, None, :]).max())
+
+
+def _segment_distance(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """Distance of ``points`` from the segments ``a``–``b`` (broadcast, last axis 2)."""
+    edge = b - a
+    length2 = np.maximum(np.sum(edge * edge, axis=-1), 1e-300)
+    t = np.clip(np.sum((points - a) * edge, axis=-1) / length2, 0.0, 1.0)
+    return np.linalg.norm(points - a - t[..., None] * edge, axis=-1)
+
+
+def segments_for_tolerance(profile: Profile, tolerance: float) -> int:
+    r"""The fewest ring vertices whose polygon is within ``tolerance`` of the profile.
+
+    Each curved stretch of curvature radius :math:`\rho` and turning :math:`\theta` needs
+    :math:`q = \lceil \theta / (2\arccos(1 - \mathrm{tol}/\rho)) \rceil` intervals (equal chords of
+    sagitta :math:`\mathrm{tol}`); flat stretches need only their corners. A circle's count is
+    that formula, :math:`\lceil \pi / \arccos(1 - \mathrm{tol}/r) \rceil` (at least 3). For other
+    shapes the placement rule spreads vertices by length and turning, so the starting estimate
+    is the count giving every curved stretch its :math:`q` at that rule's spacing,
+    :math:`\max_s q_s\,\mu_{\text{total}} / \mu_s`; it is raised until the measured
+    :func:`chord_error` is within ``tolerance`` and then lowered by bisection to the least count
+    that still is.
+
+    Parameters
+    ----------
+    profile : Profile
+    tolerance : float
+        > 0, in the profile's units.
+
+    Returns
+    -------
+    int
+        At least :func:`minimum_segments`.
+    """
+    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+        raise ProfileError("tolerance", f"must be > 0, got {tolerance!r}")
+    base = minimum_segments(profile)
+    if isinstance(profile, Circle):
+        cosine = 1.0 - tolerance / profile.radius
+        if cosine <= -1.0:
+            return base
+        return max(base, math.ceil(math.pi / math.acos(cosine) - 1e-9))
+    outline = _outline_of(profile)
+    if len(outline.curved) == 0:
+        return base
+    share, turning, radius = outline.curved.T
+    half_angle = np.arccos(np.clip(1.0 - tolerance / radius, -1.0, 1.0))
+    needed = np.ceil(turning / (2.0 * half_angle) - 1e-9)
+    high = max(base, math.ceil(float(np.max(needed * outline.total / share))))
+    while (error := chord_error(profile, high)) > tolerance:  # a few passes: error ∝ 1/N²
+        high = max(high + 1, math.ceil(high * math.sqrt(error / tolerance)))
+    # the equal-chord count of all curved stretches together bounds the count from below
+    low = min(max(base, math.floor(float(np.sum(turning / (2.0 * half_angle))))) - 1, high - 1)
+    while high - low > 1:  # bisection on the measured error
+        middle = (low + high) // 2
+        if chord_error(profile, middle) <= tolerance:
+            high = middle
+        else:
+            low = middle
+    return high
+
+
+# --- inward offset (the inner profile of a hollow wall) ---------------------------------------
+
+
+def offset(profile: Profile, wall: float) -> Profile:
+    r"""The profile moved inward by ``wall`` along its normals (the inner profile of a wall).
+
+    ``circle``: :math:`r - w`. ``rectangle``: :math:`w - 2\,\text{wall}`,
+    :math:`h - 2\,\text{wall}`, corner :math:`\max(c - \text{wall}, 0)` (a corner arc smaller than
+    the wall becomes a sharp mitre). ``polygon``: circumradius :math:`R - \text{wall}/\cos(\pi/n)`
+    (the apothem shrinks by the wall). ``ellipse``: the exact parallel curve
+    :math:`p(\tau) - \text{wall}\,n(\tau)` (not an ellipse). ``points``: every edge moved inward by
+    ``wall``, joined with mitres, vertex :math:`k` at
+
+    .. math:: q_k = p_k - \text{wall}\,\frac{n_{k-1} + n_k}{1 + n_{k-1} \cdot n_k}
+
+    for the outward unit normals :math:`n` of the edges before and after it — so vertex 0 (the
+    seam) and every given point keep their index. The seam stays on the same ray for the centred
+    shapes; for ``points``, vertex 0 is the offset of the first point.
+
+    Raises
+    ------
+    ProfileError
+        Field ``"wall"`` if ``wall`` is not > 0, or the offset vanishes (a side, the radius or a
+        curvature radius used up) or splits / turns inside out (an edge reverses, or the offset
+        polygon intersects itself).
+    """
+    if not (isinstance(wall, (int, float)) and math.isfinite(wall) and wall > 0):
+        raise ProfileError("wall", f"must be > 0, got {wall!r}")
+
+    def vanishes(what: str, size: float) -> ProfileError:
+        return ProfileError(
+            "wall", f"{wall:g} leaves no inside: the {profile.shape}'s {what} is {size:g}"
+        )
+
+    if isinstance(profile, Circle):
+        if wall >= profile.radius:
+            raise vanishes("radius", profile.radius)
+        return Circle(profile.radius - wall)
+    if isinstance(profile, Rectangle):
+        if 2 * wall >= min(profile.width, profile.height):
+            raise vanishes("smaller side", min(profile.width, profile.height))
+        return Rectangle(
+            profile.width - 2 * wall, profile.height - 2 * wall, max(profile.corner - wall, 0.0)
+        )
+    if isinstance(profile, Polygon):
+        apothem = profile.radius * math.cos(math.pi / profile.sides)
+        if wall >= apothem:
+            raise vanishes("apothem (centre to side)", apothem)
+        return Polygon(profile.sides, profile.radius - wall / math.cos(math.pi / profile.sides))
+    if isinstance(profile, Ellipse):
+        a, b = profile.width / 2.0, profile.height / 2.0
+        smallest = min(a, b) ** 2 / max(a, b) - profile.inset
+        if wall >= smallest:
+            raise vanishes("smallest curvature radius", smallest)
+        return Ellipse(profile.width, profile.height, profile.inset + wall)
+    return _offset_points(profile, wall)
+
+
+def _offset_points(profile: Points, wall: float) -> Points:
+    """Mitred inward offset of a ``points`` polygon (see :func:`offset`)."""
+    p = profile.vertices()
+    edge = np.roll(p, -1, axis=0) - p
+    normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1) / np.linalg.norm(edge, axis=1)[:, None]
+    before = np.roll(normal, 1, axis=0)
+    q = p - wall * (before + normal) / (1.0 + np.sum(before * normal, axis=1))[:, None]
+    moved = np.roll(q, -1, axis=0) - q
+    reversed_ = np.sum(moved * edge, axis=1) <= 0
+    if reversed_.any():
+        k = int(np.argmax(reversed_))
+        raise ProfileError(
+            "wall",
+            f"{wall:g} is too thick for the points profile: the inward offset of edge "
+            f"points[{k}]–points[{(k + 1) % len(p)}] vanishes",
+        )
+    crossing = _first_crossing(q)
+    if crossing is not None or _signed_area(q) <= 0:
+        raise ProfileError(
+            "wall", f"{wall:g} is too thick for the points profile: its inward offset splits"
+        )
+    return Points(tuple((float(x), float(y)) for x, y in q))
