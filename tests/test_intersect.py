@@ -7,8 +7,6 @@ import pytest
 from conftest import box, brute_force_intersections
 
 from tubejoin.checks.intersect import (
-    count_candidates,
-    cover_boxes,
     self_intersections,
     triangle_pairs_intersect,
 )
@@ -79,27 +77,6 @@ def test_location_names_surface_slices_and_samples():
     assert text == "outer wall slices 5–5, samples 3–4; inner wall slices 9–9, samples 7–8"
 
 
-def test_cover_boxes_cover_every_triangle():
-    rng = np.random.default_rng(1)
-    triangles = rng.normal(size=(50, 3, 3)) * [10, 0.1, 3]
-    lower, upper, parent = cover_boxes(triangles, 0.5)
-    # random points of each triangle lie in one of its boxes
-    weights = rng.dirichlet([1, 1, 1], size=(50, 40))
-    points = np.einsum("tpk,tkc->tpc", weights, triangles)
-    for index in range(50):
-        mine = parent == index
-        inside = (
-            (points[index][:, None] >= lower[mine] - 1e-12)
-            & (points[index][:, None] <= upper[mine] + 1e-12)
-        ).all(axis=2)
-        assert inside.any(axis=1).all()
-
-
-def test_slender_triangles_keep_candidates_bounded():
-    built = joint(segments=256, samples=4)
-    assert count_candidates(built.vertices, built.faces) < 20 * len(built.faces)
-
-
 def test_inputs_are_not_mutated():
     built = joint()
     vertices, faces = built.vertices.copy(), np.array(built.faces)
@@ -109,14 +86,26 @@ def test_inputs_are_not_mutated():
     np.testing.assert_array_equal(vertices, built.vertices)
 
 
-def test_slender_meshes_are_refused_within_a_budget_not_run_out_of_memory():
-    import pytest
+def test_slender_meshes_are_checked_not_refused():
+    # 3000 segments × 3 samples: triangles 0.02 wide and 30 long (once refused by a budget)
+    built = joint(segments=3000, samples=3)
+    assert built.report.passed and built.report.intersections == 0
 
-    from tubejoin.checks.intersect import self_intersections
-    from tubejoin.errors import CheckTooLarge
 
-    # 3000 segments × 3 samples: triangles 0.02 wide and 30 long
-    spec = parse_spec({**ELBOW, "segments": 3000, "samples": 3}, default_name="slender")
-    built = build(spec, check_mesh=False)
-    with pytest.raises(CheckTooLarge, match=r"too slender or too crowded .* --no-self-check"):
-        self_intersections(built.vertices, built.faces)
+@pytest.mark.parametrize("with_active", [False, True])
+def test_box_pairs_match_all_pairs_touching_included(with_active):
+    from tubejoin.checks.broad import box_pairs
+
+    rng = np.random.default_rng(5)
+    for count in (2, 3, 17, 300):
+        # integer boxes: many overlap only by touching (lower == upper on some axis)
+        lower = rng.integers(0, 12, size=(count, 3)).astype(float)
+        upper = lower + rng.integers(0, 4, size=(count, 3))
+        active = rng.random(count) < 0.3 if with_active else None
+        found = list(box_pairs(lower, upper, active=active, chunk=64))
+        got = sorted(map(tuple, np.concatenate(found).tolist())) if found else []
+        i, j = np.triu_indices(count, k=1)
+        overlap = ((lower[i] <= upper[j]) & (lower[j] <= upper[i])).all(axis=1)
+        if active is not None:
+            overlap &= active[i] | active[j]
+        assert got == sorted(zip(i[overlap].tolist(), j[overlap].tolist(), strict=False))

@@ -12,3 +12,6 @@ FloatArray: TypeAlias = NDArray[np.float64]
 
 IntArray: TypeAlias = NDArray[np.int64]
 """An int64 array, used for face indices ``(m, 3)``."""
+
+BoolArray: TypeAlias = NDArray[np.bool_]
+"""A boolean mask, e.g. ``(m,)`` faces."""

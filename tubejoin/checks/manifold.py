@@ -15,10 +15,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from .structured import MeshStructure
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,7 @@ def check(
     expected_genus: int | None = None,
     self_check: bool = True,
     locate: Locator | None = None,
+    structure: MeshStructure | None = None,
 ) -> CheckReport:
     """Check a mesh: manifold3d status, volume sign, body count, genus and self-intersection.
 
@@ -140,6 +144,10 @@ def check(
     locate : callable, optional
         ``locate(face_indices) -> str`` describing where intersecting faces are, for the
         failure message; default :func:`describe_faces`.
+    structure : MeshStructure, optional
+        The grids the mesh is made of, as its builder declares them
+        (:mod:`~tubejoin.checks.structured`): the self-intersection test then proves most of
+        the mesh apart without testing pairs. The answer is the same with or without it.
 
     Returns
     -------
@@ -169,7 +177,7 @@ def check(
     if self_check:
         from .intersect import self_intersections
 
-        pairs = self_intersections(vertices, faces)
+        pairs = self_intersections(vertices, faces, structure=structure)
         intersections, listed = len(pairs), pairs[:MAX_LISTED].tolist()
         if len(pairs):
             where = (

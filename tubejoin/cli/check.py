@@ -21,13 +21,12 @@ def check_file(path: str | os.PathLike[str], *, self_check: bool = True) -> dict
         an unreadable file gives ``passed: false`` and its ``error``.
     """
     from ..checks import check
-    from ..errors import CheckTooLarge
     from ..exchange.load import MeshLoadError, load_mesh
 
     try:
         vertices, faces = load_mesh(path)
         report = check(vertices, faces, self_check=self_check)
-    except (MeshLoadError, CheckTooLarge) as error:
+    except MeshLoadError as error:
         return {"file": os.fspath(path), "passed": False, "error": str(error)}
     return {"file": os.fspath(path), "vertices": len(vertices), **report.to_dict()}
 
