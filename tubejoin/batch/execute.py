@@ -11,7 +11,7 @@ from __future__ import annotations
 import contextlib
 import os
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future
 from contextlib import AbstractContextManager
 from typing import Any
@@ -29,6 +29,10 @@ def default_jobs() -> int:
     return os.cpu_count() or 1
 
 
+WorkersOpener = Callable[[int], AbstractContextManager[Workers]]
+"""``opener(count)``: a context manager of :class:`Workers` for ``count`` tasks."""
+
+
 def run(
     items: Sequence[BatchItem],
     *,
@@ -37,7 +41,7 @@ def run(
     fail_fast: bool = False,
     options: BuildOptions | None = None,
     on_result: Callable[[dict[str, Any]], None] | None = None,
-    workers: Workers | None = None,
+    workers: Workers | WorkersOpener | None = None,
 ) -> tuple[list[dict[str, Any]], Summary]:
     """Build every item that needs it and report on all of them.
 
@@ -59,9 +63,11 @@ def run(
         The vertex cap and the self-intersection switch for every joint.
     on_result : callable, optional
         Called with each result as it arrives (for a progress bar).
-    workers : Workers, optional
-        Where to build (see :mod:`~.executors`); by default :func:`~.executors.local_workers`
-        with ``jobs``, opened only when there is something to build and closed on return.
+    workers : Workers or callable, optional
+        Where to build (see :mod:`~.executors`): open :class:`Workers` (the caller closes them),
+        or ``workers(count)`` giving a context manager of them for ``count`` tasks, entered
+        only when there is something to build (e.g. ``lambda _: dask_workers(address,
+        outdir)``). By default :func:`~.executors.local_workers` with ``min(jobs, count)``.
 
     Returns
     -------
@@ -83,7 +89,7 @@ def run(
     stop = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
     pending = [] if stop else tasks
     if pending:
-        with _opened(workers, min(jobs or default_jobs(), len(pending))) as chosen:
+        with _opened(workers, jobs or default_jobs(), len(pending)) as chosen:
             for entry in execute(pending, chosen, fail_fast):
                 results.append(entry)
                 notify(entry)
@@ -97,9 +103,14 @@ def run(
     return results, summary
 
 
-def _opened(workers: Workers | None, jobs: int) -> AbstractContextManager[Workers]:
-    """``workers`` as they are (the caller closes them), else :func:`local_workers`."""
-    return local_workers(jobs) if workers is None else contextlib.nullcontext(workers)
+def _opened(
+    workers: Workers | WorkersOpener | None, jobs: int, count: int
+) -> AbstractContextManager[Workers]:
+    if workers is None:
+        return local_workers(min(jobs, count))
+    if isinstance(workers, Workers):
+        return contextlib.nullcontext(workers)
+    return workers(count)
 
 
 def execute(
@@ -112,12 +123,17 @@ def execute(
     more; then the chunks already running are waited for and reported, and the rest of the tasks
     are not run (and not reported). A chunk whose worker was lost reports each of its joints as
     ``error``. Closing the generator early cancels the chunks not yet started.
+
+    When a chunk was lost or ``workers.died()``, the temporary files left beside the outputs of
+    the submitted tasks are removed once every chunk has finished (a retried joint is written
+    again in full; a file that was renamed into place is whole).
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
     queue = chunks(tasks, workers.parallel, workers.chunk_cap)
     running: dict[Future[list[dict[str, Any]]], Sequence[Task]] = {}
-    stopping = False
+    submitted: list[Sequence[Task]] = []
+    stopping = lost = False
     try:
         while True:
             while not stopping and len(running) < workers.in_flight:
@@ -126,11 +142,12 @@ def execute(
                     break
                 try:
                     running[workers.executor.submit(build_chunk, chunk, fail_fast)] = chunk
+                    submitted.append(chunk)
                 except Exception as error:
                     message, stopping = _loss(workers, error)
                     yield from (result(task, "error", f"not run: {message}") for task in chunk)
             if not running:
-                return
+                break
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: running[f][0].name):
                 chunk = running.pop(future)
@@ -139,13 +156,24 @@ def execute(
                 except Exception as error:
                     message, broken = _loss(workers, error)
                     entries = [result(task, "error", message) for task in chunk]
-                    stopping = stopping or broken
+                    stopping, lost = stopping or broken, True
                 for entry in entries:
                     stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
                     yield entry
     finally:
         for future in running:
             future.cancel()
+    if lost or workers.died():
+        _remove_partial_files(task for chunk in submitted for task in chunk)
+
+
+def _remove_partial_files(tasks: Iterable[Task]) -> None:
+    """Remove the temporary files that workers which died left beside ``tasks``' outputs."""
+    from ..exchange import partial_files
+
+    for path in partial_files(path for task in tasks for _, path in task.outputs):
+        with contextlib.suppress(FileNotFoundError):
+            path.unlink()
 
 
 def _loss(workers: Workers, error: Exception) -> tuple[str, bool]:

@@ -9,6 +9,8 @@ way of running a batch is one function opening a :class:`Workers`:
     Each chunk runs in the calling process as it is submitted (``-j 1``).
 ``process_pool(jobs)``
     ``jobs`` spawned worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`).
+``dask_workers(scheduler, outdir)``
+    The workers of a Dask cluster (:mod:`~.cluster`, ``tubejoin[dask]``).
 """
 
 from __future__ import annotations
@@ -32,6 +34,10 @@ def _nothing_lost(error: BaseException) -> Loss | None:
     return None
 
 
+def _none_died() -> bool:
+    return False
+
+
 @dataclass(frozen=True)
 class Workers:
     """An executor for a batch's chunks, and how :func:`~.execute.run` feeds it.
@@ -52,6 +58,9 @@ class Workers:
         ``lost(error)`` for an exception raised by ``submit`` or a future's ``result``: a
         :data:`Loss` when it means the chunk's worker was lost, ``None`` for any other error
         (which propagates).
+    died : callable
+        ``died()`` after the last chunk: whether a worker process ended while the batch ran,
+        even one whose chunks were retried elsewhere; its temporary files are then removed.
     """
 
     executor: Executor
@@ -59,6 +68,7 @@ class Workers:
     in_flight: int = 1
     chunk_cap: int = CHUNK_TASKS
     lost: Callable[[BaseException], Loss | None] = _nothing_lost
+    died: Callable[[], bool] = _none_died
 
 
 class InProcessExecutor(Executor):

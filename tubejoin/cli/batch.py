@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -91,6 +92,13 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
     help="Process only shard I of N (1-based); the N shards cover every joint exactly once.",
 )
 @click.option(
+    "--scheduler",
+    metavar="ADDRESS",
+    help="Build on a Dask cluster: a scheduler's address (tcp://host:8786), or 'local' for a "
+    "cluster on this machine (-j workers). OUTDIR must be a folder every worker sees at the same "
+    "path. Needs pip install 'tubejoin[dask]'.",
+)
+@click.option(
     "--preview",
     is_flag=True,
     help="Also write <name>.png beside each joint's outputs: a shaded picture (needs matplotlib).",
@@ -109,6 +117,7 @@ def batch_command(
     report_path: Path | None,
     fail_fast: bool,
     shard: tuple[int, int],
+    scheduler: str | None,
     preview: bool,
     overwrite: bool,
     as_json: bool,
@@ -127,8 +136,12 @@ def batch_command(
     problem is printed on stderr and the summary line on stdout (--json prints the report
     instead).
 
+    With --scheduler the joints are built on the workers of a Dask cluster, in chunks; the
+    report, statuses and files are those of a local run (paths in the report are absolute).
+
     Exit codes: 0 every joint built or skipped; 1 a joint was invalid, failed its check or hit
-    an error; 2 usage (bad option, duplicate names, no specs found).
+    an error; 2 usage (bad option, duplicate names, no specs found, a cluster that cannot run
+    the batch).
     """
     import json
 
@@ -146,8 +159,19 @@ def batch_command(
         raise click.BadParameter(
             f"folder {report_path.parent} does not exist", param_hint="--report"
         )
+    cluster: dict[str, Any] = {}  # the report's scheduler and, once opened, its jobs
+    if scheduler is not None:
+        from ..batch.cluster import LOCAL, require_distributed
+
+        require_distributed()
+        if jobs is not None and scheduler != LOCAL:
+            message = f"sets the workers of --scheduler {LOCAL} only"
+            raise click.BadParameter(message, param_hint="-j")
+        outdir = outdir.absolute()  # workers run in other folders
+        cluster = {"scheduler": scheduler}
     items = plan(inputs, outdir, formats, shard=shard)
     outdir.mkdir(parents=True, exist_ok=True)
+    workers = None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
     jobs = jobs or default_jobs()
 
     progress: Any = contextlib.nullcontext()
@@ -161,6 +185,7 @@ def batch_command(
             fail_fast=fail_fast,
             options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
             on_result=None if bar is None else lambda _: bar.update(1),
+            workers=workers,
         )
     for entry in results:
         if entry["status"] in PROBLEMS:
@@ -170,7 +195,7 @@ def batch_command(
         results,
         summary,
         shard=f"{shard[0]}/{shard[1]}",
-        jobs=jobs,
+        **{"jobs": jobs, **cluster},
         formats=list(formats),
         outdir=str(outdir),
     )
@@ -183,3 +208,20 @@ def batch_command(
         click.echo(summary.line())
     if not summary.passed:
         click.get_current_context().exit(1)
+
+
+def _cluster_opener(
+    scheduler: str, outdir: Path, jobs: int | None, cluster: dict[str, Any]
+) -> Callable[[int], contextlib.AbstractContextManager[Any]]:
+    """Opens the Dask workers when the batch has something to build, and records in
+    ``cluster`` how many worker threads it has (the report's ``jobs``)."""
+
+    @contextlib.contextmanager
+    def opened(count: int) -> Iterator[Any]:
+        from ..batch.cluster import dask_workers
+
+        with dask_workers(scheduler, outdir, jobs=jobs) as workers:
+            cluster["jobs"] = workers.parallel
+            yield workers
+
+    return opened

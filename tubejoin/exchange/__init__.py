@@ -9,7 +9,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -113,6 +113,10 @@ def encode(surface: Surface, fmt: str, metadata: Mapping[str, Any]) -> bytes:
     return EXPORTERS[fmt](surface, metadata)
 
 
+_PARTIAL_SUFFIX = ".part"
+"""Temporary files of :func:`write_atomic` are ``.<name>.<8 random characters>.part``."""
+
+
 def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:
     """Write ``data`` to ``path`` so that no reader ever sees a partial file.
 
@@ -133,7 +137,9 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
         raise OutputError(f"{os.fspath(path)}: folder {os.fspath(folder)} does not exist")
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+    handle, temporary = tempfile.mkstemp(
+        prefix=f".{target.name}.", suffix=_PARTIAL_SUFFIX, dir=folder
+    )
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
@@ -154,3 +160,24 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     finally:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(temporary)
+
+
+def partial_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """The temporary files that :func:`write_atomic` left beside ``paths``, sorted.
+
+    A writer killed between creating its temporary file and renaming it into place leaves
+    ``.<name>.<8 random characters>.part`` in the folder of ``<name>``; one listing per folder.
+    """
+    wanted: dict[Path, set[str]] = {}
+    for path in map(Path, paths):
+        wanted.setdefault(path.parent, set()).add(path.name)
+    found: list[Path] = []
+    for folder, names in wanted.items():
+        with contextlib.suppress(FileNotFoundError), os.scandir(folder) as entries:
+            for entry in entries:
+                stem = entry.name.removesuffix(_PARTIAL_SUFFIX)
+                name, _, random = stem[1:].rpartition(".")
+                partial = stem != entry.name and stem.startswith(".") and len(random) == 8
+                if partial and name in names:
+                    found.append(folder / entry.name)
+    return sorted(found)
