@@ -19,7 +19,7 @@ from __future__ import annotations
 import contextlib
 import os
 import uuid
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +33,9 @@ CLUSTER_CHUNK = 50
 """Most joints in one Dask task. A task costs about 1 ms of scheduling on top of its transfer;
 a small joint takes 5-40 ms to build, check and write, and larger chunks leave workers idle at
 the end of a batch (measured: ``benchmarks/cluster.py``)."""
+
+RECOUNT_SECONDS = 2.0
+"""How often the batch asks the scheduler how many worker threads there are."""
 
 WORKER_WAIT = 60.0
 """Seconds to wait for a first worker to connect to a scheduler that has none."""
@@ -104,9 +107,26 @@ def dask_workers(
             parallel=threads,
             in_flight=2 * threads,
             chunk_cap=CLUSTER_CHUNK,
+            capacity=_capacity(client, 2 * threads),
             lost=_lost,
             died=lambda: _died(client, before),
         )
+
+
+def _capacity(client: Any, start: int) -> Callable[[], int]:
+    """Two chunks in flight per worker thread connected now, asked of the scheduler at most
+    every :data:`RECOUNT_SECONDS`: workers that join later get work too."""
+    import time
+
+    counted = [time.monotonic(), start]
+
+    def capacity() -> int:
+        now = time.monotonic()
+        if now - counted[0] >= RECOUNT_SECONDS:
+            counted[:] = [now, max(2, 2 * sum(client.nthreads().values()))]
+        return counted[1]
+
+    return capacity
 
 
 @contextlib.contextmanager

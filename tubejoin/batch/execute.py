@@ -118,7 +118,8 @@ def execute(
 ) -> Iterator[dict[str, Any]]:
     """Report entries of ``tasks``, built in chunks on ``workers``, as the chunks finish.
 
-    Chunks are submitted in order, at most ``workers.in_flight`` at a time. Submitting stops
+    Chunks are submitted in order, at most ``workers.in_flight`` (or ``workers.capacity()``) at
+    a time. Submitting stops
     after a problem with ``fail_fast``, or when a lost worker leaves the workers unable to take
     more; then the chunks already running are waited for and reported, and the rest of the tasks
     are not run (and not reported). A chunk whose worker was lost reports each of its joints as
@@ -136,7 +137,8 @@ def execute(
     stopping = lost = False
     try:
         while True:
-            while not stopping and len(running) < workers.in_flight:
+            limit = workers.in_flight if workers.capacity is None else workers.capacity()
+            while not stopping and len(running) < limit:
                 chunk = next(queue, None)
                 if chunk is None:
                     break

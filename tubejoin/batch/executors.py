@@ -54,6 +54,9 @@ class Workers:
         started when the batch stops submitting (``--fail-fast``, a lost worker).
     chunk_cap : int
         Most joints in one chunk.
+    capacity : callable, optional
+        ``capacity()``, when given, replaces ``in_flight`` and is asked again as chunks finish:
+        for workers that come and go (a cluster that grows while the batch runs).
     lost : callable
         ``lost(error)`` for an exception raised by ``submit`` or a future's ``result``: a
         :data:`Loss` when it means the chunk's worker was lost, ``None`` for any other error
@@ -67,6 +70,7 @@ class Workers:
     parallel: int = 1
     in_flight: int = 1
     chunk_cap: int = CHUNK_TASKS
+    capacity: Callable[[], int] | None = None
     lost: Callable[[BaseException], Loss | None] = _nothing_lost
     died: Callable[[], bool] = _none_died
 
