@@ -235,6 +235,15 @@ def test_scheduler_usage_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     )
 
 
+def test_a_scheduler_without_workers(tmp_path: Path) -> None:
+    empty = distributed.LocalCluster(
+        n_workers=0, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=":0"
+    )
+    expected = r"^no Dask worker connected to tcp://127\.0\.0\.1:\d+ within 0\.2 s$"
+    with empty, pytest.raises(ClusterError, match=expected):
+        dask_workers(empty.scheduler_address, tmp_path, wait=0.2).__enter__()
+
+
 def test_the_local_path_never_imports_dask(tmp_path: Path) -> None:
     many(tmp_path, 20)
     code = textwrap.dedent(f"""\

@@ -75,7 +75,11 @@ def require_distributed() -> Any:
 
 @contextlib.contextmanager
 def dask_workers(
-    scheduler: str, outdir: str | os.PathLike[str], *, jobs: int | None = None
+    scheduler: str,
+    outdir: str | os.PathLike[str],
+    *,
+    jobs: int | None = None,
+    wait: float = WORKER_WAIT,
 ) -> Iterator[Workers]:
     """The workers of a Dask cluster, checked and warmed up, for :func:`~.execute.run`.
 
@@ -89,17 +93,19 @@ def dask_workers(
         absolute (workers run in other folders).
     jobs : int, optional
         Workers of a local cluster (default: the CPUs of this process); only with ``"local"``.
+    wait : float
+        Seconds to wait for a first worker when the scheduler has none.
 
     Raises
     ------
     ClusterUnavailable
         Without ``distributed``.
     ClusterError
-        When the scheduler cannot be reached, no worker connects within :data:`WORKER_WAIT`
-        seconds, or a worker cannot run tubejoin or write into ``outdir``.
+        When the scheduler cannot be reached, no worker connects within ``wait`` seconds, or
+        a worker cannot run tubejoin or write into ``outdir``.
     """
     distributed = require_distributed()
-    with _client(distributed, scheduler, jobs) as client:
+    with _client(distributed, scheduler, jobs, wait) as client:
         before = _check_workers(client, Path(outdir))
         threads = sum(client.nthreads().values())
         yield Workers(
@@ -130,7 +136,7 @@ def _capacity(client: Any, start: int) -> Callable[[], int]:
 
 
 @contextlib.contextmanager
-def _client(distributed: Any, scheduler: str, jobs: int | None) -> Iterator[Any]:
+def _client(distributed: Any, scheduler: str, jobs: int | None, wait: float) -> Iterator[Any]:
     import logging
 
     if scheduler == LOCAL:
@@ -151,14 +157,14 @@ def _client(distributed: Any, scheduler: str, jobs: int | None) -> Iterator[Any]
         raise ClusterError(f"-j/--jobs sets the workers of --scheduler {LOCAL} only")
     try:
         client = distributed.Client(scheduler)
-    except (OSError, ValueError, TypeError) as error:
+    except (OSError, distributed.TimeoutError, ValueError, TypeError) as error:
         raise ClusterError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from None
     with client:
         try:
             if not client.nthreads():
-                client.wait_for_workers(1, timeout=WORKER_WAIT)
-        except (TimeoutError, OSError) as error:
-            message = f"no Dask worker connected to {scheduler} within {WORKER_WAIT:g} s"
+                client.wait_for_workers(1, timeout=wait)
+        except (OSError, distributed.TimeoutError) as error:
+            message = f"no Dask worker connected to {scheduler} within {wait:g} s"
             raise ClusterError(message) from error
         yield client
 
