@@ -255,5 +255,8 @@ def _lost(error: BaseException) -> Loss | None:
 
 def _died(client: Any, before: Mapping[str, int]) -> bool:
     """Whether a worker that was there at the start has gone or is another process now."""
-    now: dict[str, Any] = client.run(os.getpid, on_error="return")
+    try:
+        now: dict[str, Any] = client.run(os.getpid, on_error="return")
+    except OSError:  # the scheduler is gone: assume the worst
+        return True
     return any(now.get(address) != pid for address, pid in before.items())
