@@ -21,6 +21,7 @@ SAMPLES = ROOT / "samples"
 IMAGES = ROOT / "docs" / "images"
 SIZE = (800, 600)
 PANEL = (320, 300)
+BRIDGE_PANEL = (640, 480)
 
 RULE_TITLES = {
     "linear": "linear: β = d",
@@ -71,7 +72,7 @@ def save(name: str, image: np.ndarray) -> Path:
 def main() -> int:
     IMAGES.mkdir(parents=True, exist_ok=True)
     panels = [
-        render_joint(with_rule("elbow", kind), size=PANEL, view="front", title=title)
+        render_joint(with_rule("elbow", kind), size=PANEL, view="iso", title=title)
         for kind, title in RULE_TITLES.items()
     ]
     save("bias-rules", np.concatenate(panels, axis=1))
@@ -80,7 +81,35 @@ def main() -> int:
             joint(name), size=SIZE, show_splines=name.startswith("paper"), title=title
         )
         save(name, image)
+    save("bridge", bridge_before_after())
     return 0
+
+
+def bridge_before_after() -> np.ndarray:
+    """``samples/stubs.ply`` with the bridge's construction, beside the bridged result."""
+    from tubejoin.exchange.load import load_mesh
+    from tubejoin.mesh.bridge import plan, stitch
+    from tubejoin.preview import bridge_overlay, render
+
+    vertices, faces = load_mesh(SAMPLES / "stubs.ply", keep_order=True)
+    _, tubes = plan(vertices, faces)
+    bridged = stitch(vertices, faces, tubes)
+    before = render(
+        vertices,
+        faces,
+        size=BRIDGE_PANEL,
+        view="iso",
+        overlay=bridge_overlay(vertices, tubes),
+        title="stubs.ply: two open ends, the bridge's slices",
+    )
+    after = render(
+        bridged.vertices,
+        bridged.faces,
+        size=BRIDGE_PANEL,
+        view="iso",
+        title="tubejoin bridge stubs.ply: closed, genus 0",
+    )
+    return np.concatenate([before, after], axis=1)
 
 
 if __name__ == "__main__":

@@ -208,7 +208,24 @@ def test_cli_renders_a_mesh_file(tmp_path: Path, elbow: tubejoin.Joint) -> None:
 
     result = run("preview", mesh, "-o", str(tmp_path / "x.png"), "--show-splines")
     assert result.exit_code == 2
-    assert "--show-splines needs a spec" in result.output
+    assert "elbow.glb: the mesh is closed (no boundary loops): nothing to bridge" in result.output
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_cli_draws_a_bridge_over_the_open_mesh(tmp_path: Path) -> None:
+    stubs = str(SAMPLES / "stubs.ply")
+    plain, drawn = tmp_path / "plain.png", tmp_path / "drawn.png"
+    assert run("preview", stubs, "-o", str(plain), "--size", "320x240").exit_code == 0
+    result = run("preview", stubs, "-o", str(drawn), "--size", "320x240", "--show-splines")
+    assert result.exit_code == 0, result.output
+    before = decode_png(plain.read_bytes())[..., :3].astype(float)
+    after = decode_png(drawn.read_bytes())[..., :3].astype(float)
+    # the splines run through the empty space between the stubs: new coloured pixels there
+    coloured = (after.max(axis=2) - after.min(axis=2)) > 0.3
+    was_coloured = (before.max(axis=2) - before.min(axis=2)) > 0.3
+    assert (coloured & ~was_coloured).sum() > 200
+    result = run("preview", stubs, "-o", str(tmp_path / "x.png"), "--loops", "0,1")
+    assert result.exit_code == 2 and "--loops goes with --show-splines" in result.output
 
 
 def test_cli_refuses_bad_input(tmp_path: Path) -> None:

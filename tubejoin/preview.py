@@ -35,7 +35,9 @@ from .geometry.hermite import normalize
 from .typed import FloatArray
 
 if TYPE_CHECKING:
+    from .mesh.bridge import Tube
     from .mesh.joint import Joint
+    from .mesh.rings import JointFrame
 
 Image = NDArray[np.uint8]
 """An ``(height, width, 4)`` RGBA picture."""
@@ -458,28 +460,118 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
         :math:`B_k - m_{1,k}/3` to :math:`B_k` (the Bézier handles of the hermite), coloured by
         their length :math:`\\lVert m \\rVert`.
     """
-    from .geometry.bias import slice_tangents
-    from .mesh.slices import slice_grid
-
     spec, frame = joint.spec, joint.frame
     start_ring, end_ring = frame.rings(spec.start.radius, spec.end.radius, spec.segments)
     step = _even_step(spec.segments, max_splines)
-    start, end = start_ring[::step], end_ring[::step]
+    return slices_overlay(
+        start_ring[::step],
+        end_ring[::step],
+        frame,
+        rings=[start_ring, end_ring],
+        samples=max(spec.samples, 48),
+        units=spec.units,
+    )
+
+
+def slices_overlay(
+    start: FloatArray,
+    end: FloatArray,
+    frame: JointFrame,
+    *,
+    rings: Sequence[FloatArray],
+    samples: int = 48,
+    units: str = "mm",
+) -> Overlay:
+    """The slice splines from ``start[k]`` to ``end[k]`` under ``frame``'s bias rule, their
+    end tangents, the centre curve and ``rings``, as :func:`construction_overlay` describes.
+
+    Parameters
+    ----------
+    start, end : (k, 3) float
+        The drawn slices' end points.
+    frame : JointFrame
+    rings : sequence of (q, 3) float
+        Closed polylines drawn dark.
+    samples : int
+        Points per drawn spline.
+    units : str
+        For the colour bar's label.
+
+    Returns
+    -------
+    Overlay
+    """
+    from .geometry.bias import slice_tangents
+    from .mesh.slices import slice_grid
+
     args = (frame.start_tangent, frame.end_tangent, frame.bias_kind, frame.bias_params)
-    grid = slice_grid(start, end, *args, max(spec.samples, 48))
+    grid = slice_grid(start, end, *args, samples)
     m0, m1 = slice_tangents(frame.bias_kind, start, end, *args[:2], frame.bias_params)
     length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
     centre, _ = frame.centre_curve(96)
     return Overlay(
         curves=list(np.swapaxes(grid, 0, 1)),
         curve_values=(length0 + length1) / 2.0,
-        loops=[start_ring, end_ring],
+        loops=list(rings),
         dashed=[centre],
         arrow_tails=np.vstack([start, end - m1 / 3.0]),
         arrow_vectors=np.vstack([m0, m1]) / 3.0,
         arrow_values=np.concatenate([length0, length1]),
-        label=f"bias |m| ({spec.units})",
+        label=f"bias |m| ({units})",
     )
+
+
+def combine_overlays(overlays: Sequence[Overlay]) -> Overlay:
+    """One overlay drawing everything of ``overlays`` (the first one's label)."""
+    return Overlay(
+        curves=[curve for overlay in overlays for curve in overlay.curves],
+        curve_values=np.concatenate([overlay.curve_values for overlay in overlays]),
+        loops=[loop for overlay in overlays for loop in overlay.loops],
+        dashed=[line for overlay in overlays for line in overlay.dashed],
+        arrow_tails=np.concatenate([overlay.arrow_tails for overlay in overlays]),
+        arrow_vectors=np.concatenate([overlay.arrow_vectors for overlay in overlays]),
+        arrow_values=np.concatenate([overlay.arrow_values for overlay in overlays]),
+        label=overlays[0].label if overlays else "",
+    )
+
+
+def bridge_overlay(
+    vertices: FloatArray, tubes: Sequence[Tube], *, max_splines: int = MAX_SPLINES
+) -> Overlay:
+    """The construction of a bridge (:func:`tubejoin.mesh.bridge.plan`) over its mesh.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        The original mesh's vertices.
+    tubes : sequence of Tube
+    max_splines : int
+        At most this many slices of each tube are drawn, evenly spaced along its staircase.
+
+    Returns
+    -------
+    Overlay
+        Per tube: the drawn slices (as :func:`construction_overlay`), both loops and the centre
+        curve.
+    """
+    overlays = []
+    for tube in tubes:
+        count = len(tube.pairs)
+        drawn = np.unique(
+            np.linspace(0, count, min(count, max_splines), endpoint=False).astype(int)
+        )
+        pairs = tube.pairs[drawn]
+        overlays.append(
+            slices_overlay(
+                vertices[tube.start.ring[pairs[:, 0]]],
+                vertices[tube.end.ring[pairs[:, 1]]],
+                tube.frame,
+                rings=[vertices[tube.start.ring], vertices[tube.end.ring]],
+                samples=max(tube.spec.samples, 48),
+                units=tube.spec.units,
+            )
+        )
+    return combine_overlays(overlays)
 
 
 def _even_step(count: int, most: int) -> int:

@@ -13,6 +13,7 @@ from .options import (
     echo_json,
     finish_build,
     json_option,
+    loops_option,
     max_vertices_option,
     no_self_check_option,
     overwrite_option,
@@ -20,20 +21,6 @@ from .options import (
 )
 
 PAIRINGS = ("arclength", "normal", "distance")
-
-
-class LoopsType(click.ParamType):
-    """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
-
-    name = "I,J"
-
-    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, ...]:
-        if isinstance(value, tuple):
-            return value
-        parts = [part.strip() for part in str(value).split(",")]
-        if all(part.isdigit() for part in parts) and len(parts) in (2, 4):
-            return tuple(int(part) for part in parts)
-        self.fail(f"{value!r} is not two or four loop indices such as 0,1", param, ctx)
 
 
 def summary(result: dict[str, Any]) -> str:
@@ -59,13 +46,7 @@ def summary(result: dict[str, Any]) -> str:
     help="Output file (required unless --list); its extension picks the format: .stl, .glb, "
     ".gltf, .obj, .ply.",
 )
-@click.option(
-    "--loops",
-    "loop_indices",
-    type=LoopsType(),
-    help="The loops to join, as --list numbers them: I,J, or I,J,K,L for two pairs (outer "
-    "to outer, bore to bore). Default: the mesh's only two loops, or its two annuli.",
-)
+@loops_option
 @click.option(
     "--list", "list_loops", is_flag=True, help="Print the mesh's boundary loops and exit."
 )

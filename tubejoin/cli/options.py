@@ -39,6 +39,29 @@ no_self_check_option = click.option(
 )
 
 
+class LoopsType(click.ParamType):
+    """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
+
+    name = "I,J"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, ...]:
+        if isinstance(value, tuple):
+            return value
+        parts = [part.strip() for part in str(value).split(",")]
+        if all(part.isdigit() for part in parts) and len(parts) in (2, 4):
+            return tuple(int(part) for part in parts)
+        self.fail(f"{value!r} is not two or four loop indices such as 0,1", param, ctx)
+
+
+loops_option = click.option(
+    "--loops",
+    "loop_indices",
+    type=LoopsType(),
+    help="The loops to join, as `tubejoin bridge --list` numbers them: I,J, or I,J,K,L for two "
+    "pairs (outer to outer, bore to bore). Default: the mesh's only two loops, or its two annuli.",
+)
+
+
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
 

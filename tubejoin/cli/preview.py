@@ -10,6 +10,7 @@ import click
 
 from .options import (
     debug_option,
+    loops_option,
     max_vertices_option,
     overwrite_option,
     reports_errors,
@@ -61,8 +62,10 @@ class SizeType(click.ParamType):
     "--show-splines",
     is_flag=True,
     help="Draw the construction over the joint: slice splines, end rings, centre curve and end "
-    "tangents, coloured by bias length (SPEC input only).",
+    "tangents, coloured by bias length. For a mesh with open ends: the bridge `tubejoin bridge` "
+    "would build, over the original mesh.",
 )
+@loops_option
 @overwrite_option
 @max_vertices_option
 @debug_option
@@ -73,6 +76,7 @@ def preview_command(
     size: tuple[int, int],
     view: str,
     show_splines: bool,
+    loop_indices: tuple[int, ...] | None,
     overwrite: bool,
     max_vertices: int,
     debug: bool,
@@ -95,8 +99,8 @@ def preview_command(
     if output is not None and output.suffix.lower() != ".png":
         raise click.BadParameter(f"{output}: pictures are written as .png", param_hint="-o")
     is_spec = source.suffix.lower() in SPEC_SUFFIXES
-    if show_splines and not is_spec:
-        raise click.UsageError("--show-splines needs a spec, not a mesh file")
+    if loop_indices is not None and not (show_splines and not is_spec):
+        raise click.UsageError("--loops goes with --show-splines on a mesh file")
     if is_spec:
         from ..mesh.joint import build
         from ..spec import load_spec
@@ -112,14 +116,24 @@ def preview_command(
         target = output if output is not None else Path(f"{source.stem}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
-        from ..errors import SpecError
+        from ..errors import MeshError, SpecError
         from ..exchange.load import MeshLoadError, load_mesh
 
         try:
-            vertices, faces = load_mesh(source)
+            vertices, faces = load_mesh(source, keep_order=True)
         except MeshLoadError as error:
             raise SpecError("", str(error), os.fspath(source)) from None
-        image = render(vertices, faces, size=size, view=view)
+        overlay = None
+        if show_splines:
+            from ..mesh.bridge import plan
+            from ..preview import bridge_overlay
+
+            try:
+                _, tubes = plan(vertices, faces, loop_indices)
+            except MeshError as error:
+                raise MeshError(f"{source}: {error}") from None
+            overlay = bridge_overlay(vertices, tubes)
+        image = render(vertices, faces, size=size, view=view, overlay=overlay)
         triangles = len(faces)
     write_atomic(target, encode_png(image), overwrite=overwrite)
     click.echo(

@@ -166,6 +166,8 @@ def choose_pairs(
         For any other count of loops, an index out of range or repeated, or loops that would
         stay open; the message lists the loops.
     """
+    if not loops:
+        raise MeshError("the mesh is closed (no boundary loops): nothing to bridge")
     if requested is None:
         if len(loops) == 2:
             return [(0, 1)]
