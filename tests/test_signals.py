@@ -22,7 +22,7 @@ from tubejoin.batch import plan, run
 from tubejoin.batch.stopping import StopRequest, stopping_on_signals
 from tubejoin.cli import main
 from tubejoin.errors import Interrupted
-from tubejoin.exchange import temporary_files
+from tubejoin.exchange import partial_files
 
 JOINTS = 24
 
@@ -191,7 +191,7 @@ def test_a_stop_during_the_run_starts_no_more_chunks(tmp_path: Path) -> None:
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["j00.stl", "j01.stl"]
 
 
-def test_an_interrupt_keeps_what_finished_and_removes_temporary_files(tmp_path: Path) -> None:
+def test_an_interrupt_keeps_what_finished_and_removes_partial_files(tmp_path: Path) -> None:
     items = small_items(tmp_path, 16)
     # what a write killed half-way leaves behind
     stray = tmp_path / "out" / ".j09.stl.abcd1234.part"
@@ -210,14 +210,14 @@ def test_an_interrupt_keeps_what_finished_and_removes_temporary_files(tmp_path: 
     assert [entry["name"] for entry in results] == ["j00", "j01", "j02"]
     assert summary.interrupted == "SIGINT" and summary.not_run == 13
     assert not stray.exists()
-    assert temporary_files(path for item in items for _, path in item.outputs) == []
+    assert partial_files(path for item in items for _, path in item.outputs) == []
 
 
 def test_temporary_files_match_only_the_names_asked_for(tmp_path: Path) -> None:
     for name in (".a.stl.abcdefgh.part", ".a.stl.glb.abcdefgh.part", ".b.stl.abcdefgh.part"):
         (tmp_path / name).write_bytes(b"")
     (tmp_path / "a.stl").write_bytes(b"")
-    found = temporary_files([tmp_path / "a.stl", tmp_path / "c.stl"])
+    found = partial_files([tmp_path / "a.stl", tmp_path / "c.stl"])
     assert found == [tmp_path / ".a.stl.abcdefgh.part"]
 
 

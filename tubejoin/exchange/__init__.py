@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import re
 import tempfile
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
@@ -118,6 +117,10 @@ def encode(surface: Surface, fmt: str, metadata: Mapping[str, Any]) -> bytes:
     return EXPORTERS[fmt](surface, metadata)
 
 
+_PARTIAL_SUFFIX = ".part"
+"""Temporary files of :func:`write_atomic` are ``.<name>.<8 random characters>.part``."""
+
+
 def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:
     """Write ``data`` to ``path`` so that no reader ever sees a partial file.
 
@@ -139,7 +142,7 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     if not folder.is_dir():
         raise OutputError(f"{os.fspath(path)}: folder {os.fspath(folder)} does not exist")
     handle, temporary = tempfile.mkstemp(
-        prefix=_temporary_prefix(target), suffix=_TEMPORARY_SUFFIX, dir=folder
+        prefix=f".{target.name}.", suffix=_PARTIAL_SUFFIX, dir=folder
     )
     try:
         with os.fdopen(handle, "wb") as stream:
@@ -163,33 +166,22 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
             os.unlink(temporary)
 
 
-_TEMPORARY_SUFFIX = ".part"
-_TEMPORARY = re.compile(r"\.(?P<name>.+)\.[a-z0-9_]{8}\.part")
-"""The names :func:`tempfile.mkstemp` gives :func:`write_atomic`'s temporary files."""
+def partial_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
+    """The temporary files that :func:`write_atomic` left beside ``paths``, sorted.
 
-
-def _temporary_prefix(target: Path) -> str:
-    return f".{target.name}."
-
-
-def temporary_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
-    """Temporary files :func:`write_atomic` left for any of ``paths`` when its process was killed
-    before it could remove them: ``.<name>.<8 random characters>.part`` beside each path.
-
-    Each folder is listed once, so this is cheap for a whole batch of outputs.
+    A writer killed between creating its temporary file and renaming it into place leaves
+    ``.<name>.<8 random characters>.part`` in the folder of ``<name>``; one listing per folder.
     """
     wanted: dict[Path, set[str]] = {}
-    for path in paths:
-        target = Path(path)
-        wanted.setdefault(target.parent, set()).add(target.name)
-    found = []
+    for path in map(Path, paths):
+        wanted.setdefault(path.parent, set()).add(path.name)
+    found: list[Path] = []
     for folder, names in wanted.items():
-        try:
-            listing = os.listdir(folder)
-        except OSError:
-            continue
-        for entry in listing:
-            match = _TEMPORARY.fullmatch(entry)
-            if match and match["name"] in names:
-                found.append(folder / entry)
+        with contextlib.suppress(FileNotFoundError), os.scandir(folder) as entries:
+            for entry in entries:
+                stem = entry.name.removesuffix(_PARTIAL_SUFFIX)
+                name, _, random = stem[1:].rpartition(".")
+                partial = stem != entry.name and stem.startswith(".") and len(random) == 8
+                if partial and name in names:
+                    found.append(folder / entry.name)
     return sorted(found)
