@@ -13,10 +13,17 @@ dynamic programming over the unrolled grid:
 .. math:: D_{ij} = c_{i \bmod n_0,\, j \bmod n_1}
           + \min(D_{i-1,j-1},\; D_{i-1,j},\; D_{i,j-1}), \qquad D_{00} = c_{00},
 
-ties going to the diagonal step, then to advancing :math:`i`. Every cell of an anti-diagonal
-:math:`i + j = d` depends only on diagonals :math:`d - 1` and :math:`d - 2`, so the sweep is
-vectorised one anti-diagonal at a time (:math:`n_0 + n_1` numpy steps, :math:`O(n_0 n_1)` work,
-one byte per cell for the choices); the path is then read back from :math:`(n_0, n_1)`.
+ties going to the diagonal step, then to advancing :math:`i`. Row :math:`i` depends on row
+:math:`i - 1` through :math:`E_j = \min(D_{i-1,j-1}, D_{i-1,j})` and on itself only through
+:math:`D_{i,j-1}`, so with the prefix sums :math:`C_j = \sum_{l \le j} c_{il}`
+
+.. math:: D_{ij} = \min_{k \le j} \bigl(E_k + C_j - C_{k-1}\bigr)
+          = C_j + \min_{k \le j} \bigl(E_k - C_{k-1}\bigr),
+
+a running minimum: each row is a handful of vectorised numpy operations (:math:`n_0` of them,
+:math:`O(n_0 n_1)` work, one byte per cell for the choices; exact for integer costs, otherwise
+equal to the cell-by-cell recurrence up to rounding of the prefix sums). The path is then read
+back from :math:`(n_0, n_1)`.
 
 The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:`j`:
 
@@ -305,12 +312,12 @@ def staircase(costs: ArrayLike, *, keys: ArrayLike | None = None) -> IntArray:
     return path % np.array([n0, n1])
 
 
-_DIAGONAL, _ALONG_I, _ALONG_J = 0, 1, 2
+_ALONG_J_CODE = 2
 
 
 def _cheapest_path(costs: FloatArray, start: IntArray, stop: IntArray) -> IntArray:
     """Cells of the cheapest monotone path from ``start`` to ``stop`` (unrolled coordinates,
-    both included), by the anti-diagonal DP of the module docstring.
+    both included), by the row sweep of the module docstring.
 
     Returns
     -------
@@ -318,36 +325,34 @@ def _cheapest_path(costs: FloatArray, start: IntArray, stop: IntArray) -> IntArr
     """
     n0, n1 = costs.shape
     rows, cols = int(stop[0] - start[0]), int(stop[1] - start[1])
-    swap = rows > cols  # sweep with the shorter side along each anti-diagonal
-    if swap:
-        costs, rows, cols = costs.T, cols, rows
-        start, stop = start[::-1], stop[::-1]
-        n0, n1 = n1, n0
-    inf = np.inf
-    choice = np.zeros((rows + 1, cols + 1), dtype=np.int8)
-    before = np.full(rows + 2, inf)  # D on diagonal d - 2, indexed by i + 1 (slot 0: i = -1)
-    last = np.full(rows + 2, inf)  # D on diagonal d - 1
-    last[1] = costs[start[0] % n0, start[1] % n1]
-    for d in range(1, rows + cols + 1):  # anti-diagonals, each one vectorised
-        i = np.arange(max(0, d - cols), min(rows, d) + 1)
-        j = d - i
-        cell = costs[(start[0] + i) % n0, (start[1] + j) % n1]
-        options = np.stack([before[i], last[i], last[i + 1]])  # diagonal, along i, along j
-        options[2, j == 0] = inf  # (i, j - 1) does not exist on the first column
-        best = np.argmin(options, axis=0)  # first minimum: diagonal, then along i
-        current = np.full(rows + 2, inf)
-        current[i + 1] = cell + options[best, np.arange(len(i))]
-        choice[i, j] = best
-        before, last = last, current
-    steps = np.array([[1, 1], [1, 0], [0, 1]])
-    cells = [(rows, cols)]
-    r, c = rows, cols
-    while r or c:  # reading back the path: one step per slice, O(n0 + n1) scalar steps
-        dr, dc = steps[choice[r, c]]
-        r, c = r - dr, c - dc
-        cells.append((r, c))
-    path = np.array(cells[::-1], dtype=np.int64)
-    if swap:
-        path = path[:, ::-1]
-        start = start[::-1]
-    return path + start
+    columns = (start[1] + np.arange(cols + 1)) % n1
+    choice = np.empty((rows + 1, cols + 1), dtype=np.int8)
+    choice[0] = _ALONG_J_CODE
+    total = np.cumsum(costs[start[0] % n0].take(columns))  # row 0: steps along j only
+    diagonal = np.empty(cols + 1)  # D[r-1, j-1], then reused as E_k − C_{k-1}
+    before = np.zeros(cols + 1)  # C_{j-1}
+    from_diagonal = np.empty(cols + 1, dtype=bool)
+    along_j = np.empty(cols + 1, dtype=bool)
+    for r in range(1, rows + 1):  # rows, each one a few vectorised operations
+        cell = costs[(start[0] + r) % n0].take(columns)
+        diagonal[0] = np.inf
+        diagonal[1:] = total[:-1]
+        np.less_equal(diagonal, total, out=from_diagonal)  # ties to the diagonal
+        np.minimum(diagonal, total, out=diagonal)  # E_j = min(D[r-1, j-1], D[r-1, j])
+        np.cumsum(cell[:-1], out=before[1:])
+        lead = np.subtract(diagonal, before, out=diagonal)  # E_k − C_{k-1}
+        best = np.minimum.accumulate(lead)
+        np.less(best, lead, out=along_j)
+        total = before + cell + best  # C_j + min_{k<=j}(E_k − C_{k-1})
+        row = choice[r]  # 2·along_j + from_diagonal: 0 along i, 1 diagonal, 2 or 3 along j
+        np.multiply(along_j, 2, out=row, casting="unsafe")
+        np.add(row, from_diagonal, out=row, casting="unsafe")
+    path = np.empty((rows + cols + 1, 2), dtype=np.int64)
+    steps = ((1, 0), (1, 1), (0, 1), (0, 1))  # by choice code
+    r, c, k = rows, cols, rows + cols
+    while r or c:  # the walk back is scalar: one step per slice, O(n0 + n1)
+        path[k] = r, c
+        dr, dc = steps[choice.item(r, c)]
+        r, c, k = r - dr, c - dc, k - 1
+    path[k] = 0, 0
+    return path[k:] + start
