@@ -330,3 +330,40 @@ def test_16_to_24_vertex_loops(pairing) -> None:
     # interior strips of 2 K triangles; the end strips lose one where a ring vertex is shared
     samples, slices = tube.spec.samples, tube.slices
     assert len(joint.faces) - len(faces) == 2 * slices * (samples - 2) + 16 + 24
+
+
+def test_cli_pairing_and_tolerance(tmp_path) -> None:
+    vertices, faces = elbow_pair((16, 24))
+    source = tmp_path / "stubs.stl"
+    trimesh.Trimesh(vertices, faces, process=False).export(source)
+    out = tmp_path / "out.stl"
+    result = CliRunner().invoke(
+        main, ["bridge", str(source), "-o", str(out), "--pairing", "distance", "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert report["pairing"] == report["tubes"][0]["pairing"] == "distance"
+    assert report["tubes"][0]["vertices"] == [16, 24]
+    assert 24 <= report["tubes"][0]["slices"] <= 40
+
+    # --tolerance: Wang's bound for a cubic, n = ceil(sqrt(3/4 · M / tol)) rows apart, computed
+    # here from the slices' Bézier control points under the linear bias
+    vertices, faces = elbow_pair()
+    _, (tube,) = plan(vertices, faces)
+    a, b = vertices[tube.start.ring], vertices[tube.end.ring]
+    d = np.linalg.norm(b - a, axis=1)[:, None]
+    m0, m1 = d * [0.0, 0.0, 1.0], d * [1.0, 0.0, 0.0]
+    second = np.maximum(
+        np.linalg.norm(b - a - (2 * m0 + m1) / 3, axis=1),
+        np.linalg.norm(a - b + (m0 + 2 * m1) / 3, axis=1),
+    )
+    for tolerance in (0.02, 0.5):
+        expected = math.ceil(math.sqrt(0.75 * second.max() / tolerance)) + 1
+        _, (tube,) = plan(vertices, faces, tolerance=tolerance)
+        assert tube.spec.samples == expected
+    trimesh.Trimesh(vertices, faces, process=False).export(source)
+    result = CliRunner().invoke(
+        main, ["bridge", str(source), "-o", str(out), "--overwrite", "--tolerance", "0.5"]
+    )
+    assert result.exit_code == 0, result.output
+    assert f"16 slices × {expected} samples" in result.output

@@ -65,7 +65,8 @@ def summary(result: dict[str, Any]) -> str:
 @click.option(
     "--tolerance",
     type=click.FloatRange(min=0, min_open=True),
-    help="Largest distance from the smooth surface, in mesh units, instead of --samples.",
+    help="Instead of --samples: rows that keep each slice within this distance of its smooth "
+    "spline, in mesh units.",
 )
 @click.option(
     "--pairing",
@@ -138,15 +139,22 @@ def bridge_command(
     fmt = format_of(output)
     if not overwrite and output.exists():
         raise OutputExists(os.fspath(output))
-    if tolerance is not None:
-        raise MeshError("--tolerance needs the sections' tolerance rule, not available yet")
     double = fmt == "ply" and (
         stores_double(mesh)
         or not np.array_equal(vertices.astype(np.float32).astype(np.float64), vertices)
     )
     name = default_name(output)
     try:
-        _, tubes = plan(vertices, faces, loop_indices, bias=bias_kind, samples=samples, name=name)
+        _, tubes = plan(
+            vertices,
+            faces,
+            loop_indices,
+            bias=bias_kind,
+            samples=samples,
+            tolerance=tolerance,
+            pairing=pairing,
+            name=name,
+        )
         joint = stitch(
             vertices,
             faces,
@@ -168,6 +176,7 @@ def bridge_command(
         "status": "ok" if report.passed else "failed",
         "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
         "tubes": [tube.to_dict() for tube in tubes],
+        "pairing": pairing,
         "triangles_added": len(joint.faces) - len(faces),
         "vertices_added": len(joint.vertices) - len(vertices),
         "triangles": len(joint.faces),

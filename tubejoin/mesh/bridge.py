@@ -48,10 +48,12 @@ from numpy.typing import ArrayLike
 
 from ..checks import check
 from ..errors import MeshError, SpecError
+from ..geometry.bias import slice_tangents
 from ..geometry.hermite import normalize
 from ..geometry.pairing import RULES as PAIRING_RULES
 from ..geometry.pairing import pair
 from ..geometry.profiles import ProfileSamples
+from ..geometry.tolerance import slice_samples
 from ..limits import MAX_VERTICES
 from ..spec import Spec, parse_spec
 from ..typed import FloatArray, IntArray
@@ -339,6 +341,7 @@ def plan_tube(
     *,
     bias: str | Mapping[str, Any] | None = None,
     samples: int | None = None,
+    tolerance: float | None = None,
     pairing: str = "arclength",
     name: str = "bridge",
     units: str = "mm",
@@ -355,6 +358,10 @@ def plan_tube(
         Rows of the tube, both loops included (as a spec's ``samples``). Default: rows spaced
         like the loops' vertices, :math:`S = \\max(2, \\operatorname{round}(\\ell / h) + 1)` with
         :math:`\\ell` the centre curve's length and :math:`h` the mean edge length of both loops.
+    tolerance : float, optional
+        Instead of ``samples``: the rows that keep every slice's polyline within ``tolerance``
+        of its hermite (Wang's bound, :func:`tubejoin.geometry.tolerance.slice_samples`). Around
+        the tube the resolution is the loops' own.
     pairing : str
         A rule of :data:`tubejoin.geometry.pairing.RULES` (see :func:`ring_pairs`).
     name, units : str
@@ -399,12 +406,22 @@ def plan_tube(
     spec = parse_spec(data)
     frame = joint_frame(spec)
     end = replace(end, ring=_turn_to_seam(vertices, end, frame))
-    if samples is None:
+    pairs = ring_pairs(pairing, vertices[start.ring], vertices[end.ring], frame)
+    if tolerance is not None:
+        if samples is not None:
+            raise SpecError("tolerance", "give samples or tolerance, not both")
+        if not tolerance > 0:
+            raise SpecError("tolerance", f"must be > 0, got {tolerance!r}")
+        a, b = vertices[start.ring[pairs[:, 0]]], vertices[end.ring[pairs[:, 1]]]
+        m0, m1 = slice_tangents(
+            frame.bias_kind, a, b, frame.start_tangent, frame.end_tangent, frame.bias_params
+        )
+        spec = replace(spec, samples=slice_samples(a, m0, b, m1, tolerance))
+    elif samples is None:
         points, _ = frame.centre_curve()
         length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
         spacing = (_vertex_spacing(vertices, start) + _vertex_spacing(vertices, end)) / 2.0
         spec = replace(spec, samples=max(2, round(length / spacing) + 1))
-    pairs = ring_pairs(pairing, vertices[start.ring], vertices[end.ring], frame)
     return Tube(start, end, first.bore, spec, frame, pairs, pairing)
 
 
@@ -555,8 +572,9 @@ def plan(
     loops : optional
         See :func:`choose_pairs`.
     **tube_options
-        ``bias``, ``samples``, ``pairing``, ``name``, ``units`` (see :func:`plan_tube`). Without
-        ``samples``, every tube gets the largest of their default row counts.
+        ``bias``, ``samples``, ``tolerance``, ``pairing``, ``name``, ``units`` (see
+        :func:`plan_tube`). Without ``samples``, every tube gets the largest of their row
+        counts.
 
     Returns
     -------
@@ -567,7 +585,7 @@ def plan(
     found = find_loops(vertices, faces)
     pairs = choose_pairs(found, loops)
     tubes = [plan_tube(vertices, found[a], found[b], **tube_options) for a, b in pairs]
-    if tube_options.get("samples") is None and len(tubes) > 1:
+    if len(tubes) > 1 and tube_options.get("samples") is None:
         # one row count for all, so the outer and the bore of a hollow bridge stay row by row
         samples = max(tube.spec.samples for tube in tubes)
         tubes = [replace(tube, spec=replace(tube.spec, samples=samples)) for tube in tubes]
@@ -603,7 +621,8 @@ def bridge(
     max_vertices : int
         Refuse a result with more vertices than this, before building it.
     **joint_options
-        ``bias`` (rule name or mapping, default ``linear``), ``samples``, ``pairing``
+        ``bias`` (rule name or mapping, default ``linear``), ``samples`` or ``tolerance``,
+        ``pairing``
         (default ``arclength``), ``name``, ``units``.
 
     Returns
