@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -27,8 +28,8 @@ from ..typed import FloatArray, IntArray
 from .layout import JointLayout
 from .loft import identity_pairs
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
-from .sections import Section, circle_section
-from .segment import Segment
+from .sections import Section, place_section
+from .segment import Segment, is_identity
 
 
 @dataclass(frozen=True)
@@ -118,31 +119,34 @@ class Joint:
         return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
 
 
-def end_sections(
-    spec: Spec, frame: JointFrame, start_segments: int, end_segments: int, *, inner: bool = False
-) -> tuple[Section, Section]:
-    """The start and end sections of the joint's outer (or, for a hollow joint, inner) surface.
+def end_section(spec: Spec, frame: JointFrame, key: str, segments: int, *, inner: bool) -> Section:
+    """The section at end ``key`` (``"start"`` or ``"end"``) of the outer or inner surface.
 
-    A circle end is the historical ring (:func:`~.sections.circle_section`); the inner circle
-    has radius :math:`r - w`.
+    A circle end is the historical ring; the inner section is the end's profile offset inward
+    by that end's wall (:func:`tubejoin.geometry.profiles.offset`; a circle's radius
+    :math:`r - w`), sampled with the same vertex count.
     """
-    wall = spec.wall if inner and spec.wall is not None else 0.0
-    return (
-        circle_section(
-            spec.start.radius - wall,
-            start_segments,
-            frame.start_center,
-            frame.start_tangent,
-            frame.start_seam,
-        ),
-        circle_section(
-            spec.end.radius - wall,
-            end_segments,
-            frame.end_center,
-            frame.end_tangent,
-            frame.end_seam,
-        ),
+    from ..geometry.profiles import make_profile
+
+    tube_end = getattr(spec, key)
+    outline = tube_end.outline
+    if inner and tube_end.circle:
+        outline = make_profile("circle", {"radius": tube_end.radius - spec.wall_at(key)})
+    elif inner:
+        from ..geometry.profiles import ProfileError, offset
+
+        wall = spec.wall_at(key)
+        try:
+            outline = offset(outline, wall)
+        except ProfileError as error:
+            field = f"{key}.wall" if tube_end.wall is not None else "wall"
+            raise SpecError(field, error.message) from None
+    center, tangent, seam = (
+        (frame.start_center, frame.start_tangent, frame.start_seam)
+        if key == "start"
+        else (frame.end_center, frame.end_tangent, frame.end_seam)
     )
+    return place_section(outline, segments, center, tangent, seam)
 
 
 def joint_layout(
@@ -156,30 +160,78 @@ def joint_layout(
     """The sections, staircases and segments of ``spec``'s joint (see :mod:`.layout`).
 
     The counts default to the spec's. Solid: one segment between the outer sections. Hollow:
-    also the inner segment between the inner sections, built with the same frames and the same
-    resolved bias parameters (so the exponential ``L`` is the outer one's), and rims joining
-    each outer ring to the inner ring of its end.
+    also the inner segment between the inner sections, built with the same frames, pairing
+    rule and resolved bias parameters (so the exponential ``L`` is the outer one's), and rims
+    joining each outer ring to the inner ring of its end.
     """
-    start_segments = spec.segments if start_segments is None else start_segments
-    end_segments = spec.segments if end_segments is None else end_segments
+    counts = {
+        "start": spec.segments_at("start") if start_segments is None else start_segments,
+        "end": spec.segments_at("end") if end_segments is None else end_segments,
+    }
     samples = spec.samples if samples is None else samples
 
-    def segment(start: Section, end: Section) -> Segment:
-        pairs = staircase(start, end)
+    def segment(inner: bool) -> Segment:
+        start, end = (end_section(spec, frame, key, counts[key], inner=inner) for key in counts)
+        pairs = staircase(start, end, spec.pairing, spec.keys)
         return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
 
-    outer = segment(*end_sections(spec, frame, start_segments, end_segments))
-    inner = None
-    if spec.wall is not None:
-        inner = segment(*end_sections(spec, frame, start_segments, end_segments, inner=True))
-    return JointLayout(outer, inner, start_extend=spec.start.extend, end_extend=spec.end.extend)
+    outer = segment(inner=False)
+    if not spec.hollow:
+        return JointLayout(outer, start_extend=spec.start.extend, end_extend=spec.end.extend)
+    inner = segment(inner=True)
+    return JointLayout(
+        outer,
+        inner,
+        start_extend=spec.start.extend,
+        end_extend=spec.end.extend,
+        start_rim=rim_staircase(outer.start, inner.start),
+        end_rim=rim_staircase(outer.end, inner.end),
+    )
 
 
-def staircase(start: Section, end: Section) -> IntArray:
-    """The slices' pairs from ``start`` to ``end``: the identity for equal vertex counts."""
-    if start.count == end.count:
+def staircase(
+    start: Section, end: Section, rule: str = "arclength", keys: Sequence[Sequence[int]] = ()
+) -> IntArray:
+    """The slices' pairs from ``start`` to ``end`` (:func:`tubejoin.geometry.pairing.pair`).
+
+    Equal rings under ``arclength`` (equal counts, equal fractions, no keys) pair one to one;
+    that identity is taken directly.
+
+    Raises
+    ------
+    SpecError
+        Naming ``keys`` when they are outside the rings or cannot lie on one staircase.
+    """
+    from ..geometry.pairing import pair
+
+    if (
+        rule == "arclength"
+        and not keys
+        and start.count == end.count
+        and np.array_equal(start.fractions, end.fractions)
+    ):
         return identity_pairs(start.count)
-    raise NotImplementedError("different vertex counts")
+    try:
+        return pair(
+            rule,
+            start.profile,
+            end.profile,
+            start.vertices,
+            end.vertices,
+            keys=np.asarray(keys, dtype=np.int64).reshape(-1, 2) if keys else None,
+        )
+    except ValueError as error:
+        message = str(error).removeprefix("keys: ")
+        raise SpecError("keys", message) from None
+
+
+def rim_staircase(outer: Section, inner: Section) -> IntArray | None:
+    """The staircase of a planar rim from an outer ring to the inner ring of its end: the
+    ``arclength`` pairing (``None``, the identity, for two circles)."""
+    if outer.circle and inner.circle:
+        return None
+    pairs = staircase(outer, inner)
+    return None if is_identity(pairs, outer.count, inner.count) else pairs
 
 
 def build_mesh(spec: Spec) -> tuple[JointFrame, JointLayout, FloatArray, IntArray, IntArray]:

@@ -138,7 +138,7 @@ def joint_frame(spec: Spec) -> JointFrame:
     params = resolve_parameters(
         spec.bias.kind,
         spec.bias.params,
-        mean_radius=(spec.start.radius + spec.end.radius) / 2.0,
+        mean_radius=(spec.start.size + spec.end.size) / 2.0,
     )
     provisional = JointFrame(  # the centre curve needs no end seam; it is filled in below
         start_center=np.asarray(spec.start.center, dtype=np.float64),

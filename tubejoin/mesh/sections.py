@@ -15,12 +15,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..geometry.frames import ring_points
 from ..typed import FloatArray
+
+if TYPE_CHECKING:
+    from ..geometry.profiles import ProfileSamples
 
 
 def place_profile(
@@ -54,37 +58,47 @@ def place_profile(
 
 @dataclass(frozen=True, eq=False)
 class Section:
-    """A sampled closed profile placed in 3D.
+    r"""A sampled closed profile placed in 3D.
 
     Attributes
     ----------
-    points : (n, 2) float
-        Vertices in the ring frame :math:`(u, v)`, counter-clockwise, vertex 0 on the seam ray.
-    fractions : (n,) float
-        Arc-length fraction of each vertex from vertex 0, in :math:`[0, 1)`.
-    normals : (n, 2) float
-        Unit outward profile normals at the vertices (at a sharp corner: the bisector).
+    profile : ProfileSamples
+        The ring's vertices in the ring frame :math:`(u, v)` — counter-clockwise, vertex 0 on
+        the seam ray — with their outward normals, corner spreads and arc-length fractions
+        (:func:`tubejoin.geometry.profiles.sampling`).
     center : (3,) float
     tangent : (3,) float
         Unit travel direction :math:`t`.
     seam : (3,) float
-        Unit :math:`u \\perp t`.
+        Unit :math:`u \perp t`.
     radius : float or None
         Set for a circle: its vertices are placed as :func:`ring_points` places them and its
         cap is a centre fan.
+    outline : profile object or None
+        The exact curve the vertices sample (:mod:`tubejoin.geometry.profiles`), for measuring
+        the mesh against it; ``None`` for rings given as vertices.
     """
 
-    points: FloatArray
-    fractions: FloatArray
-    normals: FloatArray
+    profile: ProfileSamples
     center: FloatArray
     tangent: FloatArray
     seam: FloatArray
     radius: float | None = None
+    outline: Any = None
+
+    @property
+    def points(self) -> FloatArray:
+        """``(n, 2)`` vertices in the ring frame."""
+        return self.profile.points
+
+    @property
+    def fractions(self) -> FloatArray:
+        """``(n,)`` arc-length fractions from vertex 0."""
+        return self.profile.fractions
 
     @property
     def count(self) -> int:
-        return len(self.points)
+        return len(self.profile.points)
 
     @property
     def circle(self) -> bool:
@@ -95,21 +109,12 @@ class Section:
         """Area enclosed by the *sampled* polygon (what the mesh encloses)."""
         return polygon_area(self.points)
 
-    @property
-    def v(self) -> FloatArray:
-        """:math:`v = t \\times u`, ``(3,)``."""
-        return np.cross(self.tangent, self.seam)
-
     @cached_property
     def vertices(self) -> FloatArray:
         """``(n, 3)`` ring vertices (see the module docstring)."""
         if self.radius is not None:
             return ring_points(self.center, self.tangent, self.seam, self.radius, self.count)
         return place_profile(self.points, self.center, self.tangent, self.seam)
-
-    def moved(self, distance: float) -> FloatArray:
-        """Vertices moved by ``distance`` along :math:`t`, ``(n, 3)`` (a sleeve's far row)."""
-        return self.vertices + self.tangent * distance
 
 
 def polygon_area(points: ArrayLike) -> float:
@@ -120,40 +125,18 @@ def polygon_area(points: ArrayLike) -> float:
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
-def circle_section(
-    radius: float, segments: int, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
+def place_section(
+    outline: Any, segments: int, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
 ) -> Section:
-    r"""A circle of ``segments`` vertices at equal angles :math:`\varphi_k = 2\pi k / N` from
-    the seam (the historical ring)."""
-    angles = 2.0 * np.pi * np.arange(segments) / segments
-    directions = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-    points = radius * directions
+    """A profile (:mod:`tubejoin.geometry.profiles`) sampled into ``segments`` vertices by its
+    placement rule and placed at ``center``; a circle keeps the historical ring."""
+    from ..geometry.profiles import Circle, sampling
+
     return Section(
-        points=points,
-        fractions=np.arange(segments) / segments,
-        normals=directions,
+        profile=sampling(outline, segments),
         center=np.asarray(center, dtype=np.float64),
         tangent=np.asarray(tangent, dtype=np.float64),
         seam=np.asarray(seam, dtype=np.float64),
-        radius=float(radius),
-    )
-
-
-def profile_section(
-    points: ArrayLike,
-    fractions: ArrayLike,
-    normals: ArrayLike,
-    center: ArrayLike,
-    tangent: ArrayLike,
-    seam: ArrayLike,
-) -> Section:
-    """A section from sampled profile points (any closed, counter-clockwise polygon)."""
-    points = np.asarray(points, dtype=np.float64)
-    return Section(
-        points=points,
-        fractions=np.asarray(fractions, dtype=np.float64),
-        normals=np.asarray(normals, dtype=np.float64),
-        center=np.asarray(center, dtype=np.float64),
-        tangent=np.asarray(tangent, dtype=np.float64),
-        seam=np.asarray(seam, dtype=np.float64),
+        radius=float(outline.radius) if isinstance(outline, Circle) else None,
+        outline=outline,
     )

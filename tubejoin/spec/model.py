@@ -9,6 +9,7 @@ inside a :class:`Spec` read from a file the same error reads ``end.radius: …``
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -30,12 +31,108 @@ def _store(instance: object, **values: Any) -> None:
         object.__setattr__(instance, key, value)
 
 
+PAIRINGS = ("arclength", "normal", "distance")
+"""Pairing rules (:data:`tubejoin.geometry.pairing.RULES`), the default first."""
+
+
+def radius_or_diameter(data: Mapping[str, Any], path: str, radius: str = "radius") -> Any:
+    """The radius given in ``data`` as ``radius`` or as ``diameter`` (halved); not both.
+
+    Returns ``None`` when neither is given. A diameter that is not a number is passed on as
+    given, for the radius validator to name.
+    """
+    diameter = "diameter" if radius == "radius" else f"{radius}_diameter"
+    given_radius, given_diameter = data.get(radius), data.get(diameter)
+    if given_radius is not None and given_diameter is not None:
+        raise SpecError(
+            fields.join(path, diameter),
+            f"give {radius} or {diameter}, not both (got {fields.fmt(given_radius)} and "
+            f"{fields.fmt(given_diameter)})",
+        )
+    if given_diameter is None:
+        return given_radius
+    with fields.within(path):
+        value = fields.number(given_diameter, diameter, exclusive_minimum=0.0)
+    return value / 2.0
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A closed profile of a tube end: a shape of :data:`tubejoin.geometry.profiles.SHAPES`
+    and its parameters, in the ring frame :math:`(u, v)`.
+
+    ``params`` may spell a radius as a ``diameter`` (not both); it is stored as the radius.
+    Validation is the shape's own (a corner radius over half the smaller side, a
+    self-intersecting or zero-area ``points`` polygon are errors naming the parameter).
+    """
+
+    shape: str
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        from ..geometry.profiles import SHAPES, ProfileError, make_profile
+
+        if not isinstance(self.shape, str) or self.shape not in SHAPES:
+            close = fields.unknown_key(self.shape, tuple(SHAPES)).removeprefix("unknown key; ")
+            raise SpecError("shape", f"unknown profile shape {fields.fmt(self.shape)}; {close}")
+        entry = SHAPES[self.shape]
+        aliases = tuple(p.diameter for p in entry.parameters.values() if p.diameter)
+        given = dict(fields.mapping(self.params, "", (*entry.parameters, *aliases)))
+        params: dict[str, Any] = {}
+        for name, parameter in entry.parameters.items():
+            value = radius_or_diameter(given, "", name) if parameter.diameter else given.get(name)
+            if value is None:
+                if parameter.required:
+                    raise SpecError(name, f"is required for a {self.shape}")
+                continue
+            if parameter.kind == "integer":
+                params[name] = fields.integer(value, name, minimum=int(parameter.minimum or 0))
+            elif parameter.kind == "points":
+                params[name] = _points(value, name)
+            else:
+                params[name] = fields.number(
+                    value,
+                    name,
+                    minimum=parameter.minimum,
+                    exclusive_minimum=parameter.exclusive_minimum,
+                )
+        try:
+            make_profile(self.shape, params)
+        except ProfileError as error:
+            raise SpecError(error.field, error.message) from None
+        _store(self, params=params)
+
+    @property
+    def outline(self) -> Any:
+        """The geometry's profile object (:func:`tubejoin.geometry.profiles.make_profile`)."""
+        from ..geometry.profiles import make_profile
+
+        return make_profile(self.shape, self.params)
+
+
+def _points(value: Any, path: str) -> tuple[tuple[float, float], ...]:
+    """A list of ``[u, v]`` pairs of finite numbers."""
+    if not isinstance(value, list | tuple):
+        raise SpecError(path, f"must be a list of [u, v] points, got {fields.kind(value)}")
+    points = []
+    for index, item in enumerate(value):
+        where = f"{path}[{index}]"
+        if not isinstance(item, list | tuple) or len(item) != 2:
+            raise SpecError(where, f"must be a point [u, v], got {fields.kind(item)}")
+        points.append(
+            (fields.number(item[0], f"{where}[0]"), fields.number(item[1], f"{where}[1]"))
+        )
+    return tuple(points)
+
+
 @dataclass(frozen=True)
 class TubeEnd:
-    """One tube end ring.
+    """One tube end: its ring's centre and axis, and its section.
 
     ``direction`` points *out of its own tube toward the joint*; any non-zero length is accepted
-    and stored normalised.
+    and stored normalised. The section is a circle of ``radius`` (the historical ring) or a
+    ``profile``, exactly one of the two. ``segments`` (vertices around this end's ring) and
+    ``wall`` (this end's wall thickness) override the spec's top-level values when given.
 
     Raises
     ------
@@ -45,17 +142,65 @@ class TubeEnd:
 
     center: tuple[float, float, float]
     direction: tuple[float, float, float]
-    radius: float
+    radius: float | None = None
     extend: float = 0.0
+    profile: Profile | None = None
+    segments: int | None = None
+    wall: float | None = None
 
     def __post_init__(self) -> None:
+        profile = self.profile
+        if isinstance(profile, Mapping):
+            data = dict(profile)
+            with fields.within("profile"):
+                shape = fields.lookup(data, "shape", "shape")
+                profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
+        if profile is not None and not isinstance(profile, Profile):
+            raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
+        if profile is None and self.radius is None:
+            raise SpecError("radius", "is required (or give a profile)")
+        if profile is not None and self.radius is not None:
+            raise SpecError("profile", "give radius (a circle) or profile, not both")
         _store(
             self,
             center=fields.vector(self.center, "center"),
             direction=fields.vector(self.direction, "direction", unit=True),
-            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             extend=fields.number(self.extend, "extend", minimum=0.0),
+            profile=profile,
+            segments=None
+            if self.segments is None
+            else fields.integer(self.segments, "segments", minimum=3),
+            wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
         )
+        if self.profile is not None and self.segments is not None:
+            from ..geometry.profiles import ProfileError, check_segments
+
+            try:
+                check_segments(self.outline, self.segments)
+            except ProfileError as error:
+                raise SpecError("segments", error.message) from None
+
+    @property
+    def circle(self) -> bool:
+        """Whether this end is the historical circle of ``radius``."""
+        return self.profile is None
+
+    @property
+    def outline(self) -> Any:
+        """The section's profile object (:mod:`tubejoin.geometry.profiles`)."""
+        if self.profile is None:
+            from ..geometry.profiles import make_profile
+
+            return make_profile("circle", {"radius": self.radius})
+        return self.profile.outline
+
+    @property
+    def size(self) -> float:
+        r"""A length of the section: the radius, or :math:`P / 2\pi` of a profile's perimeter."""
+        if self.radius is not None:
+            return self.radius
+        return self.outline.perimeter() / (2.0 * math.pi)
 
 
 @dataclass(frozen=True)
@@ -118,6 +263,10 @@ class Spec:
     bias: Bias = field(default_factory=Bias)
     wall: float | None = None
     source: str | None = None
+    pairing: str = "arclength"
+    keys: tuple[tuple[int, int], ...] = ()
+    tolerance: float | None = None
+    fixed_samples: bool = False
 
     def __post_init__(self) -> None:
         for key in ("start", "end"):
@@ -140,12 +289,16 @@ class Spec:
             twist=fields.number(self.twist, "twist"),
             bias=bias,
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            pairing=fields.choice(self.pairing, "pairing", PAIRINGS),
+            keys=_keys(self.keys),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
+            fixed_samples=bool(self.fixed_samples),
         )
         self._check_together()
 
     def _check_together(self) -> None:
-        """Rules between fields: seam not along the start axis, wall thinner than both tubes,
-        distinct ring centres."""
+        """Rules between fields: seam not along the start axis, walls thinner than their tubes,
+        counts holding every sharp corner, keys on the rings, distinct ring centres."""
         start, end = self.start, self.end
         if self.seam is not None:
             along = sum(a * b for a, b in zip(self.seam, start.direction, strict=True))
@@ -153,24 +306,123 @@ class Spec:
                 raise SpecError(
                     "seam", f"must not be parallel to start.direction, got {list(self.seam)}"
                 )
-        if self.wall is not None and self.wall >= min(start.radius, end.radius):
-            raise SpecError(
-                "wall",
-                f"must be smaller than both radii ({fields.fmt(start.radius)}, "
-                f"{fields.fmt(end.radius)}), got {fields.fmt(self.wall)}",
-            )
+        self._check_walls()
+        self._check_segments()
         gap = math.dist(start.center, end.center)
-        if gap <= 1e-9 * max(start.radius, end.radius):
+        if gap <= 1e-9 * max(start.size, end.size):
             raise SpecError("end.center", f"coincides with start.center {list(start.center)}")
+
+    def _check_walls(self) -> None:
+        start, end = self.start, self.end
+        walls = {"start": self.wall_at("start"), "end": self.wall_at("end")}
+        if all(w is None for w in walls.values()):
+            return
+        for key, other in (("start", "end"), ("end", "start")):
+            if walls[key] is None:
+                raise SpecError(
+                    f"{key}.wall",
+                    f"is needed too: {other}.wall makes the joint hollow "
+                    "(or give the top-level wall for both ends)",
+                )
+        if start.circle and end.circle and start.wall is None and end.wall is None:
+            if self.wall is not None and self.wall >= min(start.radius, end.radius):
+                raise SpecError(
+                    "wall",
+                    f"must be smaller than both radii ({fields.fmt(start.radius)}, "
+                    f"{fields.fmt(end.radius)}), got {fields.fmt(self.wall)}",
+                )
+            return
+        from ..geometry.profiles import ProfileError, offset
+
+        for key, tube_end in (("start", start), ("end", end)):
+            wall = walls[key]
+            path = f"{key}.wall" if tube_end.wall is not None else "wall"
+            try:
+                offset(tube_end.outline, wall)
+            except ProfileError as error:
+                raise SpecError(
+                    path,
+                    f"{fields.fmt(wall)} is too thick for the {key} section: {error.message}",
+                ) from None
+
+    def _check_segments(self) -> None:
+        from ..geometry.profiles import ProfileError, check_segments
+
+        for key in ("start", "end"):
+            tube_end: TubeEnd = getattr(self, key)
+            if tube_end.circle or tube_end.segments is not None or self.tolerance is not None:
+                continue
+            try:
+                check_segments(tube_end.outline, self.segments)
+            except ProfileError as error:
+                raise SpecError("segments", f"{error.message} ({key}.profile)") from None
+        if self.keys and (self.tolerance is None or (self.start.segments and self.end.segments)):
+            counts = (self.segments_at("start"), self.segments_at("end"))
+            for index, (i, j) in enumerate(self.keys):
+                if i >= counts[0] or j >= counts[1]:
+                    raise SpecError(
+                        f"keys[{index}]",
+                        f"[{i}, {j}] is outside the rings ({counts[0]} start and {counts[1]} end "
+                        "vertices)",
+                    )
+
+    def wall_at(self, key: str) -> float | None:
+        """The wall thickness at end ``key`` (``"start"`` or ``"end"``): its own, else the
+        top-level ``wall``; ``None`` for a solid joint."""
+        own = getattr(self, key).wall
+        return self.wall if own is None else own
+
+    def segments_at(self, key: str) -> int:
+        """The vertex count of end ``key``'s ring when it is given: the end's own
+        ``segments``, else the top-level ``segments`` (a tolerance may decide it instead, see
+        :func:`tubejoin.mesh.resolution.resolve`)."""
+        own = getattr(self, key).segments
+        return self.segments if own is None else own
 
     @property
     def hollow(self) -> bool:
         """Whether the joint has a wall (genus 1) rather than being solid (genus 0)."""
-        return self.wall is not None
+        return self.wall is not None or self.start.wall is not None or self.end.wall is not None
 
     @property
     def vertex_count(self) -> int:
-        """Vertices the mesh will have, known before anything is allocated."""
+        """Vertices the mesh will have with the given counts, known before anything is
+        allocated: exact for two circles of one vertex count, an upper bound otherwise (a
+        staircase has at most :math:`n_0 + n_1` slices)."""
         rows = self.samples + (self.start.extend > 0) + (self.end.extend > 0)
         surfaces = 2 if self.hollow else 1
-        return surfaces * rows * self.segments + (0 if self.hollow else 2)
+        n0, n1 = self.segments_at("start"), self.segments_at("end")
+        if self.start.circle and self.end.circle and n0 == n1:
+            return surfaces * rows * n0 + (0 if self.hollow else 2)
+        interior = max(self.samples - 2, 0) * (n0 + n1)
+        ends = (n0 + n1) * (1 + (self.start.extend > 0) + (self.end.extend > 0))
+        return surfaces * (interior + ends) + 2
+
+
+def _keys(value: Any) -> tuple[tuple[int, int], ...]:
+    """``keys``: a list of ``[i, j]`` pairs of non-negative integers that one monotone staircase
+    can pass through (sorted by ``i``, ``j`` never decreasing)."""
+    if value is None:
+        return ()
+    if not isinstance(value, list | tuple):
+        raise SpecError("keys", f"must be a list of [i, j] pairs, got {fields.kind(value)}")
+    keys = []
+    for index, item in enumerate(value):
+        where = f"keys[{index}]"
+        if not isinstance(item, list | tuple) or len(item) != 2:
+            raise SpecError(where, f"must be a pair [i, j], got {fields.kind(item)}")
+        keys.append(
+            (
+                fields.integer(item[0], f"{where}[0]", minimum=0),
+                fields.integer(item[1], f"{where}[1]", minimum=0),
+            )
+        )
+    ordered = sorted(set(keys))
+    for first, second in itertools.pairwise(ordered):
+        if second[1] < first[1]:
+            raise SpecError(
+                "keys",
+                f"{list(first)} and {list(second)} cross: one monotone staircase cannot pass "
+                "through both",
+            )
+    return tuple(ordered)

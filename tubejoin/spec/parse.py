@@ -13,7 +13,7 @@ from typing import Any
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
 from .reading import read_yaml_documents
 
 _TOP_KEYS = (
@@ -27,8 +27,11 @@ _TOP_KEYS = (
     "twist",
     "bias",
     "wall",
+    "pairing",
+    "keys",
+    "tolerance",
 )
-_END_KEYS = ("center", "direction", "radius", "extend")
+_END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
 
 
 def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> Spec:
@@ -103,32 +106,59 @@ def parse_spec(data: Any, *, source: str | None = None, default_name: str | None
 
 def _parse(data: Any, default_name: str, source: str | None) -> Spec:
     top = fields.mapping(data, "", _TOP_KEYS)
-    start = _tube_end(top, "start")
-    end = _tube_end(top, "end")
+    segments = fields.lookup(top, "segments", "segments", None)
+    if segments is not None:
+        segments = fields.integer(segments, "segments", minimum=3)
+    start = _tube_end(top, "start", segments)
+    end = _tube_end(top, "end", segments)
     return Spec(
         name=fields.lookup(top, "name", "name", default_name),
         units=fields.lookup(top, "units", "units", "mm"),
         start=start,
         end=end,
-        segments=fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS),
+        segments=DEFAULT_SEGMENTS if segments is None else segments,
         samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
         seam=fields.lookup(top, "seam", "seam", None),
         twist=fields.lookup(top, "twist", "twist", 0.0),
         bias=_bias(top.get("bias")),
         wall=fields.lookup(top, "wall", "wall", None),
         source=source,
+        pairing=fields.lookup(top, "pairing", "pairing", "arclength"),
+        keys=fields.lookup(top, "keys", "keys", ()),
+        tolerance=fields.lookup(top, "tolerance", "tolerance", None),
+        fixed_samples=top.get("samples") is not None,
     )
 
 
-def _tube_end(data: Mapping[str, Any], key: str) -> TubeEnd:
+def _tube_end(data: Mapping[str, Any], key: str, segments: int | None) -> TubeEnd:
+    """One end; ``segments`` is the top-level count, the default of the end's own."""
     end = fields.mapping(fields.lookup(data, key, key), key, _END_KEYS)
+    profile = fields.lookup(end, "profile", "profile", None)
+    if profile is not None:
+        fields.mapping(profile, f"{key}.profile", _profile_keys(profile))
     with fields.within(key):
         return TubeEnd(
             center=fields.lookup(end, "center", "center"),
             direction=fields.lookup(end, "direction", "direction"),
-            radius=fields.lookup(end, "radius", "radius"),
+            radius=radius_or_diameter(end, ""),
             extend=fields.lookup(end, "extend", "extend", 0.0),
+            profile=profile,
+            segments=fields.lookup(end, "segments", "segments", segments),
+            wall=fields.lookup(end, "wall", "wall", None),
         )
+
+
+def _profile_keys(profile: Any) -> tuple[str, ...]:
+    """The keys a profile mapping may hold: ``shape`` and, for a known shape, its parameters
+    (with their ``diameter`` spellings)."""
+    from ..geometry.profiles import SHAPES
+
+    shape = profile.get("shape") if isinstance(profile, Mapping) else None
+    entry = SHAPES.get(shape) if isinstance(shape, str) else None
+    if entry is None:
+        return ("shape",) if shape is None else (*profile,)
+    aliases = (p.diameter for p in entry.parameters.values() if p.diameter)
+    return ("shape", *entry.parameters, *aliases)
 
 
 def _bias(data: Any) -> Bias:
