@@ -187,7 +187,7 @@ def test_unexpected_errors_are_one_line_unless_debug(
 ) -> None:
     from tubejoin.mesh import joint as joint_module
 
-    def broken(spec):
+    def broken(spec, **options):
         raise RuntimeError("kaboom")
 
     monkeypatch.setattr(joint_module, "build_mesh", broken)

@@ -200,8 +200,8 @@ def test_parse_spec_without_a_name_is_named_joint() -> None:
             "start.raduis: unknown key; did you mean 'radius'",
         ),
         (
-            "start: {center: [0, 0, 0], direction: [0, 0, 1], diameter: 20}",
-            r"start.diameter: unknown key; tube ends take radius \(half the diameter\)",
+            "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10, diameter: 20}",
+            "start.diameter: give radius or diameter, not both",
         ),
         ("bias: {kind: arcc}", "bias.kind: unknown bias rule 'arcc'; did you mean 'arc'"),
         ("bias: {kind: exponential, powr: 3}", "bias.powr: unknown key; did you mean 'power'"),

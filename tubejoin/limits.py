@@ -9,3 +9,7 @@ MAX_FILE_BYTES = 1 << 20
 
 MAX_DEPTH = 16
 """Deepest nesting of mappings and lists accepted in a spec file."""
+
+MAX_PAIRING_CELLS = 1 << 26
+"""Largest ``n0 × n1`` table the pairing of two rings of different vertex counts may fill
+(about 0.5 GB of costs)."""

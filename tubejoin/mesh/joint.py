@@ -27,6 +27,7 @@ from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .layout import JointLayout
 from .loft import identity_pairs
+from .resolution import resolve
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .sections import Section, place_section
 from .segment import Segment, is_identity
@@ -234,33 +235,26 @@ def rim_staircase(outer: Section, inner: Section) -> IntArray | None:
     return None if is_identity(pairs, outer.count, inner.count) else pairs
 
 
-def build_mesh(spec: Spec) -> tuple[JointFrame, JointLayout, FloatArray, IntArray, IntArray]:
+def build_mesh(
+    spec: Spec, *, max_vertices: int = MAX_VERTICES
+) -> tuple[JointFrame, JointLayout, FloatArray, IntArray, IntArray]:
     """Frames, layout, vertices, faces and smoothing groups of a joint, unchecked.
 
     Solid: one surface with flat caps (genus 0). Hollow: the outer and the inner surface joined
-    by rims (genus 1). See :func:`joint_layout`.
-    """
-    frame = joint_frame(spec)
-    layout = joint_layout(spec, frame)
-    return (frame, layout, *layout.mesh())
-
-
-def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:
-    """Refuse a spec whose mesh would exceed ``max_vertices``, before allocating it.
+    by rims (genus 1). See :func:`joint_layout`; the counts are resolved first
+    (:func:`~.resolution.resolve`: the spec's, or from its ``tolerance``).
 
     Raises
     ------
     SpecError
-        Naming ``segments`` and the cap.
+        When the mesh would have more than ``max_vertices`` vertices (checked before it is
+        allocated).
     """
-    count = spec.vertex_count
-    if count > max_vertices:
-        raise SpecError(
-            "segments",
-            f"{spec.segments} segments × {spec.samples} samples make {count:,} vertices, more "
-            f"than the cap of {max_vertices:,} (raise it with --max-vertices)",
-            spec.source,
-        )
+    frame = joint_frame(spec)
+    layout, measured = resolve(spec, frame, joint_layout, max_vertices=max_vertices)
+    if measured is not None:
+        layout = replace(layout, deviation=measured)
+    return (frame, layout, *layout.mesh())
 
 
 VOLUME_BAND = (0.5, 1.5)
@@ -353,10 +347,9 @@ def build(
     SpecError
         For too many vertices, or values so large that the geometry is not finite.
     """
-    check_size(spec, max_vertices)
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
-        frame, layout, vertices, faces, groups = build_mesh(spec)
+        frame, layout, vertices, faces, groups = build_mesh(spec, max_vertices=max_vertices)
     if not np.isfinite(vertices).all():
         raise SpecError(
             "",

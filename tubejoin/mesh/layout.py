@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from ..typed import FloatArray, IntArray
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .sections import Section
 from .segment import Segment, tube_rows
+
+if TYPE_CHECKING:
+    from .resolution import Deviation
 
 
 def cap_of(section: Section) -> Cap:
@@ -42,6 +46,9 @@ class JointLayout:
         Sleeve lengths (0: none).
     start_rim, end_rim : (K, 2) int or None
         Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    deviation : Deviation or None
+        The measured distance to the smooth surface, when a tolerance chose the counts
+        (:meth:`measured_deviation` measures it on demand).
     """
 
     outer: Segment
@@ -50,6 +57,7 @@ class JointLayout:
     end_extend: float = 0.0
     start_rim: IntArray | None = None
     end_rim: IntArray | None = None
+    deviation: Deviation | None = None
 
     @property
     def hollow(self) -> bool:
@@ -89,14 +97,13 @@ class JointLayout:
         inner_rows, inner_shape = self.inner_tube
         return loft_hollow(rows, shape, inner_rows, inner_shape, self.start_rim, self.end_rim)
 
-    @property
-    def vertex_count(self) -> int:
-        """Vertices of :meth:`mesh`, from the shapes alone."""
-        shape = self.outer_tube[1]
-        if self.inner_tube is None:
-            fans = int(self.outer.start.circle) + int(self.outer.end.circle)
-            return shape.vertex_count + fans
-        return shape.vertex_count + self.inner_tube[1].vertex_count
+    def measured_deviation(self) -> Deviation:
+        """The distance from the mesh to the smooth surface (:func:`~.resolution.deviation`)."""
+        if self.deviation is not None:
+            return self.deviation
+        from .resolution import deviation
+
+        return deviation(self)
 
     def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:
         """Each wall's name, strip and step per face (see :func:`~.loft.tube_faces`)."""

@@ -26,9 +26,7 @@ from typing import Any
 
 from ..errors import SpecError
 
-KEY_HINTS: dict[str, str] = {
-    "diameter": "tube ends take radius (half the diameter), not diameter",
-}
+KEY_HINTS: dict[str, str] = {}
 """Advice for unknown keys a user is likely to try, by key. A hint is given only while its key
 is unknown at that place, so a key that becomes a real field needs no change here."""
 

@@ -387,16 +387,33 @@ class Spec:
     @property
     def vertex_count(self) -> int:
         """Vertices the mesh will have with the given counts, known before anything is
-        allocated: exact for two circles of one vertex count, an upper bound otherwise (a
-        staircase has at most :math:`n_0 + n_1` slices)."""
-        rows = self.samples + (self.start.extend > 0) + (self.end.extend > 0)
+        allocated (:meth:`vertex_bound`)."""
+        return self.vertex_bound(self.segments_at("start"), self.segments_at("end"), self.samples)
+
+    def identity_pairing(self, start_segments: int, end_segments: int) -> bool:
+        """Whether the slices pair ring vertex ``k`` with ring vertex ``k``: two circles of one
+        count under the ``arclength`` rule, without keys."""
+        return (
+            self.start.circle
+            and self.end.circle
+            and start_segments == end_segments
+            and self.pairing == "arclength"
+            and not self.keys
+        )
+
+    def vertex_bound(self, start_segments: int, end_segments: int, samples: int) -> int:
+        """The most vertices a joint with these counts can have: exact for the identity
+        pairing (:meth:`identity_pairing`), otherwise with every interior row holding
+        :math:`n_0 + n_1` slices, the most a staircase has."""
         surfaces = 2 if self.hollow else 1
-        n0, n1 = self.segments_at("start"), self.segments_at("end")
-        if self.start.circle and self.end.circle and n0 == n1:
-            return surfaces * rows * n0 + (0 if self.hollow else 2)
-        interior = max(self.samples - 2, 0) * (n0 + n1)
-        ends = (n0 + n1) * (1 + (self.start.extend > 0) + (self.end.extend > 0))
-        return surfaces * (interior + ends) + 2
+        fans = 0 if self.hollow else 2
+        n0, n1 = start_segments, end_segments
+        sleeves = (self.start.extend > 0, self.end.extend > 0)
+        if self.identity_pairing(n0, n1):
+            return surfaces * (samples + sum(sleeves)) * n0 + fans
+        interior = max(samples - 2, 0) * (n0 + n1)
+        rings = n0 * (1 + sleeves[0]) + n1 * (1 + sleeves[1])
+        return surfaces * (interior + rings) + fans
 
 
 def _keys(value: Any) -> tuple[tuple[int, int], ...]:
