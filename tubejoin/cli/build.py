@@ -22,9 +22,14 @@ from .options import (
 def summary(result: dict[str, Any]) -> str:
     """The one-line summary of a built joint."""
     units = result["units"]
+    start, end = result["start_segments"], result["end_segments"]
+    counts = f"segments {start}" if start == end else f"segments {start}→{end}"
+    counts += f", samples {result['samples']}"
+    if result["deviation"] is not None:
+        counts += f", deviation {result['deviation']:.3g} {units}"
     return (
         f"{result['output']}: {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
-        f"volume {result['volume']:,.6g} {units}³, genus {result['genus']}, "
+        f"volume {result['volume']:,.6g} {units}³, genus {result['genus']}, {counts}, "
         f"{result['seconds']:.2f} s"
     )
 
@@ -72,8 +77,8 @@ def build_command(
     if not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
     joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
-    report = joint.report
-    assert report is not None
+    report, layout = joint.report, joint.layout
+    assert report is not None and layout is not None
     result = {
         "name": joint.name,
         "source": os.fspath(spec),
@@ -88,6 +93,10 @@ def build_command(
         "genus": report.genus,
         "bodies": report.bodies,
         "check": report.to_dict(),
+        "start_segments": layout.start_segments,
+        "end_segments": layout.end_segments,
+        "samples": layout.samples,
+        "deviation": None if layout.deviation is None else layout.deviation.maximum,
         "seconds": 0.0,
     }
     finish_build(
