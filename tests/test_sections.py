@@ -82,3 +82,135 @@ def test_tube_faces_are_cached_per_shape() -> None:
     pairs = np.array([[0, 0], [0, 1], [1, 2]])
     shape = TubeShape.of([2, 3], [pairs])
     assert tube_faces(shape)[0] is tube_faces(TubeShape.of([2, 3], [pairs.copy()]))[0]
+
+
+# --- joints between sections ----------------------------------------------------------------
+
+STRAIGHT = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1]},
+    "end": {"center": [0, 0, 50], "direction": [0, 0, -1]},
+    "samples": 6,
+}
+
+
+def joint_of(data: dict, **changes) -> tubejoin.Joint:
+    spec = parse_spec({**data, **changes})
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    return joint
+
+
+def mesh_volume(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """Divergence theorem in float64: Σ a · (b × c) / 6 over the outward triangles."""
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def shoelace(points: np.ndarray) -> float:
+    x, y = points[:, 0], points[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def rounded_rectangle_distance(points: np.ndarray, w: float, h: float, c: float) -> np.ndarray:
+    """Signed distance from an axis-aligned rounded rectangle (negative inside)."""
+    q = np.abs(points) - [w / 2 - c, h / 2 - c]
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
+    return outside + np.minimum(np.maximum(q[:, 0], q[:, 1]), 0.0) - c
+
+
+@pytest.mark.parametrize("pairing", ["arclength", "normal", "distance"])
+def test_straight_rectangle_joint_is_its_ring_polygon_times_its_length(pairing: str) -> None:
+    w, h, c, length = 40.0, 24.0, 3.0, 50.0
+    rectangle = {"shape": "rectangle", "width": w, "height": h, "corner": c}
+    data = {
+        **STRAIGHT,
+        "start": {**STRAIGHT["start"], "profile": rectangle},
+        "end": {**STRAIGHT["end"], "profile": rectangle},
+        "segments": 48,
+        "pairing": pairing,
+    }
+    joint = joint_of(data)
+    ring = joint.vertices[:48]
+    np.testing.assert_array_equal(ring[:, 2], 0.0)
+    polygon = shoelace(ring[:, :2])
+    assert mesh_volume(joint.vertices, joint.faces) == pytest.approx(polygon * length, rel=1e-9)
+    # the polygon is inscribed in the exact rounded rectangle: short of its area by at most
+    # the perimeter times the largest sagitta of a ring edge
+    exact = w * h - (4 - np.pi) * c**2
+    midpoints = (ring[:, :2] + np.roll(ring[:, :2], -1, axis=0)) / 2
+    sagitta = -rounded_rectangle_distance(midpoints, w, h, c).min()
+    perimeter = 2 * (w + h) - (8 - 2 * np.pi) * c
+    assert 0 <= exact - polygon <= perimeter * sagitta
+    assert joint.report.genus == 0 and len(joint.layout.outer.pairs) == 48
+
+
+PROFILES = {
+    "rectangle": {"shape": "rectangle", "width": 40, "height": 24},
+    "rounded": {"shape": "rectangle", "width": 40, "height": 24, "corner": 3},
+    "polygon": {"shape": "polygon", "sides": 6, "radius": 14},
+    "ellipse": {"shape": "ellipse", "width": 30, "height": 16},
+    "points": {"shape": "points", "points": [[12, 0], [12, 9], [-8, 9], [-8, -9], [4, -9], [4, 0]]},
+}
+CORNERS = {
+    "rectangle": [[20, 12], [-20, 12], [-20, -12], [20, -12]],
+    "polygon": [
+        [14 * np.cos(a), 14 * np.sin(a)] for a in np.radians([0, 60, 120, 180, 240, 300])
+    ],
+    "points": PROFILES["points"]["points"],
+}
+
+
+@pytest.mark.parametrize("name", sorted(CORNERS))
+def test_every_sharp_corner_is_a_mesh_vertex_on_the_end_plane(name: str) -> None:
+    # the end ring at z = 50 has travel direction +z and seam +x, so (u, v) = (x, y)
+    data = {
+        **STRAIGHT,
+        "start": {**STRAIGHT["start"], "radius": 10},
+        "end": {**STRAIGHT["end"], "profile": PROFILES[name]},
+        "segments": 36,
+    }
+    joint = joint_of(data)
+    on_plane = joint.vertices[np.abs(joint.vertices[:, 2] - 50) < 1e-12][:, :2]
+    for corner in CORNERS[name]:
+        assert np.min(np.linalg.norm(on_plane - corner, axis=1)) < 1e-12, corner
+
+
+def test_normal_pairing_fans_each_square_side_to_the_circle_points_facing_it() -> None:
+    n1 = 32
+    data = {
+        **STRAIGHT,
+        "start": {**STRAIGHT["start"], "profile": {"shape": "rectangle", "width": 40, "height": 40}},
+        "end": {**STRAIGHT["end"], "radius": 12, "segments": n1},
+        "segments": 20,
+        "pairing": "normal",
+    }
+    joint = joint_of(data)
+    square = joint.vertices[:20, :2]
+    step = np.pi / n1 + 1e-9
+    for i, j in joint.layout.outer.pairs:
+        x, y = square[i]
+        phi = 2 * np.pi * j / n1  # circle vertex j faces the angle phi
+        if abs(abs(x) - 20) < 1e-9 and abs(abs(y) - 20) < 1e-9:  # a corner: its quarter arc
+            middle = np.arctan2(y, x)
+            assert abs(np.angle(np.exp(1j * (phi - middle)))) <= np.pi / 4 + step
+        else:  # a side: the circle point facing the side's normal
+            normal = 0.0 if abs(x - 20) < 1e-9 else np.pi / 2 if abs(y - 20) < 1e-9 else None
+            normal = normal if normal is not None else (np.pi if abs(x + 20) < 1e-9 else -np.pi / 2)
+            assert abs(np.angle(np.exp(1j * (phi - normal)))) <= step, (i, j)
+
+
+@pytest.mark.parametrize("pairing", ["arclength", "normal", "distance"])
+def test_16_to_24_circles_make_24_to_40_slices_and_a_watertight_solid(pairing: str) -> None:
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10, "segments": 16},
+        "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 10, "segments": 24},
+        "pairing": pairing,
+        "samples": 24,
+    }
+    joint = joint_of(data)
+    slices = len(joint.layout.outer.pairs)
+    assert 24 <= slices <= 40
+    assert joint.report.status == "NoError" and joint.report.genus == 0
+    assert joint.report.bodies == 1
+    np.testing.assert_allclose(np.linalg.norm(joint.vertices[:16, [0, 1]], axis=1), 10)
+    assert len(joint.vertices) == 16 + 22 * slices + 24 + 2

@@ -255,8 +255,8 @@ def resolve(
         check_counts(spec, counts, max_vertices)
         return make_layout(spec, frame, **counts), None
     free = {
-        "start_segments": spec.start.segments is None,
-        "end_segments": spec.end.segments is None,
+        "start_segments": spec.start.segments is None and not spec.fixed_segments,
+        "end_segments": spec.end.segments is None and not spec.fixed_segments,
         "samples": not spec.fixed_samples,
     }
     for key, tube_end in (("start_segments", spec.start), ("end_segments", spec.end)):

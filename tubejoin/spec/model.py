@@ -246,6 +246,13 @@ class Spec:
     Every field obeys the rules of the README's spec reference, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
+    ``segments`` is each end's vertex count unless the end gives its own; ``pairing`` the rule
+    of the slices' staircase (:data:`PAIRINGS`) and ``keys`` pairs ``(i, j)`` it must pass
+    through. With a ``tolerance`` the counts are chosen to meet it
+    (:mod:`tubejoin.mesh.resolution`) except where given: an end's own ``segments``, the
+    top-level ``segments`` when ``fixed_segments`` and ``samples`` when ``fixed_samples`` (the
+    reader sets both flags for counts written in the file).
+
     Raises
     ------
     SpecError
@@ -266,6 +273,7 @@ class Spec:
     pairing: str = "arclength"
     keys: tuple[tuple[int, int], ...] = ()
     tolerance: float | None = None
+    fixed_segments: bool = False
     fixed_samples: bool = False
 
     def __post_init__(self) -> None:
@@ -292,6 +300,7 @@ class Spec:
             pairing=fields.choice(self.pairing, "pairing", PAIRINGS),
             keys=_keys(self.keys),
             tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
+            fixed_segments=bool(self.fixed_segments),
             fixed_samples=bool(self.fixed_samples),
         )
         self._check_together()
@@ -332,14 +341,25 @@ class Spec:
                     f"{fields.fmt(end.radius)}), got {fields.fmt(self.wall)}",
                 )
             return
-        from ..geometry.profiles import ProfileError, offset
+        from ..geometry import profiles
 
         for key, tube_end in (("start", start), ("end", end)):
             wall = walls[key]
             path = f"{key}.wall" if tube_end.wall is not None else "wall"
+            if tube_end.circle:
+                if wall >= tube_end.radius:
+                    raise SpecError(
+                        path,
+                        f"must be smaller than the {key} radius {fields.fmt(tube_end.radius)}, "
+                        f"got {fields.fmt(wall)}",
+                    )
+                continue
+            offset = getattr(profiles, "offset", None)
+            if offset is None:
+                raise SpecError(path, "a hollow joint needs circle ends in this version")
             try:
                 offset(tube_end.outline, wall)
-            except ProfileError as error:
+            except profiles.ProfileError as error:
                 raise SpecError(
                     path,
                     f"{fields.fmt(wall)} is too thick for the {key} section: {error.message}",
@@ -350,13 +370,19 @@ class Spec:
 
         for key in ("start", "end"):
             tube_end: TubeEnd = getattr(self, key)
-            if tube_end.circle or tube_end.segments is not None or self.tolerance is not None:
+            if tube_end.circle or tube_end.segments is not None:
+                continue
+            if self.tolerance is not None and not self.fixed_segments:
                 continue
             try:
                 check_segments(tube_end.outline, self.segments)
             except ProfileError as error:
                 raise SpecError("segments", f"{error.message} ({key}.profile)") from None
-        if self.keys and (self.tolerance is None or (self.start.segments and self.end.segments)):
+        if self.keys and (
+            self.tolerance is None
+            or self.fixed_segments
+            or (self.start.segments and self.end.segments)
+        ):
             counts = (self.segments_at("start"), self.segments_at("end"))
             for index, (i, j) in enumerate(self.keys):
                 if i >= counts[0] or j >= counts[1]:

@@ -106,17 +106,15 @@ def parse_spec(data: Any, *, source: str | None = None, default_name: str | None
 
 def _parse(data: Any, default_name: str, source: str | None) -> Spec:
     top = fields.mapping(data, "", _TOP_KEYS)
-    segments = fields.lookup(top, "segments", "segments", None)
-    if segments is not None:
-        segments = fields.integer(segments, "segments", minimum=3)
-    start = _tube_end(top, "start", segments)
-    end = _tube_end(top, "end", segments)
+    segments = fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS)
+    start = _tube_end(top, "start")
+    end = _tube_end(top, "end")
     return Spec(
         name=fields.lookup(top, "name", "name", default_name),
         units=fields.lookup(top, "units", "units", "mm"),
         start=start,
         end=end,
-        segments=DEFAULT_SEGMENTS if segments is None else segments,
+        segments=segments,
         samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
         seam=fields.lookup(top, "seam", "seam", None),
         twist=fields.lookup(top, "twist", "twist", 0.0),
@@ -126,12 +124,12 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         pairing=fields.lookup(top, "pairing", "pairing", "arclength"),
         keys=fields.lookup(top, "keys", "keys", ()),
         tolerance=fields.lookup(top, "tolerance", "tolerance", None),
+        fixed_segments=top.get("segments") is not None,
         fixed_samples=top.get("samples") is not None,
     )
 
 
-def _tube_end(data: Mapping[str, Any], key: str, segments: int | None) -> TubeEnd:
-    """One end; ``segments`` is the top-level count, the default of the end's own."""
+def _tube_end(data: Mapping[str, Any], key: str) -> TubeEnd:
     end = fields.mapping(fields.lookup(data, key, key), key, _END_KEYS)
     profile = fields.lookup(end, "profile", "profile", None)
     if profile is not None:
@@ -143,7 +141,7 @@ def _tube_end(data: Mapping[str, Any], key: str, segments: int | None) -> TubeEn
             radius=radius_or_diameter(end, ""),
             extend=fields.lookup(end, "extend", "extend", 0.0),
             profile=profile,
-            segments=fields.lookup(end, "segments", "segments", segments),
+            segments=fields.lookup(end, "segments", "segments", None),
             wall=fields.lookup(end, "wall", "wall", None),
         )
 
