@@ -149,13 +149,14 @@ PROFILES = {
     "rounded": {"shape": "rectangle", "width": 40, "height": 24, "corner": 3},
     "polygon": {"shape": "polygon", "sides": 6, "radius": 14},
     "ellipse": {"shape": "ellipse", "width": 30, "height": 16},
-    "points": {"shape": "points", "points": [[12, 0], [12, 9], [-8, 9], [-8, -9], [4, -9], [4, 0]]},
+    "points": {
+        "shape": "points",
+        "points": [[12, 0], [12, 9], [-8, 9], [-8, -9], [4, -9], [4, 0]],
+    },
 }
 CORNERS = {
     "rectangle": [[20, 12], [-20, 12], [-20, -12], [20, -12]],
-    "polygon": [
-        [14 * np.cos(a), 14 * np.sin(a)] for a in np.radians([0, 60, 120, 180, 240, 300])
-    ],
+    "polygon": [[14 * np.cos(a), 14 * np.sin(a)] for a in np.radians([0, 60, 120, 180, 240, 300])],
     "points": PROFILES["points"]["points"],
 }
 
@@ -175,11 +176,14 @@ def test_every_sharp_corner_is_a_mesh_vertex_on_the_end_plane(name: str) -> None
         assert np.min(np.linalg.norm(on_plane - corner, axis=1)) < 1e-12, corner
 
 
+SQUARE = {"shape": "rectangle", "width": 40, "height": 40}
+
+
 def test_normal_pairing_fans_each_square_side_to_the_circle_points_facing_it() -> None:
     n1 = 32
     data = {
         **STRAIGHT,
-        "start": {**STRAIGHT["start"], "profile": {"shape": "rectangle", "width": 40, "height": 40}},
+        "start": {**STRAIGHT["start"], "profile": SQUARE},
         "end": {**STRAIGHT["end"], "radius": 12, "segments": n1},
         "segments": 20,
         "pairing": "normal",
@@ -194,8 +198,8 @@ def test_normal_pairing_fans_each_square_side_to_the_circle_points_facing_it() -
             middle = np.arctan2(y, x)
             assert abs(np.angle(np.exp(1j * (phi - middle)))) <= np.pi / 4 + step
         else:  # a side: the circle point facing the side's normal
-            normal = 0.0 if abs(x - 20) < 1e-9 else np.pi / 2 if abs(y - 20) < 1e-9 else None
-            normal = normal if normal is not None else (np.pi if abs(x + 20) < 1e-9 else -np.pi / 2)
+            sides = {0.0: x - 20, np.pi / 2: y - 20, np.pi: x + 20, -np.pi / 2: y + 20}
+            normal = next(angle for angle, gap in sides.items() if abs(gap) < 1e-9)
             assert abs(np.angle(np.exp(1j * (phi - normal)))) <= step, (i, j)
 
 
