@@ -5,7 +5,7 @@ status check with a negative volume, and two bodies show as genus −1. A mesh p
 
 * manifold3d's status is ``NoError`` (closed, oriented 2-manifold, finite vertices),
 * its volume is positive (outward winding),
-* it is exactly one body, and
+* it is exactly one body (or the number of bodies asked for), and
 * its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given, and
 * no two faces that share no vertex intersect (:mod:`~tubejoin.checks.intersect`):
   manifold3d's status accepts a closed mesh that passes through itself.
@@ -121,6 +121,7 @@ def check(
     faces: ArrayLike,
     *,
     expected_genus: int | None = None,
+    expected_bodies: int | None = 1,
     self_check: bool = True,
     locate: Locator | None = None,
 ) -> CheckReport:
@@ -134,6 +135,9 @@ def check(
         without merging is open everywhere).
     expected_genus : int, optional
         0 for a solid joint, 1 for a hollow one; not checked when ``None``.
+    expected_bodies : int, optional
+        Connected components the mesh must have (default 1); not checked when ``None`` (a
+        print plate of several parts).
     self_check : bool
         Look for intersecting faces (:func:`~.intersect.self_intersections`); skipping it
         is faster but lets a mesh that passes through itself pass.
@@ -161,8 +165,8 @@ def check(
     genus = int(solid.genus())
     if not volume > 0:
         failures.append(f"volume {volume:.6g} is not positive (the mesh is inside out)")
-    if bodies != 1:
-        failures.append(f"{bodies} separate bodies, expected 1")
+    if expected_bodies is not None and bodies != expected_bodies:
+        failures.append(f"{bodies} separate bodies, expected {expected_bodies}")
     if expected_genus is not None and genus != expected_genus:
         failures.append(f"genus {genus}, expected {expected_genus}")
     intersections, listed = None, []

@@ -11,12 +11,16 @@ import click
 from .options import (
     debug_option,
     echo_json,
+    gltf_frame_option,
     json_option,
     max_vertices_option,
     no_self_check_option,
     overwrite_option,
     reports_errors,
 )
+
+STDOUT = "-"
+"""``-o -``: write the mesh to standard output."""
 
 
 def summary(result: dict[str, Any]) -> str:
@@ -29,15 +33,77 @@ def summary(result: dict[str, Any]) -> str:
     )
 
 
+def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path | None, str]:
+    """Where ``build`` writes and in which format.
+
+    Parameters
+    ----------
+    output : str or None
+        ``-o``: a file (its extension picks the format), ``-`` (standard output: ``fmt``
+        required), a folder — ending in ``/`` or existing — for ``DIR/<name>.<format>``, or
+        ``None`` for ``<name>.<format>`` in the current folder.
+    fmt : str or None
+        ``--format``; default ``stl`` where no extension gives one.
+    name : str
+        The joint's name.
+
+    Returns
+    -------
+    target : Path or None
+        ``None`` for standard output.
+    fmt : str
+
+    Raises
+    ------
+    click.UsageError
+        ``-o -`` without ``--format``, a format contradicting the extension, or binary data
+        for a terminal.
+    SpecError, OutputError
+        An unknown format (exit 2); a folder that does not exist (exit 2).
+    """
+    from ..errors import OutputError
+    from ..exchange import EXPORTERS, TEXT_FORMATS, format_of
+
+    if output == STDOUT:
+        if fmt is None:
+            raise click.UsageError("-o - (standard output) needs --format")
+        fmt = format_of(STDOUT, fmt)
+        if fmt not in TEXT_FORMATS and click.get_binary_stream("stdout").isatty():
+            raise click.UsageError(
+                f"refusing to write binary {fmt} to a terminal; redirect or pipe it, "
+                "e.g. -o - > out." + fmt
+            )
+        return None, fmt
+    if output is None or output.endswith(("/", os.sep)) or Path(output).is_dir():
+        folder = Path(output or ".")
+        if not folder.is_dir():
+            raise OutputError(f"{output}: folder does not exist")
+        fmt = format_of("", fmt or "stl")
+        return folder / f"{name}.{fmt}", fmt
+    extension = Path(output).suffix.lstrip(".").lower()
+    if fmt is not None and extension in EXPORTERS and extension != fmt.lower():
+        raise click.UsageError(f"--format {fmt} contradicts the extension of {output}")
+    return Path(output), format_of(output, fmt)
+
+
 @click.command("build")
-@click.argument("spec", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("spec", type=click.Path(dir_okay=False, allow_dash=True))
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
-    help="Output file; its extension picks the format: .stl (binary), .glb, .gltf, .obj, .ply. "
-    "Default: <name>.stl in the current folder.",
+    type=click.Path(allow_dash=True),
+    help="Output file; its extension picks the format: .stl (binary), .glb, .gltf, .obj, .ply, "
+    ".3mf. A folder (ending in / or existing) gets <name>.<format>; - writes to standard "
+    "output (needs --format). Default: <name>.<format> in the current folder.",
 )
+@click.option(
+    "--format",
+    "fmt",
+    metavar="FORMAT",
+    help="Output format (stl, glb, gltf, obj, ply, 3mf) where -o gives no extension: for -o -, "
+    "a folder or the default output. Default: stl.",
+)
+@gltf_frame_option
 @overwrite_option
 @json_option
 @max_vertices_option
@@ -45,39 +111,43 @@ def summary(result: dict[str, Any]) -> str:
 @debug_option
 @reports_errors
 def build_command(
-    spec: Path,
-    output: Path | None,
+    spec: str,
+    output: str | None,
+    fmt: str | None,
+    gltf_frame: str,
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
     no_self_check: bool,
     debug: bool,
 ) -> None:
-    """Build the joint described by SPEC, check it with manifold3d and write it.
+    """Build the joint described by SPEC (- reads it from standard input), check it with
+    manifold3d and write it.
 
     Nothing is written when the spec is invalid (exit 2), when the output exists and
-    --overwrite is not given (exit 2) or when the mesh fails its check (exit 1).
+    --overwrite is not given (exit 2) or when the mesh fails its check (exit 1). With -o -
+    the summary goes to standard error.
     """
     import time
 
     from ..errors import CheckFailed, OutputExists
-    from ..exchange import format_of, write_atomic
+    from ..exchange import write_atomic
     from ..mesh.joint import build
     from ..spec import load_spec
 
     started = time.perf_counter()
     joint_spec = load_spec(spec)
-    target = output if output is not None else Path(f"{joint_spec.name}.stl")
-    fmt = format_of(target)
-    if not overwrite and target.exists():
+    target, fmt = output_target(output, fmt, joint_spec.name)
+    if target is not None and not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
     joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
     report = joint.report
     assert report is not None
+    to_stderr = target is None
     result = {
         "name": joint.name,
-        "source": os.fspath(spec),
-        "output": os.fspath(target),
+        "source": joint_spec.source or spec,
+        "output": STDOUT if target is None else os.fspath(target),
         "format": fmt,
         "status": "ok" if report.passed else "failed",
         "triangles": len(joint.faces),
@@ -94,11 +164,17 @@ def build_command(
         if as_json:
             result["output"] = None
             result["seconds"] = time.perf_counter() - started
-            echo_json(result)
-        raise CheckFailed(report, f"{spec}: {joint.name}")
-    write_atomic(target, joint.encode(fmt), overwrite=overwrite)
+            echo_json(result, err=to_stderr)
+        raise CheckFailed(report, f"{result['source']}: {joint.name}")
+    data = joint.encode(fmt, gltf_frame=gltf_frame)
+    if target is None:
+        stream = click.get_binary_stream("stdout")
+        stream.write(data)
+        stream.flush()
+    else:
+        write_atomic(target, data, overwrite=overwrite)
     result["seconds"] = time.perf_counter() - started
     if as_json:
-        echo_json(result)
+        echo_json(result, err=to_stderr)
     else:
-        click.echo(summary(result))
+        click.echo(summary(result), err=to_stderr)

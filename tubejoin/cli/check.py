@@ -10,26 +10,47 @@ import click
 
 from .options import debug_option, echo_json, json_option, no_self_check_option, reports_errors
 
+CHECK_UNITS = ("mm", "cm", "m", "in", "um", "ft")
+"""Units ``--units`` accepts: the spec's, and the other units a 3MF file may declare."""
 
-def check_file(path: str | os.PathLike[str], *, self_check: bool = True) -> dict[str, Any]:
+
+def check_file(
+    path: str | os.PathLike[str],
+    *,
+    self_check: bool = True,
+    units: str | None = None,
+    expected_bodies: int | None = 1,
+) -> dict[str, Any]:
     """Load one mesh file, merge its duplicate vertices and check it.
+
+    Parameters
+    ----------
+    path : path
+    self_check : bool
+    units : str, optional
+        The unit of the file's coordinates; default: what the file declares
+        (:func:`~tubejoin.exchange.load.declared_units`), else none.
+    expected_bodies : int or None
+        Bodies the mesh must have; ``None`` accepts any number.
 
     Returns
     -------
     dict
-        ``file``, ``passed``, ``vertices`` and the :class:`~tubejoin.checks.CheckReport` fields;
-        an unreadable file gives ``passed: false`` and its ``error``.
+        ``file``, ``passed``, ``units``, ``vertices`` and the
+        :class:`~tubejoin.checks.CheckReport` fields; an unreadable file gives ``passed: false``
+        and its ``error``.
     """
     from ..checks import check
     from ..errors import CheckTooLarge
-    from ..exchange.load import MeshLoadError, load_mesh
+    from ..exchange.load import MeshLoadError, declared_units, load_mesh
 
     try:
         vertices, faces = load_mesh(path)
-        report = check(vertices, faces, self_check=self_check)
+        report = check(vertices, faces, self_check=self_check, expected_bodies=expected_bodies)
     except (MeshLoadError, CheckTooLarge) as error:
         return {"file": os.fspath(path), "passed": False, "error": str(error)}
-    return {"file": os.fspath(path), "vertices": len(vertices), **report.to_dict()}
+    units = units or declared_units(path)
+    return {"file": os.fspath(path), "units": units, "vertices": len(vertices), **report.to_dict()}
 
 
 def report_line(result: dict[str, Any]) -> str:
@@ -38,9 +59,12 @@ def report_line(result: dict[str, Any]) -> str:
         return f"{result['file']}: FAILED: {result['error']}"
     if not result["passed"]:
         return f"{result['file']}: FAILED: {'; '.join(result['failures'])}"
+    units = result.get("units")
+    bodies = result["bodies"]
     return (
         f"{result['file']}: ok: {result['triangles']:,} triangles, volume "
-        f"{result['volume']:,.6g}, {result['bodies']} body, genus {result['genus']}, "
+        f"{result['volume']:,.6g} {f'{units}³' if units else '(no units)'}, "
+        f"{bodies} {'body' if bodies == 1 else 'bodies'}, genus {result['genus']}, "
         + (
             "no self-intersection"
             if result["intersections"] == 0
@@ -51,20 +75,51 @@ def report_line(result: dict[str, Any]) -> str:
 
 @click.command("check")
 @click.argument("meshes", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.option(
+    "--units",
+    type=click.Choice(CHECK_UNITS),
+    help="Unit of the files' coordinates, for the report. Default: what the file declares "
+    "(3MF's unit; glTF's metre, or the spec's units for --gltf-frame raw), else none.",
+)
+@click.option(
+    "--bodies",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Number of separate bodies each mesh must have (default 1).",
+)
+@click.option(
+    "--any-bodies",
+    is_flag=True,
+    help="Accept any number of bodies (a print plate of several parts).",
+)
 @json_option
 @no_self_check_option
 @debug_option
 @reports_errors
 def check_command(
-    meshes: tuple[Path, ...], as_json: bool, no_self_check: bool, debug: bool
+    meshes: tuple[Path, ...],
+    units: str | None,
+    bodies: int | None,
+    any_bodies: bool,
+    as_json: bool,
+    no_self_check: bool,
+    debug: bool,
 ) -> None:
-    """Check mesh files (STL, GLB/glTF, OBJ, PLY): manifold3d status, volume sign, bodies,
-    genus and self-intersection, one report line per file.
+    """Check mesh files (STL, GLB/glTF, OBJ, PLY, 3MF): manifold3d status, volume sign,
+    bodies, genus and self-intersection, one report line per file.
 
     Duplicate vertices are merged first (STL stores every triangle's corners separately).
     Exit 0 when every file passes; 1 when any fails or cannot be read as a mesh.
     """
-    results = [check_file(mesh, self_check=not no_self_check) for mesh in meshes]
+    if any_bodies and bodies is not None:
+        raise click.UsageError("--bodies and --any-bodies exclude each other")
+    expected_bodies = None if any_bodies else (bodies or 1)
+    results = [
+        check_file(
+            mesh, self_check=not no_self_check, units=units, expected_bodies=expected_bodies
+        )
+        for mesh in meshes
+    ]
     if as_json:
         echo_json(results)
     else:

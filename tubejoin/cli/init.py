@@ -8,20 +8,32 @@ import click
 
 from .options import debug_option, overwrite_option, reports_errors
 
+SPEC_EXTENSIONS = (".yaml", ".yml")
+"""Extensions ``init`` writes: those ``build`` and ``batch`` read as specs."""
+
 
 @click.command("init")
 @click.argument(
-    "path", required=False, default="joint.yaml", type=click.Path(dir_okay=False, path_type=Path)
+    "path", required=False, default="joint.yaml", type=click.Path(dir_okay=False, allow_dash=True)
 )
 @overwrite_option
 @debug_option
 @reports_errors
-def init_command(path: Path, overwrite: bool, debug: bool) -> None:
-    """Write a commented starter spec to PATH (default: joint.yaml)."""
+def init_command(path: str, overwrite: bool, debug: bool) -> None:
+    """Write a commented starter spec to PATH (default: joint.yaml; - prints it).
+
+    PATH must end in .yaml or .yml (exit 2 otherwise, nothing written).
+    """
     from ..exchange import write_atomic
     from ..spec import default_name
     from ..spec.starter import STARTER_SPEC
 
-    text = STARTER_SPEC.format(name=default_name(path), filename=path)
-    write_atomic(path, text.encode("utf-8"), overwrite=overwrite)
-    click.echo(f"wrote {path}; build it with: tubejoin build {path}")
+    if path == "-":
+        click.echo(STARTER_SPEC.format(name="joint", filename="joint.yaml"), nl=False)
+        return
+    target = Path(path)
+    if target.suffix.lower() not in SPEC_EXTENSIONS:
+        raise click.BadParameter(f"{path}: a spec file ends in .yaml or .yml", param_hint="PATH")
+    text = STARTER_SPEC.format(name=default_name(target), filename=target)
+    write_atomic(target, text.encode("utf-8"), overwrite=overwrite)
+    click.echo(f"wrote {target}; build it with: tubejoin build {target}")

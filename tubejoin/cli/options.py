@@ -39,6 +39,21 @@ no_self_check_option = click.option(
 )
 
 
+GLTF_FRAME_CHOICES = ("metres", "raw")
+"""The values of ``--gltf-frame`` (:data:`tubejoin.exchange.GLTF_FRAMES`, spelled out here so
+that ``--help`` needs no numpy)."""
+
+gltf_frame_option = click.option(
+    "--gltf-frame",
+    type=click.Choice(GLTF_FRAME_CHOICES),
+    default="metres",
+    show_default=True,
+    help="glTF/GLB placement: 'metres' adds a root node that scales the spec's units to metres "
+    "and turns +Z up into glTF's +Y up (the mesh data stays in spec units); 'raw' writes the "
+    "numbers as given.",
+)
+
+
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
 
@@ -81,9 +96,10 @@ def reports_errors(command: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-def echo_json(data: Any) -> None:
-    """Print ``data`` as indented JSON on standard output."""
+def echo_json(data: Any, *, err: bool = False) -> None:
+    """Print ``data`` as indented JSON on standard output (standard error with ``err``)."""
     import json
 
-    json.dump(data, sys.stdout, indent=2, sort_keys=False)
-    sys.stdout.write("\n")
+    stream = sys.stderr if err else sys.stdout
+    json.dump(data, stream, indent=2, sort_keys=False)
+    stream.write("\n")

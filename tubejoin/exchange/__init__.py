@@ -1,7 +1,7 @@
 """Stage 6: file formats behind one registry, and atomic writes.
 
-Each format is a function ``(surface, metadata) -> bytes`` registered under the file extension it
-owns; adding a format touches only this registry and its own module.
+Each format is a function ``(surface, metadata, options) -> bytes`` registered under the file
+extension it owns; adding a format touches only this registry and its own module.
 """
 
 from __future__ import annotations
@@ -12,10 +12,13 @@ import tempfile
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import OutputError, OutputExists, SpecError
 from ..typed import FloatArray, IntArray
+
+if TYPE_CHECKING:
+    from .texture import TextureLayout
 
 
 @dataclass(frozen=True)
@@ -29,14 +32,43 @@ class Surface:
         Outward-wound triangles sharing vertices.
     groups : (m,) int or None
         Smoothing group of each face, for formats that carry vertex normals.
+    texture : TextureLayout or None
+        Where each vertex lies round and along the surface, for formats that carry texture
+        coordinates (:mod:`~tubejoin.exchange.texture`); none are written without it.
     """
 
     vertices: FloatArray
     faces: IntArray
     groups: IntArray | None = None
+    texture: TextureLayout | None = None
 
 
-Exporter = Callable[[Surface, Mapping[str, Any]], bytes]
+GLTF_FRAMES = ("metres", "raw")
+"""How glTF files place the mesh: ``metres`` (default) puts a root node on it that scales the
+spec's units to metres and turns +Z up into glTF's +Y up; ``raw`` writes the numbers as given."""
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    """Choices an exporter may honour; formats ignore the ones that do not concern them.
+
+    Attributes
+    ----------
+    gltf_frame : str
+        One of :data:`GLTF_FRAMES`.
+    """
+
+    gltf_frame: str = "metres"
+
+    def __post_init__(self) -> None:
+        if self.gltf_frame not in GLTF_FRAMES:
+            raise SpecError(
+                "gltf_frame",
+                f"must be one of {', '.join(GLTF_FRAMES)}, got {self.gltf_frame!r}",
+            )
+
+
+Exporter = Callable[[Surface, Mapping[str, Any], ExportOptions], bytes]
 
 
 def _read_umask() -> int:
@@ -50,34 +82,40 @@ _UMASK = _read_umask()
 while other threads create files); written files get the permissions ``0o666 & ~umask``."""
 
 
-def _stl(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+def _stl(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
     from .stl import export_stl
 
     return export_stl(surface, metadata)
 
 
-def _glb(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+def _glb(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
     from .gltf import export_glb
 
-    return export_glb(surface, metadata)
+    return export_glb(surface, metadata, frame=options.gltf_frame)
 
 
-def _gltf(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
+def _gltf(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
     from .gltf import export_gltf
 
-    return export_gltf(surface, metadata)
+    return export_gltf(surface, metadata, frame=options.gltf_frame)
 
 
-def _obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
-    from .other import export_obj
+def _obj(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
+    from .obj import export_obj
 
     return export_obj(surface, metadata)
 
 
-def _ply(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
-    from .other import export_ply
+def _ply(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
+    from .ply import export_ply
 
     return export_ply(surface, metadata)
+
+
+def _3mf(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
+    from .threemf import export_3mf
+
+    return export_3mf(surface, metadata)
 
 
 EXPORTERS: dict[str, Exporter] = {
@@ -86,8 +124,15 @@ EXPORTERS: dict[str, Exporter] = {
     "gltf": _gltf,
     "obj": _obj,
     "ply": _ply,
+    "3mf": _3mf,
 }
 """Format name (the file extension, lower case) → exporter."""
+
+TEXTURED_FORMATS = frozenset({"glb", "gltf", "obj"})
+"""Formats that carry texture coordinates (their surface needs a texture layout)."""
+
+TEXT_FORMATS = frozenset({"gltf", "obj"})
+"""Formats whose files are text (safe to print on a terminal); the others are binary."""
 
 
 def format_of(path: str | os.PathLike[str], explicit: str | None = None) -> str:
@@ -108,9 +153,24 @@ def format_of(path: str | os.PathLike[str], explicit: str | None = None) -> str:
     return name
 
 
-def encode(surface: Surface, fmt: str, metadata: Mapping[str, Any]) -> bytes:
-    """The file contents of ``surface`` in format ``fmt`` (a key of :data:`EXPORTERS`)."""
-    return EXPORTERS[fmt](surface, metadata)
+def encode(
+    surface: Surface,
+    fmt: str,
+    metadata: Mapping[str, Any],
+    options: ExportOptions | None = None,
+) -> bytes:
+    """The file contents of ``surface`` in format ``fmt`` (a key of :data:`EXPORTERS`).
+
+    Parameters
+    ----------
+    surface : Surface
+    fmt : str
+    metadata : mapping
+        ``name`` and ``units`` (one of :data:`tubejoin.spec.UNITS`), recorded where the format
+        has room for them.
+    options : ExportOptions, optional
+    """
+    return EXPORTERS[fmt](surface, metadata, options or ExportOptions())
 
 
 def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:

@@ -1,8 +1,16 @@
-"""Reading mesh files back, for ``tubejoin check``."""
+"""Reading mesh files back, for ``tubejoin check`` and ``tubejoin preview``.
+
+STL, glTF/GLB, OBJ and PLY are read by trimesh (glTF with its scene graph applied, so in metres
+and +Y up like any viewer shows them), 3MF by lib3mf (build items' transforms applied).
+:func:`declared_units` says what unit a file's coordinates are in, when the file says so.
+"""
 
 from __future__ import annotations
 
+import json
 import os
+import struct
+from pathlib import Path
 
 import numpy as np
 
@@ -36,7 +44,7 @@ def merge_vertices(vertices: FloatArray, faces: IntArray) -> tuple[FloatArray, I
 
 
 def load_mesh(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
-    """Vertices and faces of an STL, GLB/glTF, OBJ or PLY file, duplicate vertices merged.
+    """Vertices and faces of an STL, GLB/glTF, OBJ, PLY or 3MF file, duplicate vertices merged.
 
     Raises
     ------
@@ -48,6 +56,16 @@ def load_mesh(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
     source = os.fspath(path)
     if not os.path.isfile(source):
         raise MeshLoadError("no such file")
+    if Path(source).suffix.lower() == ".3mf":
+        from .threemf import load_3mf
+
+        try:
+            vertices, faces, _ = load_3mf(source)
+        except Exception as error:
+            raise MeshLoadError(f"cannot read as 3MF: {error}") from None
+        if not len(faces):
+            raise MeshLoadError("holds no triangles")
+        return merge_vertices(vertices, faces)
     try:
         mesh = trimesh.load(source, force="mesh", process=False)
     except Exception as error:
@@ -57,3 +75,45 @@ def load_mesh(path: str | os.PathLike[str]) -> tuple[FloatArray, IntArray]:
     if faces.ndim != 2 or faces.shape[1] != 3 or not len(faces):
         raise MeshLoadError("holds no triangles")
     return merge_vertices(vertices.reshape(-1, 3), faces)
+
+
+def _gltf_tree(path: Path) -> dict:
+    """The JSON tree of a ``.gltf`` or ``.glb`` file (only the header and JSON chunk are read)."""
+    with open(path, "rb") as stream:
+        head = stream.read(20)
+        if head[:4] == b"glTF":
+            (length,) = struct.unpack("<I", head[12:16])
+            text = stream.read(length)
+        else:
+            text = head + stream.read()
+    tree = json.loads(text)
+    return tree if isinstance(tree, dict) else {}
+
+
+def declared_units(path: str | os.PathLike[str]) -> str | None:
+    """The unit of a mesh file's coordinates, as the file declares it, or ``None``.
+
+    * 3MF: the model's ``unit`` attribute (``mm``, ``cm``, ``m``, ``in``, ``um``, ``ft``);
+    * glTF/GLB: metres (glTF 2.0 §3.4: coordinates after the scene graph are metres), except a
+      file tubejoin wrote with ``--gltf-frame raw``, whose ``asset.extras`` say its numbers are
+      in the spec's ``units``;
+    * STL, OBJ, PLY: ``None`` (the formats have no units).
+
+    An unreadable file gives ``None`` (:func:`load_mesh` reports why it cannot be read).
+    """
+    source = Path(path)
+    suffix = source.suffix.lower()
+    try:
+        if suffix == ".3mf":
+            from .threemf import READ_UNITS, model_unit
+
+            return READ_UNITS.get(model_unit(source))
+        if suffix in (".glb", ".gltf"):
+            extras = _gltf_tree(source).get("asset", {}).get("extras", {})
+            if isinstance(extras, dict) and extras.get("frame") == "raw":
+                units = extras.get("units")
+                return str(units) if isinstance(units, str) else None
+            return "m"
+    except Exception:
+        return None
+    return None

@@ -11,6 +11,7 @@ turns inside out can be a valid manifold at a fraction of the right volume, so a
 
 from __future__ import annotations
 
+import functools
 import os
 import time
 from dataclasses import dataclass, replace
@@ -66,13 +67,29 @@ class Joint:
         """What exporters record: ``name`` and ``units``."""
         return {"name": self.spec.name, "units": self.spec.units}
 
-    def encode(self, fmt: str = "stl") -> bytes:
-        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
-        ``ply``)."""
-        from ..exchange import Surface, encode, format_of
+    @functools.cached_property
+    def texture(self) -> Any:
+        """Where each vertex lies round its ring and along the centre curve, for texture
+        coordinates (a :class:`~tubejoin.exchange.texture.TextureLayout`; computed on first
+        use)."""
+        from .texturing import joint_texture
 
-        surface = Surface(self.vertices, self.faces, self.groups)
-        return encode(surface, format_of("", fmt), self.metadata)
+        return joint_texture(self.spec, self.frame)
+
+    def encode(self, fmt: str = "stl", *, gltf_frame: str = "metres") -> bytes:
+        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
+        ``ply``, ``3mf``).
+
+        ``gltf_frame="raw"`` writes glTF without the root node that scales to metres and turns
+        +Z up into +Y up (:mod:`tubejoin.exchange.gltf`).
+        """
+        from ..exchange import TEXTURED_FORMATS, ExportOptions, Surface, encode, format_of
+
+        fmt = format_of("", fmt)
+        options = ExportOptions(gltf_frame=gltf_frame)
+        texture = self.texture if fmt in TEXTURED_FORMATS else None
+        surface = Surface(self.vertices, self.faces, self.groups, texture)
+        return encode(surface, fmt, self.metadata, options)
 
     def export(
         self,
@@ -80,6 +97,7 @@ class Joint:
         *,
         fmt: str | None = None,
         overwrite: bool = False,
+        gltf_frame: str = "metres",
     ) -> str:
         """Write the joint atomically to ``path``, the format taken from its extension.
 
@@ -102,7 +120,7 @@ class Joint:
         fmt = format_of(path, fmt)
         if not overwrite and os.path.exists(path):
             raise OutputExists(os.fspath(path))
-        write_atomic(path, self.encode(fmt), overwrite=overwrite)
+        write_atomic(path, self.encode(fmt, gltf_frame=gltf_frame), overwrite=overwrite)
         return os.fspath(path)
 
     def to_trimesh(self) -> Any:

@@ -14,7 +14,7 @@ from typing import Any
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS, Bias, Spec, TubeEnd
-from .reading import read_yaml_documents
+from .reading import STDIN, STDIN_LABEL, read_yaml_documents
 
 _TOP_KEYS = (
     "name",
@@ -35,7 +35,7 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     """Read and validate a single-joint spec file.
 
     The joint's ``name`` defaults to the file's stem (characters outside ``[A-Za-z0-9._-]``
-    become ``-``).
+    become ``-``). ``path = "-"`` reads standard input; the name then defaults to ``joint``.
 
     Raises
     ------
@@ -45,18 +45,20 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     """
     source = os.fspath(path)
     documents = read_yaml_documents(source, max_bytes=max_bytes)
+    label = STDIN_LABEL if source == STDIN else source
     if len(documents) != 1:
         raise SpecError(
             "",
             f"holds {len(documents)} YAML documents; a spec holds exactly one "
             "(build a file of several joints with tubejoin batch)",
-            source,
+            label,
         )
     if isinstance(documents[0], Mapping) and "joints" in documents[0]:
         raise SpecError(
-            "", "is a fittings file of several joints; build it with tubejoin batch", source
+            "", "is a fittings file of several joints; build it with tubejoin batch", label
         )
-    return parse_spec(documents[0], source=source, default_name=default_name(source))
+    name = "joint" if source == STDIN else default_name(source)
+    return parse_spec(documents[0], source=label, default_name=name)
 
 
 def default_name(path: str | os.PathLike[str]) -> str:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 from collections.abc import Iterator
 from typing import Any, ClassVar
 
@@ -28,6 +29,13 @@ _CORE_TAGS = frozenset(
 )
 """The YAML 1.2 core schema's tags; any other (``!!python/object``, ``!!timestamp``, ``!foo``)
 is refused."""
+
+
+STDIN = "-"
+"""The path that means standard input."""
+
+STDIN_LABEL = "<stdin>"
+"""How standard input is named in error messages."""
 
 
 class _SpecConstructor(yaml.constructor.SafeConstructor):
@@ -158,6 +166,7 @@ def read_yaml_documents(
     Parameters
     ----------
     path : path-like
+        ``"-"`` (:data:`STDIN`) reads standard input, named ``<stdin>`` in errors.
     max_bytes : int
         Files larger than this are refused before they are parsed.
 
@@ -173,11 +182,17 @@ def read_yaml_documents(
     """
     source = os.fspath(path)
     try:
-        size = os.path.getsize(source)
-        if size > max_bytes:
-            raise SpecError("", f"file is {size:,} bytes, more than the {max_bytes:,}-byte limit")
-        with open(source, "rb") as stream:
-            data = stream.read(max_bytes + 1)
+        if source == STDIN:
+            data = sys.stdin.buffer.read(max_bytes + 1)
+            source = STDIN_LABEL
+        else:
+            size = os.path.getsize(source)
+            if size > max_bytes:
+                raise SpecError(
+                    "", f"file is {size:,} bytes, more than the {max_bytes:,}-byte limit"
+                )
+            with open(source, "rb") as stream:
+                data = stream.read(max_bytes + 1)
         if len(data) > max_bytes:
             raise SpecError("", f"file is more than the {max_bytes:,}-byte limit")
         text = data.decode("utf-8")

@@ -1,0 +1,193 @@
+r"""Texture coordinates and shading vertices: what the mesh stage hands over, and the split.
+
+The mesh stage describes its surface with a :class:`TextureLayout` — per vertex, how far round its
+ring and how far along the centre curve it lies; per smoothing group, the length one texture unit
+spans and, for flat groups (caps, rims), the plane to project onto. Exporters turn that into
+texture coordinates with :func:`shade`, which also splits vertices where shading or texture
+coordinates differ:
+
+* **walls** (groups not in ``planes``): :math:`u = a + w`, :math:`v = s / \ell_g`, with :math:`a
+  \in [0, 1)` the vertex's fraction of the way round, :math:`s` its arc length along the centre
+  curve and :math:`\ell_g` its group's tile length (the surface's mean circumference, so texels
+  are square). :math:`w = 1` for a corner with :math:`a < \tfrac12` of a face whose corners span
+  more than half a turn — a face across the seam — so the seam column is duplicated at
+  :math:`u = 1` and the texture does not smear backwards across one column of faces;
+* **flat groups**: :math:`(u, v) = ((p - o) \cdot \hat a, (p - o) \cdot \hat b) / \ell_g` in the
+  group's plane (origin :math:`o`, axes :math:`\hat a, \hat b` with :math:`\hat a \times \hat b`
+  the outward normal, so the texture is not mirrored), at the same texel density as the walls.
+
+The coordinates follow the OpenGL convention (:math:`v` up, as OBJ's ``vt``); glTF stores
+:math:`1 - v` (its origin is the image's top left).
+
+A new mesh layout (other profiles, runs, staircase strips between rings of different vertex
+counts) provides ``around`` and ``along`` for every vertex, a tile length for every group and a
+plane for every flat group; nothing here assumes rings of equal size. ``around`` must increase in
+the direction that makes :math:`\partial p/\partial u \times \partial p/\partial v` point out of
+the solid (counter-clockwise about the travel direction on an outer wall, the other way on an
+inner one), and faces must span less than half a turn.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..typed import FloatArray, IntArray
+from .normals import vertex_normals
+
+
+@dataclass(frozen=True)
+class TextureLayout:
+    """What a mesh stage provides for texture coordinates (see the module docstring).
+
+    Attributes
+    ----------
+    around : (n,) float
+        Fraction of the way round the vertex's ring from the seam, in ``[0, 1)``; ignored for
+        vertices used only by flat groups.
+    along : (n,) float
+        Arc length along the centre curve from the mesh's first ring to the vertex's ring, in the
+        mesh's units.
+    tile : (g,) float
+        Length one texture unit spans on each smoothing group ``0 … g - 1``.
+    planes : mapping of int to (3, 3) float
+        For each flat group, the rows origin :math:`o`, axis :math:`\\hat a` and axis
+        :math:`\\hat b` (unit, orthogonal, :math:`\\hat a \\times \\hat b` outward).
+    """
+
+    around: FloatArray
+    along: FloatArray
+    tile: FloatArray
+    planes: Mapping[int, FloatArray] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ShadedMesh:
+    """A mesh with one normal and one texture coordinate per vertex copy.
+
+    Attributes
+    ----------
+    vertices : (n', 3) float
+        Copies of the original vertices, one per (group, vertex, seam side) in use.
+    faces : (m, 3) int
+        The original triangles, indexing the copies.
+    normals : (n', 3) float
+        Unit vertex normals: smooth within a group (both sides of the seam share theirs).
+    uv : (n', 2) float or None
+        Texture coordinates (OpenGL convention); ``None`` without a layout.
+    source : (n',) int
+        The original vertex of each copy.
+    """
+
+    vertices: FloatArray
+    faces: IntArray
+    normals: FloatArray
+    uv: FloatArray | None
+    source: IntArray
+
+
+def seam_corners(around: FloatArray, faces: IntArray, wall: np.ndarray) -> np.ndarray:
+    """Corners that take :math:`u = a + 1`: those with :math:`a < 1/2` of wall faces crossing the
+    seam.
+
+    Parameters
+    ----------
+    around : (n,) float
+    faces : (m, 3) int
+    wall : (m,) bool
+        Faces of wall groups.
+
+    Returns
+    -------
+    (m, 3) bool
+    """
+    corner_around = np.asarray(around, dtype=np.float64)[faces]
+    crossing = wall & (np.ptp(corner_around, axis=1) > 0.5)
+    return crossing[:, None] & (corner_around < 0.5)
+
+
+def shade(
+    vertices: FloatArray,
+    faces: IntArray,
+    groups: IntArray | None,
+    layout: TextureLayout | None = None,
+) -> ShadedMesh:
+    """Split vertices between smoothing groups (and across the seam) and give each copy its
+    normal and texture coordinate.
+
+    Normals are :func:`~tubejoin.exchange.normals.vertex_normals` of each group's faces, so a
+    wall is smooth and a cap flat; the two copies of a seam vertex share one normal.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    groups : (m,) int or None
+        Smoothing group of each face; ``None`` puts every face in group 0.
+    layout : TextureLayout, optional
+        Without it no texture coordinates are made and only groups split vertices.
+
+    Returns
+    -------
+    ShadedMesh
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    count = len(vertices)
+    face_groups = (
+        np.zeros(len(faces), dtype=np.int64)
+        if groups is None
+        else np.asarray(groups, dtype=np.int64)
+    )
+    group_vertex = face_groups[:, None] * count + faces  # (m, 3): one key per (group, vertex)
+    if layout is None:
+        wrapped = np.zeros(faces.shape, dtype=bool)
+    else:
+        planar = np.isin(face_groups, np.fromiter(layout.planes, dtype=np.int64))
+        wrapped = seam_corners(layout.around, faces, ~planar)
+    keys, inverse = np.unique(group_vertex * 2 + wrapped, return_inverse=True)
+    split_faces = inverse.reshape(faces.shape)
+    pairs, pair_of_copy = np.unique(keys // 2, return_inverse=True)
+    source = pairs[pair_of_copy] % count
+    normals = vertex_normals(vertices[pairs % count], pair_of_copy[split_faces])[pair_of_copy]
+    uv = (
+        None
+        if layout is None
+        else texture_coordinates(vertices, layout, source, pairs[pair_of_copy] // count, keys % 2)
+    )
+    return ShadedMesh(vertices[source], split_faces, normals, uv, source)
+
+
+def texture_coordinates(
+    vertices: FloatArray,
+    layout: TextureLayout,
+    source: IntArray,
+    group: IntArray,
+    wrapped: IntArray,
+) -> FloatArray:
+    """Texture coordinates of vertex copies (formulas in the module docstring).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        The original vertices.
+    layout : TextureLayout
+    source, group, wrapped : (n',) int
+        Each copy's original vertex, smoothing group and seam side (1 for :math:`u = a + 1`).
+
+    Returns
+    -------
+    (n', 2) float
+    """
+    tile = np.asarray(layout.tile, dtype=np.float64)[group]
+    uv = np.stack(
+        [np.asarray(layout.around)[source] + wrapped, np.asarray(layout.along)[source] / tile],
+        axis=1,
+    )
+    for number, plane in layout.planes.items():
+        which = group == number
+        origin, axes = np.asarray(plane[0]), np.asarray(plane[1:])
+        uv[which] = (vertices[source[which]] - origin) @ axes.T / tile[which, None]
+    return uv
