@@ -46,27 +46,123 @@ def test_binary_stl_reads_back_watertight_with_outward_normals(tmp_path: Path, h
     assert np.all(np.einsum("ij,ij->i", records["n"], winding) > 0)
 
 
-@pytest.mark.parametrize("suffix", [".glb", ".gltf", ".obj", ".ply"])
-def test_formats_read_back_as_the_same_solid(tmp_path: Path, hollow, suffix: str) -> None:
-    path = tmp_path / f"j{suffix}"
-    hollow.export(path)
+METRES = {"mm": 0.001, "cm": 0.01, "m": 1.0, "in": 0.0254}  # glTF 2.0 §3.4: the unit is 1 m
+
+
+def read_back(path: Path, units: str) -> trimesh.Trimesh:
+    """The mesh trimesh reads from ``path``, scene graph applied, in the spec's units."""
     mesh = trimesh.load(path, force="mesh", process=False)
-    mesh.merge_vertices()
+    if path.suffix in (".glb", ".gltf"):  # metres, +Y up: back to the spec's units
+        mesh.apply_scale(1.0 / METRES[units])
+    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    return mesh
+
+
+@pytest.mark.parametrize("fmt", ["stl", "glb", "gltf", "obj", "ply", "3mf"])
+def test_every_format_reads_back_with_trimesh_to_the_same_volume(tmp_path: Path, fmt: str) -> None:
+    joint = build_data(sample_data("hollow-elbow"), units="cm", segments=32, samples=12)
+    path = tmp_path / f"j.{fmt}"
+    joint.export(path)
+    mesh = read_back(path, "cm")
+    assert len(mesh.faces) == len(joint.faces)
     report = tubejoin.check(mesh.vertices, mesh.faces, expected_genus=1)
     assert report.passed, report.failures
-    assert report.volume == pytest.approx(hollow.report.volume, rel=1e-5)
+    # the joint's own volume is that of its float32-rounded vertices, as every format stores them
+    assert report.volume == pytest.approx(joint.report.volume, rel=1e-6)
 
 
-def test_gltf_has_normals_units_and_the_name(tmp_path: Path) -> None:
-    joint = build_data(sample_data("elbow"), units="in", segments=16, samples=6)
-    path = tmp_path / "j.gltf"
-    joint.export(path)
-    tree = json.loads(path.read_text())
-    assert tree["asset"]["extras"] == {"units": "in", "name": "elbow"}
-    assert tree["asset"]["version"] == "2.0"
+def test_glb_is_in_metres_and_y_up_and_raw_keeps_the_spec_numbers(tmp_path: Path) -> None:
+    joint = build_data(sample_data("elbow"), segments=16, samples=6)
+    stored = joint.vertices.astype(np.float32).astype(np.float64)
+    low, high = stored.min(axis=0), stored.max(axis=0)  # mm, +Z up: x -10…40, z 0…50
+    joint.export(tmp_path / "m.glb")
+    joint.export(tmp_path / "r.glb", gltf_frame="raw")
+    viewed = trimesh.load(tmp_path / "m.glb", force="mesh", process=False)
+    # +Z up becomes +Y up, +Y becomes -Z (a rotation, not a mirror), and mm become m
+    expected_low = np.array([low[0], low[2], -high[1]]) * 0.001
+    expected_high = np.array([high[0], high[2], -low[1]]) * 0.001
+    np.testing.assert_allclose(viewed.bounds, [expected_low, expected_high], rtol=1e-6)
+    assert viewed.bounds[1][1] == pytest.approx(0.050, rel=1e-6)  # the bend rises 50 mm along +Y
+    raw = trimesh.load(tmp_path / "r.glb", force="mesh", process=False)
+    np.testing.assert_allclose(raw.bounds, [low, high], rtol=1e-6)
+
+
+def _glb_tree(data: bytes) -> dict:
+    magic, version, length = struct.unpack("<4sII", data[:12])
+    assert (magic, version, length) == (b"glTF", 2, len(data))
+    (json_length,) = struct.unpack("<I", data[12:16])
+    return json.loads(data[20 : 20 + json_length])
+
+
+def test_glb_carries_normals_uvs_and_a_core_pbr_material() -> None:
+    joint = build_data(sample_data("elbow"), segments=16, samples=6)
+    tree = _glb_tree(joint.encode("glb"))
     primitive = tree["meshes"][0]["primitives"][0]
-    assert "NORMAL" in primitive["attributes"]
-    assert tree["buffers"][0]["uri"].startswith("data:application/octet-stream;base64,")
+    assert set(primitive["attributes"]) == {"POSITION", "NORMAL", "TEXCOORD_0"}
+    normal = tree["accessors"][primitive["attributes"]["NORMAL"]]
+    assert (normal["type"], normal["componentType"]) == ("VEC3", 5126)
+    assert normal["count"] == tree["accessors"][primitive["attributes"]["POSITION"]]["count"]
+    material = tree["materials"][primitive["material"]]
+    pbr = material["pbrMetallicRoughness"]
+    assert pbr["metallicFactor"] == 0.0 and pbr["roughnessFactor"] == 0.5
+    assert pbr["baseColorTexture"] == {"index": 0, "texCoord": 0}
+    assert "extensionsUsed" not in tree and "extensions" not in material
+    root, child = tree["nodes"]
+    assert root["scale"] == [0.001] * 3 and child == {"name": "elbow-mesh", "mesh": 0}
+    np.testing.assert_allclose(root["rotation"], [-np.sqrt(0.5), 0, 0, np.sqrt(0.5)])
+    assert tree["scenes"][0]["nodes"] == [0] and root["children"] == [1]
+
+
+@pytest.mark.parametrize(("units", "scale"), [("cm", 0.01), ("m", 1.0), ("in", 0.0254)])
+def test_gltf_root_scale_follows_the_units(units: str, scale: float) -> None:
+    joint = build_data(sample_data("elbow"), units=units, segments=8, samples=4)
+    tree = json.loads(joint.encode("gltf"))
+    assert tree["nodes"][0]["scale"] == [scale] * 3
+    raw = json.loads(joint.encode("gltf", gltf_frame="raw"))
+    assert "scale" not in raw["nodes"][0] and "rotation" not in raw["nodes"][0]
+    assert raw["asset"]["extras"]["frame"] == "raw"
+
+
+def test_unknown_gltf_frame_is_refused() -> None:
+    joint = build_data(sample_data("elbow"), segments=8, samples=4)
+    with pytest.raises(SpecError, match=r"gltf_frame: must be one of metres, raw"):
+        joint.encode("glb", gltf_frame="y-up")
+
+
+def test_obj_shares_positions_and_indexes_uvs_and_normals_separately() -> None:
+    joint = build_data(sample_data("hollow-elbow"), segments=16, samples=6)
+    lines = joint.encode("obj").decode().splitlines()
+    kinds = [line.split(" ", 1)[0] for line in lines]
+    assert kinds.count("v") == len(joint.vertices)  # positions stay shared
+    assert kinds.count("f") == len(joint.faces)
+    count = kinds.count("vt")
+    assert count == kinds.count("vn") > len(joint.vertices)  # split at seams, caps and rims
+    corners = np.array(
+        [[c.split("/") for c in line.split()[1:]] for line in lines if line.startswith("f ")],
+        dtype=int,
+    )  # (m, 3 corners, v/vt/vn)
+    np.testing.assert_array_equal(corners[:, :, 0] - 1, joint.faces)
+    assert corners[:, :, 1:].max() == count and corners[:, :, 1:].min() == 1
+    normals = np.array([line.split()[1:] for line in lines if line.startswith("vn ")], float)
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-6)
+
+
+def test_ply_carries_unit_outward_vertex_normals(tmp_path: Path) -> None:
+    joint = build_data(sample_data("reducer"), segments=24, samples=8)
+    path = tmp_path / "r.ply"
+    joint.export(path)
+    header = path.read_bytes().split(b"end_header")[0].decode()
+    assert "property float nx" in header and "property float nz" in header
+    mesh = trimesh.load(path, process=False)
+    normals = np.asarray(mesh.vertex_normals)
+    assert len(mesh.vertices) == len(joint.vertices)  # shared: the PLY is closed as it is
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-6)
+    # inner rings of the wall (not on a cap): the normal is radial in x-y, like the surface's
+    middle = (mesh.vertices[:, 2] > 1) & (mesh.vertices[:, 2] < 29)
+    radial = mesh.vertices[middle, :2] / np.linalg.norm(mesh.vertices[middle, :2], axis=1)[:, None]
+    xy = normals[middle, :2] / np.linalg.norm(normals[middle, :2], axis=1)[:, None]
+    np.testing.assert_allclose(xy, radial, atol=1e-5)
+    assert np.all(normals[middle, 2] > 0)  # the reducer narrows along +z: normals tilt up
 
 
 def test_shading_normals_are_smooth_on_walls_and_flat_on_caps() -> None:
@@ -120,10 +216,13 @@ def test_khronos_validator_reports_no_errors_and_no_warnings(tmp_path: Path, pat
         issues = json.loads(result.stdout)
         assert (issues["numErrors"], issues["numWarnings"]) == (0, 0), issues["messages"]
         assert (issues["numInfos"], issues["numHints"]) == (0, 0), issues["messages"]
+    assert (
+        "NORMAL" in _glb_tree(outputs[0].read_bytes())["meshes"][0]["primitives"][0]["attributes"]
+    )
 
 
 def test_exports_are_deterministic(tmp_path: Path) -> None:
-    for fmt in ("stl", "glb", "gltf", "obj", "ply"):
+    for fmt in ("stl", "glb", "gltf", "obj", "ply", "3mf"):
         first = build_data(sample_data("skew"), segments=16, samples=6).encode(fmt)
         second = build_data(sample_data("skew"), segments=16, samples=6).encode(fmt)
         assert first == second, fmt

@@ -7,8 +7,11 @@ UUIDs; they are set here from the mesh's bytes (:func:`content_uuids`), and lib3
 carry a fixed 1980 timestamp, so the same joint always gives the same bytes (measured: two builds
 of the same spec in separate processes are identical).
 
-Vertices are float32 in lib3mf; they are written with enough decimals to round-trip (at least
-lib3mf's default of 6, more for joints smaller than a few units). The arrays go to lib3mf's C
+Vertices are float32 in lib3mf, written with a fixed number of decimals
+(:func:`decimal_precision`): enough that every coordinate reads back within one float32 step of
+the part's largest coordinate (lib3mf formats at float32 precision, so a small coordinate may
+move by one step; its default of 6 decimals would round a 10 mm joint in metre units to
+micrometres). The arrays go to lib3mf's C
 interface directly, not through its Python lists (which took 11 s for 1M triangles; this takes
 about 1 s, nearly all in lib3mf's writer).
 """
@@ -77,8 +80,8 @@ def content_uuids(vertices: np.ndarray, faces: np.ndarray, name: str) -> tuple[s
 
 
 def decimal_precision(vertices: np.ndarray) -> int:
-    r"""Decimals that round-trip float32 coordinates of this size: :math:`\lceil -\log_{10}
-    (\varepsilon_{32} \max |x|) \rceil`, between 6 and 12."""
+    r"""Decimals that keep every coordinate within half a float32 step of the largest:
+    :math:`\lceil -\log_{10} (\varepsilon_{32} \max |x| / 2) \rceil`, between 6 and 12."""
     largest = float(np.abs(vertices).max()) if vertices.size else 1.0
     if not largest > 0:
         return 6
