@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import click
 
@@ -21,6 +22,11 @@ from .options import (
 
 STDOUT = "-"
 """``-o -``: write the mesh to standard output."""
+
+
+def standard_output() -> BinaryIO:
+    """The binary stream under standard output."""
+    return sys.stdout.buffer
 
 
 def summary(result: dict[str, Any]) -> str:
@@ -68,7 +74,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
         if fmt is None:
             raise click.UsageError("-o - (standard output) needs --format")
         fmt = format_of(STDOUT, fmt)
-        if fmt not in TEXT_FORMATS and click.get_binary_stream("stdout").isatty():
+        if fmt not in TEXT_FORMATS and standard_output().isatty():
             raise click.UsageError(
                 f"refusing to write binary {fmt} to a terminal; redirect or pipe it, "
                 "e.g. -o - > out." + fmt
@@ -168,7 +174,7 @@ def build_command(
         raise CheckFailed(report, f"{result['source']}: {joint.name}")
     data = joint.encode(fmt, gltf_frame=gltf_frame)
     if target is None:
-        stream = click.get_binary_stream("stdout")
+        stream = standard_output()
         stream.write(data)
         stream.flush()
     else:

@@ -1,0 +1,138 @@
+"""Texture coordinates: u round the rings with the seam duplicated, v along the centre curve,
+planar caps and rims at the same texel density, nothing mirrored, and what the files store."""
+
+from __future__ import annotations
+
+import json
+import struct
+
+import numpy as np
+import pytest
+from conftest import build_data, sample_data
+
+from tubejoin.exchange.texture import shade
+
+
+def shaded(joint):
+    return shade(joint.vertices, joint.faces, joint.groups, joint.texture)
+
+
+def uv_winding(mesh) -> np.ndarray:
+    """Twice the signed area of every face in texture space (positive: counter-clockwise)."""
+    a, b, c = (mesh.uv[mesh.faces[:, i]] for i in range(3))
+    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
+@pytest.mark.parametrize("name", ["elbow", "hollow-elbow", "s-offset"])
+def test_u_runs_round_every_ring_with_the_seam_duplicated(name: str) -> None:
+    joint = build_data(sample_data(name), segments=12, samples=5)
+    mesh = shaded(joint)
+    n = joint.spec.segments
+    walls = (0, 1) if joint.spec.hollow else (0,)
+    in_wall = np.isin(joint.groups, walls)
+    copies = np.unique(mesh.faces[in_wall])
+    grid = mesh.source[copies]
+    u = mesh.uv[copies, 0]
+    ring = grid // n  # rows of every wall (an inner grid follows the outer one)
+    for row in np.unique(ring):
+        values = np.sort(u[ring == row])
+        np.testing.assert_allclose(values, np.arange(n + 1) / n, atol=1e-12)
+    seam = copies[grid % n == 0]
+    assert sorted(set(mesh.uv[seam, 0])) == [0.0, 1.0]  # vertex 0: once at u = 0, once at 1
+    wall_u = mesh.uv[mesh.faces[in_wall], 0]
+    assert np.ptp(wall_u, axis=1).max() == pytest.approx(1 / n)  # no face smears across
+
+
+def test_u_follows_the_angle_round_the_start_ring() -> None:
+    joint = build_data(sample_data("elbow"), segments=16, samples=5)  # seam +x, travel +z
+    mesh = shaded(joint)
+    wall = np.unique(mesh.faces[joint.groups == 0])
+    first_ring = wall[mesh.source[wall] < 16]
+    x, y = mesh.vertices[first_ring, 0], mesh.vertices[first_ring, 1]
+    angle = np.arctan2(y, x) % (2 * np.pi) / (2 * np.pi)
+    u = mesh.uv[first_ring, 0]
+    np.testing.assert_allclose(np.where(u == 1.0, 1.0, angle), u, atol=1e-12)
+
+
+def test_v_times_the_mean_circumference_is_the_arc_length_of_a_bend() -> None:
+    # the arc elbow's centre curve is a quarter circle of radius 40 about (40, 0, 0)
+    joint = build_data(sample_data("arc-elbow"), segments=48, samples=24)
+    mesh = shaded(joint)
+    wall = np.unique(mesh.faces[joint.groups == 0])
+    row = mesh.source[wall] // 48
+    circumference = 2 * np.pi * 10
+    rows = np.unique(row)
+    v = np.array([mesh.uv[wall[row == r], 1].mean() for r in rows])
+    spread = np.array([np.ptp(mesh.uv[wall[row == r], 1]) for r in rows])
+    assert spread.max() == 0.0  # every vertex of a ring has the same v
+    centres = np.array([joint.vertices[r * 48 : (r + 1) * 48].mean(axis=0) for r in rows])
+    offsets = centres - [40, 0, 0]
+    angle = np.arctan2(offsets[:, 2], -offsets[:, 0])  # 0 at the start ring, π/2 at the end
+    arc = 40 * angle
+    assert v[0] == 0.0
+    np.testing.assert_allclose((v[1:] - v[0]) * circumference, arc[1:] - arc[0], rtol=1e-3)
+    assert (v[-1] - v[0]) * circumference == pytest.approx(40 * np.pi / 2, rel=1e-3)
+
+
+def test_stubs_extend_v_by_their_length() -> None:
+    joint = build_data(sample_data("s-offset"), segments=12, samples=6)
+    extend_start, extend_end = joint.spec.start.extend, joint.spec.end.extend
+    assert extend_start > 0 and extend_end > 0
+    mesh = shaded(joint)
+    circumference = np.pi * (joint.spec.start.radius + joint.spec.end.radius)
+    wall = np.unique(mesh.faces[joint.groups == 0])
+    row = mesh.source[wall] // 12
+    v = np.array([mesh.uv[wall[row == r], 1][0] for r in np.unique(row)]) * circumference
+    assert v[0] == 0.0
+    assert v[1] == pytest.approx(extend_start, rel=1e-12)
+    assert v[-1] - v[-2] == pytest.approx(extend_end, rel=1e-12)
+
+
+def test_caps_are_planar_at_the_wall_texel_density() -> None:
+    joint = build_data(sample_data("elbow"), segments=16, samples=5)
+    mesh = shaded(joint)
+    cap = np.unique(mesh.faces[joint.groups == 1])  # the start cap: z = 0, facing -z
+    circumference = 2 * np.pi * 10
+    x, y = mesh.vertices[cap, 0], mesh.vertices[cap, 1]
+    # axes: the seam +x and (-z) × x = -y, so that the texture is not mirrored seen from outside
+    np.testing.assert_allclose(mesh.uv[cap] * circumference, np.stack([x, -y], 1), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["elbow", "hollow-elbow", "skew", "u-turn"])
+def test_no_face_is_mirrored_in_texture_space(name: str) -> None:
+    joint = build_data(sample_data(name), segments=16, samples=8)
+    assert np.all(uv_winding(shaded(joint)) > 0)
+
+
+def test_inner_wall_tiles_by_its_own_circumference() -> None:
+    joint = build_data(sample_data("hollow-elbow"), segments=16, samples=5)
+    layout = joint.texture
+    radius, wall = joint.spec.start.radius, joint.spec.wall
+    np.testing.assert_allclose(
+        layout.tile, 2 * np.pi * np.array([radius, radius - wall, radius, radius])
+    )
+
+
+def _glb_accessor(data: bytes, index: int) -> np.ndarray:
+    (json_length,) = struct.unpack("<I", data[12:16])
+    tree = json.loads(data[20 : 20 + json_length])
+    binary = data[20 + json_length + 8 :]
+    accessor = tree["accessors"][index]
+    view = tree["bufferViews"][accessor["bufferView"]]
+    width = {"VEC2": 2, "VEC3": 3}[accessor["type"]]
+    chunk = binary[view["byteOffset"] : view["byteOffset"] + view["byteLength"]]
+    return np.frombuffer(chunk, dtype="<f4").reshape(-1, width)
+
+
+def test_files_store_the_coordinates_glTF_with_v_flipped_obj_as_they_are() -> None:
+    joint = build_data(sample_data("hollow-elbow"), segments=12, samples=5)
+    mesh = shaded(joint)
+    data = joint.encode("glb")
+    (json_length,) = struct.unpack("<I", data[12:16])
+    attributes = json.loads(data[20 : 20 + json_length])["meshes"][0]["primitives"][0]
+    texcoord = _glb_accessor(data, attributes["attributes"]["TEXCOORD_0"])
+    np.testing.assert_allclose(texcoord[:, 0], mesh.uv[:, 0], atol=1e-6)
+    np.testing.assert_allclose(texcoord[:, 1], 1 - mesh.uv[:, 1], atol=1e-6)  # origin top left
+    lines = joint.encode("obj").decode().splitlines()
+    vt = np.array([line.split()[1:] for line in lines if line.startswith("vt ")], float)
+    np.testing.assert_allclose(vt, mesh.uv, atol=1e-6)
