@@ -11,7 +11,7 @@ import click
 
 from .options import (
     debug_option,
-    echo_json,
+    finish_build,
     gltf_frame_option,
     json_option,
     max_vertices_option,
@@ -136,7 +136,7 @@ def build_command(
     """
     import time
 
-    from ..errors import CheckFailed, OutputExists
+    from ..errors import OutputExists
     from ..exchange import write_atomic
     from ..mesh.joint import build
     from ..spec import load_spec
@@ -149,7 +149,6 @@ def build_command(
     joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
     report = joint.report
     assert report is not None
-    to_stderr = target is None
     result = {
         "name": joint.name,
         "source": joint_spec.source or spec,
@@ -166,21 +165,23 @@ def build_command(
         "check": report.to_dict(),
         "seconds": 0.0,
     }
-    if not report.passed:
-        if as_json:
-            result["output"] = None
-            result["seconds"] = time.perf_counter() - started
-            echo_json(result, err=to_stderr)
-        raise CheckFailed(report, f"{result['source']}: {joint.name}")
-    data = joint.encode(fmt, gltf_frame=gltf_frame)
-    if target is None:
-        stream = standard_output()
-        stream.write(data)
-        stream.flush()
-    else:
-        write_atomic(target, data, overwrite=overwrite)
-    result["seconds"] = time.perf_counter() - started
-    if as_json:
-        echo_json(result, err=to_stderr)
-    else:
-        click.echo(summary(result), err=to_stderr)
+
+    def write() -> None:
+        data = joint.encode(fmt, gltf_frame=gltf_frame)
+        if target is None:
+            stream = standard_output()
+            stream.write(data)
+            stream.flush()
+        else:
+            write_atomic(target, data, overwrite=overwrite)
+
+    finish_build(
+        result,
+        report,
+        started,
+        as_json=as_json,
+        write=write,
+        summary=summary,
+        name=f"{result['source']}: {joint.name}",
+        err=target is None,
+    )

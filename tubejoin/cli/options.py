@@ -103,3 +103,41 @@ def echo_json(data: Any, *, err: bool = False) -> None:
     stream = sys.stderr if err else sys.stdout
     json.dump(data, stream, indent=2, sort_keys=False)
     stream.write("\n")
+
+
+def finish_build(
+    result: dict[str, Any],
+    report: Any,
+    started: float,
+    *,
+    as_json: bool,
+    write: Callable[[], Any],
+    summary: Callable[[dict[str, Any]], str],
+    name: str,
+    err: bool = False,
+) -> None:
+    """Write a checked mesh and report it, or report its failure and raise.
+
+    A mesh that failed its check is not written: with ``as_json`` its result is printed with
+    ``output: null``, then :class:`~tubejoin.errors.CheckFailed` names ``name`` and the
+    failures (exit 1). Otherwise ``write()`` runs and the result is printed, as JSON or as the
+    ``summary`` line; ``seconds`` is filled in from ``started`` (a ``perf_counter`` value).
+    With ``err`` the result goes to standard error (when the mesh itself went to standard
+    output).
+    """
+    import time
+
+    from ..errors import CheckFailed
+
+    if not report.passed:
+        if as_json:
+            result["output"] = None
+            result["seconds"] = time.perf_counter() - started
+            echo_json(result, err=err)
+        raise CheckFailed(report, name)
+    write()
+    result["seconds"] = time.perf_counter() - started
+    if as_json:
+        echo_json(result, err=err)
+    else:
+        click.echo(summary(result), err=err)

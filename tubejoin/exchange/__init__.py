@@ -35,12 +35,16 @@ class Surface:
     texture : TextureLayout or None
         Where each vertex lies round and along the surface, for formats that carry texture
         coordinates (:mod:`~tubejoin.exchange.texture`); none are written without it.
+    double : bool
+        Store vertex coordinates as float64 where the format can (PLY); STL and glTF store
+        float32 whatever this says.
     """
 
     vertices: FloatArray
     faces: IntArray
     groups: IntArray | None = None
     texture: TextureLayout | None = None
+    double: bool = False
 
 
 GLTF_FRAMES = ("metres", "raw")
