@@ -41,13 +41,12 @@ def check_file(
         and its ``error``.
     """
     from ..checks import check
-    from ..errors import CheckTooLarge
     from ..exchange.load import MeshLoadError, declared_units, load_mesh
 
     try:
         vertices, faces = load_mesh(path)
         report = check(vertices, faces, self_check=self_check, expected_bodies=expected_bodies)
-    except (MeshLoadError, CheckTooLarge) as error:
+    except MeshLoadError as error:
         return {"file": os.fspath(path), "passed": False, "error": str(error)}
     units = units or declared_units(path)
     return {"file": os.fspath(path), "units": units, "vertices": len(vertices), **report.to_dict()}
