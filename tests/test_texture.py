@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from conftest import build_data, sample_data
 
+import tubejoin
 from tubejoin.exchange.texture import shade
 
 
@@ -136,3 +137,41 @@ def test_files_store_the_coordinates_glTF_with_v_flipped_obj_as_they_are() -> No
     lines = joint.encode("obj").decode().splitlines()
     vt = np.array([line.split()[1:] for line in lines if line.startswith("vt ")], float)
     np.testing.assert_allclose(vt, mesh.uv, atol=1e-6)
+
+
+PROFILE_REDUCER = {
+    "name": "rect-to-round",
+    "start": {
+        "center": [0, 0, 0],
+        "direction": [0, 0, 1],
+        "profile": {"shape": "rectangle", "width": 16, "height": 10, "corner": 2},
+        "segments": 24,
+    },
+    "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 6, "segments": 16},
+    "samples": 10,
+    "bias": "arc",
+}
+
+
+@pytest.mark.parametrize("wall", [None, 1.0])
+def test_profiles_with_different_vertex_counts_get_the_same_layout_rules(wall) -> None:
+    from tubejoin.spec import parse_spec
+
+    data = dict(PROFILE_REDUCER, **({"wall": wall} if wall else {}))
+    joint = tubejoin.build(parse_spec(data))
+    assert joint.report.passed, joint.report.failures
+    mesh = shaded(joint)
+    assert np.all(uv_winding(mesh) > 0)  # nothing mirrored, no face across the seam backwards
+    walls = (0, 1) if wall else (0,)
+    wall_u = mesh.uv[mesh.faces[np.isin(joint.groups, walls)], 0]
+    assert np.ptp(wall_u, axis=1).max() < 0.2  # staircase faces span a step, not the seam
+    start = joint.layout.outer.start
+    first_ring = np.unique(mesh.faces[joint.groups == 0])
+    first_ring = first_ring[mesh.source[first_ring] < start.count]
+    u = mesh.uv[first_ring, 0] % 1.0  # the seam copy at u = 1 is vertex 0 again
+    np.testing.assert_allclose(u, start.fractions[mesh.source[first_ring]], atol=1e-12)
+    cap_group = 2 if wall else 1  # the start cap (or rim) lies in z = 0, facing -z
+    cap = np.unique(mesh.faces[joint.groups == cap_group])
+    tile = joint.texture.tile[cap_group]
+    expected = np.stack([mesh.vertices[cap, 0], -mesh.vertices[cap, 1]], axis=1) / tile
+    np.testing.assert_allclose(mesh.uv[cap], expected, atol=1e-12)

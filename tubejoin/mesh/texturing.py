@@ -113,9 +113,10 @@ def end_planes(layout: JointLayout) -> tuple[FloatArray, FloatArray]:
     """The planes ``(origin, u axis, v axis)`` of the start and end caps (or rims): at the
     sleeves' ends, the seam first, :math:`\\hat a \\times \\hat b` facing out of the solid."""
     start, end = layout.outer.start, layout.outer.end
+    start_v, end_v = np.cross(start.tangent, start.seam), np.cross(end.tangent, end.seam)
     return (
-        np.stack([start.center - start.tangent * layout.start_extend, start.seam, -start.v]),
-        np.stack([end.center + end.tangent * layout.end_extend, end.seam, end.v]),
+        np.stack([start.center - start.tangent * layout.start_extend, start.seam, -start_v]),
+        np.stack([end.center + end.tangent * layout.end_extend, end.seam, end_v]),
     )
 
 
