@@ -43,6 +43,21 @@ no_self_check_option = click.option(
 )
 
 
+GLTF_FRAME_CHOICES = ("metres", "raw")
+"""The values of ``--gltf-frame`` (:data:`tubejoin.exchange.GLTF_FRAMES`, spelled out here so
+that ``--help`` needs no numpy)."""
+
+gltf_frame_option = click.option(
+    "--gltf-frame",
+    type=click.Choice(GLTF_FRAME_CHOICES),
+    default="metres",
+    show_default=True,
+    help="glTF/GLB placement: 'metres' adds a root node that scales the spec's units to metres "
+    "and turns +Z up into glTF's +Y up (the mesh data stays in spec units); 'raw' writes the "
+    "numbers as given.",
+)
+
+
 class LoopsType(click.ParamType):
     """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
 
@@ -173,12 +188,13 @@ def _silence_stdout() -> None:
         os.dup2(devnull, sys.stdout.fileno())
 
 
-def echo_json(data: Any) -> None:
-    """Print ``data`` as indented JSON on standard output."""
+def echo_json(data: Any, *, err: bool = False) -> None:
+    """Print ``data`` as indented JSON on standard output (standard error with ``err``)."""
     import json
 
-    json.dump(data, sys.stdout, indent=2, sort_keys=False)
-    sys.stdout.write("\n")
+    stream = sys.stderr if err else sys.stdout
+    json.dump(data, stream, indent=2, sort_keys=False)
+    stream.write("\n")
 
 
 def finish_build(
@@ -190,6 +206,7 @@ def finish_build(
     write: Callable[[], Any],
     summary: Callable[[dict[str, Any]], str],
     name: str,
+    err: bool = False,
 ) -> None:
     """Write a checked mesh and report it, or report its failure and raise.
 
@@ -197,6 +214,8 @@ def finish_build(
     ``output: null``, then :class:`~tubejoin.errors.CheckFailed` names ``name`` and the
     failures (exit 1). Otherwise ``write()`` runs and the result is printed, as JSON or as the
     ``summary`` line; ``seconds`` is filled in from ``started`` (a ``perf_counter`` value).
+    With ``err`` the result goes to standard error (when the mesh itself went to standard
+    output).
     """
     import time
 
@@ -206,11 +225,11 @@ def finish_build(
         if as_json:
             result["output"] = None
             result["seconds"] = time.perf_counter() - started
-            echo_json(result)
+            echo_json(result, err=err)
         raise CheckFailed(report, name)
     write()
     result["seconds"] = time.perf_counter() - started
     if as_json:
-        echo_json(result)
+        echo_json(result, err=err)
     else:
-        click.echo(summary(result))
+        click.echo(summary(result), err=err)
