@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tubejoin.geometry import profiles
 from tubejoin.geometry.frames import ring_points
@@ -453,3 +455,69 @@ def test_profile_functions_do_not_mutate_their_inputs() -> None:
     points = sample(profile, 6)
     points.flags.writeable = False
     profiles.to_ring(points, np.zeros(3), np.array([0.0, 0, 1]), np.array([1.0, 0, 0]))
+
+
+# --- any valid profile gives a valid ring -------------------------------------------------------
+
+
+def on_rectangle_boundary(points: np.ndarray, width: float, height: float, corner: float):
+    """Distance of each point from the rounded rectangle's boundary, by its explicit form."""
+    x, y = (
+        np.abs(points[:, 0]) - (width / 2 - corner),
+        np.abs(points[:, 1]) - (height / 2 - corner),
+    )
+    outside = np.hypot(np.maximum(x, 0), np.maximum(y, 0)) + np.minimum(np.maximum(x, y), 0)
+    return np.abs(outside - corner)
+
+
+def simple(points: np.ndarray) -> bool:
+    try:
+        make_profile("points", {"points": points.tolist()})
+    except ProfileError:
+        return False
+    return True
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(
+    st.floats(0.5, 80),
+    st.floats(0.5, 80),
+    st.floats(0, 1),
+    st.integers(5, 200),
+)
+def test_any_rectangle_gives_a_simple_ccw_ring_on_its_boundary(
+    width: float, height: float, share: float, count: int
+) -> None:
+    corner = share * min(width, height) / 2
+    s = sampling(make_profile("rectangle", {"width": width, "height": height,
+                                            "corner": corner}), count)  # fmt: skip
+    scale = max(width, height)
+    assert on_rectangle_boundary(s.points, width, height, corner).max() <= 1e-12 * scale
+    assert polygon_area(s.points) > 0 and simple(s.points)
+    assert s.points[0].tolist() == [width / 2, 0.0]
+    assert np.all(np.diff(s.fractions) > 0) and 0 <= s.fractions[-1] < 1
+    np.testing.assert_allclose(np.linalg.norm(s.normals, axis=1), 1.0)
+    if corner == 0:
+        assert s.corners.sum() == 4
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.floats(0.5, 50), st.floats(0.5, 50), st.integers(3, 120))
+def test_any_ellipse_gives_a_ring_on_it(width: float, height: float, count: int) -> None:
+    s = sampling(make_profile("ellipse", {"width": width, "height": height}), count)
+    x, y = s.points.T
+    np.testing.assert_allclose((2 * x / width) ** 2 + (2 * y / height) ** 2, 1.0, rtol=1e-12)
+    assert polygon_area(s.points) > 0 and simple(s.points)
+    assert np.all(np.diff(s.fractions) > 0)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.integers(3, 12), st.floats(0.1, 50), st.integers(0, 60))
+def test_any_polygon_keeps_its_vertices(sides: int, radius: float, extra: int) -> None:
+    s = sampling(make_profile("polygon", {"sides": sides, "radius": radius}), sides + extra)
+    angles = 2 * math.pi * np.arange(sides) / sides
+    expected = radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    assert np.array_equal(s.points[s.corners], expected)
+    assert polygon_area(s.points) == pytest.approx(
+        sides / 2 * radius**2 * math.sin(2 * math.pi / sides)
+    )

@@ -196,6 +196,10 @@ def _wrap(angle: FloatArray) -> FloatArray:
     return np.pi - np.mod(np.pi - angle, TWO_PI)
 
 
+SHARP_CORNER = 1e-9
+"""A rectangle corner radius below this share of the smaller half-side is placed as sharp."""
+
+
 # --- the shapes --------------------------------------------------------------------------------
 
 
@@ -325,7 +329,8 @@ class Rectangle:
 
     Area :math:`wh - (4 - \pi)c^2`, perimeter :math:`2(w + h) - (8 - 2\pi)c`. The seam point is
     :math:`(w/2, 0)`, the middle of the :math:`+u` side; with :math:`c = 0` the four corners are
-    pinned.
+    pinned (as they are for a corner below :data:`SHARP_CORNER` of the smaller half-side, too
+    small to carry vertices of its own).
     """
 
     width: float
@@ -341,7 +346,7 @@ class Rectangle:
 
     def _outline(self) -> _Outline:
         x, y, c = self.width / 2.0, self.height / 2.0, self.corner
-        if c == 0.0:
+        if c <= SHARP_CORNER * min(x, y):  # too small to place vertices on: sharp
             corners = np.array([[x, y], [-x, y], [-x, -y], [x, -y]])
             return _polygon_outline(np.concatenate([[[x, 0.0]], corners]))
         # arc centres, counter-clockwise from the (+u, +v) corner
