@@ -271,15 +271,17 @@ def surface_distance(
     surface: Surface,
     *,
     periodic: bool = True,
-    iterations: int = 6,
-    step: float = 1e-6,
+    iterations: int = 8,
+    step: float = 1e-7,
 ) -> FloatArray:
     r"""Distance of each point from the nearest point of ``surface`` near its guessed parameters.
 
-    Gauss–Newton on :math:`\min_{\sigma, t}\lVert S(\sigma, t) - P\rVert^2` with a central
-    finite-difference Jacobian (``step`` in parameter units), :math:`t` clamped to
-    :math:`[0, 1]`, :math:`\sigma` wrapped with ``periodic`` else clamped; a step is kept only
-    where it brings the point closer, so the result never exceeds the distance at the guess.
+    Gauss–Newton on :math:`\min_{\sigma, t}\lVert S(\sigma, t) - P\rVert^2` with a
+    forward-difference Jacobian (``step`` in parameter units, backward at the upper end),
+    :math:`t` clamped to :math:`[0, 1]`, :math:`\sigma` wrapped with ``periodic`` else clamped. A
+    step is kept only where it brings the point closer, so the result never exceeds the distance
+    at the guess; points stop iterating once a step gains less than :math:`10^{-12}` relative.
+    Three surface evaluations per step, over the points still moving.
 
     Parameters
     ----------
@@ -294,28 +296,22 @@ def surface_distance(
     """
     points = np.asarray(points, dtype=np.float64)
     params = np.array(guesses, dtype=np.float64)
-
-    def limit(p: FloatArray) -> FloatArray:
-        sigma = np.mod(p[:, 0], 1.0) if periodic else np.clip(p[:, 0], 0.0, 1.0)
-        return np.column_stack([sigma, np.clip(p[:, 1], 0.0, 1.0)])
-
-    distance = np.linalg.norm(surface(params) - points, axis=1)
-    for _ in range(iterations):  # a fixed few Newton steps, each vectorised over all points
-        here = surface(params)
-        residual = here - points
+    here = surface(params)
+    distance = np.linalg.norm(here - points, axis=1)
+    active = np.arange(len(points))
+    for _ in range(iterations):  # a few Gauss–Newton steps, each vectorised over all points
+        p, on, target = params[active], here[active], points[active]
         columns = []
         for axis in (0, 1):
-            offset = np.zeros(2)
-            offset[axis] = step
-            lo = params - offset
-            hi = params + offset
-            if not periodic or axis == 1:
-                lo, hi = np.maximum(lo, 0.0), np.minimum(hi, 1.0)
-            width = (hi - lo)[:, axis]
-            columns.append((surface(hi) - surface(lo)) / width[:, None])
+            signed = np.full(len(p), step)
+            if axis == 1 or not periodic:
+                signed[p[:, axis] + step > 1.0] = -step
+            shifted = p.copy()
+            shifted[:, axis] += signed
+            columns.append((surface(shifted) - on) / signed[:, None])
         jacobian = np.stack(columns, axis=2)  # (k, 3, 2)
         normal = np.einsum("kia,kib->kab", jacobian, jacobian)
-        gradient = np.einsum("kia,ki->ka", jacobian, residual)
+        gradient = np.einsum("kia,ki->ka", jacobian, on - target)
         determinant = normal[:, 0, 0] * normal[:, 1, 1] - normal[:, 0, 1] * normal[:, 1, 0]
         safe = np.abs(determinant) > 1e-300
         det = np.where(safe, determinant, 1.0)
@@ -326,11 +322,24 @@ def surface_distance(
             ],
             axis=1,
         )
-        candidate = limit(params - np.where(safe[:, None], delta, 0.0))
-        moved = np.linalg.norm(surface(candidate) - points, axis=1)
-        better = moved < distance
-        params = np.where(better[:, None], candidate, params)
-        distance = np.where(better, moved, distance)
+        candidate = p - np.where(safe[:, None], delta, 0.0)
+        candidate[:, 1] = np.clip(candidate[:, 1], 0.0, 1.0)
+        candidate[:, 0] = (
+            np.mod(candidate[:, 0], 1.0) if periodic else np.clip(candidate[:, 0], 0.0, 1.0)
+        )
+        moved_to = surface(candidate)
+        moved = np.linalg.norm(moved_to - target, axis=1)
+        gain = distance[active] - moved
+        better = gain > 0
+        chosen = active[better]
+        params[chosen], here[chosen], distance[chosen] = (
+            candidate[better],
+            moved_to[better],
+            moved[better],
+        )
+        active = active[gain > 1e-12 * (1.0 + distance[active])]
+        if active.size == 0:
+            break
     return distance
 
 
