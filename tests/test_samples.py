@@ -133,6 +133,7 @@ def test_reversed_end_direction_folds_the_joint() -> None:
     folded = build_data(data)
     assert not folded.report.passed
     failures = " ".join(folded.report.failures)
-    assert "self-intersection" in failures or "inside out" in failures or "outside 0.5" in failures
+    expected = ("self-intersection", "inside out", "outside the volume band 0.5")
+    assert any(reason in failures for reason in expected)
     assert "hint: end.direction points away from the start ring" in failures
     assert abs(folded.report.volume / good - 1) > 0.05

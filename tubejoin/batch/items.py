@@ -65,10 +65,13 @@ class BuildOptions:
         Joints with more vertices are invalid.
     self_check : bool
         Look for self-intersection; skipping it is faster but unsafe.
+    volume_band : (low, high) or "off", optional
+        Replaces each spec's ``volume_band``.
     """
 
     max_vertices: int = MAX_VERTICES
     self_check: bool = True
+    volume_band: tuple[float, float] | str | None = None
 
 
 @dataclass(frozen=True)

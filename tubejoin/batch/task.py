@@ -62,6 +62,7 @@ def prepare_task(task: Task) -> Prepared | dict[str, Any]:
             task.spec,
             max_vertices=task.options.max_vertices,
             self_check=task.options.self_check,
+            volume_band=task.options.volume_band,
         )
         report = joint.report
         assert report is not None

@@ -18,6 +18,7 @@ from .options import (
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    volume_band_option,
 )
 
 
@@ -107,6 +108,7 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
 @json_option
 @max_vertices_option
 @no_self_check_option
+@volume_band_option
 @debug_option
 @reports_errors
 def batch_command(
@@ -123,6 +125,7 @@ def batch_command(
     as_json: bool,
     max_vertices: int,
     no_self_check: bool,
+    volume_band: tuple[float, float] | str | None,
     debug: bool,
 ) -> None:
     """Build every joint in INPUT... into OUTDIR, in parallel.
@@ -184,7 +187,11 @@ def batch_command(
                     jobs=jobs,
                     overwrite=overwrite,
                     fail_fast=fail_fast,
-                    options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
+                    options=BuildOptions(
+                        max_vertices=max_vertices,
+                        self_check=not no_self_check,
+                        volume_band=volume_band,
+                    ),
                     on_result=None if bar is None else lambda _: bar.update(1),
                     workers=workers,
                     stop=stop,

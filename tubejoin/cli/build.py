@@ -18,6 +18,7 @@ from .options import (
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    volume_band_option,
 )
 
 STDOUT = "-"
@@ -119,6 +120,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
 @json_option
 @max_vertices_option
 @no_self_check_option
+@volume_band_option
 @debug_option
 @reports_errors
 def build_command(
@@ -130,6 +132,7 @@ def build_command(
     as_json: bool,
     max_vertices: int,
     no_self_check: bool,
+    volume_band: tuple[float, float] | str | None,
     debug: bool,
 ) -> None:
     """Build the joint described by SPEC (- reads it from standard input), check it with
@@ -151,7 +154,12 @@ def build_command(
     target, fmt = output_target(output, fmt, joint_spec.name)
     if target is not None and not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
-    joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
+    joint = build(
+        joint_spec,
+        max_vertices=max_vertices,
+        self_check=not no_self_check,
+        volume_band=volume_band,
+    )
     report, layout = joint.report, joint.layout
     assert report is not None and layout is not None
     result = {

@@ -81,6 +81,31 @@ loops_option = click.option(
 )
 
 
+def _volume_band(ctx: click.Context, param: click.Parameter, value: str | None) -> Any:
+    if value is None:
+        return None
+    if value.strip().lower() == "off":
+        return "off"
+    from ..errors import SpecError
+    from ..spec.fields import band
+
+    try:
+        low, high = (float(part) for part in value.split(","))
+        return band((low, high), "--volume-band")
+    except (ValueError, SpecError) as error:
+        detail = error.message if isinstance(error, SpecError) else "expected LOW,HIGH or off"
+        raise click.BadParameter(f"{value!r}: {detail}") from None
+
+
+volume_band_option = click.option(
+    "--volume-band",
+    metavar="LOW,HIGH|off",
+    callback=_volume_band,
+    help="Accept a volume between LOW and HIGH times its centreline estimate (default: the "
+    "spec's volume_band, else 0.5,1.5); off skips that check, for a joint pinched on purpose.",
+)
+
+
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
 

@@ -24,7 +24,7 @@ from ..checks import CheckReport, check
 from ..errors import CheckFailed, OutputExists, SpecError
 from ..geometry.hermite import hermite_basis
 from ..limits import MAX_VERTICES
-from ..spec import Spec
+from ..spec import DEFAULT_VOLUME_BAND, Spec
 from ..typed import FloatArray, IntArray
 from .layout import JointLayout
 from .loft import identity_pairs
@@ -275,8 +275,9 @@ def build_mesh(
     return (frame, layout, *layout.mesh())
 
 
-VOLUME_BAND = (0.5, 1.5)
-"""Accepted range of a joint's volume over its centreline estimate (:func:`centreline_volume`).
+VOLUME_BAND = DEFAULT_VOLUME_BAND
+"""The default accepted range of a joint's volume over its centreline estimate
+(:func:`centreline_volume`); a spec's ``volume_band`` or ``build(volume_band=...)`` changes it.
 
 The sample joints lie within 0.65 (``u-turn``, whose rings flatten at the apex) and 1.17
 (``paper-exponential``); a joint folded into a bow-tie or turned inside out falls outside."""
@@ -337,6 +338,7 @@ def build(
     check_mesh: bool = True,
     max_vertices: int = MAX_VERTICES,
     self_check: bool = True,
+    volume_band: tuple[float, float] | str | None = None,
 ) -> Joint:
     """Build a joint from a validated spec.
 
@@ -355,6 +357,10 @@ def build(
     self_check : bool
         Look for intersecting faces. Skipping it is faster but unsafe: a joint that passes
         through itself is then written.
+    volume_band : (low, high) or "off", optional
+        Accepted range of the volume over its centreline estimate, instead of the spec's
+        ``volume_band`` (default :data:`VOLUME_BAND`); ``"off"`` skips that check, for a joint
+        pinched on purpose.
 
     Returns
     -------
@@ -385,7 +391,8 @@ def build(
             self_check=self_check,
             locate=lambda which: layout.locate(which, groups),
         )
-        report = check_volume(report, centreline_volume(layout, frame))
+        band = spec.volume_band if volume_band is None else volume_band
+        report = check_volume(report, centreline_volume(layout, frame), band)
         if not report.passed:
             report = replace(report, failures=[*report.failures, *direction_hints(spec)])
     return Joint(
@@ -412,28 +419,41 @@ def direction_hints(spec: Spec) -> list[str]:
     return hints
 
 
-def check_volume(report: CheckReport, expected: float) -> CheckReport:
-    """``report`` with ``expected_volume`` set and a failure when outside :data:`VOLUME_BAND`.
+def check_volume(
+    report: CheckReport, expected: float, band: tuple[float, float] | str = VOLUME_BAND
+) -> CheckReport:
+    """``report`` with ``expected_volume`` set and a failure when the volume over ``expected``
+    lies outside ``band``.
 
     Parameters
     ----------
     report : CheckReport
     expected : float
         The centreline estimate :math:`V_c`.
+    band : (low, high) or "off"
+        The accepted ratio (validated like a spec's ``volume_band``); ``"off"`` only records
+        ``expected``.
 
     Returns
     -------
     CheckReport
     """
+    from ..spec.fields import OFF
+    from ..spec.fields import band as valid_band
+    from ..text import quantity
+
+    band = valid_band(band, "volume_band")
     report = replace(report, expected_volume=expected)
-    if report.status != "NoError" or not expected > 0:
+    if band == OFF or report.status != "NoError" or not expected > 0:
         return report
     ratio = report.volume / expected
-    low, high = VOLUME_BAND
+    low, high = band
     if not low <= ratio <= high:
         message = (
-            f"volume {report.volume:.6g} is {ratio:.2f} × its centreline estimate "
-            f"{expected:.6g}, outside {low}–{high} (folded or inside-out loft)"
+            f"volume {quantity(report.volume)} is {ratio:.2f} × its centreline estimate "
+            f"{quantity(expected)}, outside the volume band {low:g}–{high:g} (a folded or "
+            "inside-out loft; for a joint pinched on purpose widen the band: volume_band in "
+            "the spec, --volume-band)"
         )
         report = replace(report, failures=[*report.failures, message])
     return report

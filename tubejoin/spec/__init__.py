@@ -7,13 +7,22 @@ same tables; ``starter`` the commented starter spec.
 """
 
 from .fields import NAME_PATTERN
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd
+from .model import (
+    DEFAULT_SAMPLES,
+    DEFAULT_SEGMENTS,
+    DEFAULT_VOLUME_BAND,
+    UNITS,
+    Bias,
+    Spec,
+    TubeEnd,
+)
 from .parse import default_name, load_spec, parse_spec
 from .reading import read_yaml_documents
 
 __all__ = [
     "DEFAULT_SAMPLES",
     "DEFAULT_SEGMENTS",
+    "DEFAULT_VOLUME_BAND",
     "NAME_PATTERN",
     "UNITS",
     "Bias",

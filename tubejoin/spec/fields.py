@@ -185,6 +185,23 @@ def optional_vector(value: Any, path: str, *, unit: bool = False) -> tuple[float
     return None if value is None else vector(value, path, unit=unit)
 
 
+OFF = "off"
+"""The value that turns an optional check off (``volume_band: off``)."""
+
+
+def band(value: Any, path: str) -> tuple[float, float] | str:
+    """``[low, high]`` with ``0 <= low < high``, as a tuple, or ``"off"``."""
+    if value == OFF:
+        return OFF
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise SpecError(path, f"must be [low, high] or {OFF}, got {kind(value)}")
+    low = number(value[0], f"{path}[0]", minimum=0.0)
+    high = number(value[1], f"{path}[1]")
+    if not high > low:
+        raise SpecError(path, f"must have low < high, got [{fmt(low)}, {fmt(high)}]")
+    return low, high
+
+
 def choice(value: Any, path: str, choices: Sequence[str]) -> str:
     """One of ``choices``."""
     if not isinstance(value, str) or value not in choices:

@@ -22,6 +22,11 @@ UNITS = ("mm", "cm", "m", "in")
 """Accepted ``units``; recorded in glTF metadata and used in summaries."""
 
 DEFAULT_SEGMENTS = 64
+DEFAULT_VOLUME_BAND = (0.5, 1.5)
+"""Accepted range of a joint's volume over its centreline estimate, unless the spec's
+``volume_band`` says otherwise. The sample joints lie within 0.65 (``u-turn``, whose rings
+flatten at the apex) and 1.17 (``paper-exponential``); a joint folded into a bow-tie or turned
+inside out falls outside."""
 DEFAULT_SAMPLES = 32
 
 
@@ -246,6 +251,9 @@ class Spec:
     Every field obeys the rules of the README's spec reference, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
+    ``volume_band`` is the accepted range of the joint's volume over its centreline estimate
+    (``(low, high)``, or ``"off"`` to skip that check; ``None`` means the default).
+
     ``segments`` is each end's vertex count unless the end gives its own; ``pairing`` the rule
     of the slices' staircase (:data:`PAIRINGS`) and ``keys`` pairs ``(i, j)`` it must pass
     through. With a ``tolerance`` the counts are chosen to meet it
@@ -275,6 +283,7 @@ class Spec:
     tolerance: float | None = None
     fixed_segments: bool = False
     fixed_samples: bool = False
+    volume_band: tuple[float, float] | str = DEFAULT_VOLUME_BAND
 
     def __post_init__(self) -> None:
         for key in ("start", "end"):
@@ -302,6 +311,11 @@ class Spec:
             tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
             fixed_segments=bool(self.fixed_segments),
             fixed_samples=bool(self.fixed_samples),
+            volume_band=(
+                DEFAULT_VOLUME_BAND
+                if self.volume_band is None
+                else fields.band(self.volume_band, "volume_band")
+            ),
         )
         self._check_together()
 

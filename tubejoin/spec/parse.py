@@ -30,6 +30,7 @@ _TOP_KEYS = (
     "pairing",
     "keys",
     "tolerance",
+    "volume_band",
 )
 _END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
 
@@ -129,6 +130,7 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         tolerance=fields.lookup(top, "tolerance", "tolerance", None),
         fixed_segments=top.get("segments") is not None,
         fixed_samples=top.get("samples") is not None,
+        volume_band=fields.lookup(top, "volume_band", "volume_band", None),
     )
 
 

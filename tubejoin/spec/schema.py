@@ -10,7 +10,7 @@ from typing import Any
 
 from ..geometry.bias import RULES, Parameter
 from ..geometry.profiles import SHAPES, ShapeParameter
-from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS
+from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, DEFAULT_VOLUME_BAND, NAME_PATTERN, UNITS
 from .model import PAIRINGS
 
 _NUMBER = {"type": "number"}
@@ -203,6 +203,20 @@ def spec_schema() -> dict[str, Any]:
                 "exclusiveMinimum": 0,
                 "description": "Largest distance of the mesh from the smooth surface; chooses "
                 "the counts not given.",
+            },
+            "volume_band": {
+                "description": "Accepted volume over its centreline estimate: [low, high], or "
+                "off to skip that check.",
+                "default": list(DEFAULT_VOLUME_BAND),
+                "anyOf": [
+                    {"const": "off"},
+                    {
+                        "type": "array",
+                        "prefixItems": [{"type": "number", "minimum": 0}, {"type": "number"}],
+                        "minItems": 2,
+                        "maxItems": 2,
+                    },
+                ],
             },
         },
     }
