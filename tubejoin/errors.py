@@ -21,6 +21,21 @@ if TYPE_CHECKING:
     from .checks import CheckReport
 
 
+OPTION_SPELLINGS = (
+    ("overwrite=True", "--overwrite"),
+    ("max_vertices=", "--max-vertices"),
+)
+"""How a library message's advice (``use overwrite=True``) reads on the command line
+(``use --overwrite``)."""
+
+
+def for_command_line(message: str) -> str:
+    """``message`` with the library's parameter names turned into the command line's options."""
+    for parameter, option in OPTION_SPELLINGS:
+        message = message.replace(parameter, option)
+    return message
+
+
 class TubejoinError(Exception):
     """Base class of every error tubejoin raises on purpose."""
 
@@ -68,7 +83,7 @@ class OutputExists(OutputError, FileExistsError):
 
     def __init__(self, path: str) -> None:
         self.path = path
-        super().__init__(f"{path}: exists (use --overwrite to replace it)")
+        super().__init__(f"{path}: exists (use overwrite=True to replace it)")
 
 
 class CheckTooLarge(TubejoinError):

@@ -27,6 +27,14 @@ def result(
     }
 
 
+def problem_line(entry: Mapping[str, Any]) -> str:
+    """One line for a joint's status: ``name (source): status: message``, the source left out
+    when the joint is named by it (``x.yaml#2: invalid: …``)."""
+    name, source = entry["name"], entry["source"]
+    where = name if name == source else f"{name} ({source})"
+    return f"{where}: {entry['status']}: {entry['message']}"
+
+
 def report(results: Sequence[Mapping[str, Any]], summary: Summary, **extra: Any) -> dict[str, Any]:
     """The JSON report: ``{"joints": [...], "summary": {...}}``; ``extra`` goes into the
     summary (e.g. ``shard``, ``formats``, ``jobs``)."""

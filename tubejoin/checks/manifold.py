@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..text import quantity
+
 if TYPE_CHECKING:
     from .structured import MeshStructure
 
@@ -172,7 +174,7 @@ def check(
     bodies = len(solid.decompose())
     genus = int(solid.genus())
     if not volume > 0:
-        failures.append(f"volume {volume:.6g} is not positive (the mesh is inside out)")
+        failures.append(f"volume {quantity(volume)} is not positive (the mesh is inside out)")
     if expected_bodies is not None and bodies != expected_bodies:
         failures.append(f"{bodies} separate bodies, expected {expected_bodies}")
     if expected_genus is not None and genus != expected_genus:

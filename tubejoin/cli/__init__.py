@@ -17,6 +17,7 @@ from .init import init_command
 from .options import InterruptibleGroup
 from .preview import preview_command
 from .schema import schema_command
+from .validate import validate_command
 
 
 @click.group(cls=InterruptibleGroup, context_settings={"help_option_names": ["-h", "--help"]})
@@ -37,3 +38,4 @@ main.add_command(check_command)
 main.add_command(init_command)
 main.add_command(schema_command)
 main.add_command(preview_command)
+main.add_command(validate_command)

@@ -228,12 +228,14 @@ def _finish(
     import json
 
     from ..batch import PROBLEMS, report
+    from ..batch.report import problem_line
+    from ..errors import for_command_line
     from ..exchange import write_atomic
 
+    results = [{**entry, "message": for_command_line(entry["message"])} for entry in results]
     for entry in results:
         if entry["status"] in PROBLEMS:
-            line = f"{entry['name']} ({entry['source']}): {entry['status']}: {entry['message']}"
-            click.echo(line, err=True)
+            click.echo(problem_line(entry), err=True)
     data = report(results, summary, **extra)
     if report_path is not None:
         text = json.dumps(data, indent=2) + "\n"

@@ -8,6 +8,7 @@ from typing import Any
 
 import click
 
+from ..text import quantity
 from .options import (
     debug_option,
     echo_json,
@@ -33,7 +34,7 @@ def summary(result: dict[str, Any]) -> str:
     return (
         f"{result['output']}: bridged loops {tubes}: +{result['triangles_added']:,} "
         f"triangles, {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
-        f"volume {result['volume']:,.6g}, genus {result['genus']}, {result['seconds']:.2f} s"
+        f"volume {quantity(result['volume'])}, genus {result['genus']}, {result['seconds']:.2f} s"
     )
 
 

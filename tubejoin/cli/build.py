@@ -9,6 +9,7 @@ from typing import Any, BinaryIO
 
 import click
 
+from ..text import quantity
 from .options import (
     debug_option,
     finish_build,
@@ -40,7 +41,7 @@ def summary(result: dict[str, Any]) -> str:
         counts += f", deviation {result['deviation']:.3g} {units}"
     return (
         f"{result['output']}: {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
-        f"volume {result['volume']:,.6g} {units}³, genus {result['genus']}, {counts}, "
+        f"volume {quantity(result['volume'])} {units}³, genus {result['genus']}, {counts}, "
         f"{result['seconds']:.2f} s"
     )
 

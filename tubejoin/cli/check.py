@@ -8,7 +8,8 @@ from typing import Any
 
 import click
 
-from .options import debug_option, echo_json, json_option, no_self_check_option, reports_errors
+from ..text import quantity
+from .options import debug_option, echo_json, no_self_check_flag, reports_errors
 
 CHECK_UNITS = ("mm", "cm", "m", "in", "um", "ft")
 """Units ``--units`` accepts: the spec's, and the other units a 3MF file may declare."""
@@ -62,7 +63,7 @@ def report_line(result: dict[str, Any]) -> str:
     bodies = result["bodies"]
     return (
         f"{result['file']}: ok: {result['triangles']:,} triangles, volume "
-        f"{result['volume']:,.6g} {f'{units}³' if units else '(no units)'}, "
+        f"{quantity(result['volume'])} {f'{units}³' if units else '(no units)'}, "
         f"{bodies} {'body' if bodies == 1 else 'bodies'}, genus {result['genus']}, "
         + (
             "no self-intersection"
@@ -91,8 +92,16 @@ def report_line(result: dict[str, Any]) -> str:
     is_flag=True,
     help="Accept any number of bodies (a print plate of several parts).",
 )
-@json_option
-@no_self_check_option
+@click.option(
+    "--json",
+    "as_json",
+    is_flag=True,
+    help="Print a JSON list of reports, one object per file, instead of the lines.",
+)
+@no_self_check_flag(
+    "Skip the self-intersection test (faster on huge meshes). Unsafe: a mesh that passes "
+    "through itself then passes."
+)
 @debug_option
 @reports_errors
 def check_command(

@@ -26,14 +26,14 @@ def init_command(path: str, overwrite: bool, debug: bool) -> None:
     """
     from ..exchange import write_atomic
     from ..spec import default_name
-    from ..spec.starter import STARTER_SPEC
+    from ..spec.starter import starter_spec
 
     if path == "-":
-        click.echo(STARTER_SPEC.format(name="joint", filename="joint.yaml"), nl=False)
+        click.echo(starter_spec("joint", "joint.yaml"), nl=False)
         return
     target = Path(path)
     if target.suffix.lower() not in SPEC_EXTENSIONS:
         raise click.BadParameter(f"{path}: a spec file ends in .yaml or .yml", param_hint="PATH")
-    text = STARTER_SPEC.format(name=default_name(target), filename=target)
+    text = starter_spec(default_name(target), target)
     write_atomic(target, text.encode("utf-8"), overwrite=overwrite)
     click.echo(f"wrote {target}; build it with: tubejoin build {target}")

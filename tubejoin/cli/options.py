@@ -34,13 +34,16 @@ max_vertices_option = click.option(
     help="Refuse joints with more vertices than this, before allocating them.",
 )
 
-no_self_check_option = click.option(
-    "--no-self-check",
-    "no_self_check",
-    is_flag=True,
-    help="Skip the self-intersection test (faster on huge meshes). Unsafe: a joint that passes "
-    "through itself is then written.",
-)
+
+def no_self_check_flag(
+    help_text: str = "Skip the self-intersection test (faster on huge meshes). Unsafe: a joint "
+    "that passes through itself is then written.",
+) -> Callable[[F], F]:
+    """``--no-self-check``, with the help of the command that has it."""
+    return click.option("--no-self-check", "no_self_check", is_flag=True, help=help_text)
+
+
+no_self_check_option = no_self_check_flag()
 
 
 GLTF_FRAME_CHOICES = ("metres", "raw")
@@ -129,7 +132,7 @@ def reports_errors(command: F) -> F:
 
     @functools.wraps(command)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from ..errors import TubejoinError
+        from ..errors import TubejoinError, for_command_line
 
         debug = kwargs.get("debug", False)
         try:
@@ -140,7 +143,8 @@ def reports_errors(command: F) -> F:
         except TubejoinError as error:
             if debug:
                 raise
-            raise TubejoinClickError(str(error), error.exit_code) from None
+            message = for_command_line(str(error))
+            raise TubejoinClickError(message, error.exit_code) from None
         except KeyboardInterrupt as error:
             raise interrupted(error) from None
         except BrokenPipeError:

@@ -17,6 +17,9 @@ import numpy as np
 from ..errors import TubejoinError
 from ..typed import FloatArray, IntArray
 
+MESH_SUFFIXES = (".stl", ".glb", ".gltf", ".obj", ".ply", ".3mf")
+"""The extensions :func:`load_mesh` reads."""
+
 
 class MeshLoadError(TubejoinError):
     """A file could not be read as a triangle mesh."""
@@ -70,9 +73,17 @@ def load_mesh(
     import trimesh
 
     source = os.fspath(path)
+    suffix = Path(source).suffix.lower()
+    if os.path.isdir(source):
+        raise MeshLoadError("is a directory")
     if not os.path.isfile(source):
         raise MeshLoadError("no such file")
-    if Path(source).suffix.lower() == ".3mf":
+    if suffix not in MESH_SUFFIXES:
+        raise MeshLoadError(
+            f"not a mesh file: unknown extension {suffix or '(none)'}; expected one of "
+            + ", ".join(MESH_SUFFIXES)
+        )
+    if suffix == ".3mf":
         from .threemf import load_3mf
 
         try:
@@ -85,7 +96,11 @@ def load_mesh(
     try:
         mesh = trimesh.load(source, force="mesh", process=False)
     except Exception as error:
-        raise MeshLoadError(f"cannot read as a mesh: {type(error).__name__}: {error}") from None
+        # an ImportError is trimesh reaching for an optional decoder, not the file's fault
+        detail = "" if isinstance(error, ImportError) else f" ({error})"
+        raise MeshLoadError(
+            f"not a mesh file: cannot read it as {suffix[1:].upper()}{detail}"
+        ) from None
     vertices = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64)
     faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64)
     if faces.ndim != 2 or faces.shape[1] != 3 or not len(faces):

@@ -686,7 +686,7 @@ def stitch(
         raise SpecError(
             "samples",
             f"the bridged mesh would have {total:,} vertices, more than the cap of "
-            f"{max_vertices:,} (raise it with --max-vertices)",
+            f"{max_vertices:,} (raise it with max_vertices=)",
         )
     parts, face_parts = [vertices], [faces]
     for tube in tubes:

@@ -132,10 +132,12 @@ class Joint:
         return os.fspath(path)
 
     def to_trimesh(self) -> Any:
-        """The joint as a ``trimesh.Trimesh`` (vertices and faces as built)."""
+        """The joint as a ``trimesh.Trimesh``: vertices and faces as built, the spec's units."""
         import trimesh
 
-        return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
+        mesh = trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
+        mesh.units = self.spec.units
+        return mesh
 
 
 def end_section(spec: Spec, frame: JointFrame, key: str, segments: int, *, inner: bool) -> Section:

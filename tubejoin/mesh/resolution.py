@@ -333,7 +333,7 @@ def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
         raise SpecError(
             field,
             f"{sizes} × {samples} samples make {count:,} vertices, more than the cap of "
-            f"{max_vertices:,} (raise it with --max-vertices)",
+            f"{max_vertices:,} (raise it with max_vertices=)",
             spec.source,
         )
     if not spec.identity_pairing(n0, n1) and n0 * n1 > MAX_PAIRING_CELLS:

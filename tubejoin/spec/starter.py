@@ -1,11 +1,14 @@
 """The commented starter spec written by ``tubejoin init``."""
 
+COMMENT_COLUMN = 24
+"""Where the starter spec's end-of-line comments start (0-based)."""
+
 STARTER_SPEC = """\
 # A tubejoin spec: two tube end rings and how to join them.
 # Build it with:  tubejoin build {filename}
 # Reference: README.md, "Spec reference"; JSON Schema: `tubejoin schema`.
 
-name: {name}            # [A-Za-z0-9._-]+; default: the file's stem
+name: {name}# [A-Za-z0-9._-]+; default: the file's stem
 units: mm               # mm | cm | m | in
 
 # Each `direction` points OUT of its own tube TOWARD the joint.
@@ -49,3 +52,9 @@ bias:
 
 # wall: 2               # hollow joint with this wall thickness at both ends (genus 1)
 """
+
+
+def starter_spec(name: str, filename: str) -> str:
+    """The starter spec for a joint ``name`` in ``filename``, its comments aligned."""
+    padded = name.ljust(COMMENT_COLUMN - len("name: ") - 1) + " "
+    return STARTER_SPEC.format(name=padded, filename=filename)
