@@ -34,6 +34,7 @@ touching means exactly touching. For triangles :math:`P, Q` with
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -124,7 +125,8 @@ def _sorted_unique(found: list[IntArray], count: int) -> IntArray:
     if not found:
         return np.zeros((0, 2), dtype=np.int64)
     pairs = np.concatenate(found)
-    key = np.sort(pairs[:, 0] * count + pairs[:, 1])
+    low, high = pairs.min(axis=1), pairs.max(axis=1)
+    key = np.sort(low * count + high)
     key = key[np.r_[True, key[1:] != key[:-1]]]
     return np.stack([key // count, key % count], axis=1)
 
@@ -139,11 +141,21 @@ class TriangleTests:
     """
 
     def __init__(self, vertices: FloatArray, faces: IntArray) -> None:
+        self.vertices = vertices
         self.faces = faces
-        self.triangles = vertices[faces]
-        self.lower = self.triangles.min(axis=1)
-        self.upper = self.triangles.max(axis=1)
         self._normals: tuple[FloatArray, FloatArray] | None = None
+
+    @cached_property
+    def triangles(self) -> FloatArray:
+        return self.vertices[self.faces]
+
+    @cached_property
+    def lower(self) -> FloatArray:
+        return self.triangles.min(axis=1)
+
+    @cached_property
+    def upper(self) -> FloatArray:
+        return self.triangles.max(axis=1)
 
     @property
     def normals(self) -> tuple[FloatArray, FloatArray]:

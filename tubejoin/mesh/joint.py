@@ -25,7 +25,7 @@ from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .layout import JointLayout
-from .loft import identity_pairs
+from .loft import hollow_structure, identity_pairs, solid_structure
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .sections import Section, circle_section
 from .segment import Segment
@@ -321,6 +321,7 @@ def build(
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
             locate=lambda which: layout.locate(which, groups),
+            structure=layout_structure(layout),
         )
         report = check_volume(report, centreline_volume(layout, frame))
         if not report.passed:
@@ -328,6 +329,19 @@ def build(
     return Joint(
         spec, frame, vertices, faces, groups, report, time.perf_counter() - started, layout
     )
+
+
+def layout_structure(layout: JointLayout) -> Any:
+    """The quad grids the loft made (:mod:`tubejoin.checks.structured`): they only speed up the
+    self-intersection test, which verifies them against the faces."""
+    shape = layout.outer_tube[1]
+    if layout.inner_tube is None:
+        return solid_structure(shape, layout.outer.start.circle, layout.outer.end.circle)
+    rims = (
+        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
+        for rim in (layout.start_rim, layout.end_rim)
+    )
+    return hollow_structure(shape, layout.inner_tube[1], *rims)
 
 
 def direction_hints(spec: Spec) -> list[str]:
