@@ -174,19 +174,29 @@ class TriangleTests:
         keep = ~shared
         if not keep.all():
             a, b = a[keep], b[keep]
-        keep = np.ones(len(a), dtype=bool)
-        for axis in range(3):
-            low, high = self.lower[:, axis], self.upper[:, axis]
-            keep &= (low[a] <= high[b]) & (low[b] <= high[a])
-        a, b = a[keep], b[keep]
+        if 4 * len(a) < len(self.faces) and "triangles" not in self.__dict__:
+            # a few pairs of a large mesh: gather just their triangles
+            p, q = self.vertices[self.faces[a]], self.vertices[self.faces[b]]
+            keep = (p.min(axis=1) <= q.max(axis=1)).all(axis=1)
+            keep &= (q.min(axis=1) <= p.max(axis=1)).all(axis=1)
+            a, b, p, q = a[keep], b[keep], p[keep], q[keep]
+            normal_a, minors_a = normals_and_minors(p)
+        else:
+            keep = np.ones(len(a), dtype=bool)
+            for axis in range(3):
+                low, high = self.lower[:, axis], self.upper[:, axis]
+                keep &= (low[a] <= high[b]) & (low[b] <= high[a])
+            a, b = a[keep], b[keep]
+            normal, minors = self.normals
+            p, q = self.triangles[a], self.triangles[b]
+            normal_a, minors_a = normal[a], minors[a]
         if not len(a):
             return np.zeros((0, 2), dtype=np.int64)
-        normal, minors = self.normals
-        p, q = self.triangles[a], self.triangles[b]
-        side_q = plane_sides(normal[a], minors[a], p[:, 0], p[:, 1], p[:, 2], q)
+        side_q = plane_sides(normal_a, minors_a, p[:, 0], p[:, 1], p[:, 2], q)
         near = ~_one_side(side_q)
         a, b, p, q, side_q = a[near], b[near], p[near], q[near], side_q[near]
-        side_p = plane_sides(normal[b], minors[b], q[:, 0], q[:, 1], q[:, 2], p)
+        normal_b, minors_b = normals_and_minors(q)
+        side_p = plane_sides(normal_b, minors_b, q[:, 0], q[:, 1], q[:, 2], p)
         near = ~_one_side(side_p)
         a, b = a[near], b[near]
         hit = _meet(p[near], q[near], side_p[near], side_q[near])

@@ -187,47 +187,74 @@ def _problem(grid: Grid, faces: IntArray) -> str:
     used = f[f >= 0]
     if len(used) and np.bincount(used).max() > 1:
         return "a face is declared twice"
-    # corners of each quad and the four corner triangles t_k = (c_k, c_k+1, c_k+2)
-    r = np.arange(quad_rows)
-    c = np.arange(quad_columns)
-    r1, c1 = (r + 1) % rows, (c + 1) % columns
-    corners = np.stack([v[r][:, c], v[r][:, c1], v[r1][:, c1], v[r1][:, c]], axis=-1).reshape(
-        -1, 4
-    )
+    # corners c_0..c_3 of each quad; a face must be a corner triangle (c_k, c_k+1, c_k+2)
+    below = v[:quad_rows]
+    above = np.roll(v, -1, axis=0)[:quad_rows]
+    corners = [
+        below[:, :quad_columns],
+        np.roll(below, -1, axis=1)[:, :quad_columns],
+        np.roll(above, -1, axis=1)[:, :quad_columns],
+        above[:, :quad_columns],
+    ]
+    corners = [x.reshape(-1) for x in corners]
     quads = f.reshape(-1, 2)
-    distinct = np.stack([corners[:, k] != corners[:, (k + 1) % 4] for k in range(4)], axis=1).sum(
-        axis=1
-    )
+    distinct = sum((corners[k] != corners[(k + 1) % 4]).astype(np.int64) for k in range(4))
     count = (quads >= 0).sum(axis=1)
     if ((distinct == 4) & (count != 2)).any() or ((distinct == 3) & (count != 1)).any():
         return "a quad not tiled by its faces"
     if (distinct < 3).any():
         return "a degenerate quad"
-    forward = np.zeros((len(quads), 2, 4), dtype=bool)
-    backward = np.zeros((len(quads), 2, 4), dtype=bool)
+    wrong = "a face not wound like its quad's corners, or not one of its corner triangles"
+    full = distinct == 4
+    corner_of = []
     for side in range(2):
         face = faces[np.maximum(quads[:, side], 0)]
+        position, found = [], []
+        for i in range(3):
+            x = face[:, i]
+            hits = [x == corner for corner in corners]
+            found.append(hits[0] | hits[1] | hits[2] | hits[3])
+            position.append(hits[1] * 1 + hits[2] * 2 + hits[3] * 3)
+        # a rotation of (k, k+1, k+2): steps around the quad of 1, 1 and 2 in some rotation
+        steps = [(position[(i + 1) % 3] - position[i]) % 4 for i in range(3)]
+        good = found[0] & found[1] & found[2]
+        good &= (steps[0] > 0) & (steps[1] > 0) & (steps[2] > 0)
+        good &= (steps[0] + steps[1] + steps[2]) == 4
+        if not good[full].all():
+            return wrong
+        corner_of.append(6 - position[0] - position[1] - position[2])  # the corner it misses
+    # the two faces of a full quad split it along a diagonal: they miss opposite corners
+    if not ((corner_of[0] - corner_of[1]) % 4 == 2)[full].all():
+        return wrong
+    # quads with a collapsed side: their one face, up to rotation, is the corner triangle
+    # (or either one) with three distinct corners
+    degenerate = np.flatnonzero(~full)
+    if len(degenerate):
+        cs = np.stack([corner[degenerate] for corner in corners], axis=1)
+        face = _canonical(faces[quads[degenerate].max(axis=1)])
+        ok = np.zeros(len(degenerate), dtype=bool)
         for k in range(4):
-            t = corners[:, [k, (k + 1) % 4, (k + 2) % 4]]
-            for roll in range(3):
-                rolled = np.roll(t, roll, axis=1)
-                forward[:, side, k] |= (face == rolled).all(axis=1)
-                backward[:, side, k] |= (face == rolled[:, ::-1]).all(axis=1)
-    if _tiles(forward, quads, distinct).all():
-        return ""
-    if _tiles(backward, quads, distinct).all():
-        return "faces wound clockwise in (column, row) order"
-    return "a face not wound consistently round its quad"
+            t = cs[:, [k, (k + 1) % 4, (k + 2) % 4]]
+            proper = (t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 0] != t[:, 2])
+            ok |= proper & (_canonical(t) == face).all(axis=1)
+        if not ok.all():
+            return wrong
+    return ""
 
 
-def _tiles(match: np.ndarray, quads: IntArray, distinct: np.ndarray) -> BoolArray:
-    """Per quad: its faces are corner triangles splitting it along one diagonal."""
-    present = quads >= 0
-    hit = match.any(axis=2) | ~present
-    full = distinct == 4
-    diagonal_02 = match[:, 0, 0] & match[:, 1, 2] | match[:, 0, 2] & match[:, 1, 0]
-    diagonal_13 = match[:, 0, 1] & match[:, 1, 3] | match[:, 0, 3] & match[:, 1, 1]
-    return hit.all(axis=1) & (~full | diagonal_02 | diagonal_13)
+def _canonical(triangles: IntArray) -> IntArray:
+    """Triangles ``(k, 3)`` rotated (orientation kept) to start at their smallest id."""
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    at_a = (a <= b) & (a <= c)
+    at_b = ~at_a & (b <= c)
+    return np.stack(
+        [
+            np.where(at_a, a, np.where(at_b, b, c)),
+            np.where(at_a, b, np.where(at_b, c, a)),
+            np.where(at_a, c, np.where(at_b, a, b)),
+        ],
+        axis=1,
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -304,19 +331,20 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
         np.concatenate(x) for x in zip(*parts, strict=True)
     )
     owner = np.repeat(np.arange(len(cut)), [len(part[0]) for part in parts])
-    periodic_rows = np.array([p.grid.periodic_rows for p in cut])[owner]
-    periodic_columns = np.array([p.grid.periodic_columns for p in cut])[owner]
     first_patch = np.concatenate([[0], np.cumsum([len(part[0]) for part in parts])])
     found_first, found_second = [], []
-    for pairs in box_pairs(lower, upper, active=~failed):
+    if len(owner) <= ALL_PAIRS_PATCHES:
+        i, j = _far_candidates(tuple(cut), len(owner))
+        keep = ~failed[i] & ~failed[j]
+        keep &= ((lower[i] <= upper[j]) & (lower[j] <= upper[i])).all(axis=1)
+        found_first.append(i[keep])
+        found_second.append(j[keep])
+        candidates = []
+    else:
+        candidates = box_pairs(lower, upper, active=~failed)
+    for pairs in candidates:
         i, j = pairs[:, 0], pairs[:, 1]
-        same = owner[i] == owner[j]
-        dr = np.abs(row[i] - row[j])
-        dr = np.where(same & periodic_rows[i], np.minimum(dr, rows[i] - dr), dr)
-        dc = np.abs(column[i] - column[j])
-        dc = np.where(same & periodic_columns[i], np.minimum(dc, columns[i] - dc), dc)
-        keep = ~failed[i] & ~failed[j] & (~same | (np.maximum(dr, dc) >= 2))
-        keep &= (apex[i] < 0) | (apex[i] != apex[j])  # every face pair shares the apex
+        keep = ~failed[i] & ~failed[j] & _far(i, j, owner, row, column, rows, columns, apex, cut)
         found_first.append(i[keep])
         found_second.append(j[keep])
     if not found_first:
@@ -335,6 +363,54 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     if len(i):
         _refine(certificate, cut, nodes[i], nodes[j], pad)
     return certificate
+
+
+ALL_PAIRS_PATCHES = 512
+"""Up to this many patches, every far pair is listed once per layout (cached) and their boxes
+compared directly, instead of the tree of :func:`~.broad.box_pairs`."""
+
+
+def _far(
+    i: IntArray,
+    j: IntArray,
+    owner: IntArray,
+    row: IntArray,
+    column: IntArray,
+    rows: IntArray,
+    columns: IntArray,
+    apex: IntArray,
+    cut: list[_Patches] | tuple[_Patches, ...],
+) -> BoolArray:
+    """Patch pairs not in a common window, nor two sectors around one collapsed vertex."""
+    periodic_rows = np.array([p.grid.periodic_rows for p in cut])[owner[i]]
+    periodic_columns = np.array([p.grid.periodic_columns for p in cut])[owner[i]]
+    same = owner[i] == owner[j]
+    dr = np.abs(row[i] - row[j])
+    dr = np.where(same & periodic_rows, np.minimum(dr, rows[i] - dr), dr)
+    dc = np.abs(column[i] - column[j])
+    dc = np.where(same & periodic_columns, np.minimum(dc, columns[i] - dc), dc)
+    keep = ~same | (np.maximum(dr, dc) >= 2)
+    return keep & ((apex[i] < 0) | (apex[i] != apex[j]))  # else every face pair shares it
+
+
+_FAR_CACHE: dict[tuple, tuple[tuple[_Patches, ...], IntArray, IntArray]] = {}
+
+
+def _far_candidates(cut: tuple[_Patches, ...], count: int) -> tuple[IntArray, IntArray]:
+    """Every far patch pair of a small layout (cached per grids and patch bounds)."""
+    key = tuple((id(p.grid), p.row_bounds.tobytes(), p.column_bounds.tobytes()) for p in cut)
+    known = _FAR_CACHE.get(key)
+    if known is not None and all(a.grid is b.grid for a, b in zip(known[0], cut, strict=True)):
+        return known[1], known[2]
+    coordinates = [_patch_coordinates(p) for p in cut]
+    row, column, rows, columns, apex = (np.concatenate(x) for x in zip(*coordinates, strict=True))
+    owner = np.repeat(np.arange(len(cut)), [len(c[0]) for c in coordinates])
+    i, j = np.triu_indices(count, k=1)
+    keep = _far(i, j, owner, row, column, rows, columns, apex, cut)
+    if len(_FAR_CACHE) > 32:
+        _FAR_CACHE.clear()
+    _FAR_CACHE[key] = (cut, i[keep], j[keep])
+    return i[keep], j[keep]
 
 
 def _patch_coordinates(patches: _Patches) -> tuple[np.ndarray, ...]:
@@ -458,7 +534,8 @@ def _cones_and_boxes(patches: _Patches) -> tuple[FloatArray, FloatArray, FloatAr
 
 
 def _cone_rows(patches: _Patches, begin: int, end: int) -> tuple[np.ndarray, ...]:
-    """:func:`_cones_and_boxes` for patch rows ``begin:end``."""
+    """:func:`_cones_and_boxes` for patch rows ``begin:end`` (coordinates component by
+    component: contiguous ``(rows, columns)`` planes)."""
     grid, points = patches.grid, patches.points
     rows, columns = points.shape[:2]
     rb, cb = patches.row_bounds, patches.column_bounds
@@ -467,13 +544,15 @@ def _cone_rows(patches: _Patches, begin: int, end: int) -> tuple[np.ndarray, ...
     column_owner = np.repeat(np.arange(len(cb) - 1), np.diff(cb))
     row_owner = np.repeat(np.arange(end - begin), np.diff(rb[begin : end + 1]))
     vertex_rows = np.arange(rb[begin], rb[end] + 1) % rows
-    slab = points[vertex_rows]  # (h + 1, C, 3)
+    slab = np.moveaxis(points[vertex_rows], -1, 0)  # (3, h + 1, C)
     slab_ids = grid.vertices[vertex_rows]
     right = (np.arange(quad_columns) + 1) % columns
-    along = slab[:, right] - slab[:, :quad_columns]  # quad sides along the rows
-    across = slab[1:] - slab[:-1]  # (h, C, 3)
-    bottom, top = along[:-1], along[1:]
-    left, right_side = across[:, :quad_columns], across[:, right]
+    ahead = slab[:, :, right]
+    here = slab[:, :, :quad_columns]
+    along = ahead - here  # (3, h + 1, Cq): quad sides along the rows
+    left = here[:, 1:] - here[:, :-1]  # (3, h, Cq): sides across
+    right_side = ahead[:, 1:] - ahead[:, :-1]
+    bottom, top = along[:, :-1], along[:, 1:]
     corner_ids = (
         slab_ids[:-1, :quad_columns],
         slab_ids[:-1, right],
@@ -485,41 +564,47 @@ def _cone_rows(patches: _Patches, begin: int, end: int) -> tuple[np.ndarray, ...
     for k, (first, second) in enumerate(
         ((bottom, right_side), (top, right_side), (top, left), (bottom, left))
     ):
-        n = _cross(first, second)
-        length = np.sqrt((n * n).sum(-1))
+        n = np.stack(
+            [
+                first[1] * second[2] - first[2] * second[1],
+                first[2] * second[0] - first[0] * second[2],
+                first[0] * second[1] - first[1] * second[0],
+            ]
+        )
+        length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
         a, b, c = corner_ids[k], corner_ids[(k + 1) % 4], corner_ids[(k + 2) % 4]
         used = (a != b) & (b != c) & (a != c)
+        l1_first = np.abs(first[0]) + np.abs(first[1]) + np.abs(first[2])
+        l1_second = np.abs(second[0]) + np.abs(second[1]) + np.abs(second[2])
         with np.errstate(divide="ignore", invalid="ignore"):
-            unit = n / length[..., None]
-            bound = NORMAL_ROUNDING * np.abs(first).sum(-1) * np.abs(second).sum(-1) / length
+            n /= length
+            bound = NORMAL_ROUNDING * l1_first * l1_second / length
         bad = used & ~(bound < 0.1)
-        unit[~used | bad] = 0.0
-        bound = np.where(used, np.where(bad, np.inf, bound), np.nan)
-        total += unit
-        normals.append((unit, bound, used))
-    summed = np.add.reduceat(np.add.reduceat(total, starts, axis=0), cb[:-1], axis=1)
-    size = np.sqrt((summed * summed).sum(-1))  # (p, cp)
+        n[:, ~used | bad] = 0.0
+        bound[bad] = np.inf
+        total += n
+        normals.append((n, bound, used))
+    summed = np.add.reduceat(np.add.reduceat(total, starts, axis=1), cb[:-1], axis=2)
+    size = np.sqrt(summed[0] ** 2 + summed[1] ** 2 + summed[2] ** 2)  # (p, cp)
     with np.errstate(divide="ignore", invalid="ignore"):
-        axis = summed / size[..., None]
-    axis[~(size > 0)] = 0.0
-    per_quad_axis = axis[row_owner][:, column_owner]  # (h, Cq, 3)
-    spread = np.full(bottom.shape[:2], np.inf)
-    for unit, bound, used in normals:
-        cosine = (unit * per_quad_axis).sum(-1) - bound
-        spread = np.minimum(spread, np.where(used, cosine, np.inf))
+        axis = summed / size
+    axis[:, ~(size > 0)] = 0.0
+    per_quad = axis[:, row_owner][:, :, column_owner]  # (3, h, Cq)
+    spread = np.full(bottom.shape[1:], np.inf)
+    for n, bound, used in normals:
+        cosine = n[0] * per_quad[0] + n[1] * per_quad[1] + n[2] * per_quad[2] - bound
+        np.minimum(spread, np.where(used, cosine, np.inf), out=spread)
     cos_theta = np.minimum.reduceat(np.minimum.reduceat(spread, starts, axis=0), cb[:-1], axis=1)
     cos_theta = np.where(size > 0, cos_theta, -1.0)
     boundary = cb[1:] % columns
+    ends = starts + np.diff(rb[begin : end + 1])
     boxes = []
     for reduce, ufunc in ((np.minimum.reduceat, np.minimum), (np.maximum.reduceat, np.maximum)):
-        per_column = ufunc(reduce(slab[:, :quad_columns], cb[:-1], axis=1), slab[:, boundary])
+        per_column = ufunc(reduce(here, cb[:-1], axis=2), slab[:, :, boundary])
         boxes.append(
-            ufunc(
-                reduce(per_column, starts, axis=0),
-                per_column[starts + np.diff(rb[begin : end + 1])],
-            )
+            np.moveaxis(ufunc(reduce(per_column, starts, axis=1), per_column[:, ends]), 0, -1)
         )
-    return axis, cos_theta, boxes[0], boxes[1]
+    return np.moveaxis(axis, 0, -1), cos_theta, boxes[0], boxes[1]
 
 
 def _windows(patches: _Patches) -> tuple[IntArray, IntArray]:
