@@ -152,7 +152,81 @@ def case_small_sweep_loop(workdir: Path, count: int) -> dict:
     return {"seconds": time.perf_counter() - started}
 
 
+def _best_seconds(measure: Any, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        started = time.perf_counter()
+        measure()
+        times.append(time.perf_counter() - started)
+    return min(times)
+
+
+def _manifold_check(vertices: Any, faces: Any) -> None:
+    import manifold3d
+    import numpy as np
+
+    solid = manifold3d.Manifold(
+        manifold3d.Mesh64(
+            vert_properties=np.ascontiguousarray(vertices, dtype=np.float64),
+            tri_verts=np.ascontiguousarray(faces, dtype=np.uint64),
+        )
+    )
+    solid.status(), solid.volume(), solid.genus()
+
+
+def case_self_check(workdir: Path, segments: int, samples: int, hollow: int) -> dict:
+    """The self-intersection test of one joint: structured and plain, against manifold3d."""
+    import numpy as np
+
+    import tubejoin
+    from tubejoin.checks.intersect import self_intersections
+    from tubejoin.mesh.joint import layout_structure
+    from tubejoin.spec import parse_spec
+
+    data = elbow(segments, samples)
+    if hollow:
+        data["wall"] = 2.0
+    joint = tubejoin.build(parse_spec(data, default_name="bench"), check_mesh=False)
+    vertices = joint.vertices.astype(np.float32).astype(np.float64)
+    structure = layout_structure(joint.layout)
+    repeat = 3 if len(joint.faces) > 100_000 else 30
+    started = time.perf_counter()
+    found = self_intersections(vertices, joint.faces, structure=structure)
+    first = time.perf_counter() - started
+    assert len(found) == 0
+    return {
+        "triangles": len(joint.faces),
+        "first": first,
+        "structured": _best_seconds(
+            lambda: self_intersections(vertices, joint.faces, structure=structure), repeat
+        ),
+        "plain": _best_seconds(
+            lambda: self_intersections(vertices, joint.faces), max(1, repeat // 10)
+        ),
+        "manifold": _best_seconds(lambda: _manifold_check(vertices, joint.faces), repeat),
+    }
+
+
+def case_foreign_check(workdir: Path, segments: int, samples: int) -> dict:
+    """``tubejoin check``'s work on a sweep_polygon tube read from STL, against manifold3d."""
+    from tubejoin.checks import check
+    from tubejoin.exchange.load import load_mesh
+
+    vertices, faces = load_mesh(workdir / "large-sweep.stl")
+    started = time.perf_counter()
+    report = check(vertices, faces)
+    seconds = time.perf_counter() - started
+    assert report.passed, report.failures
+    return {
+        "triangles": len(faces),
+        "check": seconds,
+        "manifold": _best_seconds(lambda: _manifold_check(vertices, faces), 1),
+    }
+
+
 CASES = {
+    "self_check": case_self_check,
+    "foreign_check": case_foreign_check,
     "large_tubejoin": case_large_tubejoin,
     "large_manifold": case_large_manifold,
     "large_sweep": case_large_sweep,
@@ -268,7 +342,54 @@ def main() -> None:
         rows += [
             ("  manifold3d check alone (floor)", f"{floor['seconds']:.3f} s", ""),
             ("  sweep_polygon + STL + manifold3d check", f"{sweep['seconds']:.3f} s", ""),
+            (
+                "  full check / --no-self-check",
+                f"{ours['seconds'] / unchecked['seconds']:.2f}×",
+                "target ≤ 1.3×",
+            ),
+            (
+                "  self-intersection share (full − unchecked) / manifold3d check",
+                f"{(ours['seconds'] - unchecked['seconds']) / floor['seconds']:.2f}×",
+                "target: full check ≤ 1.5× manifold3d's",
+            ),
         ]
+
+        # 1b. the self-intersection test alone, in one process (best of several runs)
+        rows.append(("self-intersection test alone (best of runs, one process)", "", ""))
+        for size, (seg, sam) in (("small", (64, 32)), ("large", (segments, samples))):
+            for hollow in (0, 1):
+                case = run_case("self_check", workdir, seg, sam, hollow)
+                kind = "hollow" if hollow else "solid"
+                rows += [
+                    (
+                        f"  {kind} {seg}×{sam} ({case['triangles']:,} triangles): structured",
+                        f"{case['structured'] * 1000:.2f} ms",
+                        f"/ manifold3d construction + status = "
+                        f"{case['structured'] / case['manifold']:.2f}×"
+                        + (" (target ≤ 0.5×)" if size == "small" else ""),
+                    ),
+                    (
+                        "    first call in a fresh process",
+                        f"{case['first'] * 1000:.2f} ms",
+                        "",
+                    ),
+                    (
+                        "    plain (BVH broad phase + exact test, no structure)",
+                        f"{case['plain'] * 1000:.1f} ms",
+                        f"/ manifold3d = {case['plain'] / case['manifold']:.2f}×",
+                    ),
+                    ("    manifold3d", f"{case['manifold'] * 1000:.2f} ms", ""),
+                ]
+        foreign = run_case("foreign_check", workdir, segments, samples)
+        rows.append(
+            (
+                f"  tubejoin check's work on the sweep_polygon tube "
+                f"({foreign['triangles']:,} triangles, from STL)",
+                f"{foreign['check']:.3f} s",
+                f"/ manifold3d check of it = {foreign['check'] / foreign['manifold']:.2f}× "
+                "(target ≤ 2×)",
+            )
+        )
 
         # 2. many small joints
         specs = _prepare_small(workdir, count)

@@ -468,3 +468,19 @@ def test_names_differing_only_in_case_are_duplicates(tmp_path: Path) -> None:
     result = invoke(tmp_path, "-o", tmp_path / "out")
     assert result.exit_code == 2 and "Elbow" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_crowded_self_intersecting_hollow_joint_is_failed_not_an_error(tmp_path: Path) -> None:
+    # 3,072 triangles, the tubes overlapping: once refused by a budget as `error`
+    crowded = write(
+        tmp_path / "crowded.yaml",
+        "segments: 32\nsamples: 24\nwall: 2\n"
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}\n"
+        "end: {center: [5, 0, 5], direction: [-1, 0, 0], radius: 10}\n",
+    )
+    result = invoke(crowded, "-o", tmp_path / "out", "-j", "1", "--json")
+    assert result.exit_code == 1
+    joint = json.loads(result.stdout)["joints"][0]
+    assert joint["triangles"] == 3072
+    assert joint["status"] == "failed"
+    assert "self-intersection" in joint["message"] and "triangle pairs" in joint["message"]

@@ -6,7 +6,7 @@ exception              exit code  meaning
 :class:`SpecError`     2          the spec is malformed or describes impossible input
 :class:`OutputExists`  2          the output exists and overwriting was not asked for
 :class:`OutputError`   2          the output's folder does not exist
-:class:`CheckTooLarge` 2         the self-intersection test would exceed its budget
+:class:`CheckTooLarge` 2         building and checking would not fit in memory
 :class:`MeshError`     2          an input mesh cannot be used as asked (e.g. bridged)
 :class:`CheckFailed`   1          the mesh was built but failed a check; not written
 =====================  =========  ==================================================
@@ -70,23 +70,15 @@ class OutputExists(OutputError, FileExistsError):
         super().__init__(f"{path}: exists (use --overwrite to replace it)")
 
 
-class CheckTooLarge(TubejoinError):
-    """The self-intersection test would need more work than its budget allows.
+class CheckTooLarge(SpecError):
+    """Building and checking the mesh would need more memory than is available.
 
-    Exit code 2: the mesh is not known to be bad, but its triangles are too slender (or too
-    many) for the test; the caller can change the resolution or skip the test.
+    Raised before anything is allocated, with the estimate in the message; exit code 2 (a usage
+    error, like the vertex cap): the mesh is not known to be bad.
     """
 
-    exit_code = 2
-
-
-class MeshError(TubejoinError, ValueError):
-    """An input mesh cannot be used as asked: its topology, or loops that cannot be bridged.
-
-    Exit code 2, like a bad spec: the input, not tubejoin, has to change.
-    """
-
-    exit_code = 2
+    def __init__(self, message: str, source: str | None = None) -> None:
+        super().__init__("", message, source)
 
 
 class CheckFailed(TubejoinError):

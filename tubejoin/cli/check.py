@@ -21,13 +21,20 @@ def check_file(path: str | os.PathLike[str], *, self_check: bool = True) -> dict
         an unreadable file gives ``passed: false`` and its ``error``.
     """
     from ..checks import check
+    from ..checks.memory import check_peak_bytes, ensure_fits
     from ..exchange.load import MeshLoadError, load_mesh
 
     try:
         vertices, faces = load_mesh(path)
-        report = check(vertices, faces, self_check=self_check)
     except MeshLoadError as error:
         return {"file": os.fspath(path), "passed": False, "error": str(error)}
+    ensure_fits(
+        check_peak_bytes(len(faces)),
+        f"{len(faces):,} triangles",
+        "check it on a machine with more memory",
+        os.fspath(path),
+    )
+    report = check(vertices, faces, self_check=self_check)
     return {"file": os.fspath(path), "vertices": len(vertices), **report.to_dict()}
 
 

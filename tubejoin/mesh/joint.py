@@ -193,13 +193,16 @@ def build_mesh(spec: Spec) -> tuple[JointFrame, JointLayout, FloatArray, IntArra
     return (frame, layout, *layout.mesh())
 
 
-def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:
-    """Refuse a spec whose mesh would exceed ``max_vertices``, before allocating it.
+def check_size(spec: Spec, max_vertices: int = MAX_VERTICES, *, check: bool = True) -> None:
+    """Refuse a spec whose mesh would exceed ``max_vertices``, or the memory available to build
+    (and ``check``) it (:mod:`tubejoin.checks.memory`), before allocating it.
 
     Raises
     ------
     SpecError
         Naming ``segments`` and the cap.
+    CheckTooLarge
+        With the memory estimate.
     """
     count = spec.vertex_count
     if count > max_vertices:
@@ -209,6 +212,14 @@ def check_size(spec: Spec, max_vertices: int = MAX_VERTICES) -> None:
             f"than the cap of {max_vertices:,} (raise it with --max-vertices)",
             spec.source,
         )
+    from ..checks.memory import build_peak_bytes, ensure_fits
+
+    ensure_fits(
+        build_peak_bytes(count, check=check),
+        f"{spec.segments} segments × {spec.samples} samples ({count:,} vertices)",
+        "use fewer segments or samples",
+        spec.source,
+    )
 
 
 VOLUME_BAND = (0.5, 1.5)
@@ -301,7 +312,7 @@ def build(
     SpecError
         For too many vertices, or values so large that the geometry is not finite.
     """
-    check_size(spec, max_vertices)
+    check_size(spec, max_vertices, check=check_mesh)
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
         frame, layout, vertices, faces, groups = build_mesh(spec)
