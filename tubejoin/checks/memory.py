@@ -8,8 +8,6 @@ work; all grow linearly with the mesh. The constants are peaks measured above th
 
 from __future__ import annotations
 
-import os
-
 from ..errors import CheckTooLarge
 
 BUILD_BYTES_PER_VERTEX = 240
