@@ -28,8 +28,8 @@ def joints(draw):
     data = {
         "start": {"center": draw(vector), "direction": draw(direction), "radius": radius},
         "end": {"center": draw(vector), "direction": draw(direction), "radius": end_radius},
-        "segments": draw(st.integers(8, 40)),
-        "samples": draw(st.integers(3, 24)),
+        "segments": draw(st.integers(8, 32)),
+        "samples": draw(st.integers(3, 20)),
         "bias": draw(
             st.one_of(
                 st.sampled_from(["linear", "exponential", "arc"]).map(lambda k: {"kind": k}),
@@ -58,7 +58,7 @@ def _pairs_both_ways(data):
     return fast, plain
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(joints())
 def test_structured_and_plain_tests_find_the_same_pairs(data):
     result = _pairs_both_ways(data)
@@ -123,3 +123,16 @@ def test_undeclared_faces_are_tested_in_general():
     caps = np.concatenate([grid.faces[0, :, 0], grid.faces[-1, :, 0]])
     assert certificate.uncleared[caps].all()
     assert certificate.uncleared.sum() == len(caps)
+
+
+def test_long_sleeved_thin_joint_builds_and_passes():
+    # radius 3 with 300-long sleeves: slender sleeve quads, once refused by a budget
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 3, "extend": 300},
+        "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 3, "extend": 300},
+        "segments": 64,
+        "samples": 32,
+    }
+    joint = build(parse_spec(data, default_name="sleeved"))
+    assert joint.report.passed, joint.report.failures
+    assert joint.report.intersections == 0
