@@ -9,6 +9,8 @@ way of running a batch is one function opening a :class:`Workers`:
     Each chunk runs in the calling process as it is submitted (``-j 1``).
 ``process_pool(jobs)``
     ``jobs`` spawned worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`).
+``dask_workers(scheduler, outdir)``
+    The workers of a Dask cluster (:mod:`~.cluster`, ``tubejoin[dask]``).
 """
 
 from __future__ import annotations
@@ -32,6 +34,10 @@ def _nothing_lost(error: BaseException) -> Loss | None:
     return None
 
 
+def _none_died() -> bool:
+    return False
+
+
 @dataclass(frozen=True)
 class Workers:
     """An executor for a batch's chunks, and how :func:`~.execute.run` feeds it.
@@ -48,17 +54,31 @@ class Workers:
         started when the batch stops submitting (``--fail-fast``, a lost worker).
     chunk_cap : int
         Most joints in one chunk.
+    capacity : callable, optional
+        ``capacity()``, when given, replaces ``in_flight`` and is asked again as chunks finish:
+        for workers that come and go (a cluster that grows while the batch runs).
     lost : callable
         ``lost(error)`` for an exception raised by ``submit`` or a future's ``result``: a
         :data:`Loss` when it means the chunk's worker was lost, ``None`` for any other error
         (which propagates).
+    died : callable
+        ``died()`` after the last chunk: whether a worker process ended while the batch ran,
+        even one whose chunks were retried elsewhere; its temporary files are then removed.
+    abort : callable
+        ``abort()`` stops the chunks that are running, at once, and returns when they have
+        stopped (the batch was interrupted; their joints are not run). Temporary files they
+        leave are removed by the caller. The default does nothing: an in-process chunk is
+        stopped by the exception that interrupts it.
     """
 
     executor: Executor
     parallel: int = 1
     in_flight: int = 1
     chunk_cap: int = CHUNK_TASKS
+    capacity: Callable[[], int] | None = None
     lost: Callable[[BaseException], Loss | None] = _nothing_lost
+    died: Callable[[], bool] = _none_died
+    abort: Callable[[], None] = lambda: None
 
 
 class InProcessExecutor(Executor):
@@ -100,11 +120,44 @@ def process_pool(jobs: int) -> Iterator[Workers]:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
+        yield Workers(
+            pool,
+            parallel=jobs,
+            in_flight=2 * jobs,
+            lost=_pool_lost,
+            abort=lambda: _kill_workers(pool),
+        )
+
+
+def _start_worker() -> None:
+    """A pool worker leaves SIGINT and SIGTERM to the main process, which decides when to stop
+    (a terminal's Ctrl-C and systemd signal every process of the group), then imports the heavy
+    modules once."""
+    import signal
+
     from .task import _warm_up
 
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
-        yield Workers(pool, parallel=jobs, in_flight=2 * jobs, lost=_pool_lost)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    _warm_up()
+
+
+def _kill_workers(pool: Any) -> None:
+    """SIGKILL every worker process of ``pool`` (they ignore SIGTERM) and wait until they have
+    ended and the pool has failed their chunks' futures, so that no file is written after this
+    returns and no future is left for a later ``cancel()`` to race with."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.kill()
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.join(5.0)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(5.0)
 
 
 def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:

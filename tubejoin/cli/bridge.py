@@ -13,6 +13,7 @@ from .options import (
     echo_json,
     finish_build,
     json_option,
+    loops_option,
     max_vertices_option,
     no_self_check_option,
     overwrite_option,
@@ -20,20 +21,6 @@ from .options import (
 )
 
 PAIRINGS = ("arclength", "normal", "distance")
-
-
-class LoopsType(click.ParamType):
-    """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
-
-    name = "I,J"
-
-    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, ...]:
-        if isinstance(value, tuple):
-            return value
-        parts = [part.strip() for part in str(value).split(",")]
-        if all(part.isdigit() for part in parts) and len(parts) in (2, 4):
-            return tuple(int(part) for part in parts)
-        self.fail(f"{value!r} is not two or four loop indices such as 0,1", param, ctx)
 
 
 def summary(result: dict[str, Any]) -> str:
@@ -59,13 +46,7 @@ def summary(result: dict[str, Any]) -> str:
     help="Output file (required unless --list); its extension picks the format: .stl, .glb, "
     ".gltf, .obj, .ply.",
 )
-@click.option(
-    "--loops",
-    "loop_indices",
-    type=LoopsType(),
-    help="The loops to join, as --list numbers them: I,J, or I,J,K,L for two pairs (outer "
-    "to outer, bore to bore). Default: the mesh's only two loops, or its two annuli.",
-)
+@loops_option
 @click.option(
     "--list", "list_loops", is_flag=True, help="Print the mesh's boundary loops and exit."
 )
@@ -84,7 +65,8 @@ def summary(result: dict[str, Any]) -> str:
 @click.option(
     "--tolerance",
     type=click.FloatRange(min=0, min_open=True),
-    help="Largest distance from the smooth surface, in mesh units, instead of --samples.",
+    help="Instead of --samples: rows that keep each slice within this distance of its smooth "
+    "spline, in mesh units.",
 )
 @click.option(
     "--pairing",
@@ -157,15 +139,22 @@ def bridge_command(
     fmt = format_of(output)
     if not overwrite and output.exists():
         raise OutputExists(os.fspath(output))
-    if tolerance is not None:
-        raise MeshError("--tolerance needs the sections' tolerance rule, not available yet")
     double = fmt == "ply" and (
         stores_double(mesh)
         or not np.array_equal(vertices.astype(np.float32).astype(np.float64), vertices)
     )
     name = default_name(output)
     try:
-        _, tubes = plan(vertices, faces, loop_indices, bias=bias_kind, samples=samples, name=name)
+        _, tubes = plan(
+            vertices,
+            faces,
+            loop_indices,
+            bias=bias_kind,
+            samples=samples,
+            tolerance=tolerance,
+            pairing=pairing,
+            name=name,
+        )
         joint = stitch(
             vertices,
             faces,
@@ -187,6 +176,7 @@ def bridge_command(
         "status": "ok" if report.passed else "failed",
         "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
         "tubes": [tube.to_dict() for tube in tubes],
+        "pairing": pairing,
         "triangles_added": len(joint.faces) - len(faces),
         "vertices_added": len(joint.vertices) - len(vertices),
         "triangles": len(joint.faces),

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import os
+import signal
 import sys
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 import click
@@ -39,6 +43,44 @@ no_self_check_option = click.option(
 )
 
 
+GLTF_FRAME_CHOICES = ("metres", "raw")
+"""The values of ``--gltf-frame`` (:data:`tubejoin.exchange.GLTF_FRAMES`, spelled out here so
+that ``--help`` needs no numpy)."""
+
+gltf_frame_option = click.option(
+    "--gltf-frame",
+    type=click.Choice(GLTF_FRAME_CHOICES),
+    default="metres",
+    show_default=True,
+    help="glTF/GLB placement: 'metres' adds a root node that scales the spec's units to metres "
+    "and turns +Z up into glTF's +Y up (the mesh data stays in spec units); 'raw' writes the "
+    "numbers as given.",
+)
+
+
+class LoopsType(click.ParamType):
+    """Comma-separated loop indices, ``I,J`` or ``I,J,K,L``."""
+
+    name = "I,J"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, ...]:
+        if isinstance(value, tuple):
+            return value
+        parts = [part.strip() for part in str(value).split(",")]
+        if all(part.isdigit() for part in parts) and len(parts) in (2, 4):
+            return tuple(int(part) for part in parts)
+        self.fail(f"{value!r} is not two or four loop indices such as 0,1", param, ctx)
+
+
+loops_option = click.option(
+    "--loops",
+    "loop_indices",
+    type=LoopsType(),
+    help="The loops to join, as `tubejoin bridge --list` numbers them: I,J, or I,J,K,L for two "
+    "pairs (outer to outer, bore to bore). Default: the mesh's only two loops, or its two annuli.",
+)
+
+
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
 
@@ -54,7 +96,10 @@ def reports_errors(command: F) -> F:
     """Turn :class:`~tubejoin.errors.TubejoinError` into a one-line message and its exit code.
 
     Unexpected exceptions become exit code 1 with a one-line message, unless ``--debug`` was
-    given, which shows the traceback.
+    given, which shows the traceback. Ctrl-C (SIGINT) and SIGTERM stop the command cleanly (no
+    temporary file left) with ``tubejoin: interrupted`` and exit code 130, or ``tubejoin:
+    terminated`` and 143. A reader that closes the pipe early (``tubejoin … | head``) ends the
+    command quietly with exit code 141, as for the tools killed by SIGPIPE.
     """
 
     @functools.wraps(command)
@@ -63,15 +108,19 @@ def reports_errors(command: F) -> F:
 
         debug = kwargs.get("debug", False)
         try:
-            return command(*args, **kwargs)
+            with _raising_on_sigterm():
+                return command(*args, **kwargs)
         except (click.ClickException, click.exceptions.Exit, click.Abort):
             raise
         except TubejoinError as error:
             if debug:
                 raise
             raise TubejoinClickError(str(error), error.exit_code) from None
-        except KeyboardInterrupt:
-            raise click.Abort() from None
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+        except BrokenPipeError:
+            _silence_stdout()
+            raise click.exceptions.Exit(128 + signal.SIGPIPE) from None
         except Exception as error:
             if debug:
                 raise
@@ -81,12 +130,71 @@ def reports_errors(command: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-def echo_json(data: Any) -> None:
-    """Print ``data`` as indented JSON on standard output."""
+def interrupted(error: KeyboardInterrupt) -> click.exceptions.Exit:
+    """Say ``tubejoin: interrupted`` (SIGINT, Ctrl-C) or ``tubejoin: terminated`` (SIGTERM) on
+    stderr; the exit to raise, with code 128 + the signal's number."""
+    signum = getattr(error, "signum", signal.SIGINT)
+    word = "terminated" if signum == signal.SIGTERM else "interrupted"
+    click.echo(f"tubejoin: {word}", err=True)
+    return click.exceptions.Exit(128 + signum)
+
+
+class InterruptibleGroup(click.Group):
+    """A click group that ends on Ctrl-C with :func:`interrupted` (exit 130) rather than
+    click's ``Aborted!`` (exit 1), also while the arguments are parsed."""
+
+    def make_context(self, *args: Any, **kwargs: Any) -> click.Context:
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt as error:
+            raise interrupted(error) from None
+
+
+@contextlib.contextmanager
+def _raising_on_sigterm() -> Iterator[None]:
+    """SIGTERM raises :class:`~tubejoin.errors.Interrupted` in the main thread (instead of ending
+    the process on the spot), so that writes in progress remove their temporary files."""
+
+    def handle(signum: int, frame: Any) -> None:
+        from ..errors import Interrupted
+
+        raise Interrupted(signum)
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous is signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGTERM, handle)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _silence_stdout() -> None:
+    """Point standard output at ``/dev/null``, so that flushing it at exit (after its reader
+    closed the pipe) raises no second BrokenPipeError."""
+    with contextlib.suppress(OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+
+
+def echo_json(data: Any, *, err: bool = False) -> None:
+    """Print ``data`` as indented JSON on standard output (standard error with ``err``)."""
     import json
 
-    json.dump(data, sys.stdout, indent=2, sort_keys=False)
-    sys.stdout.write("\n")
+    stream = sys.stderr if err else sys.stdout
+    json.dump(data, stream, indent=2, sort_keys=False)
+    stream.write("\n")
 
 
 def finish_build(
@@ -98,6 +206,7 @@ def finish_build(
     write: Callable[[], Any],
     summary: Callable[[dict[str, Any]], str],
     name: str,
+    err: bool = False,
 ) -> None:
     """Write a checked mesh and report it, or report its failure and raise.
 
@@ -105,6 +214,8 @@ def finish_build(
     ``output: null``, then :class:`~tubejoin.errors.CheckFailed` names ``name`` and the
     failures (exit 1). Otherwise ``write()`` runs and the result is printed, as JSON or as the
     ``summary`` line; ``seconds`` is filled in from ``started`` (a ``perf_counter`` value).
+    With ``err`` the result goes to standard error (when the mesh itself went to standard
+    output).
     """
     import time
 
@@ -114,11 +225,11 @@ def finish_build(
         if as_json:
             result["output"] = None
             result["seconds"] = time.perf_counter() - started
-            echo_json(result)
+            echo_json(result, err=err)
         raise CheckFailed(report, name)
     write()
     result["seconds"] = time.perf_counter() - started
     if as_json:
-        echo_json(result)
+        echo_json(result, err=err)
     else:
-        click.echo(summary(result))
+        click.echo(summary(result), err=err)

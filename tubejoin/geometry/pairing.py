@@ -13,10 +13,17 @@ dynamic programming over the unrolled grid:
 .. math:: D_{ij} = c_{i \bmod n_0,\, j \bmod n_1}
           + \min(D_{i-1,j-1},\; D_{i-1,j},\; D_{i,j-1}), \qquad D_{00} = c_{00},
 
-ties going to the diagonal step, then to advancing :math:`i`. Every cell of an anti-diagonal
-:math:`i + j = d` depends only on diagonals :math:`d - 1` and :math:`d - 2`, so the sweep is
-vectorised one anti-diagonal at a time (:math:`n_0 + n_1` numpy steps, :math:`O(n_0 n_1)` work,
-one byte per cell for the choices); the path is then read back from :math:`(n_0, n_1)`.
+ties going to the diagonal step, then to advancing :math:`i`. Row :math:`i` depends on row
+:math:`i - 1` through :math:`E_j = \min(D_{i-1,j-1}, D_{i-1,j})` and on itself only through
+:math:`D_{i,j-1}`, so with the prefix sums :math:`C_j = \sum_{l \le j} c_{il}`
+
+.. math:: D_{ij} = \min_{k \le j} \bigl(E_k + C_j - C_{k-1}\bigr)
+          = C_j + \min_{k \le j} \bigl(E_k - C_{k-1}\bigr),
+
+a running minimum: each row is a handful of vectorised numpy operations (:math:`n_0` of them,
+:math:`O(n_0 n_1)` work, one byte per cell for the choices; exact for integer costs, otherwise
+equal to the cell-by-cell recurrence up to rounding of the prefix sums). The path is then read
+back from :math:`(n_0, n_1)`.
 
 The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:`j`:
 
@@ -28,11 +35,14 @@ The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:
     :math:`c_{ij} = \max\bigl(0,\ \angle(n_i, n_j) - \sigma_i - \sigma_j\bigr)
     + 10^{-6} c^{\text{arclength}}_{ij}`: the angle between the outward profile normals, each in
     its own ring frame, less the half-angles :math:`\sigma` of the normal cones of sharp corners
-    (0 on smooth points) — a corner faces every direction between its two sides' normals. For a
-    rectangle into a circle, each flat side fans to the circle point facing the same way and each
-    corner to the quarter arc between its sides' normals: the sheet-metal square-to-round, whose
-    flat faces stay (nearly) developable. The tiny arc-length term only settles ties, so equal
-    profiles still pair one to one.
+    (0 on smooth points) — a corner faces every direction between its two sides' normals. The
+    tiny arc-length term only settles ties, so equal profiles still pair one to one. Then every
+    diagonal step whose four vertices include exactly one sharp corner (a corner against a smooth
+    or flat stretch) is split into two single steps through the cheaper of its two intermediate
+    pairs (:func:`complete_fans`), so a corner's fan reaches the vertices where its neighbouring
+    sides' fans begin. For a rectangle into a circle this is the sheet-metal square-to-round:
+    each flat side fans to the circle point facing it, each corner to the closed quarter arc
+    between those points, and the flat faces stay (nearly) developable.
 ``distance``
     :math:`c_{ij} = \lVert A_i - B_j\rVert`, the 3-D distance (shortest connecting edges).
 """
@@ -53,11 +63,13 @@ CostFunction = Callable[[ProfileSamples, ProfileSamples, FloatArray, FloatArray]
 
 @dataclass(frozen=True)
 class PairingRule:
-    """A named cost rule: ``costs(start, end, start_points, end_points)`` → ``(n0, n1)``."""
+    """A named cost rule: ``costs(start, end, start_points, end_points)`` → ``(n0, n1)``;
+    ``fans``: split diagonal steps at lone corners afterwards (:func:`complete_fans`)."""
 
     name: str
     summary: str
     costs: CostFunction
+    fans: bool = False
 
 
 def arclength_costs(start_fractions: ArrayLike, end_fractions: ArrayLike) -> FloatArray:
@@ -148,6 +160,7 @@ RULES: dict[str, PairingRule] = {
             normal_costs(start.normals, end.normals, start.normal_spread, end.normal_spread)
             + NORMAL_TIE_BREAK * arclength_costs(start.fractions, end.fractions)
         ),
+        fans=True,
     ),
     "distance": PairingRule(
         "distance",
@@ -185,10 +198,57 @@ def pair(
     -------
     (k, 2) int
     """
-    costs = RULES[rule].costs(
+    chosen = RULES[rule]
+    costs = chosen.costs(
         start, end, np.asarray(start_points, np.float64), np.asarray(end_points, np.float64)
     )
-    return staircase(costs, keys=keys)
+    pairs = staircase(costs, keys=keys)
+    if chosen.fans:
+        pairs = complete_fans(pairs, costs, start.corners, end.corners)
+    return pairs
+
+
+def complete_fans(
+    pairs: ArrayLike, costs: ArrayLike, start_corners: ArrayLike, end_corners: ArrayLike
+) -> IntArray:
+    r"""Split each diagonal step with exactly one sharp corner among its four vertices.
+
+    The step from :math:`(i, j)` to :math:`(i', j')` (both advanced) becomes
+    :math:`(i, j), (i', j), (i', j')` if :math:`c_{i'j} \le c_{ij'}`, else
+    :math:`(i, j), (i, j'), (i', j')`; the closing step back to :math:`(0, 0)` likewise. The
+    result is still a monotone cyclic staircase through every original pair (so through every
+    key), with at most :math:`n_0 + n_1` pairs.
+
+    Parameters
+    ----------
+    pairs : (k, 2) int
+    costs : (n0, n1) float
+    start_corners : (n0,) bool
+    end_corners : (n1,) bool
+
+    Returns
+    -------
+    (k', 2) int
+    """
+    pairs = np.asarray(pairs, dtype=np.int64)
+    costs = np.asarray(costs, dtype=np.float64)
+    start_corners = np.asarray(start_corners, dtype=bool)
+    end_corners = np.asarray(end_corners, dtype=bool)
+    i, j = pairs[:, 0], pairs[:, 1]
+    i_next, j_next = np.roll(i, -1), np.roll(j, -1)
+    corners = (
+        start_corners[i].astype(int) + start_corners[i_next] + end_corners[j] + end_corners[j_next]
+    )
+    split = np.flatnonzero((i != i_next) & (j != j_next) & (corners == 1))
+    if split.size == 0:
+        return pairs
+    along_i = costs[i_next[split], j[split]] <= costs[i[split], j_next[split]]
+    middle = np.where(
+        along_i[:, None],
+        np.stack([i_next[split], j[split]], axis=1),
+        np.stack([i[split], j_next[split]], axis=1),
+    )
+    return np.insert(pairs, split + 1, middle, axis=0)
 
 
 def _checked_keys(keys: ArrayLike | None, n0: int, n1: int) -> IntArray:
@@ -252,12 +312,12 @@ def staircase(costs: ArrayLike, *, keys: ArrayLike | None = None) -> IntArray:
     return path % np.array([n0, n1])
 
 
-_DIAGONAL, _ALONG_I, _ALONG_J = 0, 1, 2
+_ALONG_J_CODE = 2
 
 
 def _cheapest_path(costs: FloatArray, start: IntArray, stop: IntArray) -> IntArray:
     """Cells of the cheapest monotone path from ``start`` to ``stop`` (unrolled coordinates,
-    both included), by the anti-diagonal DP of the module docstring.
+    both included), by the row sweep of the module docstring.
 
     Returns
     -------
@@ -265,36 +325,34 @@ def _cheapest_path(costs: FloatArray, start: IntArray, stop: IntArray) -> IntArr
     """
     n0, n1 = costs.shape
     rows, cols = int(stop[0] - start[0]), int(stop[1] - start[1])
-    swap = rows > cols  # sweep with the shorter side along each anti-diagonal
-    if swap:
-        costs, rows, cols = costs.T, cols, rows
-        start, stop = start[::-1], stop[::-1]
-        n0, n1 = n1, n0
-    inf = np.inf
-    choice = np.zeros((rows + 1, cols + 1), dtype=np.int8)
-    before = np.full(rows + 2, inf)  # D on diagonal d - 2, indexed by i + 1 (slot 0: i = -1)
-    last = np.full(rows + 2, inf)  # D on diagonal d - 1
-    last[1] = costs[start[0] % n0, start[1] % n1]
-    for d in range(1, rows + cols + 1):  # anti-diagonals, each one vectorised
-        i = np.arange(max(0, d - cols), min(rows, d) + 1)
-        j = d - i
-        cell = costs[(start[0] + i) % n0, (start[1] + j) % n1]
-        options = np.stack([before[i], last[i], last[i + 1]])  # diagonal, along i, along j
-        options[2, j == 0] = inf  # (i, j - 1) does not exist on the first column
-        best = np.argmin(options, axis=0)  # first minimum: diagonal, then along i
-        current = np.full(rows + 2, inf)
-        current[i + 1] = cell + options[best, np.arange(len(i))]
-        choice[i, j] = best
-        before, last = last, current
-    steps = np.array([[1, 1], [1, 0], [0, 1]])
-    cells = [(rows, cols)]
-    r, c = rows, cols
-    while r or c:  # reading back the path: one step per slice, O(n0 + n1) scalar steps
-        dr, dc = steps[choice[r, c]]
-        r, c = r - dr, c - dc
-        cells.append((r, c))
-    path = np.array(cells[::-1], dtype=np.int64)
-    if swap:
-        path = path[:, ::-1]
-        start = start[::-1]
-    return path + start
+    columns = (start[1] + np.arange(cols + 1)) % n1
+    choice = np.empty((rows + 1, cols + 1), dtype=np.int8)
+    choice[0] = _ALONG_J_CODE
+    total = np.cumsum(costs[start[0] % n0].take(columns))  # row 0: steps along j only
+    diagonal = np.empty(cols + 1)  # D[r-1, j-1], then reused as E_k − C_{k-1}
+    before = np.zeros(cols + 1)  # C_{j-1}
+    from_diagonal = np.empty(cols + 1, dtype=bool)
+    along_j = np.empty(cols + 1, dtype=bool)
+    for r in range(1, rows + 1):  # rows, each one a few vectorised operations
+        cell = costs[(start[0] + r) % n0].take(columns)
+        diagonal[0] = np.inf
+        diagonal[1:] = total[:-1]
+        np.less_equal(diagonal, total, out=from_diagonal)  # ties to the diagonal
+        np.minimum(diagonal, total, out=diagonal)  # E_j = min(D[r-1, j-1], D[r-1, j])
+        np.cumsum(cell[:-1], out=before[1:])
+        lead = np.subtract(diagonal, before, out=diagonal)  # E_k − C_{k-1}
+        best = np.minimum.accumulate(lead)
+        np.less(best, lead, out=along_j)
+        total = before + cell + best  # C_j + min_{k<=j}(E_k − C_{k-1})
+        row = choice[r]  # 2·along_j + from_diagonal: 0 along i, 1 diagonal, 2 or 3 along j
+        np.multiply(along_j, 2, out=row, casting="unsafe")
+        np.add(row, from_diagonal, out=row, casting="unsafe")
+    path = np.empty((rows + cols + 1, 2), dtype=np.int64)
+    steps = ((1, 0), (1, 1), (0, 1), (0, 1))  # by choice code
+    r, c, k = rows, cols, rows + cols
+    while r or c:  # the walk back is scalar: one step per slice, O(n0 + n1)
+        path[k] = r, c
+        dr, dc = steps[choice.item(r, c)]
+        r, c, k = r - dr, c - dc, k - 1
+    path[k] = 0, 0
+    return path[k:] + start

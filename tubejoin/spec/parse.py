@@ -13,8 +13,8 @@ from typing import Any
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd
-from .reading import read_yaml_documents
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
+from .reading import STDIN, STDIN_LABEL, read_yaml_documents
 
 _TOP_KEYS = (
     "name",
@@ -27,14 +27,18 @@ _TOP_KEYS = (
     "twist",
     "bias",
     "wall",
+    "pairing",
+    "keys",
+    "tolerance",
 )
-_END_KEYS = ("center", "direction", "radius", "extend")
+_END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
 
 
 def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> Spec:
     """Read and validate a single-joint spec file.
 
     The joint's ``name`` defaults to the file's stem, made a valid name (:func:`default_name`).
+    ``path = "-"`` reads standard input; the name then defaults to ``joint``.
 
     Raises
     ------
@@ -44,18 +48,20 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     """
     source = os.fspath(path)
     documents = read_yaml_documents(source, max_bytes=max_bytes)
+    label = STDIN_LABEL if source == STDIN else source
     if len(documents) != 1:
         raise SpecError(
             "",
             f"holds {len(documents)} YAML documents; a spec holds exactly one "
             "(build a file of several joints with tubejoin batch)",
-            source,
+            label,
         )
     if isinstance(documents[0], Mapping) and "joints" in documents[0]:
         raise SpecError(
-            "", "is a fittings file of several joints; build it with tubejoin batch", source
+            "", "is a fittings file of several joints; build it with tubejoin batch", label
         )
-    return parse_spec(documents[0], source=source, default_name=default_name(source))
+    name = "joint" if source == STDIN else default_name(source)
+    return parse_spec(documents[0], source=label, default_name=name)
 
 
 def default_name(path: str | os.PathLike[str]) -> str:
@@ -103,6 +109,7 @@ def parse_spec(data: Any, *, source: str | None = None, default_name: str | None
 
 def _parse(data: Any, default_name: str, source: str | None) -> Spec:
     top = fields.mapping(data, "", _TOP_KEYS)
+    segments = fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS)
     start = _tube_end(top, "start")
     end = _tube_end(top, "end")
     return Spec(
@@ -110,25 +117,49 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         units=fields.lookup(top, "units", "units", "mm"),
         start=start,
         end=end,
-        segments=fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS),
+        segments=segments,
         samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
         seam=fields.lookup(top, "seam", "seam", None),
         twist=fields.lookup(top, "twist", "twist", 0.0),
         bias=_bias(top.get("bias")),
         wall=fields.lookup(top, "wall", "wall", None),
         source=source,
+        pairing=fields.lookup(top, "pairing", "pairing", "arclength"),
+        keys=fields.lookup(top, "keys", "keys", ()),
+        tolerance=fields.lookup(top, "tolerance", "tolerance", None),
+        fixed_segments=top.get("segments") is not None,
+        fixed_samples=top.get("samples") is not None,
     )
 
 
 def _tube_end(data: Mapping[str, Any], key: str) -> TubeEnd:
     end = fields.mapping(fields.lookup(data, key, key), key, _END_KEYS)
+    profile = fields.lookup(end, "profile", "profile", None)
+    if profile is not None:
+        fields.mapping(profile, f"{key}.profile", _profile_keys(profile))
     with fields.within(key):
         return TubeEnd(
             center=fields.lookup(end, "center", "center"),
             direction=fields.lookup(end, "direction", "direction"),
-            radius=fields.lookup(end, "radius", "radius"),
+            radius=radius_or_diameter(end, ""),
             extend=fields.lookup(end, "extend", "extend", 0.0),
+            profile=profile,
+            segments=fields.lookup(end, "segments", "segments", None),
+            wall=fields.lookup(end, "wall", "wall", None),
         )
+
+
+def _profile_keys(profile: Any) -> tuple[str, ...]:
+    """The keys a profile mapping may hold: ``shape`` and, for a known shape, its parameters
+    (with their ``diameter`` spellings)."""
+    from ..geometry.profiles import SHAPES
+
+    shape = profile.get("shape") if isinstance(profile, Mapping) else None
+    entry = SHAPES.get(shape) if isinstance(shape, str) else None
+    if entry is None:
+        return ("shape",) if shape is None else (*profile,)
+    aliases = (p.diameter for p in entry.parameters.values() if p.diameter)
+    return ("shape", *entry.parameters, *aliases)
 
 
 def _bias(data: Any) -> Bias:

@@ -1,0 +1,153 @@
+r"""A joint's texture layout: where each vertex lies round its ring and along the centre curve.
+
+This is the mesh stage's half of texture coordinates (the exporters' half is
+:mod:`tubejoin.exchange.texture`, which states what a layout must provide). It reads the
+:class:`~tubejoin.mesh.layout.JointLayout`, row by row in the order :func:`~.segment.tube_rows`
+lays the rows out, so any profile, vertex counts and staircases work:
+
+* ``around`` of a ring vertex is its section's arc-length fraction from the seam (``k / N`` on a
+  circle); a slice :math:`k` paired :math:`(i_k, j_k)` has at :math:`t_r` the blend
+  :math:`h_{00}(t_r)\,f^A_{i_k} + h_{01}(t_r)\,f^B_{j_k}` of its two ends' fractions (the hermite
+  weights of its end points). The inner wall faces the other way, so it takes :math:`(-f) \bmod 1`;
+* ``along`` of a segment's row :math:`r` is the arc length
+  :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` of the segment's centre curve :math:`c`
+  (the hermite between its sections' centres under its bias rule; :func:`centre_arc_length`),
+  after the start sleeve's length :math:`e_s`, so that the first row is at 0 and the last at
+  :math:`e_s + s(1) + e_e`;
+* each wall's tile length is its mean perimeter (:math:`2\pi \bar r` for circles); caps and rims
+  use the outer wall's, projected onto their plane with the section's seam as the first axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..exchange.texture import TextureLayout
+from ..geometry.bias import slice_tangents
+from ..geometry.hermite import hermite_basis, hermite_derivatives
+from ..typed import FloatArray
+from .layout import JointLayout
+from .sections import Section
+from .segment import Segment, is_identity
+
+ARC_LENGTH_INTERVALS = 4096
+"""Trapezoid intervals (at least) over a centre curve for :func:`centre_arc_length`; the rule's
+error is :math:`O(h^2)`: on the bundled elbow 2 and 500 rows give the same length to 1e-9."""
+
+
+def centre_arc_length(segment: Segment) -> FloatArray:
+    r"""Arc length of a segment's centre curve at its rows' parameters :math:`t_r = r / (S - 1)`.
+
+    :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` by the trapezoid rule on a uniform grid
+    that contains every :math:`t_r` (at least :data:`ARC_LENGTH_INTERVALS` intervals).
+
+    Returns
+    -------
+    (S,) float
+        Starts at 0, non-decreasing.
+    """
+    start, end = segment.start, segment.end
+    m0, m1 = slice_tangents(
+        segment.bias_kind,
+        start.center[None],
+        end.center[None],
+        start.tangent,
+        end.tangent,
+        segment.bias_params,
+    )
+    gaps = segment.samples - 1
+    per_row = -(-ARC_LENGTH_INTERVALS // gaps)
+    t = np.linspace(0.0, 1.0, gaps * per_row + 1)
+    speed = np.linalg.norm(hermite_derivatives(start.center, m0[0], end.center, m1[0], t), axis=1)
+    steps = (speed[1:] + speed[:-1]) / (2.0 * gaps * per_row)
+    return np.concatenate([[0.0], np.cumsum(steps)])[::per_row]
+
+
+def perimeter(section: Section) -> float:
+    """:math:`2\\pi r` for a circle, else the perimeter of the sampled profile polygon."""
+    if section.radius is not None:
+        return 2.0 * np.pi * section.radius
+    edges = np.roll(section.points, -1, axis=0) - section.points
+    return float(np.linalg.norm(edges, axis=1).sum())
+
+
+def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
+    """``around`` of every row of a segment (as :meth:`Segment.rows` lays them out) and the
+    rows' ``along``, from 0 at the start ring."""
+    start, end = segment.start.fractions, segment.end.fractions
+    t = np.linspace(0.0, 1.0, segment.samples)
+    weights = hermite_basis(t)
+    slices = (
+        weights[:, :1] * start[segment.pairs[:, 0]] + weights[:, 2:3] * end[segment.pairs[:, 1]]
+    )
+    around = list(slices)
+    if not is_identity(segment.pairs, segment.start.count, segment.end.count):
+        around = [start, *around[1:-1], end]
+    return around, centre_arc_length(segment)
+
+
+def tube_coordinates(
+    segments: list[Segment], start_extend: float, end_extend: float
+) -> tuple[FloatArray, FloatArray]:
+    """``around`` and ``along`` of every vertex of a tube's rows (:func:`~.segment.tube_rows`'s
+    order: a shared ring is one row; sleeves repeat the end rings)."""
+    arounds: list[FloatArray] = []
+    alongs: list[FloatArray] = []
+    offset = start_extend
+    for number, segment in enumerate(segments):
+        around, along = segment_rows(segment)
+        for row in range(0 if number == 0 else 1, len(around)):  # a shared ring is one row
+            arounds.append(around[row])
+            alongs.append(np.full(len(around[row]), offset + along[row]))
+        offset += along[-1]
+    if start_extend > 0:
+        arounds.insert(0, arounds[0])
+        alongs.insert(0, np.zeros(len(arounds[0])))
+    if end_extend > 0:
+        arounds.append(arounds[-1])
+        alongs.append(np.full(len(arounds[-1]), offset + end_extend))
+    return np.concatenate(arounds), np.concatenate(alongs)
+
+
+def end_planes(layout: JointLayout) -> tuple[FloatArray, FloatArray]:
+    """The planes ``(origin, u axis, v axis)`` of the start and end caps (or rims): at the
+    sleeves' ends, the seam first, :math:`\\hat a \\times \\hat b` facing out of the solid."""
+    start, end = layout.outer.start, layout.outer.end
+    start_v, end_v = np.cross(start.tangent, start.seam), np.cross(end.tangent, end.seam)
+    return (
+        np.stack([start.center - start.tangent * layout.start_extend, start.seam, -start_v]),
+        np.stack([end.center + end.tangent * layout.end_extend, end.seam, end_v]),
+    )
+
+
+def joint_texture(layout: JointLayout) -> TextureLayout:
+    """The :class:`~tubejoin.exchange.texture.TextureLayout` of the mesh
+    :meth:`JointLayout.mesh` makes (see the module docstring).
+
+    Vertex order: the outer tube's rows, then the fan centres of circle caps (solid) or the
+    inner tube's rows (hollow); groups: wall, start cap, end cap — or outer wall, inner wall,
+    start rim, end rim.
+    """
+    extend = (layout.start_extend, layout.end_extend)
+    around, along = tube_coordinates([layout.outer], *extend)
+    outer = layout.outer
+    outer_tile = (perimeter(outer.start) + perimeter(outer.end)) / 2.0
+    start_plane, end_plane = end_planes(layout)
+    if layout.inner is None:
+        fans = int(outer.start.circle) + int(outer.end.circle)
+        ends = [0.0] * int(outer.start.circle) + [along[-1]] * int(outer.end.circle)
+        return TextureLayout(
+            around=np.concatenate([around, np.zeros(fans)]),
+            along=np.concatenate([along, ends]),
+            tile=np.full(3, outer_tile),
+            planes={1: start_plane, 2: end_plane},
+        )
+    inner = layout.inner
+    inner_around, inner_along = tube_coordinates([inner], *extend)
+    inner_tile = (perimeter(inner.start) + perimeter(inner.end)) / 2.0
+    return TextureLayout(
+        around=np.concatenate([around, (-inner_around) % 1.0]),
+        along=np.concatenate([along, inner_along]),
+        tile=np.array([outer_tile, inner_tile, outer_tile, outer_tile]),
+        planes={2: start_plane, 3: end_plane},
+    )
