@@ -228,10 +228,14 @@ def staircase(
 
 def rim_staircase(outer: Section, inner: Section) -> IntArray | None:
     """The staircase of a planar rim from an outer ring to the inner ring of its end: the
-    ``arclength`` pairing (``None``, the identity, for two circles)."""
+    ``distance`` pairing, the shortest rim edges (``None``, the identity, for two circles).
+
+    ``arclength`` would do for convex profiles, but at a reflex corner of a ``points`` profile
+    the inner ring's fractions run ahead of the outer ring's and its rim triangles crossed the
+    inner sleeve (found by the self-intersection check); the shortest edges do not."""
     if outer.circle and inner.circle:
         return None
-    pairs = staircase(outer, inner)
+    pairs = staircase(outer, inner, "distance")
     return None if is_identity(pairs, outer.count, inner.count) else pairs
 
 

@@ -1,34 +1,34 @@
 r"""Resolution by tolerance: vertex counts from a distance bound, checked by measurement.
 
-The mesh approximates a *smooth surface*: for every slice parameter :math:`\tau` along the
-staircase (slice :math:`k` at :math:`\tau = k`, the arc-length fractions :math:`f_0, f_1` of its
-two ring vertices interpolated linearly in between), the biased hermite from the exact start
-profile's point at :math:`f_0(\tau)` to the exact end profile's point at :math:`f_1(\tau)`,
+The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices
+the slice's two ends move along the exact start and end profiles, and at every
+:math:`\sigma` the surface is the biased hermite between them under the joint's bias rule
+(:func:`tubejoin.geometry.tolerance.staircase_surface`). Mesh vertices lie on it by
+construction. The **deviation** (:func:`deviation`) is the largest distance from it over every
+wall quad's edge midpoints (along the ring, along the slice and across) and both triangles'
+centroids, each taken to the surface point of the same parameters (the corners' parameters
+combined as the point combines the corners). That is an upper bound of the distance to the
+surface; :func:`~tubejoin.geometry.tolerance.surface_distance` refines it by Gauss–Newton steps
+when asked (``iterations``; 6 steps take about 15 times as long). Caps, rims and sleeves are
+flat or straight: their deviation is the ring's, measured on the ring rows.
 
-.. math:: S(\tau, t) = h_{00}(t)\,P_0(f_0) + h_{10}(t)\,m_0 + h_{01}(t)\,P_1(f_1)
-          + h_{11}(t)\,m_1,
+Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
+each direction getting half the tolerance (the errors add at a quad's centre):
 
-with the joint's bias rule on that slice's own chord. Mesh vertices lie on it by construction.
-The **deviation** (:func:`deviation`) is the largest distance :math:`\lVert X - S(\tau_X,
-t_X)\rVert` over every wall triangle's edge midpoints and centroid :math:`X`, with
-:math:`(\tau_X, t_X)` the same combination of the corners' parameters — an upper bound on the
-distance to the surface. Caps, rims and sleeves are flat or straight: their deviation is the
-ring's, measured on the ring rows.
+- around each ring, :func:`tubejoin.geometry.profiles.segments_for_tolerance` (from each curved
+  stretch's curvature radius :math:`\rho` and turning :math:`\theta`,
+  :math:`\lceil \theta / (2 \arccos(1 - \varepsilon/2\rho)) \rceil`; a circle
+  :math:`\lceil \pi / \arccos(1 - \varepsilon / 2r) \rceil`);
+- along the slices, Wang's bound on a cubic's chord error,
+  :func:`tubejoin.geometry.tolerance.slice_samples`:
+  :math:`\lceil \sqrt{0.75\,M / (\varepsilon/2)} \rceil` intervals plus the end row, with
+  :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 + 2m_1)/3
+  \rVert)`, the largest over all slices of both surfaces.
 
-Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly:
-
-- around each ring, from each curved stretch's curvature radius :math:`\rho` and turning
-  :math:`\theta`: :math:`\lceil \theta / (2 \arccos(1 - \varepsilon/2\rho)) \rceil` vertices (a
-  circle: :math:`\lceil \pi / \arccos(1 - \varepsilon / 2r) \rceil`);
-- along the slices, Wang's bound on a cubic's chord error over its Bézier control polygon
-  :math:`A,\ A + m_0/3,\ B - m_1/3,\ B`: :math:`\lceil \sqrt{0.75\,M / (\varepsilon/2)} \rceil`
-  intervals with :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 +
-  2m_1)/3 \rVert)`, the largest over all slices, plus 1 for the end row;
-
-each direction getting half the tolerance, since the errors add at a quad's centre. The joint is
-then built and measured; while the deviation is over :math:`\varepsilon`, the count of the
-direction whose own edges are over :math:`\varepsilon/2` (or every free count) is raised by
-:math:`\sqrt{\text{error}/\text{target}}` (chord errors fall with the square of the count).
+The joint is then built and measured; while the deviation is over :math:`\varepsilon`, the
+count of each direction whose own edges are over :math:`\varepsilon/2` (or, when none is, every
+free count) is raised by :math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with
+the square of the count).
 """
 
 from __future__ import annotations
@@ -36,16 +36,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from ..errors import SpecError
-from ..geometry.bias import slice_tangents
-from ..geometry.hermite import hermite_basis
+from ..geometry.profiles import segments_for_tolerance
+from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
 from ..typed import FloatArray
-from .sections import Section, place_profile
 from .segment import Segment
 
 if TYPE_CHECKING:
@@ -57,98 +55,21 @@ MAX_ROUNDS = 12
 """Builds tried before giving up on meeting a tolerance."""
 
 
-def wang_intervals(
-    p0: ArrayLike, m0: ArrayLike, p1: ArrayLike, m1: ArrayLike, tolerance: float
-) -> np.ndarray:
-    r"""Intervals per hermite that keep its polyline within ``tolerance`` (Wang's bound).
-
-    Parameters
-    ----------
-    p0, m0, p1, m1 : (k, 3) float
-    tolerance : float
-
-    Returns
-    -------
-    (k,) int
-        :math:`\lceil \sqrt{0.75 M / \varepsilon} \rceil \ge 1`.
-    """
-    p0, m0, p1, m1 = (np.asarray(a, dtype=np.float64) for a in (p0, m0, p1, m1))
-    first = np.linalg.norm(p1 - p0 - (2.0 * m0 + m1) / 3.0, axis=-1)
-    second = np.linalg.norm(p0 - p1 + (m0 + 2.0 * m1) / 3.0, axis=-1)
-    bound = np.maximum(first, second)
-    return np.maximum(np.ceil(np.sqrt(0.75 * bound / tolerance)), 1).astype(np.int64)
-
-
-def ring_segments(outline: Any, tolerance: float) -> int:
-    r"""Vertices around a profile for a chord error of ``tolerance``.
-
-    Uses :func:`tubejoin.geometry.profiles.segments_for_tolerance` where the profile module has
-    it; otherwise the circle rule :math:`\lceil \pi / \arccos(1 - \varepsilon/r) \rceil` on the
-    radius :math:`r = P / 2\pi` of the profile's perimeter, at least the profile's minimum.
-    """
-    from ..geometry import profiles
-
-    rule = getattr(profiles, "segments_for_tolerance", None)
-    if rule is not None:
-        return int(rule(outline, tolerance))
-    radius = outline.perimeter() / (2.0 * math.pi)
-    ratio = min(tolerance / radius, 1.0)
-    count = math.ceil(math.pi / math.acos(1.0 - ratio)) if ratio < 1.0 else 3
-    return max(count, profiles.minimum_segments(outline))
-
-
-def points_at(outline: Any, fractions: ArrayLike) -> FloatArray:
-    """Points of a profile at arc-length fractions ``(k,)`` in ``[0, 1]`` → ``(k, 2)``."""
-    from ..geometry import profiles
-
-    public = getattr(profiles, "points_at", None)
-    fractions = np.asarray(fractions, dtype=np.float64)
-    if public is not None:
-        return np.asarray(public(outline, fractions)[0])
-    curve = outline._outline()
-    measures = np.linspace(0.0, curve.total, 4097)
-    _, _, arc = curve.evaluate(measures)
-    wanted = np.interp(fractions * curve.perimeter, arc, measures)
-    return curve.evaluate(wanted)[0]
-
-
-def smooth_points(segment: Segment, tau: FloatArray, t: FloatArray) -> FloatArray:
-    r"""Points :math:`S(\tau, t)` of a segment's smooth surface (module docstring).
-
-    Parameters
-    ----------
-    segment : Segment
-        Its sections carry their exact outlines.
-    tau : (m,) float
-        Slice parameters in :math:`[0, K]` (:math:`K` is slice 0 again).
-    t : (m,) float
-
-    Returns
-    -------
-    (m, 3) float
-    """
-    knots = np.arange(segment.slices + 1, dtype=np.float64)
-
-    def ends(section: Section, column: int) -> FloatArray:
-        index = segment.pairs[:, column]
-        # unroll: a staircase may reach the seam again (index 0) before its last pair
-        laps = np.concatenate([[0], np.cumsum(np.diff(index) < 0)])
-        fractions = np.append(section.fractions[index] + laps, 1.0)
-        where = np.interp(tau, knots, fractions) % 1.0
-        points = points_at(section.outline, where)
-        return place_profile(points, section.center, section.tangent, section.seam)
-
-    start, end = ends(segment.start, 0), ends(segment.end, 1)
-    m0, m1 = slice_tangents(
+def segment_surface(segment: Segment) -> Callable[[FloatArray], FloatArray]:
+    r"""The smooth surface :math:`S(\sigma, t)` of a segment, slice :math:`k` at
+    :math:`\sigma = k / K` (:func:`tubejoin.geometry.tolerance.staircase_surface`)."""
+    start, end = segment.start, segment.end
+    return staircase_surface(
+        start.outline,
+        end.outline,
+        Placement(start.center, start.tangent, start.seam),
+        Placement(end.center, end.tangent, end.seam),
+        segment.pairs,
+        start.fractions,
+        end.fractions,
         segment.bias_kind,
-        start,
-        end,
-        segment.start.tangent,
-        segment.end.tangent,
-        segment.bias_params,
+        dict(segment.bias_params),
     )
-    basis = hermite_basis(t)
-    return basis[:, 0:1] * start + basis[:, 1:2] * m0 + basis[:, 2:3] * end + basis[:, 3:4] * m1
 
 
 @dataclass(frozen=True)
@@ -182,10 +103,13 @@ _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
 edge midpoints along the ring, along the slice and across, and both triangles' centroids."""
 
 
-def segment_deviation(segment: Segment) -> Deviation:
-    """:class:`Deviation` of one segment's strips (see the module docstring)."""
+def segment_deviation(segment: Segment, *, iterations: int = 0) -> Deviation:
+    """:class:`Deviation` of one segment's strips (see the module docstring); ``iterations``
+    Gauss–Newton steps toward the nearest surface point (0: the distance to the surface point of
+    the same parameters, an upper bound)."""
     grid = segment.grid
     rows, slices = grid.shape[:2]
+    surface = segment_surface(segment)
     wrapped = np.concatenate([grid, grid[:, :1]], axis=1)  # (S, K + 1, 3)
     t_rows = np.linspace(0.0, 1.0, rows)
     k, r = np.meshgrid(np.arange(slices), np.arange(rows), indexing="xy")
@@ -197,7 +121,8 @@ def segment_deviation(segment: Segment) -> Deviation:
         mesh = sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners)
         tau = sum(kk + dk for dk, _ in corners) / len(corners)
         t = sum(t_rows[rr + dr] for _, dr in corners) / len(corners)
-        distance = np.linalg.norm(mesh - smooth_points(segment, tau, t), axis=1)
+        guesses = np.stack([tau / slices, t], axis=1)
+        distance = surface_distance(mesh, guesses, surface, iterations=iterations)
         found[name].append(distance)
         if name == "ring":
             ring_rows["start"] = distance[rr == 0]
@@ -211,11 +136,12 @@ def segment_deviation(segment: Segment) -> Deviation:
     )
 
 
-def deviation(layout: JointLayout) -> Deviation:
-    """The largest :class:`Deviation` over a joint's outer and inner surfaces."""
-    parts = [segment_deviation(layout.outer)]
+def deviation(layout: JointLayout, *, iterations: int = 0) -> Deviation:
+    """The largest :class:`Deviation` over a joint's outer and inner surfaces
+    (:func:`segment_deviation`)."""
+    parts = [segment_deviation(layout.outer, iterations=iterations)]
     if layout.inner is not None:
-        parts.append(segment_deviation(layout.inner))
+        parts.append(segment_deviation(layout.inner, iterations=iterations))
     return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
 
 
@@ -261,10 +187,14 @@ def resolve(
     }
     for key, tube_end in (("start_segments", spec.start), ("end_segments", spec.end)):
         if free[key]:
-            counts[key] = ring_segments(tube_end.outline, tolerance / 2.0)
+            counts[key] = segments_for_tolerance(tube_end.outline, tolerance / 2.0)
     if free["samples"]:
         rings = make_layout(spec, frame, **{**counts, "samples": 2})
-        counts["samples"] = samples_for_tolerance(rings, tolerance / 2.0)
+        segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
+        counts["samples"] = max(
+            slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
+            for s in segments
+        )
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
         layout = make_layout(spec, frame, **counts)
@@ -277,16 +207,6 @@ def resolve(
         f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
         f"{measured.maximum:.3g}); give larger counts or a larger tolerance",
     )
-
-
-def samples_for_tolerance(layout: JointLayout, tolerance: float) -> int:
-    """Wang's bound over every slice of the layout's surfaces, plus the end row."""
-    segments = [layout.outer] + ([layout.inner] if layout.inner is not None else [])
-    intervals = max(
-        int(wang_intervals(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance).max())
-        for s in segments
-    )
-    return max(intervals + 1, 2)
 
 
 def raised(

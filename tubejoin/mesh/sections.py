@@ -30,30 +30,23 @@ if TYPE_CHECKING:
 def place_profile(
     points: ArrayLike, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
 ) -> FloatArray:
-    r"""Profile points in the ring frame → 3D ring vertices :math:`c + x\,u + y\,v`.
+    r"""Profile points in the ring frame → 3D ring vertices :math:`c + x\,u + y\,v`
+    (:func:`tubejoin.geometry.profiles.to_ring`).
 
     Parameters
     ----------
     points : (n, 2) float
-        :math:`(x_k, y_k)` in :math:`(u, v)`.
     center : (3,) float
     tangent : (3,) float, unit
-        :math:`t`, the travel direction through the ring.
     seam : (3,) float, unit, perpendicular to ``tangent``
-        :math:`u`.
 
     Returns
     -------
     (n, 3) float
     """
-    points = np.asarray(points, dtype=np.float64)
-    u = np.asarray(seam, dtype=np.float64)
-    v = np.cross(np.asarray(tangent, dtype=np.float64), u)
-    return (
-        np.asarray(center, dtype=np.float64)
-        + points[:, 0][:, None] * u
-        + points[:, 1][:, None] * v
-    )
+    from ..geometry.profiles import to_ring
+
+    return to_ring(points, center, tangent, seam)
 
 
 @dataclass(frozen=True, eq=False)

@@ -354,11 +354,8 @@ class Spec:
                         f"got {fields.fmt(wall)}",
                     )
                 continue
-            offset = getattr(profiles, "offset", None)
-            if offset is None:
-                raise SpecError(path, "a hollow joint needs circle ends in this version")
             try:
-                offset(tube_end.outline, wall)
+                profiles.offset(tube_end.outline, wall)
             except profiles.ProfileError as error:
                 raise SpecError(
                     path,
