@@ -109,9 +109,12 @@ def _ends(data: dict[str, Any]):
     c1 = np.asarray(end["center"], dtype=float)
     t_s = unit(np.asarray(start["direction"], dtype=float))
     t_e = -unit(np.asarray(end["direction"], dtype=float))
-    bias = dict(data.get("bias", {"kind": "linear"}))
+    bias = data.get("bias", {"kind": "linear"})
+    bias = {"kind": bias} if isinstance(bias, str) else dict(bias)
     kind = bias.pop("kind", "linear")
-    mean_r = (start["radius"] + end["radius"]) / 2
+    mean_r = (
+        start.get("radius", 0.0) + end.get("radius", 0.0)
+    ) / 2  # profile ends: see mean_radius
     return c0, c1, t_s, t_e, kind, bias, mean_r
 
 
@@ -165,3 +168,139 @@ def joint_volume(data: dict[str, Any]) -> float:
 def polygon_factor(segments: int) -> float:
     """Area of a regular polygon inscribed in a circle, as a share of the circle's area."""
     return segments * math.sin(2 * math.pi / segments) / (2 * math.pi)
+
+
+# --- sections: any closed profile at each end -------------------------------------------------
+
+Curve = Any
+"""A closed curve in a ring frame: ``curve(sigma)`` with ``sigma`` (m,) in [0, 1) → (m, 2)."""
+
+
+def circle_curve(radius: float) -> Curve:
+    """The circle from the seam, counter-clockwise, by angle."""
+    return lambda s: radius * np.stack([np.cos(2 * np.pi * s), np.sin(2 * np.pi * s)], axis=1)
+
+
+def polyline_curve(corners) -> Curve:
+    """A closed polygon through ``corners`` (k, 2), from the first, by arc length."""
+    corners = np.asarray(corners, dtype=float)
+    closed = np.concatenate([corners, corners[:1]])
+    lengths = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+
+    def curve(s):
+        where = np.mod(s, 1.0) * lengths[-1]
+        return np.stack([np.interp(where, lengths, closed[:, k]) for k in (0, 1)], axis=1)
+
+    return curve
+
+
+def arclength_curve(points) -> Curve:
+    """Any closed curve given densely as (k, 2) points (first = the seam point), re-parametrised
+    by arc length."""
+    return polyline_curve(points)
+
+
+def ellipse_points(width: float, height: float, count: int = 20000) -> np.ndarray:
+    """Dense points of an ellipse from +u, counter-clockwise."""
+    angle = 2 * np.pi * np.arange(count) / count
+    return np.stack([width / 2 * np.cos(angle), height / 2 * np.sin(angle)], axis=1)
+
+
+def rounded_rectangle_points(w: float, h: float, c: float, count: int = 20000) -> np.ndarray:
+    """Dense points of an axis-aligned rounded rectangle from +u, counter-clockwise (c > 0)."""
+    corners = [(w / 2 - c, h / 2 - c), (-w / 2 + c, h / 2 - c), (-w / 2 + c, -h / 2 + c)]
+    corners.append((w / 2 - c, -h / 2 + c))
+    pieces = []
+    for k, (x, y) in enumerate(corners):
+        angle = np.linspace(k * np.pi / 2, (k + 1) * np.pi / 2, count // 4)
+        pieces.append(np.stack([x + c * np.cos(angle), y + c * np.sin(angle)], axis=1))
+    points = np.concatenate(pieces)
+    start = np.argmin(np.abs(points[:, 1]) + (points[:, 0] < 0))  # the +u ray
+    return np.roll(points, -start, axis=0)
+
+
+def square_to_circle_curves(half: float, radius: float) -> tuple[Curve, Curve]:
+    """The ``normal`` correspondence of the sharp square ``[-a, a]²`` and a circle of radius r:
+    the points of each side meet the one circle point facing the same way, each corner meets
+    the quarter arc between its sides' normals. From the middle of the right side (the seam),
+    counter-clockwise: a half side, then corner, side, corner, side, corner, side, corner and
+    the other half side; each piece runs linearly in its share of the parameter."""
+    a, q = half, np.pi / 2
+    # (square from, square to, circle angle from, circle angle to) of each piece
+    pieces = [
+        ((a, 0), (a, a), 0, 0),
+        ((a, a), (a, a), 0, q),
+        ((a, a), (-a, a), q, q),
+        ((-a, a), (-a, a), q, 2 * q),
+        ((-a, a), (-a, -a), 2 * q, 2 * q),
+        ((-a, -a), (-a, -a), 2 * q, 3 * q),
+        ((-a, -a), (a, -a), 3 * q, 3 * q),
+        ((a, -a), (a, -a), 3 * q, 4 * q),
+        ((a, -a), (a, 0), 4 * q, 4 * q),
+    ]
+    bounds = np.array([0, 1, 3, 5, 7, 9, 11, 13, 15, 16]) / 16
+
+    def curves(s):
+        s = np.mod(s, 1.0)
+        k = np.clip(np.searchsorted(bounds, s, side="right") - 1, 0, len(pieces) - 1)
+        f = (s - bounds[k]) / (bounds[k + 1] - bounds[k])
+        p0 = np.array([p[0] for p in pieces], dtype=float)[k]
+        p1 = np.array([p[1] for p in pieces], dtype=float)[k]
+        angle0 = np.array([p[2] for p in pieces], dtype=float)[k]
+        angle1 = np.array([p[3] for p in pieces], dtype=float)[k]
+        square = p0 + f[:, None] * (p1 - p0)
+        angle = angle0 + f * (angle1 - angle0)
+        return square, radius * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+
+    return (lambda s: curves(s)[0]), (lambda s: curves(s)[1])
+
+
+def section_volume(
+    data: dict[str, Any],
+    start_curve: Curve,
+    end_curve: Curve,
+    *,
+    m: int = 2048,
+    steps: int = 256,
+    mean_radius: float | None = None,
+) -> float:
+    """Volume of the smooth joint between two corresponding closed curves, stubs included.
+
+    ``start_curve(σ)`` and ``end_curve(σ)`` give corresponding points in their ring frames (the
+    pairing's correspondence); slice σ is the biased hermite between them placed in space by the
+    rings' frames (``seam_start`` and ``transported_seam``). The volume is that of a fine closed
+    polyhedron — an ``m × steps`` grid of the surface, two flat caps and the stubs — by the
+    divergence theorem, Σ a·(b × c)/6 over its triangles; it converges with the square of the
+    grid step.
+    """
+    c0, c1, t_s, t_e, kind, params, mean_r = _ends(data)
+    mean_r = mean_r if mean_radius is None else mean_radius
+    u0 = seam_start(data, t_s)
+    u1 = transported_seam(data)
+    v0, v1 = np.cross(t_s, u0), np.cross(t_e, u1)
+    sigma = np.arange(m) / m
+    p0, p1 = start_curve(sigma), end_curve(sigma)
+    a = c0 + p0[:, :1] * u0 + p0[:, 1:] * v0
+    b = c1 + p1[:, :1] * u1 + p1[:, 1:] * v1
+    m0, m1 = tangents(kind, params, a, b, t_s, t_e, mean_r)
+    grid = hermite(a, m0, b, m1, np.linspace(0, 1, steps))  # (steps, m, 3)
+    e0, e1 = data["start"].get("extend", 0.0), data["end"].get("extend", 0.0)
+    rows = [grid]
+    if e0:
+        rows.insert(0, grid[:1] - t_s * e0)
+    if e1:
+        rows.append(grid[-1:] + t_e * e1)
+    grid = np.concatenate(rows)
+    here, around = grid[:-1], np.roll(grid[:-1], -1, axis=1)
+    up, both = grid[1:], np.roll(grid[1:], -1, axis=1)
+
+    def tetra(x, y, z):
+        return np.einsum("...j,...j->...", x, np.cross(y, z)).sum() / 6
+
+    wall = tetra(here, around, both) + tetra(here, both, up)
+    first, last = grid[0], grid[-1]
+    # the caps: fans from each ring's centroid, facing -t_s and +t_e
+    centre0, centre1 = first.mean(axis=0), last.mean(axis=0)
+    cap0 = tetra(np.broadcast_to(centre0, first.shape), np.roll(first, -1, axis=0), first)
+    cap1 = tetra(np.broadcast_to(centre1, last.shape), last, np.roll(last, -1, axis=0))
+    return float(wall + cap0 + cap1)

@@ -9,8 +9,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import SPEC_SAMPLES, build_data, sample_data, with_changes
-from reference import joint_volume, polygon_factor
+from conftest import SAMPLES, SPEC_SAMPLES, build_data, sample_data, with_changes
+from reference import (
+    arclength_curve,
+    circle_curve,
+    ellipse_points,
+    joint_volume,
+    polygon_factor,
+    polyline_curve,
+    section_volume,
+    square_to_circle_curves,
+)
 
 import tubejoin
 
@@ -24,14 +33,77 @@ EXPECTED_SAMPLES = {
     "skew",
     "paper-linear",
     "paper-exponential",
+    *(
+        "square-to-round",
+        "oval-to-round",
+        "hex-to-round",
+        "lowpoly-16-24",
+        "adapter-32-25",
+    ),
 }
+
+
+def polygon(sides: int, radius: float) -> np.ndarray:
+    angles = 2 * np.pi * np.arange(sides) / sides
+    return radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+
+
+SECTION_SAMPLES = {
+    # name: (the continuous joint's volume by an independent construction, relative tolerance)
+    "square-to-round": (
+        lambda d: (
+            section_volume(d, *square_to_circle_curves(60, 50))
+            - section_volume(d, *square_to_circle_curves(58.5, 48.5))
+        ),
+        1e-3,
+    ),
+    "oval-to-round": (
+        lambda d: section_volume(d, arclength_curve(ellipse_points(60, 30)), circle_curve(20)),
+        2e-3,
+    ),
+    "hex-to-round": (
+        lambda d: section_volume(d, polyline_curve(polygon(6, 12)), circle_curve(10)),
+        2e-3,
+    ),
+    "lowpoly-16-24": (
+        lambda d: section_volume(
+            d, polyline_curve(polygon(16, 10)), polyline_curve(polygon(24, 10))
+        ),
+        4e-3,
+    ),
+    "adapter-32-25": (
+        lambda d: (
+            section_volume(d, circle_curve(16), circle_curve(12.5))
+            - section_volume(d, circle_curve(14), circle_curve(9.5))
+        ),
+        1e-3,
+    ),
+}
+"""Samples whose ends are not two equal circles. The tolerance covers the mesh's inscribed
+polygons (a 96-gon has 0.07% less area than its circle) and the staircase's discrete pairing;
+the lowpoly rings are their own polygons, paired vertex to vertex rather than at equal
+fractions."""
+CIRCLE_SAMPLES = [p for p in SPEC_SAMPLES if p.stem not in SECTION_SAMPLES]
 
 
 def test_the_sample_set_is_complete() -> None:
     assert {p.stem for p in SPEC_SAMPLES} >= EXPECTED_SAMPLES
 
 
-@pytest.mark.parametrize("path", SPEC_SAMPLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("name", sorted(SECTION_SAMPLES))
+def test_section_sample_builds_and_matches_its_continuous_volume(name: str) -> None:
+    data = sample_data(name)
+    joint = tubejoin.build(tubejoin.load_spec(SAMPLES / f"{name}.yaml"))
+    report = joint.report
+    assert report.passed, report.failures
+    assert report.status == "NoError" and report.bodies == 1
+    hollow = "wall" in data or "wall" in data["start"]
+    assert report.genus == (1 if hollow else 0)
+    expected, tolerance = SECTION_SAMPLES[name]
+    assert report.volume == pytest.approx(expected(data), rel=tolerance)
+
+
+@pytest.mark.parametrize("path", CIRCLE_SAMPLES, ids=lambda p: p.stem)
 def test_sample_builds_and_matches_the_continuous_volume(path: Path) -> None:
     data = yaml.safe_load(path.read_text())
     joint = tubejoin.build(tubejoin.load_spec(path))

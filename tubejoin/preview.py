@@ -448,8 +448,9 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
     ----------
     joint : Joint
     max_splines : int
-        Every ``k``-th slice spline is drawn, ``k`` the smallest divisor of ``segments`` with
-        ``segments / k <= max_splines``, so the drawn slices are evenly spaced.
+        Every ``k``-th slice spline is drawn, ``k`` the smallest divisor of the number of slices
+        (``segments`` for two circles of one count; the staircase's length otherwise) with
+        ``slices / k <= max_splines``, so the drawn slices are evenly spaced.
 
     Returns
     -------
@@ -461,14 +462,20 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
         their length :math:`\\lVert m \\rVert`.
     """
     spec, frame = joint.spec, joint.frame
-    start_ring, end_ring = frame.rings(spec.start.radius, spec.end.radius, spec.segments)
-    step = _even_step(spec.segments, max_splines)
+    if joint.layout is None:
+        from .mesh.joint import joint_layout
+
+        outer = joint_layout(spec, frame).outer
+    else:
+        outer = joint.layout.outer
+    start, end = outer.ends
+    step = _even_step(outer.slices, max_splines)
     return slices_overlay(
-        start_ring[::step],
-        end_ring[::step],
+        start[::step],
+        end[::step],
         frame,
-        rings=[start_ring, end_ring],
-        samples=max(spec.samples, 48),
+        rings=[outer.start.vertices, outer.end.vertices],
+        samples=max(outer.samples, 48),
         units=spec.units,
     )
 
