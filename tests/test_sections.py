@@ -218,3 +218,137 @@ def test_16_to_24_circles_make_24_to_40_slices_and_a_watertight_solid(pairing: s
     assert joint.report.bodies == 1
     np.testing.assert_allclose(np.linalg.norm(joint.vertices[:16, [0, 1]], axis=1), 10)
     assert len(joint.vertices) == 16 + 22 * slices + 24 + 2
+
+
+def distance_to_outline(name: str, points: np.ndarray) -> np.ndarray:
+    """Distance of ``(k, 2)`` points from the exact outer profile ``PROFILES[name]``: from the
+    nearest edge of its polygon, a dense one (20,000 points, from the curve's own formula) for
+    a curved profile."""
+    import reference
+
+    if name == "ellipse":
+        corners = reference.ellipse_points(30, 16)
+    elif name == "rounded":
+        corners = reference.rounded_rectangle_points(40, 24, 3)
+    elif name == "circle":
+        corners = reference.ellipse_points(20, 20)
+    else:
+        corners = np.asarray(CORNERS[name], dtype=float)
+    a, ab = corners, np.roll(corners, -1, axis=0) - corners
+    along = np.einsum("pkj,kj->pk", points[:, None] - a, ab) / np.einsum("kj,kj->k", ab, ab)
+    nearest = a + np.clip(along, 0, 1)[..., None] * ab
+    return np.linalg.norm(points[:, None] - nearest, axis=2).min(axis=1)
+
+
+HOLLOW_PROFILES = {**PROFILES, "circle": {"shape": "circle", "radius": 10}}
+
+
+@pytest.mark.parametrize("name", sorted(HOLLOW_PROFILES))
+def test_hollow_joint_of_each_profile_has_genus_1_and_its_wall_offset_inward(name: str) -> None:
+    wall = 1.5
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 12},
+        "end": {"center": [0, 0, 50], "direction": [0, 0, -1], "profile": HOLLOW_PROFILES[name]},
+        "segments": 40,
+        "samples": 8,
+        "wall": wall,
+    }
+    joint = joint_of(data)
+    assert joint.report.genus == 1 and joint.report.bodies == 1
+    layout = joint.layout
+    inner_ring = layout.inner.end.vertices
+    # the inner end ring: same vertex count, on the end plane, each vertex `wall` inside
+    assert len(inner_ring) == len(layout.outer.end.vertices) == 40
+    np.testing.assert_allclose(inner_ring[:, 2], 50.0, atol=1e-12)
+    distance = distance_to_outline(name, inner_ring[:, :2])
+    if name == "points":
+        # the L's reflex corner (4, 0) is mitred: its inner vertex (2.5, 1.5) is w·√2 from it
+        reflex = np.all(np.abs(inner_ring[:, :2] - [4 - wall, wall]) < 1e-9, axis=1)
+        assert reflex.sum() == 1
+        assert distance[reflex][0] == pytest.approx(wall * np.sqrt(2), abs=1e-9)
+        distance = distance[~reflex]
+    np.testing.assert_allclose(distance, wall, atol=1e-9 if name in CORNERS else 2e-6)
+    # and inside it, not outside: the inner ring encloses less area
+    assert shoelace(inner_ring[:, :2]) < shoelace(layout.outer.end.vertices[:, :2])
+    # vertex 0 on the seam ray +u (= +x here) for every shape but points (its first point)
+    if name != "points":
+        assert abs(inner_ring[0, 1]) < 1e-12 and inner_ring[0, 0] > 0
+
+
+def arc_elbow(**changes) -> dict:
+    import yaml
+
+    data = yaml.safe_load((Path(__file__).parent.parent / "samples/arc-elbow.yaml").read_text())
+    data.pop("segments"), data.pop("samples")
+    return {**data, **changes}
+
+
+def test_tolerance_on_the_arc_elbow_is_met_measured_and_near_the_fewest_vertices() -> None:
+    from tubejoin.mesh.joint import joint_layout
+    from tubejoin.mesh.resolution import deviation
+    from tubejoin.mesh.rings import joint_frame
+
+    tolerance = 0.01
+    spec = parse_spec(arc_elbow(tolerance=tolerance))
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    layout = joint.layout
+    n, samples = layout.start_segments, layout.samples
+    assert layout.end_segments == n
+    assert layout.deviation.maximum <= tolerance
+    # against the exact torus (bend radius 40, tube radius 10): within the tolerance plus the
+    # arc rule's own error, 2.7e-4 × the slice's bend radius, at vertices, edge midpoints and
+    # centroids of the wall
+    walls = joint.faces[joint.groups == 0]
+    corners = joint.vertices[walls]
+    midpoints = (corners + np.roll(corners, 1, axis=1)).reshape(-1, 3) / 2
+    points = np.concatenate([joint.vertices[np.unique(walls)], midpoints, corners.mean(axis=1)])
+    axis = np.hypot(points[:, 0] - 40, points[:, 2])
+    off_torus = np.abs(np.hypot(axis - 40, points[:, 1]) - 10)
+    assert np.all(off_torus <= tolerance + 2.75e-4 * axis)
+    # the fewest vertices that meet it: for each ring count, the fewest samples
+    frame = joint_frame(spec)
+
+    def meets(count: int, rows: int) -> bool:
+        trial = joint_layout(spec, frame, start_segments=count, end_segments=count, samples=rows)
+        return deviation(trial).maximum <= tolerance
+
+    def fewest_samples(count: int) -> int:
+        low, high = 2, 4 * samples
+        while low < high:
+            middle = (low + high) // 2
+            low, high = (low, middle) if meets(count, middle) else (middle + 1, high)
+        return low
+
+    fewest = min(
+        count * fewest_samples(count) for count in (int(n * f) for f in (0.75, 1, 1.25, 1.5))
+    )
+    assert n * samples <= 1.5 * fewest
+    assert not meets(int(n / 1.5), samples) and not meets(n, int(samples / 1.5))
+
+
+def test_explicit_counts_win_over_the_tolerance() -> None:
+    joint = tubejoin.build(parse_spec(arc_elbow(tolerance=0.01, samples=20)))
+    assert joint.layout.samples == 20 and joint.layout.start_segments > 64
+    joint = tubejoin.build(parse_spec(arc_elbow(tolerance=0.5, segments=48)))
+    assert joint.layout.start_segments == 48 and joint.layout.end_segments == 48
+
+
+def test_build_json_reports_the_counts_and_the_measured_deviation(tmp_path: Path) -> None:
+    import yaml
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    spec = tmp_path / "elbow.yaml"
+    spec.write_text(yaml.safe_dump(arc_elbow(tolerance=0.05)))
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(tmp_path / "e.stl")])
+    assert result.exit_code == 0, result.output
+    assert ", deviation 0.0" in result.output and "segments 4" in result.output
+    result = CliRunner().invoke(
+        main, ["build", str(spec), "-o", str(tmp_path / "e.stl"), "--overwrite", "--json"]
+    )
+    report = json.loads(result.output)
+    assert report["start_segments"] == report["end_segments"] >= 3
+    assert report["samples"] >= 2
+    assert 0 < report["deviation"] <= 0.05

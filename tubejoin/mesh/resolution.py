@@ -201,7 +201,10 @@ def resolve(
         measured = deviation(layout)
         if measured.maximum <= tolerance or not any(free.values()):
             return layout, measured
-        counts = raised(counts, free, measured, tolerance)
+        more = raised(counts, free, measured, tolerance)
+        if more is None:  # the counts given explicitly limit the deviation
+            return layout, measured
+        counts = more
     raise SpecError(
         "tolerance",
         f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
@@ -211,8 +214,11 @@ def resolve(
 
 def raised(
     counts: dict[str, int], free: dict[str, bool], measured: Deviation, tolerance: float
-) -> dict[str, int]:
-    """Counts raised where the measured error is over its share (see the module docstring)."""
+) -> dict[str, int] | None:
+    """Counts raised where the measured error is over its share (see the module docstring),
+    or ``None`` when raising a free count cannot help: a count given explicitly already makes
+    more than its share of the error.
+    """
     target = tolerance / 2.0
     errors = {
         "start_segments": measured.start_ring,
@@ -220,13 +226,16 @@ def raised(
         "samples": measured.along,
     }
     over = {key for key, error in errors.items() if free[key] and error > target}
-    if not over:  # each direction within its share, their sum not: refine every free one
+    if not over:
+        if any(not free[key] and error > target for key, error in errors.items()):
+            return None
+        # each direction within its share, their sum not: refine every free one
         over = {key for key in counts if free[key]}
         errors = dict.fromkeys(counts, measured.maximum)
         target = tolerance
     result = dict(counts)
     for key in over:
-        factor = math.sqrt(errors[key] / target) * 1.05
+        factor = min(math.sqrt(errors[key] / target) * 1.05, 4.0)
         intervals = counts[key] - (1 if key == "samples" else 0)
         result[key] = max(math.ceil(intervals * factor), intervals + 1) + (
             1 if key == "samples" else 0
