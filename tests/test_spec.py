@@ -396,6 +396,6 @@ def test_vertex_cap_is_checked_before_allocation(tmp_path: Path) -> None:
     spec = tubejoin.load_spec(write(tmp_path, GOOD + "segments: 100000\nsamples: 100000\n"))
     with pytest.raises(
         SpecError,
-        match=r"segments: .* more than the cap of 8,000,000 \(raise it with --max-vertices\)",
+        match=r"segments: .* more than the cap of 12,000,000 \(raise it with --max-vertices\)",
     ):
         tubejoin.build(spec)

@@ -82,6 +82,15 @@ class CheckTooLarge(SpecError):
         super().__init__("", message, source)
 
 
+class MeshError(TubejoinError, ValueError):
+    """An input mesh cannot be used as asked: its topology, or loops that cannot be bridged.
+
+    Exit code 2, like a bad spec: the input, not tubejoin, has to change.
+    """
+
+    exit_code = 2
+
+
 class CheckFailed(TubejoinError):
     """A built mesh failed its check; :attr:`report` says which check."""
 
