@@ -37,8 +37,12 @@ FIGURES = {
     "reducer": "reducer: radius 10 → 5, linear bias",
     "paper-linear": "paper-linear: 16 slices, β = d",
     "paper-exponential": "paper-exponential: 16 slices, β = d²/L",
+    "square-to-round": "square-to-round: normal pairing, 1.5 mm sheet",
+    "oval-to-round": "oval-to-round: ellipse 60 × 30 → Ø40, arclength pairing",
 }
-"""Single pictures: sample name → title; the ``paper-*`` ones show the construction."""
+"""Single pictures: sample name → title; those in :data:`WITH_SPLINES` show the construction."""
+
+WITH_SPLINES = {"paper-linear", "paper-exponential", "square-to-round", "oval-to-round"}
 
 
 def joint(name: str) -> tubejoin.Joint:
@@ -78,7 +82,7 @@ def main() -> int:
     save("bias-rules", np.concatenate(panels, axis=1))
     for name, title in FIGURES.items():
         image = render_joint(
-            joint(name), size=SIZE, show_splines=name.startswith("paper"), title=title
+            joint(name), size=SIZE, show_splines=name in WITH_SPLINES, title=title
         )
         save(name, image)
     save("bridge", bridge_before_after())
