@@ -352,3 +352,52 @@ def test_build_json_reports_the_counts_and_the_measured_deviation(tmp_path: Path
     assert report["start_segments"] == report["end_segments"] >= 3
     assert report["samples"] >= 2
     assert 0 < report["deviation"] <= 0.05
+
+
+def test_keys_pin_pairs_on_the_staircase() -> None:
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10, "segments": 16},
+        "end": {"center": [0, 0, 40], "direction": [0, 0, -1], "radius": 8, "segments": 24},
+        "keys": [[4, 9], [12, 15]],
+        "samples": 4,
+    }
+    pinned = joint_of(data).layout.outer.pairs.tolist()
+    free = joint_of({**data, "keys": None}).layout.outer.pairs.tolist()
+    assert [4, 9] in pinned and [12, 15] in pinned
+    assert [4, 9] not in free  # the arclength staircase pairs 4 with 6
+    with pytest.raises(tubejoin.SpecError, match=r"keys\[1\]: \[3, 30\] is outside the rings"):
+        parse_spec({**data, "keys": [[0, 0], [3, 30]]})
+
+
+def test_a_radius_may_be_a_diameter_anywhere_but_not_both() -> None:
+    polygon = {"shape": "polygon", "sides": 6, "diameter": 24}
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "diameter": 20},
+            "end": {"center": [0, 0, 40], "direction": [0, 0, -1], "profile": polygon},
+        }
+    )
+    assert spec.start.radius == 10.0 and spec.end.profile.params["radius"] == 12.0
+    circle = {"shape": "circle", "radius": 5, "diameter": 10}
+    with pytest.raises(
+        tubejoin.SpecError, match=r"end\.profile\.diameter: give radius or diameter"
+    ):
+        parse_spec({**spec_data(), "end": {**spec_data()["end"], "profile": circle}})
+
+
+def spec_data() -> dict:
+    return {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": [0, 0, 40], "direction": [0, 0, -1]},
+    }
+
+
+def test_sections_from_python_value_objects() -> None:
+    from tubejoin.spec import Profile, Spec, TubeEnd
+
+    end = TubeEnd((0, 0, 40), (0, 0, -1), profile=Profile("ellipse", {"width": 30, "height": 16}))
+    spec = Spec("oval", TubeEnd((0, 0, 0), (0, 0, 1), 10), end, segments=32, samples=4)
+    joint = tubejoin.build(spec)
+    assert joint.report.passed and joint.layout.end_segments == 32
+    with pytest.raises(tubejoin.SpecError, match="radius: is required"):
+        TubeEnd((0, 0, 0), (0, 0, 1))

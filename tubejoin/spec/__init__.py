@@ -7,7 +7,16 @@ same tables; ``starter`` the commented starter spec.
 """
 
 from .fields import NAME_PATTERN
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd
+from .model import (
+    DEFAULT_SAMPLES,
+    DEFAULT_SEGMENTS,
+    PAIRINGS,
+    UNITS,
+    Bias,
+    Profile,
+    Spec,
+    TubeEnd,
+)
 from .parse import default_name, load_spec, parse_spec
 from .reading import read_yaml_documents
 
@@ -15,8 +24,10 @@ __all__ = [
     "DEFAULT_SAMPLES",
     "DEFAULT_SEGMENTS",
     "NAME_PATTERN",
+    "PAIRINGS",
     "UNITS",
     "Bias",
+    "Profile",
     "Spec",
     "TubeEnd",
     "default_name",
