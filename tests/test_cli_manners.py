@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
 import tubejoin
@@ -164,13 +165,18 @@ def test_build_summary_volume_has_separators_and_units(tmp_path: Path) -> None:
     assert "volume 18,799 (no units)" in check.output
 
 
-@pytest.mark.parametrize("name", ["j", "joint", "a-much-longer-joint-name"])
+@pytest.mark.parametrize("name", ["j", "joint", "elbow_90.v2"])
 def test_starter_comments_are_aligned(name: str) -> None:
     text = starter_spec(name, f"{name}.yaml")
     columns = {
         line.index("#")
         for line in text.splitlines()
-        if "#" in line and not line.lstrip().startswith("#") and len(line.split("#")[0]) < 24
+        if "#" in line and not line.lstrip().startswith("#")
     }
     assert columns == {COMMENT_COLUMN}
-    tubejoin.parse_spec(__import__("yaml").safe_load(text))
+    assert tubejoin.parse_spec(yaml.safe_load(text)).name == name
+
+
+def test_a_long_name_still_leaves_a_space_before_its_comment() -> None:
+    text = starter_spec("a-much-longer-joint-name", "x.yaml")
+    assert "name: a-much-longer-joint-name # " in text
