@@ -17,6 +17,7 @@ from conftest import SAMPLES, build_data, sample_data
 import tubejoin
 from tubejoin.cli import main
 from tubejoin.exchange.threemf import load_3mf
+from tubejoin.text import quantity
 
 CORE = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"
 
@@ -91,7 +92,7 @@ def test_check_and_preview_read_3mf(tmp_path: Path) -> None:
     joint.export(path)
     result = CliRunner().invoke(main, ["check", str(path)])
     assert result.exit_code == 0, result.output
-    assert f"volume {joint.report.volume:,.6g} in³, 1 body, genus 0" in result.output
+    assert f"volume {quantity(joint.report.volume)} in³, 1 body, genus 0" in result.output
     picture = tmp_path / "e.png"
     result = CliRunner().invoke(
         main, ["preview", str(path), "-o", str(picture), "--size", "64x48"]
