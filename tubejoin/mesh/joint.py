@@ -11,7 +11,6 @@ turns inside out can be a valid manifold at a fraction of the right volume, so a
 
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass, replace
 from typing import Any
@@ -19,18 +18,21 @@ from typing import Any
 import numpy as np
 
 from ..checks import CheckReport, check
-from ..errors import CheckFailed, OutputExists, SpecError
+from ..errors import SpecError
 from ..geometry.hermite import hermite_basis
 from ..limits import MAX_VERTICES
 from ..spec import Spec
+from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
+from .chain import split_joint_grid
 from .loft import loft_hollow, loft_solid
+from .output import BuiltMesh
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .slices import add_stubs, slice_grid
 
 
 @dataclass(frozen=True)
-class Joint:
+class Joint(BuiltMesh):
     """A built joint.
 
     Attributes
@@ -57,75 +59,24 @@ class Joint:
     report: CheckReport | None
     seconds: float
 
-    @property
-    def name(self) -> str:
-        return self.spec.name
-
-    @property
-    def metadata(self) -> dict[str, Any]:
-        """What exporters record: ``name`` and ``units``."""
-        return {"name": self.spec.name, "units": self.spec.units}
-
-    def encode(self, fmt: str = "stl") -> bytes:
-        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
-        ``ply``)."""
-        from ..exchange import Surface, encode, format_of
-
-        surface = Surface(self.vertices, self.faces, self.groups)
-        return encode(surface, format_of("", fmt), self.metadata)
-
-    def export(
-        self,
-        path: str | os.PathLike[str],
-        *,
-        fmt: str | None = None,
-        overwrite: bool = False,
-    ) -> str:
-        """Write the joint atomically to ``path``, the format taken from its extension.
-
-        Raises
-        ------
-        OutputExists
-            When ``path`` exists and ``overwrite`` is false.
-        CheckFailed
-            When the joint failed its check (a failed mesh is never written).
-
-        Returns
-        -------
-        str
-            The path written.
-        """
-        from ..exchange import format_of, write_atomic
-
-        if self.report is not None and not self.report.passed:
-            raise CheckFailed(self.report, self.name)
-        fmt = format_of(path, fmt)
-        if not overwrite and os.path.exists(path):
-            raise OutputExists(os.fspath(path))
-        write_atomic(path, self.encode(fmt), overwrite=overwrite)
-        return os.fspath(path)
-
-    def to_trimesh(self) -> Any:
-        """The joint as a ``trimesh.Trimesh`` (vertices and faces as built)."""
-        import trimesh
-
-        return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
-
 
 def surface_grid(
     spec: Spec, frame: JointFrame, start_radius: float, end_radius: float
 ) -> FloatArray:
-    """The ``(rows, segments, 3)`` grid of one surface of the joint, stubs included."""
+    """The ``(rows, segments, 3)`` grid of one surface of the joint, stubs included; an ``arc``
+    joint turning more than 90° is split (:func:`~.chain.split_joint_grid`)."""
     start_ring, end_ring = frame.rings(start_radius, end_radius, spec.segments)
-    grid = slice_grid(
-        start_ring,
-        end_ring,
-        frame.start_tangent,
-        frame.end_tangent,
-        frame.bias_kind,
-        frame.bias_params,
-        spec.samples,
-    )
+    grid = split_joint_grid(frame, start_ring, end_ring, start_radius, end_radius, spec.samples)
+    if grid is None:
+        grid = slice_grid(
+            start_ring,
+            end_ring,
+            frame.start_tangent,
+            frame.end_tangent,
+            frame.bias_kind,
+            frame.bias_params,
+            spec.samples,
+        )
     return add_stubs(
         grid, frame.start_tangent, frame.end_tangent, spec.start.extend, spec.end.extend
     )
@@ -182,19 +133,45 @@ def polygon_area(radius: np.ndarray, segments: int) -> np.ndarray:
     return 0.5 * segments * np.sin(2.0 * np.pi / segments) * np.asarray(radius) ** 2
 
 
-def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLES) -> float:
-    r"""The volume a joint should have: its cross-section swept along the centre curve.
+def swept_volume(
+    frame: JointFrame,
+    start_radius: float,
+    end_radius: float,
+    segments: int,
+    wall: float | None = None,
+    samples: int = FRAME_SAMPLES,
+) -> float:
+    r"""The volume of a ``segments``-gon of radius :math:`r(t)` swept along a frame's centre curve.
 
     .. math::
 
-        V_c = \int_0^1 A(r(t))\,\lVert c'(t) \rVert\,dt
-              + A(r_s)\,e_s + A(r_e)\,e_e,
+        V = \int_0^1 A(r(t))\,\lVert c'(t) \rVert\,dt,
         \qquad r(t) = h_{00}(t)\,r_s + h_{01}(t)\,r_e,
 
     with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`r` interpolated by
-    the same hermite weights as the slices' end points, :math:`e_s, e_e` the stub lengths and
-    :math:`A` the area of the lofted ``segments``-gon (:func:`polygon_area`), for a hollow joint
-    :math:`A(r) - A(r - w)`. The integral is the trapezoid rule over ``samples`` points.
+    the same hermite weights as the slices' end points and :math:`A` the area of the lofted
+    ``segments``-gon (:func:`polygon_area`), with a ``wall`` :math:`A(r) - A(r - w)`. The integral
+    is the trapezoid rule over ``samples`` points.
+    """
+    _, derivatives = frame.centre_curve(samples)
+    weights = hermite_basis(np.linspace(0.0, 1.0, samples))
+    radius = weights[:, 0] * start_radius + weights[:, 2] * end_radius
+    swept = ring_area(radius, segments, wall) * np.linalg.norm(derivatives, axis=1)
+    return float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+
+
+def ring_area(radius: Any, segments: int, wall: float | None = None) -> Any:
+    """:func:`polygon_area`, less the inner polygon's of radius ``radius − wall`` when hollow."""
+    inner = 0.0 if wall is None else polygon_area(np.asarray(radius) - wall, segments)
+    return polygon_area(radius, segments) - inner
+
+
+def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLES) -> float:
+    r"""The volume a joint should have: its cross-section swept along the centre curve.
+
+    .. math:: V_c = V_{swept} + A(r_s)\,e_s + A(r_e)\,e_e,
+
+    with :math:`V_{swept}` from :func:`swept_volume` and :math:`e_s, e_e` the stub lengths.
 
     Parameters
     ----------
@@ -206,22 +183,11 @@ def centreline_volume(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLE
     -------
     float
     """
-    _, derivatives = frame.centre_curve(samples)
-    weights = hermite_basis(np.linspace(0.0, 1.0, samples))
-    radius = weights[:, 0] * spec.start.radius + weights[:, 2] * spec.end.radius
-
-    def area(r: Any) -> Any:
-        inner = (
-            0.0 if spec.wall is None else polygon_area(np.asarray(r) - spec.wall, spec.segments)
-        )
-        return polygon_area(r, spec.segments) - inner
-
-    swept = area(radius) * np.linalg.norm(derivatives, axis=1)
-    body = float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+    area = lambda r: float(ring_area(r, spec.segments, spec.wall))  # noqa: E731
     return (
-        body
-        + float(area(spec.start.radius)) * spec.start.extend
-        + float(area(spec.end.radius)) * spec.end.extend
+        swept_volume(frame, spec.start.radius, spec.end.radius, spec.segments, spec.wall, samples)
+        + area(spec.start.radius) * spec.start.extend
+        + area(spec.end.radius) * spec.end.extend
     )
 
 
@@ -274,18 +240,20 @@ def locate_faces(spec: Spec, which: np.ndarray) -> str:
 
 
 def build(
-    spec: Spec,
+    spec: Spec | RunSpec | PartsSpec,
     *,
     check_mesh: bool = True,
     max_vertices: int = MAX_VERTICES,
     self_check: bool = True,
 ) -> Joint:
-    """Build a joint from a validated spec.
+    """Build a joint, a run or a fitting from a validated spec.
 
     Parameters
     ----------
-    spec : Spec
-        From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`.
+    spec : Spec, RunSpec or PartsSpec
+        From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`; a run gives a
+        :class:`~.run.Run`, a fitting an :class:`~.parts.Assembly`, both with the same
+        ``vertices``, ``faces``, ``report``, ``encode`` and ``export`` as a :class:`Joint`.
     check_mesh : bool
         Run the check (default): manifold3d status, volume sign, bodies, genus, the volume
         against its centreline estimate and, unless ``self_check`` is false, self-intersection,
@@ -307,6 +275,14 @@ def build(
     SpecError
         For too many vertices, or values so large that the geometry is not finite.
     """
+    if not isinstance(spec, Spec):  # a run or a fitting
+        from .parts import build_parts
+        from .run import build_run
+
+        builder = build_run if isinstance(spec, RunSpec) else build_parts
+        return builder(  # type: ignore[return-value]
+            spec, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
+        )
     check_size(spec, max_vertices)
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):

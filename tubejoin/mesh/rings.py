@@ -126,6 +126,42 @@ def transported_seam(
     return project_to_plane(carried, end_tangent)
 
 
+def segment_frame(
+    start_center: FloatArray,
+    end_center: FloatArray,
+    start_tangent: FloatArray,
+    end_tangent: FloatArray,
+    start_seam: FloatArray,
+    bias_kind: str,
+    bias_params: Mapping[str, float | None],
+) -> JointFrame:
+    """The frame of one segment between two placed rings: ``start_seam`` carried to the end
+    ring along the segment's centre curve (:func:`transported_seam`), no twist.
+
+    Parameters
+    ----------
+    start_center, end_center : (3,) float
+    start_tangent, end_tangent : (3,) float, unit travel directions
+    start_seam : (3,) float, unit, perpendicular to ``start_tangent``
+    bias_kind : str
+    bias_params : mapping
+        Resolved (:func:`~tubejoin.geometry.bias.resolve_parameters`).
+    """
+    provisional = JointFrame(  # the centre curve needs no end seam; it is filled in below
+        start_center=np.asarray(start_center, dtype=np.float64),
+        end_center=np.asarray(end_center, dtype=np.float64),
+        start_tangent=start_tangent,
+        end_tangent=end_tangent,
+        start_seam=start_seam,
+        end_seam=start_seam,
+        bias_kind=bias_kind,
+        bias_params=bias_params,
+    )
+    points, derivatives = provisional.centre_curve()
+    end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
+    return replace(provisional, end_seam=end_seam)
+
+
 def joint_frame(spec: Spec) -> JointFrame:
     """The frame of both ends of ``spec``'s joint (see the module docstring)."""
     start_tangent = normalize(spec.start.direction)
@@ -140,18 +176,15 @@ def joint_frame(spec: Spec) -> JointFrame:
         spec.bias.params,
         mean_radius=(spec.start.radius + spec.end.radius) / 2.0,
     )
-    provisional = JointFrame(  # the centre curve needs no end seam; it is filled in below
-        start_center=np.asarray(spec.start.center, dtype=np.float64),
-        end_center=np.asarray(spec.end.center, dtype=np.float64),
-        start_tangent=start_tangent,
-        end_tangent=end_tangent,
-        start_seam=start_seam,
-        end_seam=start_seam,
-        bias_kind=spec.bias.kind,
-        bias_params=params,
+    frame = segment_frame(
+        np.asarray(spec.start.center, dtype=np.float64),
+        np.asarray(spec.end.center, dtype=np.float64),
+        start_tangent,
+        end_tangent,
+        start_seam,
+        spec.bias.kind,
+        params,
     )
-    points, derivatives = provisional.centre_curve()
-    end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
     return replace(
-        provisional, end_seam=rotate_about(end_seam, end_tangent, np.radians(spec.twist))
+        frame, end_seam=rotate_about(frame.end_seam, end_tangent, np.radians(spec.twist))
     )

@@ -9,12 +9,15 @@ import re
 from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS, Bias, Spec, TubeEnd
 from .reading import read_yaml_documents
+
+if TYPE_CHECKING:
+    from .run import AnySpec
 
 _TOP_KEYS = (
     "name",
@@ -31,7 +34,7 @@ _TOP_KEYS = (
 _END_KEYS = ("center", "direction", "radius", "extend")
 
 
-def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> Spec:
+def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> AnySpec:
     """Read and validate a single-joint spec file.
 
     The joint's ``name`` defaults to the file's stem (characters outside ``[A-Za-z0-9._-]``
@@ -67,8 +70,12 @@ def default_name(path: str | os.PathLike[str]) -> str:
 # --- validation -----------------------------------------------------------------------------
 
 
-def parse_spec(data: Any, *, source: str | None = None, default_name: str | None = None) -> Spec:
-    """Validate a spec given as plain data (the parsed YAML mapping).
+def parse_spec(
+    data: Any, *, source: str | None = None, default_name: str | None = None
+) -> AnySpec:
+    """Validate a spec given as plain data (the parsed YAML mapping): a joint (:class:`Spec`),
+    a run (``path``, ``steps`` or ``bend``: :class:`~.run.RunSpec`) or a fitting (``parts``:
+    :class:`~.run.PartsSpec`).
 
     Parameters
     ----------
@@ -82,8 +89,13 @@ def parse_spec(data: Any, *, source: str | None = None, default_name: str | None
     ------
     SpecError
     """
+    from .run import is_run_form, parse_run_form
+
     try:
-        return replace(_parse(data, default_name), source=source)
+        parsed = (
+            parse_run_form(data, default_name) if is_run_form(data) else _parse(data, default_name)
+        )
+        return replace(parsed, source=source)
     except SpecError as error:
         if source is not None and error.source is None:
             raise error.with_source(source) from None

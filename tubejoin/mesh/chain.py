@@ -1,0 +1,409 @@
+r"""A chain of segments through placed rings: splitting arcs, carrying the frame, the grid.
+
+A :class:`Chain` is the resolved form of a run (or of one joint that has to be split): ring
+centres, unit travel tangents and radii at every port, and per segment the bias rule, its
+resolved parameters and the number of rings. Its stages:
+
+1. :func:`split_arcs` — an ``arc`` segment turning :math:`\theta > 90°` becomes
+   :math:`k = \lceil\theta / 90°\rceil` segments (at most ``samples − 1``) by inserting rings on
+   the exact circle when the two rings form a planar circular bend
+   (:func:`~tubejoin.geometry.path.circular_bend`), otherwise at the centre curve's points
+   :math:`c(j/k)` with its unit tangents there. An inserted ring's radius is
+   :math:`h_{00}(j/k)\,r_0 + h_{01}(j/k)\,r_1`, the radius the unsplit joint has there; the
+   segment's rings are shared out so the total stays the same.
+2. :func:`chain_frames` — one rotation-minimizing frame is carried across the whole chain: each
+   segment's end seam (:func:`~.rings.segment_frame`) starts the next. When the last ring's seam is
+   prescribed (the start seam of a closed loop, a joint's end frame), the mismatch angle
+   :math:`\varphi` between the carried and the prescribed seam, taken modulo the ring's rotational
+   symmetry :math:`2\pi/N` for a loop, is spread linearly over arc length: the ring at arc length
+   :math:`s` of the chain's :math:`L` turns by :math:`\varphi s / L` about its tangent.
+3. :func:`chain_grid` — every segment's slices (:func:`~.slices.slice_grid`) between its two
+   rings, the shared ring one row, stacked into one ``(rows, N, 3)`` grid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..geometry.bias import tangent_angle
+from ..geometry.frames import ring_points, rotate_about
+from ..geometry.hermite import hermite_basis, normalize
+from ..geometry.path import bend_points, circular_bend, split_count
+from ..typed import FloatArray
+from .rings import JointFrame, segment_frame
+from .slices import slice_grid
+
+
+@dataclass(frozen=True)
+class Chain:
+    """Placed rings and the segments between them.
+
+    Attributes
+    ----------
+    centers, tangents : (n, 3) float
+        Ring centres and unit travel directions.
+    radii : (n,) float
+    kinds : tuple of str
+        Bias rule of each segment; ``n − 1`` segments, or ``n`` when ``closed`` (the last joins
+        ring ``n − 1`` to ring 0).
+    params : tuple of mapping
+        Resolved bias parameters of each segment.
+    samples : tuple of int
+        Rings of each segment, both of its end rings included.
+    closed : bool
+    """
+
+    centers: FloatArray
+    tangents: FloatArray
+    radii: FloatArray
+    kinds: tuple[str, ...]
+    params: tuple[Mapping[str, float | None], ...]
+    samples: tuple[int, ...]
+    closed: bool = False
+
+    @property
+    def segment_count(self) -> int:
+        return len(self.kinds)
+
+    @property
+    def rows(self) -> int:
+        """Rows of the grid (:func:`chain_grid`), the closing ring of a loop counted once."""
+        return sum(self.samples) - self.segment_count + (0 if self.closed else 1)
+
+    def ends(self, index: int) -> tuple[int, int]:
+        """Ring indices of segment ``index``."""
+        return index, (index + 1) % len(self.centers)
+
+
+def share_samples(samples: int, pieces: int) -> list[int]:
+    """Rings of each of ``pieces`` consecutive segments sharing the ``samples − 1`` intervals of
+    one segment as evenly as possible (earlier pieces take the remainder); ``pieces <=
+    samples − 1``."""
+    base, extra = divmod(samples - 1, pieces)
+    return [base + 1 + (1 if j < extra else 0) for j in range(pieces)]
+
+
+def split_arcs(chain: Chain) -> Chain:
+    """Split every ``arc`` segment turning more than 90° (see the module docstring).
+
+    Returns
+    -------
+    Chain
+        The same chain when nothing needs splitting.
+    """
+    centers, tangents, radii = [], [], []
+    kinds: list[str] = []
+    params: list[Mapping[str, float | None]] = []
+    samples: list[int] = []
+    for index in range(len(chain.centers)):
+        centers.append(chain.centers[index])
+        tangents.append(chain.tangents[index])
+        radii.append(chain.radii[index])
+        if index >= chain.segment_count:
+            continue
+        pieces = _pieces(chain, index)
+        points, directions, piece_radii = _inserted_rings(chain, index, pieces)
+        centers.extend(points)
+        tangents.extend(directions)
+        radii.extend(piece_radii)
+        kinds.extend([chain.kinds[index]] * pieces)
+        params.extend([chain.params[index]] * pieces)
+        samples.extend(share_samples(chain.samples[index], pieces))
+    if len(kinds) == chain.segment_count:
+        return chain
+    return Chain(
+        np.array(centers),
+        normalize(np.array(tangents)),
+        np.array(radii),
+        tuple(kinds),
+        tuple(params),
+        tuple(samples),
+        chain.closed,
+    )
+
+
+def _pieces(chain: Chain, index: int) -> int:
+    if chain.kinds[index] != "arc":
+        return 1
+    first, last = chain.ends(index)
+    theta = tangent_angle(chain.tangents[first], chain.tangents[last])
+    return min(split_count(theta), chain.samples[index] - 1)
+
+
+def _inserted_rings(
+    chain: Chain, index: int, pieces: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Centres, tangents and radii of the ``pieces − 1`` rings inserted into segment ``index``."""
+    if pieces == 1:
+        return np.empty((0, 3)), np.empty((0, 3)), np.empty(0)
+    first, last = chain.ends(index)
+    c0, c1 = chain.centers[first], chain.centers[last]
+    t0, t1 = chain.tangents[first], chain.tangents[last]
+    fractions = np.arange(1, pieces) / pieces
+    weights = hermite_basis(fractions)
+    radii = weights[:, 0] * chain.radii[first] + weights[:, 2] * chain.radii[last]
+    bend = circular_bend(c0, t0, c1, t1)
+    if bend is not None:
+        theta, radius, toward = bend
+        points, directions = bend_points(c0, t0, toward, radius, theta * fractions)
+        return points, directions, radii
+    frame = segment_frame(c0, c1, t0, t1, t0, chain.kinds[index], chain.params[index])
+    samples = 2 * pieces + 1  # t = j / k are among t = i / (2k)
+    points, derivatives = frame.centre_curve(samples)
+    return points[2:-1:2], normalize(derivatives[2:-1:2]), radii
+
+
+@dataclass(frozen=True)
+class ChainFrames:
+    """The frame carried across a chain.
+
+    Attributes
+    ----------
+    segments : list of JointFrame
+        One per segment; segment ``i``'s end seam is segment ``i + 1``'s start seam.
+    seams : (n + closed, 3) float
+        The seam of every ring; for a closed chain the last row is the arrival ring's.
+    mismatch : float
+        The angle :math:`\\varphi` (radians, after the modulo) spread over the chain; 0 when no
+        end seam was prescribed.
+    shift : int
+        For a closed chain, :math:`j` with arrival vertex :math:`k` = start vertex
+        :math:`k - j \\bmod N` (the mismatch taken off was :math:`\\varphi + 2\\pi j / N`).
+    lengths : (segments,) float
+        Arc length of each segment's centre curve.
+    """
+
+    segments: list[JointFrame]
+    seams: FloatArray
+    mismatch: float
+    shift: int
+    lengths: FloatArray
+
+
+def chain_frames(
+    chain: Chain,
+    start_seam: FloatArray,
+    *,
+    end_seam: FloatArray | None = None,
+    symmetry: int = 1,
+) -> ChainFrames:
+    """Carry ``start_seam`` across the chain (see the module docstring).
+
+    Parameters
+    ----------
+    chain : Chain
+    start_seam : (3,) float, unit, perpendicular to the first tangent
+    end_seam : (3,) float, optional
+        The seam the last ring must have (for a closed chain: ``start_seam``).
+    symmetry : int
+        Rotational symmetry order of the ring (``N`` for an ``N``-gon); the mismatch is taken
+        modulo :math:`2\\pi / \\text{symmetry}`.
+
+    Returns
+    -------
+    ChainFrames
+    """
+    frames: list[JointFrame] = []
+    seam = np.asarray(start_seam, dtype=np.float64)
+    lengths = np.empty(chain.segment_count)
+    for index in range(chain.segment_count):
+        first, last = chain.ends(index)
+        frame = segment_frame(
+            chain.centers[first],
+            chain.centers[last],
+            chain.tangents[first],
+            chain.tangents[last],
+            seam,
+            chain.kinds[index],
+            chain.params[index],
+        )
+        _, derivatives = frame.centre_curve()
+        speed = np.linalg.norm(derivatives, axis=1)
+        lengths[index] = ((speed[1:] + speed[:-1]) / 2.0).sum() / (len(speed) - 1)
+        frames.append(frame)
+        seam = frame.end_seam
+    seams = np.array([frames[0].start_seam, *(frame.end_seam for frame in frames)])
+    if end_seam is None:
+        return ChainFrames(frames, seams, 0.0, 0, lengths)
+    arrival_tangent = chain.tangents[chain.ends(chain.segment_count - 1)[1]]
+    carried = seams[-1]
+    angle = float(
+        np.arctan2(np.dot(arrival_tangent, np.cross(carried, end_seam)), np.dot(carried, end_seam))
+    )
+    step = 2.0 * np.pi / symmetry
+    shift = int(np.round(angle / step)) % symmetry if symmetry > 1 else 0
+    mismatch = angle - step * np.round(angle / step) if symmetry > 1 else angle
+    along = np.concatenate([[0.0], np.cumsum(lengths)]) / lengths.sum()
+    ring_tangents = chain.tangents[_ring_order(chain)]
+    turned = np.array(
+        [rotate_about(seams[i], ring_tangents[i], mismatch * along[i]) for i in range(len(seams))]
+    )
+    segments = [
+        replace(frame, start_seam=turned[i], end_seam=turned[i + 1])
+        for i, frame in enumerate(frames)
+    ]
+    return ChainFrames(segments, turned, mismatch, shift, lengths)
+
+
+def _ring_order(chain: Chain) -> list[int]:
+    """Ring index of every row of seams: a closed chain ends at its first ring again."""
+    count = len(chain.centers)
+    return [*range(count), 0] if chain.closed else list(range(count))
+
+
+def chain_grid(
+    chain: Chain,
+    frames: ChainFrames,
+    segments: int,
+    *,
+    inset: float = 0.0,
+    first_ring: FloatArray | None = None,
+    last_ring: FloatArray | None = None,
+) -> FloatArray:
+    """The ``(chain.rows + closed, segments, 3)`` grid of one surface of the chain.
+
+    Parameters
+    ----------
+    chain : Chain
+    frames : ChainFrames
+    segments : int
+        Vertices per ring, :math:`N`.
+    inset : float
+        Subtracted from every radius (a hollow chain's inner surface: the wall).
+    first_ring, last_ring : (N, 3) float, optional
+        Exact vertices for the first and the last ring (a split joint's own end rings).
+
+    Returns
+    -------
+    (R, N, 3) float
+        Consecutive segments share their ring row. A closed chain's last row is its first ring
+        re-indexed by ``frames.shift`` (``np.roll(ring, shift)``), exactly.
+    """
+    rings = [
+        ring_points(
+            chain.centers[i],
+            chain.tangents[i],
+            frames.seams[row],
+            chain.radii[i] - inset,
+            segments,
+        )
+        for row, i in enumerate(_ring_order(chain))
+    ]
+    if first_ring is not None:
+        rings[0] = first_ring
+    if last_ring is not None:
+        rings[-1] = last_ring
+    if chain.closed:
+        rings[-1] = np.roll(rings[0], frames.shift, axis=0)
+    blocks = []
+    for index in range(chain.segment_count):
+        frame = frames.segments[index]
+        grid = slice_grid(
+            rings[index],
+            rings[index + 1],
+            frame.start_tangent,
+            frame.end_tangent,
+            frame.bias_kind,
+            frame.bias_params,
+            chain.samples[index],
+        )
+        blocks.append(grid if index == 0 else grid[1:])
+    return np.concatenate(blocks)
+
+
+def loop_faces(faces: np.ndarray, rows: int, segments: int, shift: int) -> np.ndarray:
+    """Faces of a ``rows × segments`` tube whose last row is its first, re-indexed.
+
+    Vertex ``(rows − 1, k)`` becomes ``(0, k − shift mod N)``, so the mesh's vertices are the
+    grid without its last row.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+        Over the full ``rows × segments`` grid (:func:`~.loft.tube_faces`).
+    rows, segments, shift : int
+
+    Returns
+    -------
+    (m, 3) int
+    """
+    last = (rows - 1) * segments
+    return np.where(faces >= last, (faces - last - shift) % segments, faces)
+
+
+def resolved_chain(
+    centers: FloatArray,
+    tangents: FloatArray,
+    radii: FloatArray,
+    biases: Sequence[tuple[str, Mapping[str, float]]],
+    samples: Sequence[int],
+    *,
+    closed: bool = False,
+) -> Chain:
+    """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
+    radius of each segment's two rings), arcs past 90° split."""
+    from ..geometry.bias import resolve_parameters
+
+    count = len(centers)
+    params = tuple(
+        resolve_parameters(kind, given, mean_radius=(radii[i] + radii[(i + 1) % count]) / 2.0)
+        for i, (kind, given) in enumerate(biases)
+    )
+    chain = Chain(
+        np.asarray(centers, dtype=np.float64),
+        normalize(np.asarray(tangents, dtype=np.float64)),
+        np.asarray(radii, dtype=np.float64),
+        tuple(kind for kind, _ in biases),
+        params,
+        tuple(samples),
+        closed,
+    )
+    return split_arcs(chain)
+
+
+def split_joint_grid(
+    frame: JointFrame,
+    start_ring: FloatArray,
+    end_ring: FloatArray,
+    start_radius: float,
+    end_radius: float,
+    samples: int,
+) -> FloatArray | None:
+    """The slice grid of one ``arc`` joint turning more than 90°, split (:func:`split_arcs`).
+
+    The joint's own end rings are kept exactly; between them the frame is carried across the
+    pieces and the mismatch with the joint's end seam (its twist, and for a non-planar joint the
+    difference between the split and the unsplit centre curve) is spread over arc length.
+
+    Parameters
+    ----------
+    frame : JointFrame
+    start_ring, end_ring : (N, 3) float
+    start_radius, end_radius : float
+    samples : int
+        Rings along the joint; the pieces share them.
+
+    Returns
+    -------
+    (samples, N, 3) float or None
+        ``None`` when the joint needs no split (not ``arc``, or turning at most 90°).
+    """
+    if frame.bias_kind != "arc":
+        return None
+    chain = split_arcs(
+        Chain(
+            np.stack([frame.start_center, frame.end_center]),
+            np.stack([frame.start_tangent, frame.end_tangent]),
+            np.array([start_radius, end_radius], dtype=np.float64),
+            (frame.bias_kind,),
+            (frame.bias_params,),
+            (samples,),
+        )
+    )
+    if chain.segment_count == 1:
+        return None
+    frames = chain_frames(chain, frame.start_seam, end_seam=frame.end_seam)
+    return chain_grid(chain, frames, len(start_ring), first_ring=start_ring, last_ring=end_ring)

@@ -1,0 +1,75 @@
+"""What every built mesh — a joint, a run, a fitting — offers: its name, metadata, encoding,
+atomic export and a trimesh view. Subclasses are frozen dataclasses with ``spec`` (``name``,
+``units``), ``vertices``, ``faces``, ``groups`` and ``report``."""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from ..errors import CheckFailed, OutputExists
+
+
+class BuiltMesh:
+    """Methods shared by :class:`~.joint.Joint`, :class:`~.run.Run` and
+    :class:`~.parts.Assembly`."""
+
+    spec: Any
+    vertices: Any
+    faces: Any
+    groups: Any
+    report: Any
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def metadata(self) -> dict[str, Any]:
+        """What exporters record: ``name`` and ``units``."""
+        return {"name": self.spec.name, "units": self.spec.units}
+
+    def encode(self, fmt: str = "stl") -> bytes:
+        """The mesh's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
+        ``ply``)."""
+        from ..exchange import Surface, encode, format_of
+
+        surface = Surface(self.vertices, self.faces, self.groups)
+        return encode(surface, format_of("", fmt), self.metadata)
+
+    def export(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        fmt: str | None = None,
+        overwrite: bool = False,
+    ) -> str:
+        """Write the mesh atomically to ``path``, the format taken from its extension.
+
+        Raises
+        ------
+        OutputExists
+            When ``path`` exists and ``overwrite`` is false.
+        CheckFailed
+            When the mesh failed its check (a failed mesh is never written).
+
+        Returns
+        -------
+        str
+            The path written.
+        """
+        from ..exchange import format_of, write_atomic
+
+        if self.report is not None and not self.report.passed:
+            raise CheckFailed(self.report, self.name)
+        fmt = format_of(path, fmt)
+        if not overwrite and os.path.exists(path):
+            raise OutputExists(os.fspath(path))
+        write_atomic(path, self.encode(fmt), overwrite=overwrite)
+        return os.fspath(path)
+
+    def to_trimesh(self) -> Any:
+        """The mesh as a ``trimesh.Trimesh`` (vertices and faces as built)."""
+        import trimesh
+
+        return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)

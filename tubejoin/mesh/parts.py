@@ -1,0 +1,286 @@
+r"""Parts: a branch fitting as the union of runs and joints.
+
+Each part is first built as a solid — a joint without its wall, or a run without its wall — and
+checked on its own. The fitting's solid is the union of every part's solid, one call of
+manifold3d's ``Manifold.batch_boolean``. Parts with a ``wall`` also give a *bore*: the solid of
+radii :math:`r - w` along the same frames, lengthened by :data:`BORE_MARGIN` :math:`\times w` past
+both open ends so that no face of a bore is coplanar with an end face; the hollow fitting is the
+union minus the union of the bores.
+
+An open end of a part whose centre lies inside another part's solid (winding number,
+:func:`~tubejoin.geometry.winding.winding_numbers`) is joined to it; every other open end is a
+*port* of the fitting. The union is checked as any mesh — manifold3d status, positive volume, one
+body, no self-intersection — with the genus the parts imply: :math:`P - 1` for a hollow fitting
+with :math:`P` ports of hollow parts, plus one per closed loop; and its volume must lie between
+the largest part's and the sum of all parts'.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from ..checks import CheckReport, check
+from ..errors import SpecError
+from ..geometry.hermite import normalize
+from ..geometry.winding import winding_numbers
+from ..limits import MAX_VERTICES
+from ..spec import Spec
+from ..spec.run import PartsSpec, RunSpec
+from ..typed import FloatArray, IntArray
+from .chain import chain_grid
+from .joint import Joint, build, surface_grid
+from .loft import loft_solid
+from .output import BuiltMesh
+from .run import Run, build_run
+from .slices import add_stubs
+
+BORE_MARGIN = 0.5
+"""How far a bore reaches past an open end, in wall thicknesses."""
+
+GROUP_STRIDE = 16
+"""Smoothing groups of part ``p`` are numbered from ``p * GROUP_STRIDE`` through the union."""
+
+
+@dataclass(frozen=True)
+class Assembly(BuiltMesh):
+    """A built fitting.
+
+    Attributes
+    ----------
+    spec : PartsSpec
+    parts : tuple of Joint or Run
+        Every part's solid, each with its own check report.
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    groups : (m,) int
+        Smoothing groups carried through the union from the parts' walls, caps and rims.
+    report : CheckReport or None
+    seconds : float
+    ports : int
+        Open ends not inside another part.
+    """
+
+    spec: PartsSpec
+    parts: tuple[Joint | Run, ...]
+    vertices: FloatArray
+    faces: IntArray
+    groups: IntArray
+    report: CheckReport | None
+    seconds: float
+    ports: int
+
+    @property
+    def segments(self) -> int:
+        """Segments (joints) of every part."""
+        return sum(part_segments(part) for part in self.parts)
+
+
+def part_segments(part: Joint | Run) -> int:
+    return 1 if isinstance(part, Joint) else part.segments
+
+
+def part_solid(
+    spec: Spec | RunSpec, *, check_mesh: bool, max_vertices: int, self_check: bool
+) -> Joint | Run:
+    """A part built and checked as a solid (its wall left out)."""
+    solid = replace(spec, wall=None)
+    if isinstance(solid, Spec):
+        return build(
+            solid, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
+        )
+    return build_run(
+        solid, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
+    )
+
+
+def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntArray] | None:
+    """The bore of a part with a wall: radii :math:`r - w`, lengthened past both ends."""
+    wall = spec.wall
+    if wall is None:
+        return None
+    margin = BORE_MARGIN * wall
+    if isinstance(part, Joint):
+        assert isinstance(spec, Spec)
+        grid = surface_grid(spec, part.frame, spec.start.radius - wall, spec.end.radius - wall)
+        first, last = part.frame.start_tangent, part.frame.end_tangent
+    else:
+        grid = chain_grid(part.chain, part.frames, spec.segments, inset=wall)
+        first, last = part.chain.tangents[0], part.chain.tangents[-1]
+    vertices, faces, _ = loft_solid(add_stubs(grid, first, last, margin, margin))
+    return vertices, faces
+
+
+def part_ends(part: Joint | Run) -> FloatArray:
+    """``(k, 3)`` centres of a part's open end faces (none for a closed loop)."""
+    if isinstance(part, Joint):
+        spec, frame = part.spec, part.frame
+        return np.stack(
+            [
+                frame.start_center - frame.start_tangent * spec.start.extend,
+                frame.end_center + frame.end_tangent * spec.end.extend,
+            ]
+        )
+    if part.chain.closed:
+        return np.empty((0, 3))
+    return part.chain.centers[[0, -1]]
+
+
+def exposed_ends(parts: tuple[Joint | Run, ...]) -> list[np.ndarray]:
+    """Per part, which of its open ends lie outside every other part's solid."""
+    ends = [part_ends(part) for part in parts]
+    exposed = []
+    for index, points in enumerate(ends):
+        inside = np.zeros(len(points), dtype=bool)
+        for other, part in enumerate(parts):
+            if other != index and len(points):
+                inside |= winding_numbers(points, part.vertices, part.faces) > 0.5
+        exposed.append(~inside)
+    return exposed
+
+
+def to_manifold(vertices: FloatArray, faces: IntArray, face_ids: IntArray | None = None) -> Any:
+    """A ``manifold3d.Manifold``; ``face_ids`` are carried through booleans."""
+    import manifold3d
+
+    mesh = manifold3d.Mesh64(
+        vert_properties=np.array(vertices, dtype=np.float64),
+        tri_verts=np.array(faces, dtype=np.uint64),
+        face_id=None if face_ids is None else np.array(face_ids, dtype=np.uint64),
+    )
+    return manifold3d.Manifold(mesh)
+
+
+def union_mesh(solids: list[Any], bores: list[Any]) -> tuple[FloatArray, IntArray, IntArray]:
+    """``∪ solids − ∪ bores`` as vertices, faces and the face ids carried through."""
+    import manifold3d
+
+    union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
+    if bores:
+        union = union - manifold3d.Manifold.batch_boolean(bores, manifold3d.OpType.Add)
+    mesh = union.to_mesh64()
+    vertices = np.array(mesh.vert_properties, dtype=np.float64)[:, :3]
+    faces = np.array(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
+    ids = np.array(mesh.face_id, dtype=np.int64) if mesh.face_id is not None else None
+    if ids is None or len(ids) != len(faces):
+        ids = np.zeros(len(faces), dtype=np.int64)
+    return vertices, faces, ids
+
+
+def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
+    """:math:`P - 1` for a hollow fitting with :math:`P` ports of hollow parts, plus one per
+    closed loop; ``None`` when a hollow fitting has no port (a sealed void)."""
+    loops = sum(1 for spec in specs if isinstance(spec, RunSpec) and spec.closed)
+    hollow_ports = sum(
+        int(ends.sum()) for spec, ends in zip(specs, exposed, strict=True) if spec.wall
+    )
+    if not any(spec.wall for spec in specs):
+        return loops
+    return None if hollow_ports == 0 else loops + hollow_ports - 1
+
+
+def _part_failure(name: str, report: CheckReport) -> CheckReport:
+    return replace(report, failures=[f"part {name}: {failure}" for failure in report.failures])
+
+
+def _volume_failures(volume: float, part_volumes: list[float], hollow: bool) -> list[str]:
+    total = sum(part_volumes)
+    low = 0.0 if hollow else max(part_volumes)
+    if low * (1 - 1e-6) <= volume <= total * (1 + 1e-6):
+        return []
+    return [
+        f"union volume {volume:.6g} is outside {low:.6g}–{total:.6g} (the largest part's to the "
+        "sum of all parts')"
+    ]
+
+
+def build_parts(
+    spec: PartsSpec,
+    *,
+    check_mesh: bool = True,
+    max_vertices: int = MAX_VERTICES,
+    self_check: bool = True,
+) -> Assembly:
+    """Build a fitting; parameters as :func:`tubejoin.build` (``max_vertices`` applies to each
+    part and to the union).
+
+    Raises
+    ------
+    SpecError
+        For too many vertices or a bad part (the field named ``parts[i]…``).
+    """
+    started = time.perf_counter()
+    parts: list[Joint | Run] = []
+    for index, part_spec in enumerate(spec.parts):
+        try:
+            parts.append(
+                part_solid(
+                    part_spec,
+                    check_mesh=check_mesh,
+                    max_vertices=max_vertices,
+                    self_check=self_check,
+                )
+            )
+        except SpecError as error:
+            field = error.field if error.field.startswith("parts[") else f"parts[{index}]"
+            raise SpecError(field, error.message, spec.source) from None
+    built = tuple(parts)
+    exposed = exposed_ends(built)
+    ports = int(sum(ends.sum() for ends in exposed))
+
+    def finish(vertices: Any, faces: Any, groups: Any, report: CheckReport | None) -> Assembly:
+        seconds = time.perf_counter() - started
+        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports)
+
+    for part in built:
+        if part.report is not None and not part.report.passed:
+            empty = np.empty((0, 3))
+            return finish(
+                empty,
+                empty.astype(np.int64),
+                np.empty(0, np.int64),
+                _part_failure(part.name, part.report),
+            )
+    solids = [
+        to_manifold(part.vertices, part.faces, part.groups + GROUP_STRIDE * index)
+        for index, part in enumerate(built)
+    ]
+    bores = [
+        to_manifold(*bore)
+        for part_spec, part in zip(spec.parts, built, strict=True)
+        if (bore := part_bore(part_spec, part)) is not None
+    ]
+    vertices, faces, ids = union_mesh(solids, bores)
+    if len(vertices) > max_vertices:
+        raise SpecError(
+            "parts",
+            f"the union has {len(vertices):,} vertices, more than the cap of {max_vertices:,} "
+            "(raise it with --max-vertices)",
+            spec.source,
+        )
+    groups = np.unique(ids, return_inverse=True)[1].astype(np.int64)
+    report = None
+    if check_mesh:
+        report = check(
+            vertices.astype(np.float32).astype(np.float64),
+            faces,
+            expected_genus=expected_genus(spec.parts, exposed),
+            self_check=self_check,
+        )
+        if report.status == "NoError":
+            volumes = [part.report.volume for part in built if part.report is not None]
+            extra = _volume_failures(report.volume, volumes, bool(bores))
+            report = replace(report, failures=[*report.failures, *extra])
+    return finish(vertices, faces, groups, report)
+
+
+def end_directions(part: Joint | Run) -> FloatArray:
+    """Unit outward directions of a part's open ends (``(k, 3)``, as :func:`part_ends`)."""
+    if isinstance(part, Joint):
+        return np.stack([-part.frame.start_tangent, part.frame.end_tangent])
+    if part.chain.closed:
+        return np.empty((0, 3))
+    return normalize(np.stack([-part.chain.tangents[0], part.chain.tangents[-1]]))

@@ -1,0 +1,214 @@
+r"""Runs: one watertight tube through many rings.
+
+A run's ports become a :class:`~.chain.Chain` — from a ``path`` (missing tangents by the
+centripetal Catmull–Rom rule, :func:`~tubejoin.geometry.path.centripetal_tangents`) or from turtle
+``steps`` (:func:`~tubejoin.geometry.turtle.walk`; a ``straight`` is a ``linear`` sleeve, a
+``bend`` an ``arc`` joint on the exact circle, a ``reduce`` a joint under the run's bias). Every
+consecutive pair of rings is a joint exactly as :func:`tubejoin.build` makes one (one biased
+hermite per slice); the shared ring is one ring of vertices, so the run is one mesh, G1 at every
+port because each slice leaves and enters a ring along that ring's tangent. One
+rotation-minimizing frame is carried across the whole run (:func:`~.chain.chain_frames`); a closed
+loop spreads the seam mismatch over its arc length modulo the ring's symmetry, so it has no seam
+twist and is genus 1.
+
+Faces: the open run is lofted like a joint (:func:`~.loft.loft_solid`, :func:`~.loft.loft_hollow`);
+a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..checks import CheckReport, check
+from ..errors import SpecError
+from ..geometry.frames import default_seam, project_to_plane
+from ..geometry.path import centripetal_tangents
+from ..geometry.turtle import walk
+from ..limits import MAX_VERTICES
+from ..spec.model import Bias
+from ..spec.run import RunSpec
+from ..typed import FloatArray, IntArray
+from .chain import Chain, ChainFrames, chain_frames, chain_grid, loop_faces, resolved_chain
+from .joint import check_volume, swept_volume
+from .loft import loft_hollow, loft_solid, tube_faces
+from .output import BuiltMesh
+
+STEP_BIAS = {"straight": Bias("linear"), "bend": Bias("arc")}
+"""The bias rule of a turtle step's segment; ``reduce`` takes the run's."""
+
+
+@dataclass(frozen=True)
+class Run(BuiltMesh):
+    """A built run.
+
+    Attributes
+    ----------
+    spec : RunSpec
+    chain : Chain
+        The placed rings, arcs past 90° split.
+    frames : ChainFrames
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    groups : (m,) int
+        Smoothing groups: walls, caps, rims (as :mod:`~.loft`).
+    report : CheckReport or None
+    seconds : float
+    """
+
+    spec: RunSpec
+    chain: Chain
+    frames: ChainFrames
+    vertices: FloatArray
+    faces: IntArray
+    groups: IntArray
+    report: CheckReport | None
+    seconds: float
+
+    @property
+    def ports(self) -> int:
+        """Ports as the spec gives them."""
+        return self.spec.port_count
+
+    @property
+    def segments(self) -> int:
+        """Segments (joints) of the mesh, arcs past 90° counted once per piece."""
+        return self.chain.segment_count
+
+
+def run_chain(spec: RunSpec) -> Chain:
+    """The placed rings of a run (see the module docstring)."""
+    if spec.start is None:
+        centers = np.array([port.center for port in spec.ports], dtype=np.float64)
+        given = np.array(
+            [port.tangent if port.tangent is not None else (np.nan,) * 3 for port in spec.ports]
+        )
+        tangents = centripetal_tangents(centers, given, closed=spec.closed)
+        radii = np.array([port.radius for port in spec.ports])
+        count = len(spec.ports) if spec.closed else len(spec.ports) - 1
+        biases = [spec.ports[i].bias or spec.bias for i in range(count)]
+        samples = [spec.ports[i].samples or spec.samples for i in range(count)]
+    else:
+        path = walk(spec.start.center, spec.start.direction, spec.start.radius, spec.steps)
+        centers, tangents, radii = path.centers, path.tangents, path.radii
+        biases = [STEP_BIAS.get(kind, spec.bias) for kind in path.kinds]
+        samples = [spec.samples] * len(path.kinds)
+    return resolved_chain(
+        centers,
+        tangents,
+        radii,
+        [(bias.kind, bias.params) for bias in biases],
+        samples,
+        closed=spec.closed,
+    )
+
+
+def run_frames(spec: RunSpec, chain: Chain) -> ChainFrames:
+    """The frame carried across ``chain``, from ``spec.seam`` (or the default seam) at the start
+    ring; a closed loop's seam mismatch spread modulo the ``segments``-gon's symmetry."""
+    first = chain.tangents[0]
+    seam = default_seam(first) if spec.seam is None else project_to_plane(spec.seam, first)
+    if not chain.closed:
+        return chain_frames(chain, seam)
+    return chain_frames(chain, seam, end_seam=seam, symmetry=spec.segments)
+
+
+def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
+    """Vertices of the run's mesh, before it is built."""
+    if chain.closed:
+        return chain.rows * spec.segments
+    return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)
+
+
+def run_mesh(
+    spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float | None = None
+) -> tuple[FloatArray, IntArray, IntArray]:
+    """Vertices, faces and smoothing groups of a run, unchecked.
+
+    Parameters
+    ----------
+    inset : float, optional
+        Build only the solid of radii :math:`r - ` ``inset`` (a bore); default: the run itself
+        (solid, or hollow with ``spec.wall``).
+    """
+    grid = chain_grid(chain, frames, spec.segments, inset=inset or 0.0)
+    if chain.closed:
+        rows, segments = grid.shape[:2]
+        faces = loop_faces(tube_faces(rows, segments), rows, segments, frames.shift)
+        return grid[:-1].reshape(-1, 3), faces, np.zeros(len(faces), dtype=np.int64)
+    if inset is not None or spec.wall is None:
+        return loft_solid(grid)
+    return loft_hollow(grid, chain_grid(chain, frames, spec.segments, inset=spec.wall))
+
+
+def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
+    """The run's centreline estimate: :func:`~.joint.swept_volume` of every segment."""
+    total = 0.0
+    for index, frame in enumerate(frames.segments):
+        first, last = chain.ends(index)
+        total += swept_volume(
+            frame, chain.radii[first], chain.radii[last], spec.segments, spec.wall
+        )
+    return total
+
+
+def run_genus(spec: RunSpec) -> int:
+    """0 for an open solid run, 1 for a hollow one or a closed loop."""
+    return 1 if spec.closed or spec.hollow else 0
+
+
+def check_run_size(spec: RunSpec, chain: Chain, max_vertices: int) -> None:
+    """Refuse a run whose mesh would exceed ``max_vertices`` (:class:`SpecError`)."""
+    count = run_vertex_count(spec, chain)
+    if count > max_vertices:
+        raise SpecError(
+            "segments",
+            f"{spec.segments} segments × {chain.rows} rings along the run make {count:,} "
+            f"vertices, more than the cap of {max_vertices:,} (raise it with --max-vertices)",
+            spec.source,
+        )
+
+
+def build_run(
+    spec: RunSpec,
+    *,
+    check_mesh: bool = True,
+    max_vertices: int = MAX_VERTICES,
+    self_check: bool = True,
+) -> Run:
+    """Build a run; parameters as :func:`tubejoin.build`.
+
+    Raises
+    ------
+    SpecError
+        For too many vertices, a bad ``toward``, or values so large the geometry overflows.
+    """
+    started = time.perf_counter()
+    try:
+        chain = run_chain(spec)
+    except SpecError as error:
+        if spec.source and not error.source:
+            raise error.with_source(spec.source) from None
+        raise
+    check_run_size(spec, chain, max_vertices)
+    with np.errstate(over="ignore", invalid="ignore"):
+        frames = run_frames(spec, chain)
+        vertices, faces, groups = run_mesh(spec, chain, frames)
+    if not np.isfinite(vertices).all():
+        raise SpecError(
+            "",
+            "the run's geometry overflows (non-finite vertices); use smaller values",
+            spec.source,
+        )
+    report = None
+    if check_mesh:
+        report = check(
+            vertices.astype(np.float32).astype(np.float64),
+            faces,
+            expected_genus=run_genus(spec),
+            self_check=self_check,
+        )
+        report = check_volume(report, run_volume(spec, chain, frames))
+    return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)
