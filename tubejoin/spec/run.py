@@ -218,10 +218,8 @@ def _run(data: Mapping[str, Any], path: str, name: str) -> RunSpec:
         bias=bias,
         wall=wall,
     )
-    if "path" in data:
-        spec = _path_form(data, path, spec, RULES)
-    else:
-        spec = _steps_form(data, path, spec)
+    form = _path_form(data, path, spec, RULES) if "path" in data else None
+    spec = form or _steps_form(data, path, spec)
     _check_wall(spec, path)
     return spec
 
