@@ -17,8 +17,9 @@ resolved parameters and the number of rings. Its stages:
    :math:`\varphi` between the carried and the prescribed seam, taken modulo the ring's rotational
    symmetry :math:`2\pi/N` for a loop, is spread linearly over arc length: the ring at arc length
    :math:`s` of the chain's :math:`L` turns by :math:`\varphi s / L` about its tangent.
-3. :func:`chain_grid` — every segment's slices (:func:`~.slices.slice_grid`) between its two
-   rings, the shared ring one row, stacked into one ``(rows, N, 3)`` grid.
+3. :func:`chain_sections`, :func:`chain_segments` — a circle section at every ring and one
+   :class:`~.segment.Segment` (one biased hermite per slice) between consecutive ones; the
+   shared section is one row of the tube (:func:`~.segment.tube_rows`).
 """
 
 from __future__ import annotations
@@ -29,12 +30,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..geometry.bias import tangent_angle
-from ..geometry.frames import ring_points, rotate_about
+from ..geometry.frames import rotate_about
 from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
 from ..typed import FloatArray
+from .loft import identity_pairs
 from .rings import JointFrame, segment_frame
-from .slices import slice_grid
+from .sections import Section, circle_section
+from .segment import Segment
 
 
 @dataclass(frozen=True)
@@ -254,16 +257,10 @@ def _ring_order(chain: Chain) -> list[int]:
     return [*range(count), 0] if chain.closed else list(range(count))
 
 
-def chain_grid(
-    chain: Chain,
-    frames: ChainFrames,
-    segments: int,
-    *,
-    inset: float = 0.0,
-    first_ring: FloatArray | None = None,
-    last_ring: FloatArray | None = None,
-) -> FloatArray:
-    """The ``(chain.rows + closed, segments, 3)`` grid of one surface of the chain.
+def chain_sections(
+    chain: Chain, frames: ChainFrames, segments: int, *, inset: float = 0.0
+) -> list[Section]:
+    """The circle section of every ring, a closed chain's arrival ring last.
 
     Parameters
     ----------
@@ -273,45 +270,38 @@ def chain_grid(
         Vertices per ring, :math:`N`.
     inset : float
         Subtracted from every radius (a hollow chain's inner surface: the wall).
-    first_ring, last_ring : (N, 3) float, optional
-        Exact vertices for the first and the last ring (a split joint's own end rings).
-
-    Returns
-    -------
-    (R, N, 3) float
-        Consecutive segments share their ring row. A closed chain's last row is its first ring
-        re-indexed by ``frames.shift`` (``np.roll(ring, shift)``), exactly.
     """
-    rings = [
-        ring_points(
+    return [
+        circle_section(
+            chain.radii[i] - inset,
+            segments,
             chain.centers[i],
             chain.tangents[i],
             frames.seams[row],
-            chain.radii[i] - inset,
-            segments,
         )
         for row, i in enumerate(_ring_order(chain))
     ]
-    if first_ring is not None:
-        rings[0] = first_ring
-    if last_ring is not None:
-        rings[-1] = last_ring
-    if chain.closed:
-        rings[-1] = np.roll(rings[0], frames.shift, axis=0)
-    blocks = []
-    for index in range(chain.segment_count):
-        frame = frames.segments[index]
-        grid = slice_grid(
-            rings[index],
-            rings[index + 1],
-            frame.start_tangent,
-            frame.end_tangent,
+
+
+def chain_segments(
+    chain: Chain,
+    frames: ChainFrames,
+    sections: Sequence[Section],
+) -> list[Segment]:
+    """One :class:`~.segment.Segment` per segment of the chain, between consecutive
+    ``sections`` (:func:`chain_sections`), identity-paired."""
+    pairs = identity_pairs(sections[0].count)
+    return [
+        Segment(
+            sections[index],
+            sections[index + 1],
+            pairs,
             frame.bias_kind,
             frame.bias_params,
             chain.samples[index],
         )
-        blocks.append(grid if index == 0 else grid[1:])
-    return np.concatenate(blocks)
+        for index, frame in enumerate(frames.segments)
+    ]
 
 
 def loop_faces(faces: np.ndarray, rows: int, segments: int, shift: int) -> np.ndarray:
@@ -362,48 +352,3 @@ def resolved_chain(
         closed,
     )
     return split_arcs(chain)
-
-
-def split_joint_grid(
-    frame: JointFrame,
-    start_ring: FloatArray,
-    end_ring: FloatArray,
-    start_radius: float,
-    end_radius: float,
-    samples: int,
-) -> FloatArray | None:
-    """The slice grid of one ``arc`` joint turning more than 90°, split (:func:`split_arcs`).
-
-    The joint's own end rings are kept exactly; between them the frame is carried across the
-    pieces and the mismatch with the joint's end seam (its twist, and for a non-planar joint the
-    difference between the split and the unsplit centre curve) is spread over arc length.
-
-    Parameters
-    ----------
-    frame : JointFrame
-    start_ring, end_ring : (N, 3) float
-    start_radius, end_radius : float
-    samples : int
-        Rings along the joint; the pieces share them.
-
-    Returns
-    -------
-    (samples, N, 3) float or None
-        ``None`` when the joint needs no split (not ``arc``, or turning at most 90°).
-    """
-    if frame.bias_kind != "arc":
-        return None
-    chain = split_arcs(
-        Chain(
-            np.stack([frame.start_center, frame.end_center]),
-            np.stack([frame.start_tangent, frame.end_tangent]),
-            np.array([start_radius, end_radius], dtype=np.float64),
-            (frame.bias_kind,),
-            (frame.bias_params,),
-            (samples,),
-        )
-    )
-    if chain.segment_count == 1:
-        return None
-    frames = chain_frames(chain, frame.start_seam, end_seam=frame.end_seam)
-    return chain_grid(chain, frames, len(start_ring), first_ring=start_ring, last_ring=end_ring)

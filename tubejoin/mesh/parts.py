@@ -25,18 +25,16 @@ import numpy as np
 
 from ..checks import CheckReport, check
 from ..errors import SpecError
-from ..geometry.hermite import normalize
 from ..geometry.winding import winding_numbers
 from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
-from .chain import chain_grid
-from .joint import Joint, build, surface_grid
+from .joint import Joint, build, joint_layout
 from .loft import loft_solid
 from .output import BuiltMesh
-from .run import Run, build_run
-from .slices import add_stubs
+from .run import Run, build_run, run_tube
+from .segment import tube_rows
 
 BORE_MARGIN = 0.5
 """How far a bore reaches past an open end, in wall thicknesses."""
@@ -105,12 +103,18 @@ def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntA
     margin = BORE_MARGIN * wall
     if isinstance(part, Joint):
         assert isinstance(spec, Spec)
-        grid = surface_grid(spec, part.frame, spec.start.radius - wall, spec.end.radius - wall)
-        first, last = part.frame.start_tangent, part.frame.end_tangent
+        layout = joint_layout(spec, part.frame)
+        assert layout.inner is not None
+        rows, shape = tube_rows(
+            [layout.inner],
+            start_extend=spec.start.extend + margin,
+            end_extend=spec.end.extend + margin,
+        )
     else:
-        grid = chain_grid(part.chain, part.frames, spec.segments, inset=wall)
-        first, last = part.chain.tangents[0], part.chain.tangents[-1]
-    vertices, faces, _ = loft_solid(add_stubs(grid, first, last, margin, margin))
+        assert isinstance(spec, RunSpec)
+        segments, _, _ = run_tube(spec, part.chain, part.frames, inset=wall)
+        rows, shape = tube_rows(segments, start_extend=margin, end_extend=margin)
+    vertices, faces, _ = loft_solid(rows, shape)
     return vertices, faces
 
 
@@ -275,12 +279,3 @@ def build_parts(
             extra = _volume_failures(report.volume, volumes, bool(bores))
             report = replace(report, failures=[*report.failures, *extra])
     return finish(vertices, faces, groups, report)
-
-
-def end_directions(part: Joint | Run) -> FloatArray:
-    """Unit outward directions of a part's open ends (``(k, 3)``, as :func:`part_ends`)."""
-    if isinstance(part, Joint):
-        return np.stack([-part.frame.start_tangent, part.frame.end_tangent])
-    if part.chain.closed:
-        return np.empty((0, 3))
-    return normalize(np.stack([-part.chain.tangents[0], part.chain.tangents[-1]]))

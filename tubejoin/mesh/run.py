@@ -31,10 +31,19 @@ from ..limits import MAX_VERTICES
 from ..spec.model import Bias
 from ..spec.run import RunSpec
 from ..typed import FloatArray, IntArray
-from .chain import Chain, ChainFrames, chain_frames, chain_grid, loop_faces, resolved_chain
+from .chain import (
+    Chain,
+    ChainFrames,
+    chain_frames,
+    chain_sections,
+    chain_segments,
+    loop_faces,
+    resolved_chain,
+)
 from .joint import check_volume, swept_volume
-from .loft import loft_hollow, loft_solid, tube_faces
+from .loft import TubeShape, loft_hollow, loft_solid, tube_faces
 from .output import BuiltMesh
+from .segment import Segment, tube_rows
 
 STEP_BIAS = {"straight": Bias("linear"), "bend": Bias("arc")}
 """The bias rule of a turtle step's segment; ``reduce`` takes the run's."""
@@ -122,6 +131,16 @@ def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
     return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)
 
 
+def run_tube(
+    spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float = 0.0
+) -> tuple[list[Segment], list[FloatArray], TubeShape]:
+    """The segments, rows and tube shape of one surface of a run (radii :math:`r -` ``inset``)."""
+    segments = chain_segments(
+        chain, frames, chain_sections(chain, frames, spec.segments, inset=inset)
+    )
+    return (segments, *tube_rows(segments))
+
+
 def run_mesh(
     spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float | None = None
 ) -> tuple[FloatArray, IntArray, IntArray]:
@@ -133,24 +152,24 @@ def run_mesh(
         Build only the solid of radii :math:`r - ` ``inset`` (a bore); default: the run itself
         (solid, or hollow with ``spec.wall``).
     """
-    grid = chain_grid(chain, frames, spec.segments, inset=inset or 0.0)
+    _, rows, shape = run_tube(spec, chain, frames, inset=inset or 0.0)
     if chain.closed:
-        rows, segments = grid.shape[:2]
-        faces = loop_faces(tube_faces(rows, segments), rows, segments, frames.shift)
-        return grid[:-1].reshape(-1, 3), faces, np.zeros(len(faces), dtype=np.int64)
+        faces = loop_faces(tube_faces(shape)[0], len(rows), spec.segments, frames.shift)
+        return np.concatenate(rows[:-1]), faces, np.zeros(len(faces), dtype=np.int64)
     if inset is not None or spec.wall is None:
-        return loft_solid(grid)
-    return loft_hollow(grid, chain_grid(chain, frames, spec.segments, inset=spec.wall))
+        return loft_solid(rows, shape)
+    _, inner_rows, inner_shape = run_tube(spec, chain, frames, inset=spec.wall)
+    return loft_hollow(rows, shape, inner_rows, inner_shape)
 
 
 def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
     """The run's centreline estimate: :func:`~.joint.swept_volume` of every segment."""
+    outer = run_tube(spec, chain, frames)[0]
+    inner = run_tube(spec, chain, frames, inset=spec.wall)[0] if spec.wall else None
     total = 0.0
     for index, frame in enumerate(frames.segments):
-        first, last = chain.ends(index)
-        total += swept_volume(
-            frame, chain.radii[first], chain.radii[last], spec.segments, spec.wall
-        )
+        surfaces = [(outer[index], 1.0)] + ([(inner[index], -1.0)] if inner else [])
+        total += swept_volume(surfaces, frame)
     return total
 
 

@@ -17,13 +17,33 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import SpecError
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd
+from . import fields
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd, _store
 
 Vector = tuple[float, float, float]
+
+AXIAL_ONLY = "catmull-rom"
+"""The bias rule a run refuses: its tangents are off the tube axes, so a run would kink."""
+
+
+def _run_bias(value: Any, path: str = "bias") -> Bias:
+    """A :class:`Bias` (or a rule name) fit for a run."""
+    if isinstance(value, str):
+        with fields.within(path):
+            value = Bias(value)
+    if not isinstance(value, Bias):
+        raise SpecError(path, f"must be a Bias or a rule name, got {fields.kind(value)}")
+    if value.kind == AXIAL_ONLY:
+        raise SpecError(
+            path,
+            "catmull-rom tangents are off the tube axes, so a run would kink at its ports; "
+            "use linear, exponential, constant or arc",
+        )
+    return value
 
 
 @dataclass(frozen=True)
@@ -47,12 +67,27 @@ class Port:
     bias: Bias | None = None
     samples: int | None = None
 
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            center=fields.vector(self.center, "center"),
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            tangent=fields.optional_vector(self.tangent, "tangent", unit=True),
+            bias=None if self.bias is None else _run_bias(self.bias),
+            samples=None
+            if self.samples is None
+            else fields.integer(self.samples, "samples", minimum=2),
+        )
+
 
 @dataclass(frozen=True)
 class Straight:
     """A straight sleeve of ``length`` along the travel direction."""
 
     length: float
+
+    def __post_init__(self) -> None:
+        _store(self, length=fields.number(self.length, "", exclusive_minimum=0.0))
 
 
 @dataclass(frozen=True)
@@ -70,13 +105,29 @@ class Bend:
         perpendicular to the travel direction).
     roll : float or None
         Instead of ``toward``: degrees the previous bend's plane is turned counter-clockwise about
-        the travel direction.
+        the travel direction (0 when neither is given: the previous plane).
     """
 
     angle: float
     radius: float
     toward: Vector | None = None
     roll: float | None = None
+
+    def __post_init__(self) -> None:
+        angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
+        if angle >= 360.0:
+            raise SpecError("angle", f"must be < 360 degrees, got {fields.fmt(angle)}")
+        toward = fields.optional_vector(self.toward, "toward", unit=True)
+        roll = fields.optional_number(self.roll, "roll")
+        if toward is not None and roll is not None:
+            raise SpecError("roll", "give toward or roll, not both")
+        _store(
+            self,
+            angle=angle,
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            toward=toward,
+            roll=roll,
+        )
 
 
 @dataclass(frozen=True)
@@ -86,15 +137,31 @@ class Reduce:
     length: float
     radius: float
 
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            length=fields.number(self.length, "length", exclusive_minimum=0.0),
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+        )
+
 
 Step = Straight | Bend | Reduce
+STEP_KINDS = {"straight": Straight, "bend": Bend, "reduce": Reduce}
 
 
 @dataclass(frozen=True)
 class RunSpec:
     """A validated run: a ``path`` of ports, or a ``start`` ring and turtle ``steps``.
 
-    Exactly one of ``ports`` and ``start`` is set. ``start.direction`` is the travel direction.
+    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel
+    direction. Checked on construction: at least two ports (three for a closed loop),
+    consecutive centres distinct, every bend radius larger than the tube radius there, a first
+    bend with ``toward``, a wall thinner than every tube and no wall on a closed loop.
+
+    Raises
+    ------
+    SpecError
+        Naming the field (``path[2].center``, ``steps[1].bend.radius``, ``wall``).
     """
 
     name: str
@@ -109,6 +176,90 @@ class RunSpec:
     bias: Bias = field(default_factory=Bias)
     wall: float | None = None
     source: str | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.closed, bool):
+            raise SpecError("closed", f"must be true or false, got {fields.kind(self.closed)}")
+        _store(
+            self,
+            name=fields.name(self.name),
+            units=fields.choice(self.units, "units", UNITS),
+            segments=fields.integer(self.segments, "segments", minimum=3),
+            samples=fields.integer(self.samples, "samples", minimum=2),
+            seam=fields.optional_vector(self.seam, "seam", unit=True),
+            bias=_run_bias(self.bias),
+            wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            ports=tuple(self.ports),
+            steps=tuple(self.steps),
+        )
+        if self.start is None:
+            self._check_path()
+        else:
+            self._check_steps()
+        self._check_wall()
+
+    def _check_path(self) -> None:
+        ports = self.ports
+        least = 3 if self.closed else 2
+        if len(ports) < least:
+            loop = " for a closed loop" if self.closed else ""
+            raise SpecError("path", f"needs at least {least} ports{loop}, got {len(ports)}")
+        for index, port in enumerate(ports):
+            if not isinstance(port, Port):
+                raise SpecError(f"path[{index}]", f"must be a Port, got {fields.kind(port)}")
+        count = len(ports) if self.closed else len(ports) - 1
+        for index in range(count):
+            here, there = ports[index], ports[(index + 1) % len(ports)]
+            if math.dist(here.center, there.center) <= 1e-9 * max(here.radius, there.radius):
+                raise SpecError(
+                    f"path[{(index + 1) % len(ports)}].center",
+                    f"coincides with path[{index}].center {list(here.center)}",
+                )
+
+    def _check_steps(self) -> None:
+        if not isinstance(self.start, TubeEnd):
+            raise SpecError("start", f"must be a TubeEnd, got {fields.kind(self.start)}")
+        if self.closed:
+            raise SpecError("closed", "a closed loop is drawn as a path, not as steps")
+        if not self.steps:
+            raise SpecError("steps", "must hold at least one step")
+        radius, bent = self.start.radius, False
+        for index, step in enumerate(self.steps):
+            here = f"steps[{index}]"
+            if not isinstance(step, Straight | Bend | Reduce):
+                raise SpecError(
+                    here, f"must be a Straight, Bend or Reduce, got {fields.kind(step)}"
+                )
+            if isinstance(step, Reduce):
+                radius = step.radius
+            if not isinstance(step, Bend):
+                continue
+            if step.radius <= radius:
+                relation = "equals" if step.radius == radius else "is smaller than"
+                raise SpecError(
+                    f"{here}.bend.radius",
+                    f"bend radius {fields.fmt(step.radius)} {relation} the tube radius "
+                    f"{fields.fmt(radius)}",
+                )
+            if step.toward is None and not bent:
+                raise SpecError(
+                    f"{here}.bend.toward",
+                    "is required for the first bend (roll turns a previous bend's plane)",
+                )
+            bent = True
+
+    def _check_wall(self) -> None:
+        if self.wall is None:
+            return
+        if self.closed:
+            raise SpecError("wall", "a closed loop has no open end to be hollow; leave out wall")
+        smallest = min(self.radii)
+        if self.wall >= smallest:
+            raise SpecError(
+                "wall",
+                f"must be smaller than every radius (smallest {fields.fmt(smallest)}), "
+                f"got {fields.fmt(self.wall)}",
+            )
 
     @property
     def hollow(self) -> bool:
@@ -135,13 +286,32 @@ class PartsSpec:
     ----------
     parts : tuple of Spec or RunSpec
         Each already carries the top-level ``segments``, ``samples``, ``bias`` and ``wall`` unless
-        it overrides them.
+        it overrides them; names distinct (case-insensitively).
     """
 
     name: str
     parts: tuple[Spec | RunSpec, ...]
     units: str = "mm"
     source: str | None = None
+
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            name=fields.name(self.name),
+            units=fields.choice(self.units, "units", UNITS),
+            parts=tuple(self.parts),
+        )
+        if not self.parts:
+            raise SpecError("parts", "must hold at least one run or joint")
+        seen: set[str] = set()
+        for index, part in enumerate(self.parts):
+            if not isinstance(part, Spec | RunSpec):
+                raise SpecError(
+                    f"parts[{index}]", f"must be a Spec or a RunSpec, got {fields.kind(part)}"
+                )
+            if part.name.lower() in seen:
+                raise SpecError(f"parts[{index}].name", f"repeats the name {part.name!r}")
+            seen.add(part.name.lower())
 
     @property
     def hollow(self) -> bool:
@@ -150,7 +320,7 @@ class PartsSpec:
 
 AnySpec = Spec | RunSpec | PartsSpec
 
-# --- parsing --------------------------------------------------------------------------------
+# --- parsing plain data ---------------------------------------------------------------------
 
 RUN_FORMS = ("path", "steps", "bend", "parts")
 """Top-level keys that make a spec a run or a fitting rather than one joint."""
@@ -159,11 +329,10 @@ _SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
 _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
 _PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
+_INHERITED = ("segments", "samples", "bias", "wall")
 _PORT_KEYS = ("center", "tangent", "radius", "bias", "samples")
 _START_KEYS = ("center", "direction", "radius")
-_STEP_KINDS = ("straight", "bend", "reduce")
-_BEND_KEYS = ("angle", "radius", "toward", "roll")
-_REDUCE_KEYS = ("length", "radius")
+_STEP_KEYS = {"bend": ("angle", "radius", "toward", "roll"), "reduce": ("length", "radius")}
 
 
 def is_run_form(data: Any) -> bool:
@@ -171,283 +340,135 @@ def is_run_form(data: Any) -> bool:
     return isinstance(data, Mapping) and any(key in data for key in RUN_FORMS)
 
 
-def parse_run_form(data: Mapping[str, Any], default_name: str | None) -> RunSpec | PartsSpec:
-    """Validate a ``path``, ``steps``/``bend`` or ``parts`` spec (see the module docstring)."""
-    from . import parse
-
+def parse_run_form(
+    data: Mapping[str, Any], default_name: str, source: str | None = None
+) -> RunSpec | PartsSpec:
+    """Validate a ``path``, ``steps``/``bend`` or ``parts`` spec given as plain data."""
     if "parts" in data:
-        return _parts(data, default_name)
-    return _run(data, "", parse._name(data, default_name))
+        top = fields.mapping(data, "", _PARTS_KEYS)
+        return PartsSpec(
+            name=fields.lookup(top, "name", "name", default_name),
+            units=fields.lookup(top, "units", "units", "mm"),
+            parts=_parts(top),
+            source=source,
+        )
+    return _run(data, default_name, source)
 
 
-def _run(data: Mapping[str, Any], path: str, name: str) -> RunSpec:
-    """A run at ``path`` (``""`` at the top, ``parts[i]`` inside a fitting)."""
-    from ..geometry.bias import RULES
-    from . import parse
+def _bias_data(data: Any) -> Any:
+    """A bias as plain data to :class:`Bias` (the joint parser's rules)."""
+    from .parse import _bias
 
-    join = parse._join
-    if "path" in data:
-        parse._mapping(data, path, _PATH_KEYS)
-    else:
-        parse._mapping(data, path, _STEPS_KEYS)
-    units = parse._choice(data, "units", join(path, "units"), UNITS, default="mm")
-    segments = parse._integer(
-        data,
-        "segments",
-        join(path, "segments"),
-        minimum=3,
-        default=DEFAULT_SEGMENTS,
-    )
-    samples = parse._integer(
-        data,
-        "samples",
-        join(path, "samples"),
-        minimum=2,
-        default=DEFAULT_SAMPLES,
-    )
-    seam = parse._vector(data, "seam", join(path, "seam"), default=None, unit=True)
-    bias = _bias_at(data.get("bias"), join(path, "bias"), RULES) or Bias()
-    wall = parse._number(data, "wall", join(path, "wall"), default=None, exclusive_minimum=0.0)
-    _refuse_catmull_rom(bias, join(path, "bias"))
-    spec = RunSpec(
-        name=name,
-        units=units,
-        segments=segments,
-        samples=samples,
-        seam=seam,
+    return _bias(data)
+
+
+def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunSpec:
+    is_path = "path" in data
+    top = fields.mapping(data, "", _PATH_KEYS if is_path else _STEPS_KEYS)
+    bias = _bias_data(top.get("bias")) if top.get("bias") is not None else Bias()
+    common = dict(
+        name=fields.lookup(top, "name", "name", default_name),
+        units=fields.lookup(top, "units", "units", "mm"),
+        segments=fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS),
+        samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
+        seam=fields.lookup(top, "seam", "seam", None),
         bias=bias,
-        wall=wall,
+        wall=fields.lookup(top, "wall", "wall", None),
+        source=source,
     )
-    form = _path_form(data, path, spec, RULES) if "path" in data else None
-    spec = form or _steps_form(data, path, spec)
-    _check_wall(spec, path)
-    return spec
-
-
-def _refuse_catmull_rom(bias: Bias | None, path: str) -> None:
-    if bias is not None and bias.kind == "catmull-rom":
-        raise SpecError(
-            path,
-            "catmull-rom tangents are off the tube axes, so a run would kink at its ports; "
-            "use linear, exponential, constant or arc",
+    if is_path:
+        return RunSpec(
+            ports=_ports(top["path"]),
+            closed=fields.lookup(top, "closed", "closed", False),
+            **common,
         )
+    start = fields.mapping(fields.lookup(top, "start", "start"), "start", _START_KEYS)
+    with fields.within("start"):
+        start_end = TubeEnd(
+            center=fields.lookup(start, "center", "center"),
+            direction=fields.lookup(start, "direction", "direction"),
+            radius=fields.lookup(start, "radius", "radius"),
+        )
+    if "steps" in top and "bend" in top:
+        raise SpecError("bend", "is the short form of steps: give one, not both")
+    if "bend" in top:
+        try:
+            return RunSpec(start=start_end, steps=(_step({"bend": top["bend"]}, ""),), **common)
+        except SpecError as error:
+            field_path = error.field.replace("steps[0].bend", "bend", 1)
+            raise SpecError(field_path, error.message) from None
+    items = fields.lookup(top, "steps", "steps")
+    if not isinstance(items, list) or not items:
+        raise SpecError("steps", f"must be a non-empty list of steps, got {fields.kind(items)}")
+    steps = tuple(_step(item, f"steps[{index}]") for index, item in enumerate(items))
+    return RunSpec(start=start_end, steps=steps, **common)
 
 
-def _bias_at(data: Any, path: str, rules: Mapping[str, Any]) -> Bias | None:
-    """:func:`parse._bias` for a bias at ``path``; ``None`` when absent."""
-    from . import parse
-
-    if data is None:
-        return None
-    try:
-        return parse._bias(data, rules)
-    except SpecError as error:
-        raise SpecError(error.field.replace("bias", path, 1), error.message) from None
-
-
-def _path_form(
-    data: Mapping[str, Any], path: str, spec: RunSpec, rules: Mapping[str, Any]
-) -> RunSpec:
-    from . import parse
-
-    where = parse._join(path, "path")
-    items = data["path"]
+def _ports(items: Any) -> tuple[Port, ...]:
     if not isinstance(items, list):
-        raise SpecError(where, f"must be a list of ports, got {parse._kind(items)}")
-    closed = data.get("closed", False)
-    if closed is None:
-        closed = False
-    if not isinstance(closed, bool):
-        raise SpecError(parse._join(path, "closed"), f"must be true or false, got {closed!r}")
-    least = 3 if closed else 2
-    if len(items) < least:
-        raise SpecError(
-            where,
-            f"needs at least {least} ports{' for a closed loop' if closed else ''}, "
-            f"got {len(items)}",
-        )
+        raise SpecError("path", f"must be a list of ports, got {fields.kind(items)}")
     ports = []
     for index, item in enumerate(items):
-        here = f"{where}[{index}]"
-        port = parse._mapping(item, here, _PORT_KEYS)
-        bias = _bias_at(port.get("bias"), f"{here}.bias", rules)
-        _refuse_catmull_rom(bias, f"{here}.bias")
-        ports.append(
-            Port(
-                center=parse._vector(port, "center", f"{here}.center"),
-                radius=parse._number(port, "radius", f"{here}.radius", exclusive_minimum=0.0),
-                tangent=parse._vector(port, "tangent", f"{here}.tangent", default=None, unit=True),
-                bias=bias,
-                samples=(
-                    None
-                    if port.get("samples") is None
-                    else parse._integer(
-                        port, "samples", f"{here}.samples", minimum=2, default=spec.samples
-                    )
-                ),
+        here = f"path[{index}]"
+        port = fields.mapping(item, here, _PORT_KEYS)
+        with fields.within(here):
+            bias = port.get("bias")
+            ports.append(
+                Port(
+                    center=fields.lookup(port, "center", "center"),
+                    radius=fields.lookup(port, "radius", "radius"),
+                    tangent=fields.lookup(port, "tangent", "tangent", None),
+                    bias=None if bias is None else _bias_data(bias),
+                    samples=fields.lookup(port, "samples", "samples", None),
+                )
             )
-        )
-    pairs = list(zip(ports, ports[1:] + ports[:1] if closed else ports[1:], strict=False))
-    for index, (here, there) in enumerate(pairs):
-        if math.dist(here.center, there.center) <= 1e-9 * max(here.radius, there.radius):
-            following = (index + 1) % len(ports)
-            raise SpecError(
-                f"{where}[{following}].center",
-                f"coincides with {where}[{index}].center {list(here.center)}",
-            )
-    return replace(spec, ports=tuple(ports), closed=closed)
+    return tuple(ports)
 
 
-def _steps_form(data: Mapping[str, Any], path: str, spec: RunSpec) -> RunSpec:
-    from . import parse
-
-    join = parse._join
-    if "start" not in data:
-        raise SpecError(join(path, "start"), "is required with steps or bend")
-    start_data = parse._mapping(data["start"], join(path, "start"), _START_KEYS)
-    start = TubeEnd(
-        center=parse._vector(start_data, "center", join(path, "start.center")),
-        direction=parse._vector(start_data, "direction", join(path, "start.direction"), unit=True),
-        radius=parse._number(
-            start_data, "radius", join(path, "start.radius"), exclusive_minimum=0.0
-        ),
-    )
-    if "steps" in data and "bend" in data:
-        raise SpecError(join(path, "bend"), "is the short form of steps: give one, not both")
-    if "bend" in data:
-        items, where = [{"bend": data["bend"]}], join(path, "bend")
-    else:
-        items, where = data["steps"], join(path, "steps")
-        if not isinstance(items, list) or not items:
-            raise SpecError(where, f"must be a non-empty list of steps, got {parse._kind(items)}")
-    steps: list[Step] = []
-    radius, bent = start.radius, False
-    for index, item in enumerate(items):
-        here = where if "bend" in data else f"{where}[{index}]"
-        step = _step(item, here, radius, bent, short="bend" in data)
-        if isinstance(step, Reduce):
-            radius = step.radius
-        bent = bent or isinstance(step, Bend)
-        steps.append(step)
-    return replace(spec, start=start, steps=tuple(steps))
-
-
-def _step(item: Any, here: str, radius: float, bent: bool, *, short: bool) -> Step:
-    """One turtle step; ``radius`` is the tube radius at that point, ``bent`` whether a bend came
-    before (so ``roll`` has a plane to turn)."""
-    from . import parse
-
+def _step(item: Any, here: str) -> Step:
+    """One turtle step: a mapping with one key, ``straight``, ``bend`` or ``reduce``."""
+    kinds = tuple(STEP_KINDS)
     if not isinstance(item, Mapping) or len(item) != 1:
         raise SpecError(
-            here,
-            f"must be a mapping with one of {', '.join(_STEP_KINDS)}, got {parse._kind(item)}",
+            here, f"must be a mapping with one of {', '.join(kinds)}, got {fields.kind(item)}"
         )
-    ((kind, value),) = item.items()
-    if kind not in _STEP_KINDS:
-        raise SpecError(
-            f"{here}.{kind}", f"unknown step; expected one of: {', '.join(_STEP_KINDS)}"
-        )
-    inner = here if short else f"{here}.{kind}"
-    if kind == "straight":
-        return Straight(parse._number(item, kind, inner, exclusive_minimum=0.0))
-    if kind == "reduce":
-        body = parse._mapping(value, inner, _REDUCE_KEYS)
-        return Reduce(
-            length=parse._number(body, "length", f"{inner}.length", exclusive_minimum=0.0),
-            radius=parse._number(body, "radius", f"{inner}.radius", exclusive_minimum=0.0),
-        )
-    body = parse._mapping(value, inner, _BEND_KEYS)
-    angle = parse._number(body, "angle", f"{inner}.angle", exclusive_minimum=0.0)
-    if angle >= 360.0:
-        raise SpecError(f"{inner}.angle", f"must be < 360 degrees, got {parse._fmt(angle)}")
-    bend_radius = parse._number(body, "radius", f"{inner}.radius", exclusive_minimum=0.0)
-    if bend_radius <= radius:
-        relation = "equals" if bend_radius == radius else "is smaller than"
-        raise SpecError(
-            f"{inner}.radius",
-            f"bend radius {parse._fmt(bend_radius)} {relation} the tube radius "
-            f"{parse._fmt(radius)}",
-        )
-    toward = parse._vector(body, "toward", f"{inner}.toward", default=None, unit=True)
-    roll = parse._number(body, "roll", f"{inner}.roll", default=None)
-    if toward is not None and roll is not None:
-        raise SpecError(f"{inner}.roll", "give toward or roll, not both")
-    if toward is None and not bent:
-        raise SpecError(
-            f"{inner}.toward",
-            "is required for the first bend (roll turns a previous bend's plane)",
-        )
-    if toward is None and roll is None:
-        roll = 0.0
-    return Bend(angle=angle, radius=bend_radius, toward=toward, roll=roll)
+    ((key, value),) = item.items()
+    if key not in STEP_KINDS:
+        raise SpecError(fields.join(here, str(key)), fields.unknown_key(key, kinds))
+    where = fields.join(here, key)
+    if key == "straight":
+        return Straight(fields.number(value, where, exclusive_minimum=0.0))
+    with fields.within(where):
+        body = fields.mapping(value, "", _STEP_KEYS[key])
+        values = {name: body.get(name) for name in _STEP_KEYS[key]}
+        for name in ("angle", "radius", "length"):
+            if name in _STEP_KEYS[key]:
+                fields.lookup(body, name, name)
+        return STEP_KINDS[key](**values)
 
 
-def _check_wall(spec: RunSpec, path: str) -> None:
-    from . import parse
+def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
+    from .parse import _parse
 
-    if spec.wall is None:
-        return
-    where = parse._join(path, "wall")
-    if spec.closed:
-        raise SpecError(where, "a closed loop has no open end to be hollow; leave out wall")
-    smallest = min(spec.radii)
-    if spec.wall >= smallest:
-        raise SpecError(
-            where,
-            f"must be smaller than every radius (smallest {parse._fmt(smallest)}), "
-            f"got {parse._fmt(spec.wall)}",
-        )
-
-
-def _parts(data: Mapping[str, Any], default_name: str | None) -> PartsSpec:
-    from ..geometry.bias import RULES
-    from . import parse
-
-    top = parse._mapping(data, "", _PARTS_KEYS)
-    name = parse._name(top, default_name)
-    units = parse._choice(top, "units", "units", UNITS, default="mm")
     items = top["parts"]
     if not isinstance(items, list) or not items:
         raise SpecError(
-            "parts", f"must be a non-empty list of runs and joints, got {parse._kind(items)}"
+            "parts", f"must be a non-empty list of runs and joints, got {fields.kind(items)}"
         )
-    shared: dict[str, Any] = {
-        key: top[key]
-        for key in ("segments", "samples", "bias", "wall")
-        if top.get(key) is not None
-    }
-    parse._integer(top, "segments", "segments", minimum=3, default=DEFAULT_SEGMENTS)
-    parse._integer(top, "samples", "samples", minimum=2, default=DEFAULT_SAMPLES)
-    parse._number(top, "wall", "wall", default=None, exclusive_minimum=0.0)
-    _bias_at(top.get("bias"), "bias", RULES)
+    shared = {key: top[key] for key in _INHERITED if top.get(key) is not None}
+    units = fields.lookup(top, "units", "units", "mm")
     parts: list[Spec | RunSpec] = []
-    names: set[str] = set()
     for index, item in enumerate(items):
         here = f"parts[{index}]"
         if not isinstance(item, Mapping):
-            raise SpecError(here, f"must be a mapping (a run or a joint), got {parse._kind(item)}")
-        part_name = (
-            parse._name(item, f"part-{index + 1}") if "name" in item else f"part-{index + 1}"
-        )
-        if part_name.lower() in names:
-            raise SpecError(f"{here}.name", f"repeats the name {part_name!r}")
-        names.add(part_name.lower())
-        body = {key: value for key, value in item.items() if key != "name"}
-        merged = {**shared, **body}
-        if "units" in body:
-            raise SpecError(f"{here}.units", "is set once for the whole fitting")
-        merged["units"] = units
-        if "parts" in body:
-            raise SpecError(f"{here}.parts", "parts do not nest")
-        try:
+            raise SpecError(here, f"must be a mapping (a run or a joint), got {fields.kind(item)}")
+        for key in ("units", "parts"):
+            if key in item:
+                raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
+        merged = {**shared, **item, "units": units}
+        with fields.within(here):
             if is_run_form(merged):
-                part: Spec | RunSpec = _run(merged, here, part_name)
+                parts.append(_run(merged, f"part-{index + 1}", None))
             else:
-                part = replace(parse._parse({**merged, "name": part_name}, part_name))
-        except SpecError as error:
-            field_path = error.field
-            if is_run_form(merged) or field_path.startswith(here):
-                raise
-            raise SpecError(parse._join(here, field_path), error.message) from None
-        parts.append(part)
-    return PartsSpec(name=name, parts=tuple(parts), units=units)
+                parts.append(_parse(merged, f"part-{index + 1}", None))
+    return tuple(parts)
