@@ -36,6 +36,8 @@ from .typed import FloatArray
 
 if TYPE_CHECKING:
     from .mesh.joint import Joint
+    from .mesh.parts import Assembly
+    from .mesh.run import Run
 
 Image = NDArray[np.uint8]
 """An ``(height, width, 4)`` RGBA picture."""
@@ -482,6 +484,46 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
     )
 
 
+def path_overlay(run: Run) -> Overlay:
+    """The construction of a run: each segment's centre curve (dashed), every ring, and each
+    ring's travel tangent as an arrow one radius long, coloured by the ring's radius."""
+    from .mesh.chain import chain_sections
+
+    chain = run.chain
+    sections = chain_sections(chain, run.frames, run.spec.segments)
+    return Overlay(
+        loops=[section.vertices for section in sections],
+        dashed=[frame.centre_curve(96)[0] for frame in run.frames.segments],
+        arrow_tails=chain.centers,
+        arrow_vectors=chain.tangents * chain.radii[:, None],
+        arrow_values=chain.radii,
+        label=f"radius ({run.spec.units})",
+    )
+
+
+def built_overlay(built: Joint | Run | Assembly) -> Overlay:
+    """:func:`construction_overlay` of a joint, :func:`path_overlay` of a run, and both laid
+    together for a fitting's parts."""
+    from .mesh.joint import Joint
+    from .mesh.run import Run
+
+    if isinstance(built, Joint):
+        return construction_overlay(built)
+    if isinstance(built, Run):
+        return path_overlay(built)
+    overlays = [built_overlay(part) for part in built.parts]
+    return Overlay(
+        curves=[curve for overlay in overlays for curve in overlay.curves],
+        curve_values=np.concatenate([overlay.curve_values for overlay in overlays]),
+        loops=[loop for overlay in overlays for loop in overlay.loops],
+        dashed=[curve for overlay in overlays for curve in overlay.dashed],
+        arrow_tails=np.concatenate([overlay.arrow_tails for overlay in overlays]),
+        arrow_vectors=np.concatenate([overlay.arrow_vectors for overlay in overlays]),
+        arrow_values=np.concatenate([overlay.arrow_values for overlay in overlays]),
+        label=overlays[0].label,
+    )
+
+
 def _even_step(count: int, most: int) -> int:
     """The smallest divisor ``k`` of ``count`` with ``count / k <= most``."""
     step = max(1, -(-count // most))
@@ -491,25 +533,26 @@ def _even_step(count: int, most: int) -> int:
 
 
 def render_joint(
-    joint: Joint,
+    joint: Joint | Run | Assembly,
     *,
     size: tuple[int, int] = (1024, 768),
     view: str = "iso",
     show_splines: bool = False,
     title: str | None = None,
 ) -> Image:
-    """:func:`render` of a built joint, with :func:`construction_overlay` if ``show_splines``.
+    """:func:`render` of a built joint, run or fitting, with its construction
+    (:func:`built_overlay`) if ``show_splines``.
 
     Returns
     -------
     (height, width, 4) uint8
     """
-    overlay = construction_overlay(joint) if show_splines else None
+    overlay = built_overlay(joint) if show_splines else None
     return render(joint.vertices, joint.faces, size=size, view=view, overlay=overlay, title=title)
 
 
 def preview_png(
-    joint: Joint,
+    joint: Joint | Run | Assembly,
     *,
     size: tuple[int, int] = (1024, 768),
     view: str = "iso",

@@ -87,6 +87,7 @@ def build_command(
         "units": joint_spec.units,
         "genus": report.genus,
         "bodies": report.bodies,
+        **joint.counts,
         "check": report.to_dict(),
         "seconds": 0.0,
     }

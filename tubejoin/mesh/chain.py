@@ -352,3 +352,39 @@ def resolved_chain(
         closed,
     )
     return split_arcs(chain)
+
+
+def split_joint_segments(
+    frame: JointFrame, start: Section, end: Section, samples: int
+) -> list[Segment] | None:
+    """The pieces of one ``arc`` joint turning more than 90° between two circle sections.
+
+    The joint's own end sections are kept exactly; between them the frame is carried across the
+    pieces and the mismatch with the joint's end seam (its ``twist``, and for a non-planar joint
+    the difference between the split and the unsplit centre curve) is spread over arc length.
+    The pieces share the joint's ``samples`` rings.
+
+    Returns
+    -------
+    list of Segment or None
+        ``None`` when the joint needs no split (not ``arc``, turning at most 90°, too few
+        samples, or not two circles).
+    """
+    if frame.bias_kind != "arc" or start.radius is None or end.radius is None:
+        return None
+    chain = split_arcs(
+        Chain(
+            np.stack([frame.start_center, frame.end_center]),
+            np.stack([frame.start_tangent, frame.end_tangent]),
+            np.array([start.radius, end.radius], dtype=np.float64),
+            (frame.bias_kind,),
+            (frame.bias_params,),
+            (samples,),
+        )
+    )
+    if chain.segment_count == 1:
+        return None
+    frames = chain_frames(chain, frame.start_seam, end_seam=frame.end_seam)
+    sections = chain_sections(chain, frames, start.count)
+    sections[0], sections[-1] = start, end
+    return chain_segments(chain, frames, sections)

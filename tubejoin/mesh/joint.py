@@ -24,6 +24,7 @@ from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
+from .chain import split_joint_segments
 from .layout import JointLayout
 from .loft import identity_pairs
 from .output import BuiltMesh
@@ -105,7 +106,8 @@ def joint_layout(
     The counts default to the spec's. Solid: one segment between the outer sections. Hollow:
     also the inner segment between the inner sections, built with the same frames and the same
     resolved bias parameters (so the exponential ``L`` is the outer one's), and rims joining
-    each outer ring to the inner ring of its end.
+    each outer ring to the inner ring of its end. An ``arc`` joint turning more than 90° is
+    lofted from its pieces (:func:`~.chain.split_joint_segments`).
     """
     start_segments = spec.segments if start_segments is None else start_segments
     end_segments = spec.segments if end_segments is None else end_segments
@@ -115,11 +117,22 @@ def joint_layout(
         pairs = staircase(start, end)
         return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
 
+    def pieces(whole: Segment) -> tuple[Segment, ...]:
+        split = split_joint_segments(frame, whole.start, whole.end, samples)
+        return () if split is None or start_segments != end_segments else tuple(split)
+
     outer = segment(*end_sections(spec, frame, start_segments, end_segments))
     inner = None
     if spec.wall is not None:
         inner = segment(*end_sections(spec, frame, start_segments, end_segments, inner=True))
-    return JointLayout(outer, inner, start_extend=spec.start.extend, end_extend=spec.end.extend)
+    return JointLayout(
+        outer,
+        inner,
+        start_extend=spec.start.extend,
+        end_extend=spec.end.extend,
+        outer_pieces=pieces(outer),
+        inner_pieces=() if inner is None else pieces(inner),
+    )
 
 
 def staircase(start: Section, end: Section) -> IntArray:

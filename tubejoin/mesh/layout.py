@@ -42,6 +42,10 @@ class JointLayout:
         Sleeve lengths (0: none).
     start_rim, end_rim : (K, 2) int or None
         Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    outer_pieces, inner_pieces : tuple of Segment
+        When not empty, the consecutive segments the surface is actually lofted from (an
+        ``arc`` joint past 90° split, :func:`~.chain.split_joint_segments`), sharing ``outer``'s
+        end sections and its ``samples`` rings; ``outer``/``inner`` still describe the joint.
     """
 
     outer: Segment
@@ -50,6 +54,8 @@ class JointLayout:
     end_extend: float = 0.0
     start_rim: IntArray | None = None
     end_rim: IntArray | None = None
+    outer_pieces: tuple[Segment, ...] = ()
+    inner_pieces: tuple[Segment, ...] = ()
 
     @property
     def hollow(self) -> bool:
@@ -73,13 +79,15 @@ class JointLayout:
 
     @cached_property
     def outer_tube(self) -> tuple[list[FloatArray], TubeShape]:
-        return tube_rows([self.outer], start_extend=self.start_extend, end_extend=self.end_extend)
+        pieces = list(self.outer_pieces) or [self.outer]
+        return tube_rows(pieces, start_extend=self.start_extend, end_extend=self.end_extend)
 
     @cached_property
     def inner_tube(self) -> tuple[list[FloatArray], TubeShape] | None:
         if self.inner is None:
             return None
-        return tube_rows([self.inner], start_extend=self.start_extend, end_extend=self.end_extend)
+        pieces = list(self.inner_pieces) or [self.inner]
+        return tube_rows(pieces, start_extend=self.start_extend, end_extend=self.end_extend)
 
     def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
         """Vertices ``(n, 3)``, faces ``(m, 3)`` and smoothing groups ``(m,)``."""

@@ -25,6 +25,33 @@ class BuiltMesh:
         return self.spec.name
 
     @property
+    def part_count(self) -> int:
+        """Parts of a fitting; 1 for a joint or a run."""
+        return 1
+
+    @property
+    def port_count(self) -> int:
+        """Open ends: 2 for a joint."""
+        return 2
+
+    @property
+    def segment_count(self) -> int:
+        """Segments (joints) the mesh is lofted from; an ``arc`` past 90° counts once per
+        piece."""
+        layout = getattr(self, "layout", None)
+        pieces = getattr(layout, "outer_pieces", ())
+        return len(pieces) or 1
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """``parts``, ``ports`` and ``segments``, as ``--json`` reports them."""
+        return {
+            "parts": self.part_count,
+            "ports": self.port_count,
+            "segments": self.segment_count,
+        }
+
+    @property
     def metadata(self) -> dict[str, Any]:
         """What exporters record: ``name`` and ``units``."""
         return {"name": self.spec.name, "units": self.spec.units}

@@ -59,7 +59,7 @@ class Assembly(BuiltMesh):
     report : CheckReport or None
     seconds : float
     ports : int
-        Open ends not inside another part.
+        Open ends not inside another part (:attr:`port_count`).
     """
 
     spec: PartsSpec
@@ -72,13 +72,17 @@ class Assembly(BuiltMesh):
     ports: int
 
     @property
-    def segments(self) -> int:
+    def part_count(self) -> int:
+        return len(self.parts)
+
+    @property
+    def port_count(self) -> int:
+        return self.ports
+
+    @property
+    def segment_count(self) -> int:
         """Segments (joints) of every part."""
-        return sum(part_segments(part) for part in self.parts)
-
-
-def part_segments(part: Joint | Run) -> int:
-    return 1 if isinstance(part, Joint) else part.segments
+        return sum(part.segment_count for part in self.parts)
 
 
 def part_solid(

@@ -77,12 +77,12 @@ class Run(BuiltMesh):
     seconds: float
 
     @property
-    def ports(self) -> int:
-        """Ports as the spec gives them."""
+    def port_count(self) -> int:
+        """Ports as the spec gives them (a closed loop has no open end, but its ports count)."""
         return self.spec.port_count
 
     @property
-    def segments(self) -> int:
+    def segment_count(self) -> int:
         """Segments (joints) of the mesh, arcs past 90° counted once per piece."""
         return self.chain.segment_count
 
