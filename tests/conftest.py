@@ -18,6 +18,8 @@ SAMPLES = ROOT / "samples"
 SPEC_SAMPLES = sorted(
     p for p in SAMPLES.glob("*.yaml") if "joints" not in yaml.safe_load(p.read_text())
 )
+JOINT_SAMPLES = [p for p in SPEC_SAMPLES if "end" in yaml.safe_load(p.read_text())]
+"""Samples of one joint (``start``/``end``); the others are runs and fittings (issue 10)."""
 
 
 def sample_data(name: str) -> dict[str, Any]:

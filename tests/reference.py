@@ -165,3 +165,41 @@ def joint_volume(data: dict[str, Any]) -> float:
 def polygon_factor(segments: int) -> float:
     """Area of a regular polygon inscribed in a circle, as a share of the circle's area."""
     return segments * math.sin(2 * math.pi / segments) / (2 * math.pi)
+
+
+# --- solids from manifold3d primitives, for runs and fittings (issue 10) ----------------------
+
+
+def _frame_to(axis: np.ndarray, origin: np.ndarray, normal: np.ndarray | None = None):
+    """A 4×3 affine matrix taking +z to ``axis`` (and +x to ``normal``) at ``origin``."""
+    z = unit(np.asarray(axis, dtype=float))
+    x = np.eye(3)[int(np.argmin(np.abs(z)))] if normal is None else np.asarray(normal, float)
+    x = unit(x - np.dot(x, z) * z)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z, np.asarray(origin, dtype=float)])
+
+
+def cylinder_between(a, b, radius: float, segments: int = 256):
+    """manifold3d's ``Manifold.cylinder`` of ``radius`` from point ``a`` to point ``b``."""
+    import manifold3d
+
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    solid = manifold3d.Manifold.cylinder(
+        float(np.linalg.norm(b - a)), radius, circular_segments=segments
+    )
+    return solid.transform(_frame_to(b - a, a))
+
+
+def bend_between(start, tangent, toward, bend_radius: float, degrees: float, radius: float):
+    """The torus section a tube of ``radius`` sweeps along a circular bend: manifold3d's
+    ``revolve`` of a circle, placed so the centre line leaves ``start`` along ``tangent``
+    turning toward ``toward``."""
+    import manifold3d
+
+    circle = manifold3d.CrossSection.circle(radius, 256).translate([bend_radius, 0.0])
+    solid = manifold3d.Manifold.revolve(circle, 512, degrees)  # about z, from +x toward +y
+    tangent, toward = unit(np.asarray(tangent, float)), unit(np.asarray(toward, float))
+    centre = np.asarray(start, dtype=float) + bend_radius * toward
+    # revolve's start point (R, 0, 0) must land on `start`, its start direction +y on `tangent`
+    x, y = -toward, tangent
+    return solid.transform(np.column_stack([x, y, np.cross(x, y), centre]))

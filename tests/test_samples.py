@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import SPEC_SAMPLES, build_data, sample_data, with_changes
+from conftest import JOINT_SAMPLES, SPEC_SAMPLES, build_data, sample_data, with_changes
 from reference import joint_volume, polygon_factor
 
 import tubejoin
@@ -31,7 +31,7 @@ def test_the_sample_set_is_complete() -> None:
     assert {p.stem for p in SPEC_SAMPLES} >= EXPECTED_SAMPLES
 
 
-@pytest.mark.parametrize("path", SPEC_SAMPLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", JOINT_SAMPLES, ids=lambda p: p.stem)
 def test_sample_builds_and_matches_the_continuous_volume(path: Path) -> None:
     data = yaml.safe_load(path.read_text())
     joint = tubejoin.build(tubejoin.load_spec(path))

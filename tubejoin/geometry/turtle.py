@@ -108,9 +108,8 @@ def walk(
         if step.toward is not None:
             normal = project_to_plane(step.toward, travel)
             if np.linalg.norm(normal) < 1e-9:
-                field = where if len(steps) == 1 else f"{where}[{index}].bend"
                 raise SpecError(
-                    f"{field}.toward",
+                    f"{where}[{index}].bend.toward",
                     f"is parallel to the travel direction {np.round(travel, 9).tolist()}; "
                     "it must point toward the bend's centre",
                 )

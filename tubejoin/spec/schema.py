@@ -65,8 +65,9 @@ def _bias_variant(name: str) -> dict[str, Any]:
     }
 
 
-def spec_schema() -> dict[str, Any]:
-    """The JSON Schema of a single joint spec."""
+def _bias_schema(
+    description: str = "Tangent length rule; a rule name or a mapping.",
+) -> dict[str, Any]:
     bias_without_kind = {
         "type": "object",
         "additionalProperties": False,
@@ -74,40 +75,185 @@ def spec_schema() -> dict[str, Any]:
         "properties": {"scale": _parameter(RULES["linear"].parameters["scale"])},
     }
     return {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        "title": "tubejoin joint spec",
+        "description": description,
+        "default": {"kind": "linear"},
+        "anyOf": [
+            {"enum": list(RULES)},
+            bias_without_kind,
+            *(_bias_variant(name) for name in RULES),
+        ],
+    }
+
+
+def _shared_properties() -> dict[str, Any]:
+    """Fields every form takes: name, units, resolution, seam, bias, wall."""
+    return {
+        "name": {
+            "type": "string",
+            "pattern": NAME_PATTERN.pattern,
+            "description": "Output name; default: the file's stem.",
+        },
+        "units": {"enum": list(UNITS), "default": "mm"},
+        "segments": {"type": "integer", "minimum": 3, "default": DEFAULT_SEGMENTS},
+        "samples": {"type": "integer", "minimum": 2, "default": DEFAULT_SAMPLES},
+        "seam": {
+            **_VECTOR,
+            "description": "Direction of ring vertex 0, projected into the start plane.",
+        },
+        "bias": _bias_schema(),
+        "wall": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "description": "Wall thickness of a hollow tube; smaller than every radius.",
+        },
+    }
+
+
+def _form(required: list[str], **properties: Any) -> dict[str, Any]:
+    return {
         "type": "object",
         "additionalProperties": False,
-        "required": ["start", "end"],
+        "required": required,
+        "properties": {**_shared_properties(), **properties},
+    }
+
+
+def _joint_form() -> dict[str, Any]:
+    return _form(
+        ["start", "end"],
+        start=_tube_end("start"),
+        end=_tube_end("end"),
+        twist={"type": "number", "default": 0, "description": "Degrees about t_e."},
+    )
+
+
+def _path_form() -> dict[str, Any]:
+    port = {
+        "type": "object",
+        "description": "One ring of the path.",
+        "additionalProperties": False,
+        "required": ["center", "radius"],
         "properties": {
-            "name": {
-                "type": "string",
-                "pattern": NAME_PATTERN.pattern,
-                "description": "Output name; default: the file's stem.",
-            },
-            "units": {"enum": list(UNITS), "default": "mm"},
-            "start": _tube_end("start"),
-            "end": _tube_end("end"),
-            "segments": {"type": "integer", "minimum": 3, "default": DEFAULT_SEGMENTS},
-            "samples": {"type": "integer", "minimum": 2, "default": DEFAULT_SAMPLES},
-            "seam": {
+            "center": {**_VECTOR, "description": "Centre of the ring."},
+            "tangent": {
                 **_VECTOR,
-                "description": "Direction of ring vertex 0, projected into the start plane.",
+                "description": "Direction of travel along the path; default: centripetal "
+                "Catmull-Rom (interior ports) or the chord to the neighbour (end ports).",
             },
-            "twist": {"type": "number", "default": 0, "description": "Degrees about t_e."},
-            "bias": {
-                "description": "Tangent length rule; a rule name or a mapping.",
-                "default": {"kind": "linear"},
-                "anyOf": [
-                    {"enum": list(RULES)},
-                    bias_without_kind,
-                    *(_bias_variant(name) for name in RULES),
-                ],
-            },
-            "wall": {
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+            "bias": _bias_schema("Bias of the segment leaving this port."),
+            "samples": {"type": "integer", "minimum": 2},
+        },
+    }
+    return _form(
+        ["path"],
+        path={"type": "array", "minItems": 2, "items": port},
+        closed={
+            "type": "boolean",
+            "default": False,
+            "description": "Join the last port back to the first.",
+        },
+    )
+
+
+def _steps_form() -> dict[str, Any]:
+    bend = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["angle", "radius"],
+        "properties": {
+            "angle": {
                 "type": "number",
                 "exclusiveMinimum": 0,
-                "description": "Wall thickness of a hollow joint; smaller than both radii.",
+                "exclusiveMaximum": 360,
+                "description": "Degrees turned.",
+            },
+            "radius": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "Bend radius of the centre line (> the tube radius).",
+            },
+            "toward": {**_VECTOR, "description": "Direction toward the centre of curvature."},
+            "roll": {
+                "type": "number",
+                "description": "Degrees the previous bend's plane turns about the travel "
+                "direction (instead of toward).",
             },
         },
+    }
+    reduce = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["length", "radius"],
+        "properties": {
+            "length": {"type": "number", "exclusiveMinimum": 0},
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+        },
+    }
+    step = {
+        "oneOf": [
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["straight"],
+                "properties": {"straight": {"type": "number", "exclusiveMinimum": 0}},
+            },
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["bend"],
+                "properties": {"bend": bend},
+            },
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["reduce"],
+                "properties": {"reduce": reduce},
+            },
+        ]
+    }
+    start = _tube_end("start")
+    start = {
+        **start,
+        "properties": {k: v for k, v in start["properties"].items() if k != "extend"},
+    }
+    start["properties"]["direction"] = {**_VECTOR, "description": "Direction of travel."}
+    form = _form(
+        ["start"],
+        start=start,
+        steps={"type": "array", "minItems": 1, "items": step},
+        bend={**bend, "description": "Short form of steps: [{bend: ...}]."},
+    )
+    form["oneOf"] = [{"required": ["steps"]}, {"required": ["bend"]}]
+    return form
+
+
+def _parts_form() -> dict[str, Any]:
+    def part(form: dict[str, Any]) -> dict[str, Any]:
+        properties = {k: v for k, v in form["properties"].items() if k != "units"}
+        return {**form, "properties": properties}
+
+    properties = {k: v for k, v in _shared_properties().items() if k != "seam"}
+    return {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["parts"],
+        "properties": {
+            **properties,
+            "parts": {
+                "type": "array",
+                "minItems": 1,
+                "description": "Runs and joints whose union is the fitting.",
+                "items": {"oneOf": [part(f()) for f in (_joint_form, _path_form, _steps_form)]},
+            },
+        },
+    }
+
+
+def spec_schema() -> dict[str, Any]:
+    """The JSON Schema of a spec: a joint, a ``path`` run, a ``steps`` run or ``parts``."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "tubejoin spec",
+        "oneOf": [_joint_form(), _path_form(), _steps_form(), _parts_form()],
     }
