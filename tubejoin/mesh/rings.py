@@ -174,7 +174,7 @@ def joint_frame(spec: Spec) -> JointFrame:
     params = resolve_parameters(
         spec.bias.kind,
         spec.bias.params,
-        mean_radius=(spec.start.radius + spec.end.radius) / 2.0,
+        mean_radius=(spec.start.size + spec.end.size) / 2.0,
     )
     frame = segment_frame(
         np.asarray(spec.start.center, dtype=np.float64),

@@ -9,7 +9,9 @@ from __future__ import annotations
 from typing import Any
 
 from ..geometry.bias import RULES, Parameter
+from ..geometry.profiles import SHAPES, ShapeParameter
 from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, NAME_PATTERN, UNITS
+from .model import PAIRINGS
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
@@ -28,12 +30,64 @@ def _parameter(parameter: Parameter) -> dict[str, Any]:
     return schema
 
 
+def _shape_parameter(parameter: ShapeParameter) -> dict[str, Any]:
+    if parameter.kind == "points":
+        point = {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2}
+        return {
+            "type": "array",
+            "items": point,
+            "minItems": 3,
+            "description": parameter.description,
+        }
+    schema: dict[str, Any] = {
+        "type": "integer" if parameter.kind == "integer" else "number",
+        "description": parameter.description,
+    }
+    if parameter.default is not None:
+        schema["default"] = parameter.default
+    if parameter.minimum is not None:
+        schema["minimum"] = parameter.minimum
+    if parameter.exclusive_minimum is not None:
+        schema["exclusiveMinimum"] = parameter.exclusive_minimum
+    return schema
+
+
+def _profile_variant(name: str) -> dict[str, Any]:
+    shape = SHAPES[name]
+    properties: dict[str, Any] = {"shape": {"const": name}}
+    required: list[str] = ["shape"]
+    alternatives = []
+    for key, parameter in shape.parameters.items():
+        properties[key] = _shape_parameter(parameter)
+        if parameter.diameter:
+            properties[parameter.diameter] = {
+                **_shape_parameter(parameter),
+                "description": f"twice the {key}, instead of it",
+            }
+            if parameter.required:
+                alternatives.append(
+                    {"oneOf": [{"required": [key]}, {"required": [parameter.diameter]}]}
+                )
+        elif parameter.required:
+            required.append(key)
+    return {
+        "type": "object",
+        "description": shape.summary,
+        "additionalProperties": False,
+        "required": required,
+        "properties": properties,
+        **({"allOf": alternatives} if alternatives else {}),
+    }
+
+
 def _tube_end(which: str) -> dict[str, Any]:
     return {
         "type": "object",
-        "description": f"The {which} tube's end ring.",
+        "description": f"The {which} tube's end: its ring and its section (a circle of radius "
+        "or diameter, or a profile).",
         "additionalProperties": False,
-        "required": ["center", "direction", "radius"],
+        "required": ["center", "direction"],
+        "oneOf": [{"required": ["radius"]}, {"required": ["diameter"]}, {"required": ["profile"]}],
         "properties": {
             "center": {**_VECTOR, "description": "Centre of the ring."},
             "direction": {
@@ -41,11 +95,30 @@ def _tube_end(which: str) -> dict[str, Any]:
                 "description": "Axis pointing out of this tube toward the joint (any length > 0).",
             },
             "radius": {"type": "number", "exclusiveMinimum": 0},
+            "diameter": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "Twice the radius, instead of it.",
+            },
+            "profile": {
+                "description": "A closed profile in the ring frame (u = seam, v = t × u).",
+                "anyOf": [_profile_variant(name) for name in SHAPES],
+            },
+            "segments": {
+                "type": "integer",
+                "minimum": 3,
+                "description": "Vertices around this end's ring; default: the top-level segments.",
+            },
             "extend": {
                 "type": "number",
                 "minimum": 0,
                 "default": 0,
                 "description": "Length of a straight stub continuing the tube behind its ring.",
+            },
+            "wall": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "This end's wall thickness; default: the top-level wall.",
             },
         },
     }
@@ -65,9 +138,8 @@ def _bias_variant(name: str) -> dict[str, Any]:
     }
 
 
-def _bias_schema(
-    description: str = "Tangent length rule; a rule name or a mapping.",
-) -> dict[str, Any]:
+def _joint_form() -> dict[str, Any]:
+    """The schema of a single joint (``start``/``end``)."""
     bias_without_kind = {
         "type": "object",
         "additionalProperties": False,
@@ -75,38 +147,71 @@ def _bias_schema(
         "properties": {"scale": _parameter(RULES["linear"].parameters["scale"])},
     }
     return {
-        "description": description,
-        "default": {"kind": "linear"},
-        "anyOf": [
-            {"enum": list(RULES)},
-            bias_without_kind,
-            *(_bias_variant(name) for name in RULES),
-        ],
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["start", "end"],
+        "properties": {
+            "name": {
+                "type": "string",
+                "pattern": NAME_PATTERN.pattern,
+                "description": "Output name; default: the file's stem.",
+            },
+            "units": {"enum": list(UNITS), "default": "mm"},
+            "start": _tube_end("start"),
+            "end": _tube_end("end"),
+            "segments": {"type": "integer", "minimum": 3, "default": DEFAULT_SEGMENTS},
+            "samples": {"type": "integer", "minimum": 2, "default": DEFAULT_SAMPLES},
+            "seam": {
+                **_VECTOR,
+                "description": "Direction of ring vertex 0, projected into the start plane.",
+            },
+            "twist": {"type": "number", "default": 0, "description": "Degrees about t_e."},
+            "bias": {
+                "description": "Tangent length rule; a rule name or a mapping.",
+                "default": {"kind": "linear"},
+                "anyOf": [
+                    {"enum": list(RULES)},
+                    bias_without_kind,
+                    *(_bias_variant(name) for name in RULES),
+                ],
+            },
+            "wall": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "Wall thickness of a hollow joint at both ends (each end may "
+                "give its own).",
+            },
+            "pairing": {
+                "enum": list(PAIRINGS),
+                "default": PAIRINGS[0],
+                "description": "Which start vertex each slice joins to which end vertex.",
+            },
+            "keys": {
+                "type": "array",
+                "items": {
+                    "type": "array",
+                    "items": {"type": "integer", "minimum": 0},
+                    "minItems": 2,
+                    "maxItems": 2,
+                },
+                "description": "Pairs [i, j] the staircase must pass through (monotone).",
+            },
+            "tolerance": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "Largest distance of the mesh from the smooth surface; chooses "
+                "the counts not given.",
+            },
+        },
     }
 
 
 def _shared_properties() -> dict[str, Any]:
-    """Fields every form takes: name, units, resolution, seam, bias, wall."""
-    return {
-        "name": {
-            "type": "string",
-            "pattern": NAME_PATTERN.pattern,
-            "description": "Output name; default: the file's stem.",
-        },
-        "units": {"enum": list(UNITS), "default": "mm"},
-        "segments": {"type": "integer", "minimum": 3, "default": DEFAULT_SEGMENTS},
-        "samples": {"type": "integer", "minimum": 2, "default": DEFAULT_SAMPLES},
-        "seam": {
-            **_VECTOR,
-            "description": "Direction of ring vertex 0, projected into the start plane.",
-        },
-        "bias": _bias_schema(),
-        "wall": {
-            "type": "number",
-            "exclusiveMinimum": 0,
-            "description": "Wall thickness of a hollow tube; smaller than every radius.",
-        },
-    }
+    """Fields a run takes as a joint does: name, units, resolution, seam, bias, wall."""
+    joint = _joint_form()["properties"]
+    shared = {key: joint[key] for key in ("name", "units", "segments", "samples", "seam", "bias")}
+    wall = {**joint["wall"], "description": "Wall thickness; smaller than every radius."}
+    return {**shared, "wall": wall}
 
 
 def _form(required: list[str], **properties: Any) -> dict[str, Any]:
@@ -118,13 +223,8 @@ def _form(required: list[str], **properties: Any) -> dict[str, Any]:
     }
 
 
-def _joint_form() -> dict[str, Any]:
-    return _form(
-        ["start", "end"],
-        start=_tube_end("start"),
-        end=_tube_end("end"),
-        twist={"type": "number", "default": 0, "description": "Degrees about t_e."},
-    )
+def _bias_schema(description: str) -> dict[str, Any]:
+    return {**_joint_form()["properties"]["bias"], "description": description}
 
 
 def _path_form() -> dict[str, Any]:
@@ -212,12 +312,17 @@ def _steps_form() -> dict[str, Any]:
             },
         ]
     }
-    start = _tube_end("start")
     start = {
-        **start,
-        "properties": {k: v for k, v in start["properties"].items() if k != "extend"},
+        "type": "object",
+        "description": "The run's first ring.",
+        "additionalProperties": False,
+        "required": ["center", "direction", "radius"],
+        "properties": {
+            "center": {**_VECTOR, "description": "Centre of the ring."},
+            "direction": {**_VECTOR, "description": "Direction of travel."},
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+        },
     }
-    start["properties"]["direction"] = {**_VECTOR, "description": "Direction of travel."}
     form = _form(
         ["start"],
         start=start,
