@@ -33,10 +33,11 @@ from ..geometry.bias import tangent_angle
 from ..geometry.frames import rotate_about
 from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
+from ..geometry.profiles import Circle
 from ..typed import FloatArray
 from .loft import identity_pairs
 from .rings import JointFrame, segment_frame
-from .sections import Section, circle_section
+from .sections import Section, place_section
 from .segment import Segment
 
 
@@ -272,8 +273,8 @@ def chain_sections(
         Subtracted from every radius (a hollow chain's inner surface: the wall).
     """
     return [
-        circle_section(
-            chain.radii[i] - inset,
+        place_section(
+            Circle(float(chain.radii[i] - inset)),
             segments,
             chain.centers[i],
             chain.tangents[i],
