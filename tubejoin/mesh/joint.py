@@ -11,9 +11,11 @@ turns inside out can be a valid manifold at a fraction of the right volume, so a
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -65,6 +67,15 @@ class Joint(BuiltMesh):
     report: CheckReport | None
     seconds: float
     layout: JointLayout | None = None
+
+    @functools.cached_property
+    def texture(self) -> Any:
+        """Where each vertex lies round its ring and along the centre curve, for texture
+        coordinates (a :class:`~tubejoin.exchange.texture.TextureLayout`, computed on first
+        use; ``None`` without a layout)."""
+        from .texturing import joint_texture
+
+        return None if self.layout is None else joint_texture(self.layout)
 
 
 def end_section(spec: Spec, frame: JointFrame, key: str, segments: int, *, inner: bool) -> Section:

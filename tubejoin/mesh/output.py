@@ -56,13 +56,26 @@ class BuiltMesh:
         """What exporters record: ``name`` and ``units``."""
         return {"name": self.spec.name, "units": self.spec.units}
 
-    def encode(self, fmt: str = "stl") -> bytes:
-        """The mesh's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
-        ``ply``)."""
-        from ..exchange import Surface, encode, format_of
+    @property
+    def texture(self) -> Any:
+        """Texture layout of the mesh's vertices (:attr:`tubejoin.Joint.texture`); ``None``
+        where there is none (runs and fittings)."""
+        return None
 
-        surface = Surface(self.vertices, self.faces, self.groups)
-        return encode(surface, format_of("", fmt), self.metadata)
+    def encode(self, fmt: str = "stl", *, gltf_frame: str = "metres") -> bytes:
+        """The mesh's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
+        ``ply``, ``3mf``).
+
+        ``gltf_frame="raw"`` writes glTF without the root node that scales to metres and turns
+        +Z up into +Y up (:mod:`tubejoin.exchange.gltf`).
+        """
+        from ..exchange import TEXTURED_FORMATS, ExportOptions, Surface, encode, format_of
+
+        fmt = format_of("", fmt)
+        options = ExportOptions(gltf_frame=gltf_frame)
+        texture = self.texture if fmt in TEXTURED_FORMATS else None
+        surface = Surface(self.vertices, self.faces, self.groups, texture)
+        return encode(surface, fmt, self.metadata, options)
 
     def export(
         self,
@@ -70,6 +83,7 @@ class BuiltMesh:
         *,
         fmt: str | None = None,
         overwrite: bool = False,
+        gltf_frame: str = "metres",
     ) -> str:
         """Write the mesh atomically to ``path``, the format taken from its extension.
 
@@ -92,7 +106,7 @@ class BuiltMesh:
         fmt = format_of(path, fmt)
         if not overwrite and os.path.exists(path):
             raise OutputExists(os.fspath(path))
-        write_atomic(path, self.encode(fmt), overwrite=overwrite)
+        write_atomic(path, self.encode(fmt, gltf_frame=gltf_frame), overwrite=overwrite)
         return os.fspath(path)
 
     def to_trimesh(self) -> Any:
