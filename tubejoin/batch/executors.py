@@ -64,6 +64,11 @@ class Workers:
     died : callable
         ``died()`` after the last chunk: whether a worker process ended while the batch ran,
         even one whose chunks were retried elsewhere; its temporary files are then removed.
+    abort : callable
+        ``abort()`` stops the chunks that are running, at once, and returns when they have
+        stopped (the batch was interrupted; their joints are not run). Temporary files they
+        leave are removed by the caller. The default does nothing: an in-process chunk is
+        stopped by the exception that interrupts it.
     """
 
     executor: Executor
@@ -73,6 +78,7 @@ class Workers:
     capacity: Callable[[], int] | None = None
     lost: Callable[[BaseException], Loss | None] = _nothing_lost
     died: Callable[[], bool] = _none_died
+    abort: Callable[[], None] = lambda: None
 
 
 class InProcessExecutor(Executor):
@@ -114,11 +120,44 @@ def process_pool(jobs: int) -> Iterator[Workers]:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
+        yield Workers(
+            pool,
+            parallel=jobs,
+            in_flight=2 * jobs,
+            lost=_pool_lost,
+            abort=lambda: _kill_workers(pool),
+        )
+
+
+def _start_worker() -> None:
+    """A pool worker leaves SIGINT and SIGTERM to the main process, which decides when to stop
+    (a terminal's Ctrl-C and systemd signal every process of the group), then imports the heavy
+    modules once."""
+    import signal
+
     from .task import _warm_up
 
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_warm_up) as pool:
-        yield Workers(pool, parallel=jobs, in_flight=2 * jobs, lost=_pool_lost)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    _warm_up()
+
+
+def _kill_workers(pool: Any) -> None:
+    """SIGKILL every worker process of ``pool`` (they ignore SIGTERM) and wait until they have
+    ended and the pool has failed their chunks' futures, so that no file is written after this
+    returns and no future is left for a later ``cancel()`` to race with."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.kill()
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.join(5.0)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(5.0)
 
 
 def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:

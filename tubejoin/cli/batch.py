@@ -143,10 +143,9 @@ def batch_command(
     an error; 2 usage (bad option, duplicate names, no specs found, a cluster that cannot run
     the batch).
     """
-    import json
-
-    from ..batch import PREVIEW_FORMAT, PROBLEMS, BuildOptions, default_jobs, plan, report, run
-    from ..exchange import write_atomic
+    from ..batch import PREVIEW_FORMAT, BuildOptions, default_jobs, plan, run
+    from ..batch.stopping import stopping_on_signals
+    from ..errors import Interrupted
 
     if preview:
         from ..preview import require_matplotlib
@@ -169,36 +168,66 @@ def batch_command(
             raise click.BadParameter(message, param_hint="-j")
         outdir = outdir.absolute()  # workers run in other folders
         cluster = {"scheduler": scheduler}
-    items = plan(inputs, outdir, formats, shard=shard)
-    outdir.mkdir(parents=True, exist_ok=True)
-    workers = None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
-    jobs = jobs or default_jobs()
+    with stopping_on_signals() as stop:
+        items = plan(inputs, outdir, formats, shard=shard)
+        outdir.mkdir(parents=True, exist_ok=True)
+        workers = None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
+        jobs = jobs or default_jobs()
 
-    progress: Any = contextlib.nullcontext()
-    if sys.stderr.isatty() and items:
-        progress = click.progressbar(length=len(items), label="batch", file=sys.stderr)
-    with progress as bar:
-        results, summary = run(
-            items,
-            jobs=jobs,
-            overwrite=overwrite,
-            fail_fast=fail_fast,
-            options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
-            on_result=None if bar is None else lambda _: bar.update(1),
-            workers=workers,
-        )
+        progress: Any = contextlib.nullcontext()
+        if sys.stderr.isatty() and items:
+            progress = click.progressbar(length=len(items), label="batch", file=sys.stderr)
+        with progress as bar:
+            try:
+                results, summary = run(
+                    items,
+                    jobs=jobs,
+                    overwrite=overwrite,
+                    fail_fast=fail_fast,
+                    options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
+                    on_result=None if bar is None else lambda _: bar.update(1),
+                    workers=workers,
+                    stop=stop,
+                )
+            except Interrupted as error:
+                if error.partial is None:
+                    raise
+                results, summary = error.partial
+                stop.set(error.signum)
+        stop.settle()
+        extra = {
+            "shard": f"{shard[0]}/{shard[1]}",
+            "jobs": jobs,
+            **cluster,
+            "formats": list(formats),
+            "outdir": str(outdir),
+        }
+        _finish(results, summary, extra, report_path, as_json)
+    if stop.signum is not None:
+        raise Interrupted(stop.signum)
+    if not summary.passed:
+        click.get_current_context().exit(1)
+
+
+def _finish(
+    results: list[dict[str, Any]],
+    summary: Any,
+    extra: dict[str, Any],
+    report_path: Path | None,
+    as_json: bool,
+) -> None:
+    """Print each problem on stderr, write the report (``extra`` in its summary), print the
+    summary line (or the report with ``--json``)."""
+    import json
+
+    from ..batch import PROBLEMS, report
+    from ..exchange import write_atomic
+
     for entry in results:
         if entry["status"] in PROBLEMS:
             line = f"{entry['name']} ({entry['source']}): {entry['status']}: {entry['message']}"
             click.echo(line, err=True)
-    data = report(
-        results,
-        summary,
-        shard=f"{shard[0]}/{shard[1]}",
-        **{"jobs": jobs, **cluster},
-        formats=list(formats),
-        outdir=str(outdir),
-    )
+    data = report(results, summary, **extra)
     if report_path is not None:
         text = json.dumps(data, indent=2) + "\n"
         write_atomic(report_path, text.encode("utf-8"), overwrite=True)
@@ -206,8 +235,6 @@ def batch_command(
         echo_json(data)
     else:
         click.echo(summary.line())
-    if not summary.passed:
-        click.get_current_context().exit(1)
 
 
 def _cluster_opener(
