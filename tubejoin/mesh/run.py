@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,14 @@ from .chain import (
     resolved_chain,
 )
 from .joint import check_volume, swept_volume
-from .loft import TubeShape, loft_hollow, loft_solid, tube_faces
+from .loft import (
+    TubeShape,
+    hollow_structure,
+    loft_hollow,
+    loft_solid,
+    solid_structure,
+    tube_faces,
+)
 from .output import BuiltMesh
 from .segment import Segment, tube_rows
 
@@ -173,6 +181,18 @@ def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
     return total
 
 
+def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
+    """The quad grids of an open run's loft (:func:`~.loft.solid_structure`,
+    :func:`~.loft.hollow_structure`), which speed up the self-intersection test; ``None`` for a
+    closed loop (tested in general)."""
+    if chain.closed:
+        return None
+    shape = run_tube(spec, chain, frames)[2]
+    if spec.wall is None:
+        return solid_structure(shape, True, True)
+    return hollow_structure(shape, run_tube(spec, chain, frames, inset=spec.wall)[2])
+
+
 def run_genus(spec: RunSpec) -> int:
     """0 for an open solid run, 1 for a hollow one or a closed loop."""
     return 1 if spec.closed or spec.hollow else 0
@@ -228,6 +248,7 @@ def build_run(
             faces,
             expected_genus=run_genus(spec),
             self_check=self_check,
+            structure=run_structure(spec, chain, frames),
         )
         report = check_volume(report, run_volume(spec, chain, frames))
     return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)
