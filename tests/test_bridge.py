@@ -367,3 +367,21 @@ def test_cli_pairing_and_tolerance(tmp_path) -> None:
     )
     assert result.exit_code == 0, result.output
     assert f"16 slices × {expected} samples" in result.output
+
+
+def test_library_bridge_leaves_its_inputs_alone_and_exports_double(tmp_path) -> None:
+    vertices, faces = elbow_pair()
+    vertices = vertices + 1e-9  # not representable in float32
+    frozen_vertices, frozen_faces = vertices.copy(), faces.copy()
+    frozen_vertices.flags.writeable = frozen_faces.flags.writeable = False
+    joint = tubejoin.bridge(frozen_vertices, frozen_faces, precision="float64")
+    assert np.array_equal(frozen_vertices, vertices) and np.array_equal(frozen_faces, faces)
+    assert joint.double and joint.report.passed
+    path = joint.export(tmp_path / "bridged.ply")
+    back = trimesh.load(path, process=False)
+    assert np.array_equal(np.asarray(back.vertices)[: len(vertices)], vertices)
+    single = tubejoin.bridge(vertices, faces)
+    assert not single.double
+    back = trimesh.load(single.export(tmp_path / "single.ply"), process=False)
+    stored = np.asarray(back.vertices)[: len(vertices)]
+    assert np.array_equal(stored, vertices.astype(np.float32).astype(np.float64))

@@ -114,7 +114,7 @@ def bridge_command(
     import numpy as np
 
     from ..errors import MeshError, OutputExists
-    from ..exchange import Surface, encode, format_of, write_atomic
+    from ..exchange import format_of, write_atomic
     from ..exchange.load import MeshLoadError, load_mesh, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
     from ..spec.parse import default_name
@@ -188,15 +188,12 @@ def bridge_command(
         "check": report.to_dict(),
         "seconds": 0.0,
     }
-    surface = Surface(joint.vertices, joint.faces, joint.groups, double=double)
     finish_build(
         result,
         report,
         started,
         as_json=as_json,
-        write=lambda: write_atomic(
-            output, encode(surface, fmt, joint.metadata), overwrite=overwrite
-        ),
+        write=lambda: write_atomic(output, joint.encode(fmt), overwrite=overwrite),
         summary=summary,
         name=f"{source}: bridge",
     )

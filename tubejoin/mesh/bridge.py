@@ -617,7 +617,8 @@ def bridge(
         As for :func:`tubejoin.build`.
     precision : {"float32", "float64"}
         The precision the result will be written at: it is checked with its vertices rounded
-        so (STL, glTF and single-precision PLY store float32).
+        so (STL, glTF and single-precision PLY store float32). ``float64`` makes the joint's
+        PLY double-precision (:attr:`Joint.double`).
     max_vertices : int
         Refuse a result with more vertices than this, before building it.
     **joint_options
@@ -679,6 +680,8 @@ def stitch(
     Parameters and result as :func:`bridge`, with the tubes from :func:`plan`.
     """
     started = time.perf_counter()
+    if precision not in ("float32", "float64"):
+        raise ValueError(f"precision: must be 'float32' or 'float64', got {precision!r}")
     vertices, faces = _mesh_arrays(vertices, faces)
     genus = expected_genus(faces)
     total = len(vertices) + sum(tube.new_vertices for tube in tubes)
@@ -710,6 +713,7 @@ def stitch(
         groups.astype(np.int64),
         report,
         time.perf_counter() - started,
+        double=precision == "float64",
     )
 
 

@@ -54,6 +54,9 @@ class Joint:
     layout : JointLayout or None
         The sections, segments and face blocks the mesh was made of (``None`` for a mesh not
         made by :func:`build`).
+    double : bool
+        Write the vertices as float64 where the format can (PLY); set by
+        :func:`tubejoin.bridge` for a double-precision input.
     """
 
     spec: Spec
@@ -64,6 +67,7 @@ class Joint:
     report: CheckReport | None
     seconds: float
     layout: JointLayout | None = None
+    double: bool = False
 
     @property
     def name(self) -> str:
@@ -79,7 +83,7 @@ class Joint:
         ``ply``)."""
         from ..exchange import Surface, encode, format_of
 
-        surface = Surface(self.vertices, self.faces, self.groups)
+        surface = Surface(self.vertices, self.faces, self.groups, double=self.double)
         return encode(surface, format_of("", fmt), self.metadata)
 
     def export(
