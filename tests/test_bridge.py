@@ -385,3 +385,30 @@ def test_library_bridge_leaves_its_inputs_alone_and_exports_double(tmp_path) -> 
     back = trimesh.load(single.export(tmp_path / "single.ply"), process=False)
     stored = np.asarray(back.vertices)[: len(vertices)]
     assert np.array_equal(stored, vertices.astype(np.float32).astype(np.float64))
+
+
+def test_two_holes_of_one_part_close_into_a_ring(tmp_path) -> None:
+    """An elbow's wall without its caps (one part, two holes) bridged around: genus 1."""
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 5},
+            "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 5},
+            "segments": 24,
+            "samples": 16,
+        }
+    )
+    elbow = tubejoin.build(spec)
+    wall = trimesh.Trimesh(elbow.vertices, elbow.faces[elbow.groups == 0], process=False)
+    wall.remove_unreferenced_vertices()
+    assert euler_characteristic(wall.faces) == 0
+    ring = tubejoin.bridge(wall.vertices, wall.faces, bias="exponential")
+    assert ring.report.passed, ring.report.failures
+    assert ring.report.genus == 1
+    assert trimesh.Trimesh(ring.vertices, ring.faces, process=False).euler_number == 0
+    # the linear bias swings the tube through the elbow: refused, and the message says where
+    path, out = tmp_path / "wall.stl", tmp_path / "ring.stl"
+    wall.export(path)
+    result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out)])
+    assert result.exit_code == 1, result.output
+    assert "self-intersection" in result.output and "tube 0 (loops 0–1) rows" in result.output
+    assert not out.exists()

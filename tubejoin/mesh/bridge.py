@@ -704,7 +704,14 @@ def stitch(
     report = None
     if check_mesh:
         stored = all_vertices if precision == "float64" else _as_float32(all_vertices)
-        report = check(stored, all_faces, expected_genus=genus, self_check=self_check)
+        firsts = np.cumsum([len(part) for part in parts])[:-1]
+
+        def locate(which: IntArray) -> str:
+            return locate_bridge_faces(all_faces, groups, tubes, firsts, which)
+
+        report = check(
+            stored, all_faces, expected_genus=genus, self_check=self_check, locate=locate
+        )
     return Joint(
         tubes[0].spec,
         tubes[0].frame,
@@ -715,6 +722,53 @@ def stitch(
         time.perf_counter() - started,
         double=precision == "float64",
     )
+
+
+def locate_bridge_faces(
+    faces: IntArray,
+    groups: IntArray,
+    tubes: Sequence[Tube],
+    first_new: ArrayLike,
+    which: ArrayLike,
+) -> str:
+    """Where faces of a bridged mesh are: original faces by index, tube faces by row.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+    groups : (m,) int
+        0 for the original faces, ``1 + t`` for tube ``t``.
+    tubes : sequence of Tube
+    first_new : (len(tubes),) int
+        Index of each tube's first new vertex.
+    which : (k,) int
+        Face indices.
+
+    Returns
+    -------
+    str
+        e.g. ``"tube 0 (loops 0–1) rows 3–7; original faces 12, 13"``; row 0 is the start loop,
+        a face's row the lowest of its vertices' rows.
+    """
+    which = np.unique(np.asarray(which, dtype=np.int64))
+    parts = []
+    for number, tube in enumerate(tubes):
+        mine = which[groups[which] == number + 1]
+        if not len(mine):
+            continue
+        corners = faces[mine] - int(np.asarray(first_new)[number])
+        inside = (corners >= 0) & (corners < tube.new_vertices)
+        rows = np.where(inside, 1 + corners // max(tube.slices, 1), tube.spec.samples - 1)
+        rows = np.where(np.isin(faces[mine], tube.start.ring), 0, rows).min(axis=1)
+        parts.append(
+            f"tube {number} (loops {tube.start.loop}–{tube.end.loop}) rows "
+            f"{rows.min()}–{rows.max() + 1}"
+        )
+    original = which[groups[which] == 0]
+    if len(original):
+        listed = ", ".join(str(int(i)) for i in original[:5]) + (" …" if len(original) > 5 else "")
+        parts.append(f"original faces {listed}")
+    return "; ".join(parts)
 
 
 def _as_float32(vertices: FloatArray) -> FloatArray:
