@@ -11,6 +11,7 @@ turns inside out can be a valid manifold at a fraction of the right volume, so a
 
 from __future__ import annotations
 
+import functools
 import os
 import time
 from collections.abc import Sequence
@@ -78,13 +79,29 @@ class Joint:
         """What exporters record: ``name`` and ``units``."""
         return {"name": self.spec.name, "units": self.spec.units}
 
-    def encode(self, fmt: str = "stl") -> bytes:
-        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
-        ``ply``)."""
-        from ..exchange import Surface, encode, format_of
+    @functools.cached_property
+    def texture(self) -> Any:
+        """Where each vertex lies round its ring and along the centre curve, for texture
+        coordinates (a :class:`~tubejoin.exchange.texture.TextureLayout`, computed on first
+        use; ``None`` without a layout)."""
+        from .texturing import joint_texture
 
-        surface = Surface(self.vertices, self.faces, self.groups, double=self.double)
-        return encode(surface, format_of("", fmt), self.metadata)
+        return None if self.layout is None else joint_texture(self.layout)
+
+    def encode(self, fmt: str = "stl", *, gltf_frame: str = "metres") -> bytes:
+        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
+        ``ply``, ``3mf``).
+
+        ``gltf_frame="raw"`` writes glTF without the root node that scales to metres and turns
+        +Z up into +Y up (:mod:`tubejoin.exchange.gltf`).
+        """
+        from ..exchange import TEXTURED_FORMATS, ExportOptions, Surface, encode, format_of
+
+        fmt = format_of("", fmt)
+        options = ExportOptions(gltf_frame=gltf_frame)
+        texture = self.texture if fmt in TEXTURED_FORMATS else None
+        surface = Surface(self.vertices, self.faces, self.groups, texture, double=self.double)
+        return encode(surface, fmt, self.metadata, options)
 
     def export(
         self,
@@ -92,6 +109,7 @@ class Joint:
         *,
         fmt: str | None = None,
         overwrite: bool = False,
+        gltf_frame: str = "metres",
     ) -> str:
         """Write the joint atomically to ``path``, the format taken from its extension.
 
@@ -114,7 +132,7 @@ class Joint:
         fmt = format_of(path, fmt)
         if not overwrite and os.path.exists(path):
             raise OutputExists(os.fspath(path))
-        write_atomic(path, self.encode(fmt), overwrite=overwrite)
+        write_atomic(path, self.encode(fmt, gltf_frame=gltf_frame), overwrite=overwrite)
         return os.fspath(path)
 
     def to_trimesh(self) -> Any:
