@@ -10,16 +10,22 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future
 from contextlib import AbstractContextManager
 from typing import Any
 
+from ..errors import Interrupted
 from .executors import Workers, local_workers
 from .items import PROBLEMS, BatchItem, BuildOptions, Summary, Task
 from .report import result
+from .stopping import StopRequest
 from .task import prepare_task, triage, write_prepared
+
+POLL_SECONDS = 0.1
+"""How often a batch that can be asked to stop looks at its :class:`~.stopping.StopRequest`."""
 
 
 def default_jobs() -> int:
@@ -42,6 +48,7 @@ def run(
     options: BuildOptions | None = None,
     on_result: Callable[[dict[str, Any]], None] | None = None,
     workers: Workers | WorkersOpener | None = None,
+    stop: StopRequest | None = None,
 ) -> tuple[list[dict[str, Any]], Summary]:
     """Build every item that needs it and report on all of them.
 
@@ -68,12 +75,24 @@ def run(
         or ``workers(count)`` giving a context manager of them for ``count`` tasks, entered
         only when there is something to build (e.g. ``lambda _: dask_workers(address,
         outdir)``). By default :func:`~.executors.local_workers` with ``min(jobs, count)``.
+    stop : StopRequest, optional
+        Once set (see :func:`~.stopping.stopping_on_signals`), no more joints are started and the
+        running chunks are waited for; the joints not reported are counted as ``not_run`` and
+        the summary records why (:attr:`Summary.interrupted`).
 
     Returns
     -------
     results : list of dict
         One entry per joint that was looked at (see :func:`result`), sorted by name.
     summary : Summary
+
+    Raises
+    ------
+    Interrupted
+        On a :class:`KeyboardInterrupt` (Ctrl-C, a second stop signal, a stop whose grace period
+        ran out): the running chunks are aborted, their temporary files removed, and
+        :attr:`~tubejoin.errors.Interrupted.partial` holds ``(results, summary)`` of the joints
+        that finished.
     """
     started = time.perf_counter()
     notify = on_result or (lambda _: None)
@@ -86,21 +105,49 @@ def run(
         else:
             results.append(triaged)
             notify(triaged)
-    stop = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
-    pending = [] if stop else tasks
-    if pending:
-        with _opened(workers, jobs or default_jobs(), len(pending)) as chosen:
-            for entry in execute(pending, chosen, fail_fast):
-                results.append(entry)
-                notify(entry)
+    halted = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
+    pending = [] if halted or (stop is not None and stop.is_set()) else tasks
+    chosen: Workers | None = None
+    try:
+        if pending:
+            with _opened(workers, jobs or default_jobs(), len(pending)) as chosen:
+                entries = execute(pending, chosen, fail_fast, stop=stop)
+                try:
+                    for entry in entries:
+                        results.append(entry)
+                        notify(entry)
+                except BaseException:
+                    chosen.abort()  # before closing the workers, which waits for running chunks
+                    raise
+                finally:
+                    entries.close()  # after aborting: no chunk is cancelled while it runs
+    except KeyboardInterrupt as error:
+        if chosen is not None:
+            chosen.abort()  # interrupted while closing the workers
+        _remove_partial_files(pending)
+        signum = getattr(error, "signum", signal.SIGINT)
+        summary = _summary(items, results, started, signal.Signals(signum).name)
+        raise Interrupted(signum, (results, summary)) from error
+    return results, _summary(items, results, started, None if stop is None else stop.reason)
+
+
+def _summary(
+    items: Sequence[BatchItem],
+    results: list[dict[str, Any]],
+    started: float,
+    interrupted: str | None,
+) -> Summary:
+    """Sort ``results`` by name and count them; the items without a result are ``not_run``."""
     results.sort(key=lambda entry: entry["name"])
-    summary = Summary(joints=len(items), not_run=len(items) - len(results))
+    summary = Summary(
+        joints=len(items), not_run=len(items) - len(results), interrupted=interrupted
+    )
     for entry in results:
         summary.counts[entry["status"]] += 1
         if entry["status"] == "ok":
             summary.triangles += entry["triangles"]
     summary.seconds = time.perf_counter() - started
-    return results, summary
+    return summary
 
 
 def _opened(
@@ -114,7 +161,11 @@ def _opened(
 
 
 def execute(
-    tasks: Sequence[Task], workers: Workers, fail_fast: bool = False
+    tasks: Sequence[Task],
+    workers: Workers,
+    fail_fast: bool = False,
+    *,
+    stop: StopRequest | None = None,
 ) -> Iterator[dict[str, Any]]:
     """Report entries of ``tasks``, built in chunks on ``workers``, as the chunks finish.
 
@@ -123,7 +174,9 @@ def execute(
     after a problem with ``fail_fast``, or when a lost worker leaves the workers unable to take
     more; then the chunks already running are waited for and reported, and the rest of the tasks
     are not run (and not reported). A chunk whose worker was lost reports each of its joints as
-    ``error``. Closing the generator early cancels the chunks not yet started.
+    ``error``. Once ``stop`` is set no more chunks are submitted either (it is polled every
+    :data:`POLL_SECONDS`). Closing the generator early cancels the chunks not yet started; an
+    exception while it waits (a :class:`KeyboardInterrupt`) aborts the running ones.
 
     When a chunk was lost or ``workers.died()``, the temporary files left beside the outputs of
     the submitted tasks are removed once every chunk has finished (a retried joint is written
@@ -135,8 +188,10 @@ def execute(
     running: dict[Future[list[dict[str, Any]]], Sequence[Task]] = {}
     submitted: list[Sequence[Task]] = []
     stopping = lost = False
+    poll = None if stop is None else POLL_SECONDS
     try:
         while True:
+            stopping = stopping or (stop is not None and stop.is_set())
             limit = workers.in_flight if workers.capacity is None else workers.capacity()
             while not stopping and len(running) < limit:
                 chunk = next(queue, None)
@@ -150,7 +205,7 @@ def execute(
                     yield from (result(task, "error", f"not run: {message}") for task in chunk)
             if not running:
                 break
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: running[f][0].name):
                 chunk = running.pop(future)
                 try:
@@ -162,6 +217,11 @@ def execute(
                 for entry in entries:
                     stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
                     yield entry
+    except GeneratorExit:
+        raise
+    except BaseException:
+        workers.abort()  # interrupted while waiting: stop the running chunks first
+        raise
     finally:
         for future in running:
             future.cancel()
