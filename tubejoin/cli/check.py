@@ -41,13 +41,20 @@ def check_file(
         and its ``error``.
     """
     from ..checks import check
+    from ..checks.memory import check_peak_bytes, ensure_fits
     from ..exchange.load import MeshLoadError, declared_units, load_mesh
 
     try:
         vertices, faces = load_mesh(path)
-        report = check(vertices, faces, self_check=self_check, expected_bodies=expected_bodies)
     except MeshLoadError as error:
         return {"file": os.fspath(path), "passed": False, "error": str(error)}
+    ensure_fits(
+        check_peak_bytes(len(faces)),
+        f"{len(faces):,} triangles",
+        "check it on a machine with more memory",
+        os.fspath(path),
+    )
+    report = check(vertices, faces, self_check=self_check, expected_bodies=expected_bodies)
     units = units or declared_units(path)
     return {"file": os.fspath(path), "units": units, "vertices": len(vertices), **report.to_dict()}
 

@@ -27,7 +27,7 @@ from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .layout import JointLayout
-from .loft import identity_pairs
+from .loft import hollow_structure, identity_pairs, solid_structure
 from .resolution import resolve
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .sections import Section, place_section
@@ -250,10 +250,14 @@ def staircase(
 
 def rim_staircase(outer: Section, inner: Section) -> IntArray | None:
     """The staircase of a planar rim from an outer ring to the inner ring of its end: the
-    ``arclength`` pairing (``None``, the identity, for two circles)."""
+    ``distance`` pairing, the shortest rim edges (``None``, the identity, for two circles).
+
+    ``arclength`` would do for convex profiles, but at a reflex corner of a ``points`` profile
+    the inner ring's fractions run ahead of the outer ring's and its rim triangles crossed the
+    inner sleeve (found by the self-intersection check); the shortest edges do not."""
     if outer.circle and inner.circle:
         return None
-    pairs = staircase(outer, inner)
+    pairs = staircase(outer, inner, "distance")
     return None if is_identity(pairs, outer.count, inner.count) else pairs
 
 
@@ -388,6 +392,7 @@ def build(
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
             locate=lambda which: layout.locate(which, groups),
+            structure=layout_structure(layout),
         )
         report = check_volume(report, centreline_volume(layout, frame))
         if not report.passed:
@@ -395,6 +400,19 @@ def build(
     return Joint(
         spec, frame, vertices, faces, groups, report, time.perf_counter() - started, layout
     )
+
+
+def layout_structure(layout: JointLayout) -> Any:
+    """The quad grids the loft made (:mod:`tubejoin.checks.structured`): they only speed up the
+    self-intersection test, which verifies them against the faces."""
+    shape = layout.outer_tube[1]
+    if layout.inner_tube is None:
+        return solid_structure(shape, layout.outer.start.circle, layout.outer.end.circle)
+    rims = (
+        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
+        for rim in (layout.start_rim, layout.end_rim)
+    )
+    return hollow_structure(shape, layout.inner_tube[1], *rims)
 
 
 def direction_hints(spec: Spec) -> list[str]:
