@@ -138,8 +138,8 @@ def _bias_variant(name: str) -> dict[str, Any]:
     }
 
 
-def spec_schema() -> dict[str, Any]:
-    """The JSON Schema of a single joint spec."""
+def _joint_form() -> dict[str, Any]:
+    """The schema of a single joint (``start``/``end``)."""
     bias_without_kind = {
         "type": "object",
         "additionalProperties": False,
@@ -147,8 +147,6 @@ def spec_schema() -> dict[str, Any]:
         "properties": {"scale": _parameter(RULES["linear"].parameters["scale"])},
     }
     return {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        "title": "tubejoin joint spec",
         "type": "object",
         "additionalProperties": False,
         "required": ["start", "end"],
@@ -205,4 +203,162 @@ def spec_schema() -> dict[str, Any]:
                 "the counts not given.",
             },
         },
+    }
+
+
+def _shared_properties() -> dict[str, Any]:
+    """Fields a run takes as a joint does: name, units, resolution, seam, bias, wall."""
+    joint = _joint_form()["properties"]
+    shared = {key: joint[key] for key in ("name", "units", "segments", "samples", "seam", "bias")}
+    wall = {**joint["wall"], "description": "Wall thickness; smaller than every radius."}
+    return {**shared, "wall": wall}
+
+
+def _form(required: list[str], **properties: Any) -> dict[str, Any]:
+    return {
+        "type": "object",
+        "additionalProperties": False,
+        "required": required,
+        "properties": {**_shared_properties(), **properties},
+    }
+
+
+def _bias_schema(description: str) -> dict[str, Any]:
+    return {**_joint_form()["properties"]["bias"], "description": description}
+
+
+def _path_form() -> dict[str, Any]:
+    port = {
+        "type": "object",
+        "description": "One ring of the path.",
+        "additionalProperties": False,
+        "required": ["center", "radius"],
+        "properties": {
+            "center": {**_VECTOR, "description": "Centre of the ring."},
+            "tangent": {
+                **_VECTOR,
+                "description": "Direction of travel along the path; default: centripetal "
+                "Catmull-Rom (interior ports) or the chord to the neighbour (end ports).",
+            },
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+            "bias": _bias_schema("Bias of the segment leaving this port."),
+            "samples": {"type": "integer", "minimum": 2},
+        },
+    }
+    return _form(
+        ["path"],
+        path={"type": "array", "minItems": 2, "items": port},
+        closed={
+            "type": "boolean",
+            "default": False,
+            "description": "Join the last port back to the first.",
+        },
+    )
+
+
+def _steps_form() -> dict[str, Any]:
+    bend = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["angle", "radius"],
+        "properties": {
+            "angle": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "exclusiveMaximum": 360,
+                "description": "Degrees turned.",
+            },
+            "radius": {
+                "type": "number",
+                "exclusiveMinimum": 0,
+                "description": "Bend radius of the centre line (> the tube radius).",
+            },
+            "toward": {**_VECTOR, "description": "Direction toward the centre of curvature."},
+            "roll": {
+                "type": "number",
+                "description": "Degrees the previous bend's plane turns about the travel "
+                "direction (instead of toward).",
+            },
+        },
+    }
+    reduce = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["length", "radius"],
+        "properties": {
+            "length": {"type": "number", "exclusiveMinimum": 0},
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+        },
+    }
+    step = {
+        "oneOf": [
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["straight"],
+                "properties": {"straight": {"type": "number", "exclusiveMinimum": 0}},
+            },
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["bend"],
+                "properties": {"bend": bend},
+            },
+            {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["reduce"],
+                "properties": {"reduce": reduce},
+            },
+        ]
+    }
+    start = {
+        "type": "object",
+        "description": "The run's first ring.",
+        "additionalProperties": False,
+        "required": ["center", "direction", "radius"],
+        "properties": {
+            "center": {**_VECTOR, "description": "Centre of the ring."},
+            "direction": {**_VECTOR, "description": "Direction of travel."},
+            "radius": {"type": "number", "exclusiveMinimum": 0},
+        },
+    }
+    form = _form(
+        ["start"],
+        start=start,
+        steps={"type": "array", "minItems": 1, "items": step},
+        bend={**bend, "description": "Short form of steps: [{bend: ...}]."},
+    )
+    form["oneOf"] = [{"required": ["steps"]}, {"required": ["bend"]}]
+    return form
+
+
+def _parts_form() -> dict[str, Any]:
+    def part(form: dict[str, Any]) -> dict[str, Any]:
+        properties = {k: v for k, v in form["properties"].items() if k != "units"}
+        return {**form, "properties": properties}
+
+    properties = {k: v for k, v in _shared_properties().items() if k != "seam"}
+    return {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["parts"],
+        "properties": {
+            **properties,
+            "parts": {
+                "type": "array",
+                "minItems": 1,
+                "description": "Runs and joints whose union is the fitting.",
+                "items": {"oneOf": [part(f()) for f in (_joint_form, _path_form, _steps_form)]},
+            },
+        },
+    }
+
+
+def spec_schema() -> dict[str, Any]:
+    """The JSON Schema of a spec: a joint, a ``path`` run, a ``steps`` run or ``parts``."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "tubejoin spec",
+        "oneOf": [_joint_form(), _path_form(), _steps_form(), _parts_form()],
     }
