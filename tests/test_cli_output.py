@@ -174,3 +174,13 @@ def test_check_units_come_from_the_file_or_the_option(runner, tmp_path: Path) ->
     assert [r["volume"] for r in reports[1:]] == pytest.approx([volume] * 3, rel=1e-6)
     result = runner.invoke(main, ["check", files[3], "--units", "in"])
     assert f"volume {volume:,.6g} in³" in result.output
+
+
+def test_batch_writes_3mf_and_honours_gltf_frame(runner, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    arguments = ["batch", ELBOW, "-o", str(out), "-j", "1", "--format", "glb,3mf"]
+    result = runner.invoke(main, [*arguments, "--gltf-frame", "raw"])
+    assert result.exit_code == 0, result.output
+    joint = tubejoin.build(tubejoin.load_spec(ELBOW))
+    assert (out / "elbow.glb").read_bytes() == joint.encode("glb", gltf_frame="raw")
+    assert (out / "elbow.3mf").read_bytes() == joint.encode("3mf")

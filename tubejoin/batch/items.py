@@ -65,10 +65,13 @@ class BuildOptions:
         Joints with more vertices are invalid.
     self_check : bool
         Look for self-intersection; skipping it is faster but unsafe.
+    gltf_frame : str
+        How glTF outputs place the mesh (:data:`tubejoin.exchange.GLTF_FRAMES`).
     """
 
     max_vertices: int = MAX_VERTICES
     self_check: bool = True
+    gltf_frame: str = "metres"
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,7 @@ def prepare_task(task: Task) -> Prepared | dict[str, Any]:
         if not report.passed:
             raise CheckFailed(report)
         encoded = [
-            (path, encode_output(joint, fmt))
+            (path, encode_output(joint, fmt, gltf_frame=task.options.gltf_frame))
             for fmt, path in task.outputs
             if path not in task.kept
         ]
@@ -113,13 +113,13 @@ PREVIEW_FORMAT = "png"
 """The output "format" of ``--preview``: a picture (:func:`tubejoin.preview.preview_png`)."""
 
 
-def encode_output(joint: Any, fmt: str) -> bytes:
+def encode_output(joint: Any, fmt: str, *, gltf_frame: str = "metres") -> bytes:
     """The bytes of one output of a joint: a mesh format, or the ``png`` preview."""
     if fmt == PREVIEW_FORMAT:
         from ..preview import preview_png
 
         return preview_png(joint)
-    return bytes(joint.encode(fmt))
+    return bytes(joint.encode(fmt, gltf_frame=gltf_frame))
 
 
 def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:

@@ -13,6 +13,7 @@ import click
 from .options import (
     debug_option,
     echo_json,
+    gltf_frame_option,
     json_option,
     max_vertices_option,
     no_self_check_option,
@@ -103,6 +104,7 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
     is_flag=True,
     help="Also write <name>.png beside each joint's outputs: a shaded picture (needs matplotlib).",
 )
+@gltf_frame_option
 @overwrite_option
 @json_option
 @max_vertices_option
@@ -119,6 +121,7 @@ def batch_command(
     shard: tuple[int, int],
     scheduler: str | None,
     preview: bool,
+    gltf_frame: str,
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
@@ -183,7 +186,9 @@ def batch_command(
             jobs=jobs,
             overwrite=overwrite,
             fail_fast=fail_fast,
-            options=BuildOptions(max_vertices=max_vertices, self_check=not no_self_check),
+            options=BuildOptions(
+                max_vertices=max_vertices, self_check=not no_self_check, gltf_frame=gltf_frame
+            ),
             on_result=None if bar is None else lambda _: bar.update(1),
             workers=workers,
         )

@@ -81,7 +81,7 @@ def preview_command(
     max_vertices: int,
     debug: bool,
 ) -> None:
-    """Render SOURCE — a spec (.yaml, .yml) or a mesh (.stl, .glb, .obj, .ply) — as a shaded
+    """Render SOURCE — a spec (.yaml, .yml) or a mesh (.stl, .glb, .obj, .ply, .3mf) — as a shaded
     PNG image.
 
     A spec is built without the manifold check, so a joint that would fail it can still be
