@@ -149,7 +149,9 @@ def shade(
         wrapped = seam_corners(layout.around, faces, ~planar)
     keys, inverse = np.unique(group_vertex * 2 + wrapped, return_inverse=True)
     split_faces = inverse.reshape(faces.shape)
-    pairs, pair_of_copy = np.unique(keys // 2, return_inverse=True)
+    halves = keys // 2  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
+    first = np.concatenate([[True], halves[1:] != halves[:-1]])
+    pairs, pair_of_copy = halves[first], np.cumsum(first) - 1
     source = pairs[pair_of_copy] % count
     normals = vertex_normals(vertices[pairs % count], pair_of_copy[split_faces])[pair_of_copy]
     uv = (
