@@ -175,3 +175,41 @@ def test_profiles_with_different_vertex_counts_get_the_same_layout_rules(wall) -
     tile = joint.texture.tile[cap_group]
     expected = np.stack([mesh.vertices[cap, 0], -mesh.vertices[cap, 1]], axis=1) / tile
     np.testing.assert_allclose(mesh.uv[cap], expected, atol=1e-12)
+
+
+def last_ring_v(joint) -> float:
+    mesh = shaded(joint)
+    wall = np.unique(mesh.faces[joint.groups == 0])
+    return float(mesh.uv[wall, 1].max())
+
+
+def test_an_arc_u_turn_split_in_pieces_runs_v_along_the_half_circle() -> None:
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 8},
+        "end": {"center": [40, 0, 0], "direction": [0, 0, 1], "radius": 8},
+        "bias": "arc",
+        "segments": 16,
+        "samples": 12,
+    }
+    from tubejoin.spec import parse_spec
+
+    joint = tubejoin.build(parse_spec(data, default_name="u"), self_check=False)
+    assert joint.segment_count == 2  # lofted from two quarter turns
+    length = last_ring_v(joint) * 2 * np.pi * 8
+    assert length == pytest.approx(np.pi * 20, rel=1e-3)  # half a circle of bend radius 20
+    assert np.all(uv_winding(shaded(joint)) > 0)
+
+
+def test_an_open_run_runs_v_along_its_whole_centre_line() -> None:
+    from tubejoin.spec import parse_spec
+
+    run = tubejoin.build(parse_spec(sample_data("pipe-run")))
+    straights = 80 + 60 + 60 + 40 + 50 + 30  # the reducer's centre is straight too
+    bends = 3 * 30 * np.pi / 2 + 30 * np.pi / 4
+    # ten segments; each section radius 10 but the reducer's end, 6
+    tile = 2 * np.pi * (9 * 10 + (10 + 6) / 2) / 10
+    assert run.texture.tile[0] == pytest.approx(tile, rel=1e-12)
+    assert last_ring_v(run) * tile == pytest.approx(straights + bends, rel=1e-3)
+    mesh = shaded(run)
+    assert np.all(uv_winding(mesh) > 0)
+    assert np.ptp(mesh.uv[mesh.faces[run.groups == 0], 0], axis=1).max() == pytest.approx(1 / 64)

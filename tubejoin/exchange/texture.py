@@ -145,6 +145,10 @@ def shade(
     if layout is None:
         wrapped = np.zeros(faces.shape, dtype=bool)
     else:
+        if len(layout.around) != count or len(layout.along) != count:
+            raise ValueError(
+                f"texture layout of {len(layout.around)} vertices for a mesh of {count}"
+            )
         planar = np.isin(face_groups, np.fromiter(layout.planes, dtype=np.int64))
         wrapped = seam_corners(layout.around, faces, ~planar)
     keys, inverse = np.unique(group_vertex * 2 + wrapped, return_inverse=True)

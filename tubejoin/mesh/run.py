@@ -17,6 +17,7 @@ a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -93,6 +94,20 @@ class Run(BuiltMesh):
     def segment_count(self) -> int:
         """Segments (joints) of the mesh, arcs past 90° counted once per piece."""
         return self.chain.segment_count
+
+    @functools.cached_property
+    def texture(self) -> Any:
+        """Texture layout of an open run (:func:`~.texturing.surface_texture` of its segments);
+        ``None`` for a closed loop, whose last ring is its first turned by the frame shift."""
+        if self.chain.closed:
+            return None
+        from .texturing import surface_texture
+
+        outer = run_tube(self.spec, self.chain, self.frames)[0]
+        inner = None
+        if self.spec.wall is not None:
+            inner = run_tube(self.spec, self.chain, self.frames, inset=self.spec.wall)[0]
+        return surface_texture(outer, inner)
 
 
 def run_chain(spec: RunSpec) -> Chain:

@@ -109,45 +109,68 @@ def tube_coordinates(
     return np.concatenate(arounds), np.concatenate(alongs)
 
 
-def end_planes(layout: JointLayout) -> tuple[FloatArray, FloatArray]:
-    """The planes ``(origin, u axis, v axis)`` of the start and end caps (or rims): at the
-    sleeves' ends, the seam first, :math:`\\hat a \\times \\hat b` facing out of the solid."""
-    start, end = layout.outer.start, layout.outer.end
-    start_v, end_v = np.cross(start.tangent, start.seam), np.cross(end.tangent, end.seam)
+def end_planes(
+    first: Section, last: Section, start_extend: float, end_extend: float
+) -> tuple[FloatArray, FloatArray]:
+    r"""The planes ``(origin, u axis, v axis)`` of the start and end caps (or rims): at the
+    sleeves' ends, the seam first, :math:`\hat a \times \hat b` facing out of the solid."""
+    start_v, end_v = np.cross(first.tangent, first.seam), np.cross(last.tangent, last.seam)
     return (
-        np.stack([start.center - start.tangent * layout.start_extend, start.seam, -start_v]),
-        np.stack([end.center + end.tangent * layout.end_extend, end.seam, end_v]),
+        np.stack([first.center - first.tangent * start_extend, first.seam, -start_v]),
+        np.stack([last.center + last.tangent * end_extend, last.seam, end_v]),
     )
 
 
-def joint_texture(layout: JointLayout) -> TextureLayout:
-    """The :class:`~tubejoin.exchange.texture.TextureLayout` of the mesh
-    :meth:`JointLayout.mesh` makes (see the module docstring).
+def mean_perimeter(segments: list[Segment]) -> float:
+    """The mean perimeter of a tube's sections (each segment's two ends)."""
+    return float(np.mean([perimeter(s.start) + perimeter(s.end) for s in segments]) / 2.0)
+
+
+def surface_texture(
+    outer: list[Segment],
+    inner: list[Segment] | None = None,
+    *,
+    start_extend: float = 0.0,
+    end_extend: float = 0.0,
+) -> TextureLayout:
+    """The :class:`~tubejoin.exchange.texture.TextureLayout` of a capped tube (solid) or of two
+    tubes joined by rims (hollow), lofted by :func:`~.loft.loft_solid` or
+    :func:`~.loft.loft_hollow` from :func:`~.segment.tube_rows` of these segments.
 
     Vertex order: the outer tube's rows, then the fan centres of circle caps (solid) or the
     inner tube's rows (hollow); groups: wall, start cap, end cap — or outer wall, inner wall,
     start rim, end rim.
     """
-    extend = (layout.start_extend, layout.end_extend)
-    around, along = tube_coordinates([layout.outer], *extend)
-    outer = layout.outer
-    outer_tile = (perimeter(outer.start) + perimeter(outer.end)) / 2.0
-    start_plane, end_plane = end_planes(layout)
-    if layout.inner is None:
-        fans = int(outer.start.circle) + int(outer.end.circle)
-        ends = [0.0] * int(outer.start.circle) + [along[-1]] * int(outer.end.circle)
+    extend = (start_extend, end_extend)
+    around, along = tube_coordinates(outer, *extend)
+    first, last = outer[0].start, outer[-1].end
+    outer_tile = mean_perimeter(outer)
+    start_plane, end_plane = end_planes(first, last, *extend)
+    if inner is None:
+        fans = int(first.circle) + int(last.circle)
+        ends = [0.0] * int(first.circle) + [along[-1]] * int(last.circle)
         return TextureLayout(
             around=np.concatenate([around, np.zeros(fans)]),
             along=np.concatenate([along, ends]),
             tile=np.full(3, outer_tile),
             planes={1: start_plane, 2: end_plane},
         )
-    inner = layout.inner
-    inner_around, inner_along = tube_coordinates([inner], *extend)
-    inner_tile = (perimeter(inner.start) + perimeter(inner.end)) / 2.0
+    inner_around, inner_along = tube_coordinates(inner, *extend)
     return TextureLayout(
         around=np.concatenate([around, (-inner_around) % 1.0]),
         along=np.concatenate([along, inner_along]),
-        tile=np.array([outer_tile, inner_tile, outer_tile, outer_tile]),
+        tile=np.array([outer_tile, mean_perimeter(inner), outer_tile, outer_tile]),
         planes={2: start_plane, 3: end_plane},
+    )
+
+
+def joint_texture(layout: JointLayout) -> TextureLayout:
+    """The texture layout of the mesh :meth:`JointLayout.mesh` makes (:func:`surface_texture`
+    of the segments it lofts: its pieces, when an ``arc`` past 90° is split)."""
+    outer = list(layout.outer_pieces) or [layout.outer]
+    inner = None
+    if layout.inner is not None:
+        inner = list(layout.inner_pieces) or [layout.inner]
+    return surface_texture(
+        outer, inner, start_extend=layout.start_extend, end_extend=layout.end_extend
     )
