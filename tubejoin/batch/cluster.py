@@ -107,7 +107,7 @@ def dask_workers(
     distributed = require_distributed()
     with _client(distributed, scheduler, jobs, wait) as client:
         before = _check_workers(client, Path(outdir))
-        threads = sum(client.nthreads().values())
+        threads = max(1, sum(client.nthreads().values()))
         yield Workers(
             client.get_executor(pure=False),
             parallel=threads,
@@ -142,14 +142,17 @@ def _client(distributed: Any, scheduler: str, jobs: int | None, wait: float) -> 
     if scheduler == LOCAL:
         from .execute import default_jobs
 
-        cluster = distributed.LocalCluster(
-            n_workers=jobs or default_jobs(),
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=":0",  # any free port: 8787 may be taken
-            silence_logs=logging.ERROR,
-        )
+        try:
+            cluster = distributed.LocalCluster(
+                n_workers=jobs or default_jobs(),
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=":0",  # any free port: 8787 may be taken
+                silence_logs=logging.ERROR,
+            )
+        except (OSError, RuntimeError) as error:
+            raise ClusterError(f"cannot start a local Dask cluster: {error}") from None
         with cluster, distributed.Client(cluster) as client:
             yield client
         return
