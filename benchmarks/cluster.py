@@ -6,7 +6,8 @@
 1. The command line, end to end (each run a fresh process, so ``--scheduler local`` pays for
    starting its scheduler and workers): ``-j 2`` versus ``--scheduler local -j 2`` on the same
    64×32 elbows, outputs compared byte for byte.
-2. The chunk size: one warm two-worker ``LocalCluster``, the same batch with
+2. The chunk size: one warm two-worker ``LocalCluster``: the time of an empty task, then the
+   same batch with
    :class:`~tubejoin.batch.Workers` ``chunk_cap`` from 1 to 200 (the chunk is
    ``min(cap, joints // (8 × workers))``).
 
@@ -22,6 +23,7 @@ import statistics
 import sys
 import tempfile
 import time
+from concurrent.futures import Executor
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -48,6 +50,18 @@ def same_files(one: Path, other: Path) -> bool:
     return names == sorted(p.name for p in other.iterdir()) and all(
         (one / n).read_bytes() == (other / n).read_bytes() for n in names
     )
+
+
+def _task_overhead(executor: Executor, tasks: int = 1000) -> tuple[str, str, str]:
+    """Seconds per Dask task that does nothing, 1,000 of them in flight at once."""
+    from concurrent.futures import wait as wait_all
+
+    wait_all([executor.submit(int) for _ in range(50)])  # warm
+    began = time.perf_counter()
+    wait_all([executor.submit(int, k) for k in range(tasks)])
+    took = time.perf_counter() - began
+    title = f"    scheduling overhead: {tasks:,} empty tasks"
+    return (title, f"{took / tasks * 1e3:.2f} ms a task", "")
 
 
 def main() -> None:
@@ -97,6 +111,7 @@ def main() -> None:
             startup = time.perf_counter() - started
             title = f"  warm LocalCluster of 2 workers (start-up {startup:.2f} s), by chunk cap"
             rows.append((title, "", ""))
+            rows.append(_task_overhead(workers.executor))
             for cap in map(int, options.caps.split(",")):
                 shutil.rmtree(out)
                 out.mkdir()
