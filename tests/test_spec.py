@@ -200,8 +200,8 @@ def test_parse_spec_without_a_name_is_named_joint() -> None:
             "start.raduis: unknown key; did you mean 'radius'",
         ),
         (
-            "start: {center: [0, 0, 0], direction: [0, 0, 1], diameter: 20}",
-            r"start.diameter: unknown key; tube ends take radius \(half the diameter\)",
+            "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10, diameter: 20}",
+            "start.diameter: give radius or diameter, not both",
         ),
         ("bias: {kind: arcc}", "bias.kind: unknown bias rule 'arcc'; did you mean 'arc'"),
         ("bias: {kind: exponential, powr: 3}", "bias.powr: unknown key; did you mean 'power'"),
@@ -396,6 +396,6 @@ def test_vertex_cap_is_checked_before_allocation(tmp_path: Path) -> None:
     spec = tubejoin.load_spec(write(tmp_path, GOOD + "segments: 100000\nsamples: 100000\n"))
     with pytest.raises(
         SpecError,
-        match=r"segments: .* more than the cap of 8,000,000 \(raise it with --max-vertices\)",
+        match=r"segments: .* more than the cap of 12,000,000 \(raise it with --max-vertices\)",
     ):
         tubejoin.build(spec)

@@ -6,15 +6,16 @@ exception              exit code  meaning
 :class:`SpecError`     2          the spec is malformed or describes impossible input
 :class:`OutputExists`  2          the output exists and overwriting was not asked for
 :class:`OutputError`   2          the output's folder does not exist
-:class:`CheckTooLarge` 2         the self-intersection test would exceed its budget
+:class:`CheckTooLarge` 2         building and checking would not fit in memory
 :class:`MeshError`     2          an input mesh cannot be used as asked (e.g. bridged)
 :class:`CheckFailed`   1          the mesh was built but failed a check; not written
+:class:`Interrupted`   128 + N    signal N (SIGINT 130, SIGTERM 143) stopped the work
 =====================  =========  ==================================================
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .checks import CheckReport
@@ -70,14 +71,15 @@ class OutputExists(OutputError, FileExistsError):
         super().__init__(f"{path}: exists (use --overwrite to replace it)")
 
 
-class CheckTooLarge(TubejoinError):
-    """The self-intersection test would need more work than its budget allows.
+class CheckTooLarge(SpecError):
+    """Building and checking the mesh would need more memory than is available.
 
-    Exit code 2: the mesh is not known to be bad, but its triangles are too slender (or too
-    many) for the test; the caller can change the resolution or skip the test.
+    Raised before anything is allocated, with the estimate in the message; exit code 2 (a usage
+    error, like the vertex cap): the mesh is not known to be bad.
     """
 
-    exit_code = 2
+    def __init__(self, message: str, source: str | None = None) -> None:
+        super().__init__("", message, source)
 
 
 class MeshError(TubejoinError, ValueError):
@@ -98,3 +100,21 @@ class CheckFailed(TubejoinError):
         self.report = report
         prefix = f"{name}: " if name else ""
         super().__init__(f"{prefix}mesh check failed: {'; '.join(report.failures)}")
+
+
+class Interrupted(KeyboardInterrupt):
+    """Signal ``signum`` (SIGINT, SIGTERM) stopped the work; raised in the main thread so that
+    every ``finally`` runs and no temporary file is left behind.
+
+    A :class:`KeyboardInterrupt`, so code that handles Ctrl-C handles it too.
+    :func:`tubejoin.batch.run` raises it with :attr:`partial` set to ``(results, summary)`` of
+    the joints that finished.
+    """
+
+    def __init__(self, signum: int, partial: Any = None) -> None:
+        import signal
+
+        self.signum = signum
+        self.partial = partial
+        self.exit_code = 128 + signum
+        super().__init__(signal.Signals(signum).name)

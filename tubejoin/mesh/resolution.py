@@ -1,0 +1,284 @@
+r"""Resolution by tolerance: vertex counts from a distance bound, checked by measurement.
+
+The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices
+the slice's two ends move along the exact start and end profiles, and at every
+:math:`\sigma` the surface is the biased hermite between them under the joint's bias rule
+(:func:`tubejoin.geometry.tolerance.staircase_surface`). Mesh vertices lie on it by
+construction. The **deviation** (:func:`deviation`) is the largest distance from it over every
+wall quad's edge midpoints (along the ring, along the slice and across) and both triangles'
+centroids, each taken to the surface point of the same parameters (the corners' parameters
+combined as the point combines the corners). That is an upper bound of the distance to the
+surface; :func:`~tubejoin.geometry.tolerance.surface_distance` refines it by Gauss–Newton steps
+when asked (``iterations``; 6 steps take about 15 times as long). Caps, rims and sleeves are
+flat or straight: their deviation is the ring's, measured on the ring rows.
+
+Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
+each direction getting half the tolerance (the errors add at a quad's centre):
+
+- around each ring, :func:`tubejoin.geometry.profiles.segments_for_tolerance` (from each curved
+  stretch's curvature radius :math:`\rho` and turning :math:`\theta`,
+  :math:`\lceil \theta / (2 \arccos(1 - \varepsilon/2\rho)) \rceil`; a circle
+  :math:`\lceil \pi / \arccos(1 - \varepsilon / 2r) \rceil`);
+- along the slices, Wang's bound on a cubic's chord error,
+  :func:`tubejoin.geometry.tolerance.slice_samples`:
+  :math:`\lceil \sqrt{0.75\,M / (\varepsilon/2)} \rceil` intervals plus the end row, with
+  :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 + 2m_1)/3
+  \rVert)`, the largest over all slices of both surfaces.
+
+The joint is then built and measured; while the deviation is over :math:`\varepsilon`, the
+count of each direction whose own edges are over :math:`\varepsilon/2` (or, when none is, every
+free count) is raised by :math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with
+the square of the count).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import SpecError
+from ..geometry.profiles import segments_for_tolerance
+from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
+from ..typed import FloatArray
+from .segment import Segment
+
+if TYPE_CHECKING:
+    from ..spec import Spec
+    from .layout import JointLayout
+    from .rings import JointFrame
+
+MAX_ROUNDS = 12
+"""Builds tried before giving up on meeting a tolerance."""
+
+
+def segment_surface(segment: Segment) -> Callable[[FloatArray], FloatArray]:
+    r"""The smooth surface :math:`S(\sigma, t)` of a segment, slice :math:`k` at
+    :math:`\sigma = k / K` (:func:`tubejoin.geometry.tolerance.staircase_surface`)."""
+    start, end = segment.start, segment.end
+    return staircase_surface(
+        start.outline,
+        end.outline,
+        Placement(start.center, start.tangent, start.seam),
+        Placement(end.center, end.tangent, end.seam),
+        segment.pairs,
+        start.fractions,
+        end.fractions,
+        segment.bias_kind,
+        dict(segment.bias_params),
+    )
+
+
+@dataclass(frozen=True)
+class Deviation:
+    """Measured distances from a mesh to its smooth surface.
+
+    Attributes
+    ----------
+    maximum : float
+        Over every measured point.
+    start_ring, end_ring : float
+        Over the edge midpoints of the first and the last ring row.
+    along : float
+        Over the edge midpoints along the slices.
+    """
+
+    maximum: float
+    start_ring: float
+    end_ring: float
+    along: float
+
+
+_STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
+    ("ring", ((0, 0), (1, 0))),
+    ("along", ((0, 0), (0, 1))),
+    ("diagonal", ((0, 0), (1, 1))),
+    ("centroid", ((0, 0), (1, 0), (1, 1))),
+    ("centroid", ((0, 0), (1, 1), (0, 1))),
+)
+"""Measured points of each quad ``(k, r)``: corners as (slice step, row step), equal weights —
+edge midpoints along the ring, along the slice and across, and both triangles' centroids."""
+
+
+def segment_deviation(segment: Segment, *, iterations: int = 0) -> Deviation:
+    """:class:`Deviation` of one segment's strips (see the module docstring); ``iterations``
+    Gauss–Newton steps toward the nearest surface point (0: the distance to the surface point of
+    the same parameters, an upper bound)."""
+    grid = segment.grid
+    rows, slices = grid.shape[:2]
+    surface = segment_surface(segment)
+    wrapped = np.concatenate([grid, grid[:, :1]], axis=1)  # (S, K + 1, 3)
+    t_rows = np.linspace(0.0, 1.0, rows)
+    k, r = np.meshgrid(np.arange(slices), np.arange(rows), indexing="xy")
+    found: dict[str, list[FloatArray]] = {"ring": [], "along": [], "diagonal": [], "centroid": []}
+    ring_rows: dict[str, FloatArray] = {}
+    for name, corners in _STENCILS:
+        last_row = rows - (1 if any(dr for _, dr in corners) else 0)
+        kk, rr = k[:last_row].ravel(), r[:last_row].ravel()
+        mesh = sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners)
+        tau = sum(kk + dk for dk, _ in corners) / len(corners)
+        t = sum(t_rows[rr + dr] for _, dr in corners) / len(corners)
+        guesses = np.stack([tau / slices, t], axis=1)
+        distance = surface_distance(mesh, guesses, surface, iterations=iterations)
+        found[name].append(distance)
+        if name == "ring":
+            ring_rows["start"] = distance[rr == 0]
+            ring_rows["end"] = distance[rr == rows - 1]
+    every = np.concatenate([d for ds in found.values() for d in ds])
+    return Deviation(
+        maximum=float(every.max()),
+        start_ring=float(ring_rows["start"].max()),
+        end_ring=float(ring_rows["end"].max()),
+        along=float(np.concatenate(found["along"]).max()),
+    )
+
+
+def deviation(layout: JointLayout, *, iterations: int = 0) -> Deviation:
+    """The largest :class:`Deviation` over a joint's outer and inner surfaces
+    (:func:`segment_deviation`)."""
+    parts = [segment_deviation(layout.outer, iterations=iterations)]
+    if layout.inner is not None:
+        parts.append(segment_deviation(layout.inner, iterations=iterations))
+    return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
+
+
+def resolve(
+    spec: Spec,
+    frame: JointFrame,
+    make_layout: Callable[..., JointLayout],
+    *,
+    max_vertices: int,
+) -> tuple[JointLayout, Deviation | None]:
+    """The joint's layout with its counts resolved, and its measured deviation when a
+    tolerance decided any of them (see the module docstring).
+
+    Parameters
+    ----------
+    spec : Spec
+    frame : JointFrame
+    make_layout : callable
+        ``make_layout(spec, frame, start_segments=, end_segments=, samples=)``
+        (:func:`tubejoin.mesh.joint.joint_layout`).
+    max_vertices : int
+        No layout over this many vertices is built.
+
+    Raises
+    ------
+    SpecError
+        When the tolerance needs more than ``max_vertices`` vertices, or is not met after
+        :data:`MAX_ROUNDS` builds.
+    """
+    tolerance = spec.tolerance
+    counts = {
+        "start_segments": spec.segments_at("start"),
+        "end_segments": spec.segments_at("end"),
+        "samples": spec.samples,
+    }
+    if tolerance is None:
+        check_counts(spec, counts, max_vertices)
+        return make_layout(spec, frame, **counts), None
+    free = {
+        "start_segments": spec.start.segments is None and not spec.fixed_segments,
+        "end_segments": spec.end.segments is None and not spec.fixed_segments,
+        "samples": not spec.fixed_samples,
+    }
+    for key, tube_end in (("start_segments", spec.start), ("end_segments", spec.end)):
+        if free[key]:
+            counts[key] = segments_for_tolerance(tube_end.outline, tolerance / 2.0)
+    if free["samples"]:
+        rings = make_layout(spec, frame, **{**counts, "samples": 2})
+        segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
+        counts["samples"] = max(
+            slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
+            for s in segments
+        )
+    for _ in range(MAX_ROUNDS):
+        check_counts(spec, counts, max_vertices)
+        layout = make_layout(spec, frame, **counts)
+        measured = deviation(layout)
+        if measured.maximum <= tolerance or not any(free.values()):
+            return layout, measured
+        more = raised(counts, free, measured, tolerance)
+        if more is None:  # the counts given explicitly limit the deviation
+            return layout, measured
+        counts = more
+    raise SpecError(
+        "tolerance",
+        f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
+        f"{measured.maximum:.3g}); give larger counts or a larger tolerance",
+    )
+
+
+def raised(
+    counts: dict[str, int], free: dict[str, bool], measured: Deviation, tolerance: float
+) -> dict[str, int] | None:
+    """Counts raised where the measured error is over its share (see the module docstring),
+    or ``None`` when raising a free count cannot help: a count given explicitly already makes
+    more than its share of the error.
+    """
+    target = tolerance / 2.0
+    errors = {
+        "start_segments": measured.start_ring,
+        "end_segments": measured.end_ring,
+        "samples": measured.along,
+    }
+    over = {key for key, error in errors.items() if free[key] and error > target}
+    if not over:
+        if any(not free[key] and error > target for key, error in errors.items()):
+            return None
+        # each direction within its share, their sum not: refine every free one
+        over = {key for key in counts if free[key]}
+        errors = dict.fromkeys(counts, measured.maximum)
+        target = tolerance
+    result = dict(counts)
+    for key in over:
+        factor = min(math.sqrt(errors[key] / target) * 1.05, 4.0)
+        intervals = counts[key] - (1 if key == "samples" else 0)
+        result[key] = max(math.ceil(intervals * factor), intervals + 1) + (
+            1 if key == "samples" else 0
+        )
+    return result
+
+
+def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
+    """Refuse counts whose mesh could exceed ``max_vertices``, or the memory available to
+    build and check it (:mod:`tubejoin.checks.memory`, raising
+    :class:`~tubejoin.errors.CheckTooLarge`), or whose pairing table would exceed
+    :data:`tubejoin.limits.MAX_PAIRING_CELLS`, before anything is allocated.
+
+    Raises
+    ------
+    SpecError
+        Naming ``segments`` (or ``tolerance`` when it chose the counts) and the cap.
+    """
+    from ..limits import MAX_PAIRING_CELLS
+
+    n0, n1, samples = counts["start_segments"], counts["end_segments"], counts["samples"]
+    field = "tolerance" if spec.tolerance is not None else "segments"
+    sizes = f"{n0} segments" if n0 == n1 else f"{n0} and {n1} segments"
+    count = spec.vertex_bound(n0, n1, samples)
+    if count > max_vertices:
+        raise SpecError(
+            field,
+            f"{sizes} × {samples} samples make {count:,} vertices, more than the cap of "
+            f"{max_vertices:,} (raise it with --max-vertices)",
+            spec.source,
+        )
+    from ..checks.memory import build_peak_bytes, ensure_fits
+
+    ensure_fits(
+        build_peak_bytes(count),
+        f"{sizes} × {samples} samples ({count:,} vertices)",
+        "use fewer segments or samples",
+        spec.source,
+    )
+    if not spec.identity_pairing(n0, n1) and n0 * n1 > MAX_PAIRING_CELLS:
+        raise SpecError(
+            field,
+            f"pairing {n0} with {n1} ring vertices takes {n0 * n1:,} table cells, more than "
+            f"{MAX_PAIRING_CELLS:,}; use fewer segments",
+            spec.source,
+        )
