@@ -30,9 +30,11 @@ LOCAL = "local"
 """The ``--scheduler`` value that starts a ``LocalCluster`` sized to this machine."""
 
 CLUSTER_CHUNK = 50
-"""Most joints in one Dask task. A task costs about 1 ms of scheduling on top of its transfer;
-a small joint takes 5-40 ms to build, check and write, and larger chunks leave workers idle at
-the end of a batch (measured: ``benchmarks/cluster.py``)."""
+"""Most joints in one Dask task. An empty task costs 1-5 ms of scheduling (4.5 ms measured on a
+loaded 2-core machine, ``benchmarks/cluster.py``) and a 64×32 joint 10-40 ms, so one joint a
+task loses a third of the time there; 50 makes a task 0.5-2 s (overhead below 1 %, a few
+hundred tasks a second even for hundreds of workers) while the idle tail at the end of a batch
+and the work redone after a worker dies stay at about one chunk per worker."""
 
 RECOUNT_SECONDS = 2.0
 """How often the batch asks the scheduler how many worker threads there are."""
