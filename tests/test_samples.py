@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import SAMPLES, SPEC_SAMPLES, build_data, sample_data, with_changes
+from conftest import JOINT_SAMPLES, SAMPLES, SPEC_SAMPLES, build_data, sample_data, with_changes
 from reference import (
     arclength_curve,
     circle_curve,
@@ -83,7 +83,7 @@ SECTION_SAMPLES = {
 polygons (a 96-gon has 0.07% less area than its circle) and the staircase's discrete pairing;
 the lowpoly rings are their own polygons, paired vertex to vertex rather than at equal
 fractions."""
-CIRCLE_SAMPLES = [p for p in SPEC_SAMPLES if p.stem not in SECTION_SAMPLES]
+CIRCLE_SAMPLES = [p for p in JOINT_SAMPLES if p.stem not in SECTION_SAMPLES]
 
 
 def test_the_sample_set_is_complete() -> None:

@@ -167,6 +167,7 @@ def build_command(
         "units": joint_spec.units,
         "genus": report.genus,
         "bodies": report.bodies,
+        **joint.counts,
         "check": report.to_dict(),
         "start_segments": layout.start_segments,
         "end_segments": layout.end_segments,

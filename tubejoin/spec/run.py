@@ -1,0 +1,474 @@
+r"""Runs and parts: the spec forms beyond one joint.
+
+``path``
+    A run through two or more :class:`Port`\ s; each consecutive pair is a joint, the shared ring
+    one ring of vertices. ``closed: true`` joins the last port back to the first.
+``start`` + ``steps`` (or a single ``bend``)
+    A run drawn as a 3-D turtle: :class:`Straight`, :class:`Bend` and :class:`Reduce` steps from a
+    start ring.
+``parts``
+    A branch fitting: the union of runs and joints (:class:`PartsSpec`).
+
+A port's ``tangent`` is the *direction of travel* along the path; a two-port path is the
+``start``/``end`` joint with ``end.direction`` negated.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import SpecError
+from . import fields
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd, _store
+
+Vector = tuple[float, float, float]
+
+AXIAL_ONLY = "catmull-rom"
+"""The bias rule a run refuses: its tangents are off the tube axes, so a run would kink."""
+
+
+def _run_bias(value: Any, path: str = "bias") -> Bias:
+    """A :class:`Bias` (or a rule name) fit for a run."""
+    if isinstance(value, str):
+        with fields.within(path):
+            value = Bias(value)
+    if not isinstance(value, Bias):
+        raise SpecError(path, f"must be a Bias or a rule name, got {fields.kind(value)}")
+    if value.kind == AXIAL_ONLY:
+        raise SpecError(
+            path,
+            "catmull-rom tangents are off the tube axes, so a run would kink at its ports; "
+            "use linear, exponential, constant or arc",
+        )
+    return value
+
+
+@dataclass(frozen=True)
+class Port:
+    """One ring of a ``path``.
+
+    Attributes
+    ----------
+    center : (3,) float
+    radius : float
+    tangent : (3,) float, unit, or None
+        Direction of travel through the ring; ``None`` for the centripetal Catmull–Rom direction
+        (interior ports) or the chord to the neighbour (end ports).
+    bias, samples : optional
+        Of the segment leaving this port; ``None`` for the run's.
+    """
+
+    center: Vector
+    radius: float
+    tangent: Vector | None = None
+    bias: Bias | None = None
+    samples: int | None = None
+
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            center=fields.vector(self.center, "center"),
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            tangent=fields.optional_vector(self.tangent, "tangent", unit=True),
+            bias=None if self.bias is None else _run_bias(self.bias),
+            samples=None
+            if self.samples is None
+            else fields.integer(self.samples, "samples", minimum=2),
+        )
+
+
+@dataclass(frozen=True)
+class Straight:
+    """A straight sleeve of ``length`` along the travel direction."""
+
+    length: float
+
+    def __post_init__(self) -> None:
+        _store(self, length=fields.number(self.length, "", exclusive_minimum=0.0))
+
+
+@dataclass(frozen=True)
+class Bend:
+    """A circular bend of the centre line.
+
+    Attributes
+    ----------
+    angle : float
+        Degrees turned, ``0 < angle < 360``.
+    radius : float
+        Bend radius of the centre line, larger than the tube radius.
+    toward : (3,) float or None
+        Direction from the current centre toward the bend's centre of curvature (projected
+        perpendicular to the travel direction).
+    roll : float or None
+        Instead of ``toward``: degrees the previous bend's plane is turned counter-clockwise about
+        the travel direction (0 when neither is given: the previous plane).
+    """
+
+    angle: float
+    radius: float
+    toward: Vector | None = None
+    roll: float | None = None
+
+    def __post_init__(self) -> None:
+        angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
+        if angle >= 360.0:
+            raise SpecError("angle", f"must be < 360 degrees, got {fields.fmt(angle)}")
+        toward = fields.optional_vector(self.toward, "toward", unit=True)
+        roll = fields.optional_number(self.roll, "roll")
+        if toward is not None and roll is not None:
+            raise SpecError("roll", "give toward or roll, not both")
+        _store(
+            self,
+            angle=angle,
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            toward=toward,
+            roll=roll,
+        )
+
+
+@dataclass(frozen=True)
+class Reduce:
+    """A straight joint of ``length`` to a new ``radius`` (the run's bias rule)."""
+
+    length: float
+    radius: float
+
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            length=fields.number(self.length, "length", exclusive_minimum=0.0),
+            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+        )
+
+
+Step = Straight | Bend | Reduce
+STEP_KINDS = {"straight": Straight, "bend": Bend, "reduce": Reduce}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """A validated run: a ``path`` of ports, or a ``start`` ring and turtle ``steps``.
+
+    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel
+    direction. Checked on construction: at least two ports (three for a closed loop),
+    consecutive centres distinct, every bend radius larger than the tube radius there, a first
+    bend with ``toward``, a wall thinner than every tube and no wall on a closed loop.
+
+    Raises
+    ------
+    SpecError
+        Naming the field (``path[2].center``, ``steps[1].bend.radius``, ``wall``).
+    """
+
+    name: str
+    ports: tuple[Port, ...] = ()
+    start: TubeEnd | None = None
+    steps: tuple[Step, ...] = ()
+    closed: bool = False
+    units: str = "mm"
+    segments: int = DEFAULT_SEGMENTS
+    samples: int = DEFAULT_SAMPLES
+    seam: Vector | None = None
+    bias: Bias = field(default_factory=Bias)
+    wall: float | None = None
+    source: str | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.closed, bool):
+            raise SpecError("closed", f"must be true or false, got {fields.kind(self.closed)}")
+        _store(
+            self,
+            name=fields.name(self.name),
+            units=fields.choice(self.units, "units", UNITS),
+            segments=fields.integer(self.segments, "segments", minimum=3),
+            samples=fields.integer(self.samples, "samples", minimum=2),
+            seam=fields.optional_vector(self.seam, "seam", unit=True),
+            bias=_run_bias(self.bias),
+            wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            ports=tuple(self.ports),
+            steps=tuple(self.steps),
+        )
+        if self.start is None:
+            self._check_path()
+        else:
+            self._check_steps()
+        self._check_wall()
+
+    def _check_path(self) -> None:
+        ports = self.ports
+        least = 3 if self.closed else 2
+        if len(ports) < least:
+            loop = " for a closed loop" if self.closed else ""
+            raise SpecError("path", f"needs at least {least} ports{loop}, got {len(ports)}")
+        for index, port in enumerate(ports):
+            if not isinstance(port, Port):
+                raise SpecError(f"path[{index}]", f"must be a Port, got {fields.kind(port)}")
+        count = len(ports) if self.closed else len(ports) - 1
+        for index in range(count):
+            here, there = ports[index], ports[(index + 1) % len(ports)]
+            if math.dist(here.center, there.center) <= 1e-9 * max(here.radius, there.radius):
+                raise SpecError(
+                    f"path[{(index + 1) % len(ports)}].center",
+                    f"coincides with path[{index}].center {list(here.center)}",
+                )
+
+    def _check_steps(self) -> None:
+        if not isinstance(self.start, TubeEnd):
+            raise SpecError("start", f"must be a TubeEnd, got {fields.kind(self.start)}")
+        if self.closed:
+            raise SpecError("closed", "a closed loop is drawn as a path, not as steps")
+        if not self.steps:
+            raise SpecError("steps", "must hold at least one step")
+        radius, bent = self.start.radius, False
+        for index, step in enumerate(self.steps):
+            here = f"steps[{index}]"
+            if not isinstance(step, Straight | Bend | Reduce):
+                raise SpecError(
+                    here, f"must be a Straight, Bend or Reduce, got {fields.kind(step)}"
+                )
+            if isinstance(step, Reduce):
+                radius = step.radius
+            if not isinstance(step, Bend):
+                continue
+            if step.radius <= radius:
+                relation = "equals" if step.radius == radius else "is smaller than"
+                raise SpecError(
+                    f"{here}.bend.radius",
+                    f"bend radius {fields.fmt(step.radius)} {relation} the tube radius "
+                    f"{fields.fmt(radius)}",
+                )
+            if step.toward is None and not bent:
+                raise SpecError(
+                    f"{here}.bend.toward",
+                    "is required for the first bend (roll turns a previous bend's plane)",
+                )
+            bent = True
+
+    def _check_wall(self) -> None:
+        if self.wall is None:
+            return
+        if self.closed:
+            raise SpecError("wall", "a closed loop has no open end to be hollow; leave out wall")
+        smallest = min(self.radii)
+        if self.wall >= smallest:
+            raise SpecError(
+                "wall",
+                f"must be smaller than every radius (smallest {fields.fmt(smallest)}), "
+                f"got {fields.fmt(self.wall)}",
+            )
+
+    @property
+    def hollow(self) -> bool:
+        return self.wall is not None
+
+    @property
+    def port_count(self) -> int:
+        """Ports as written: the path's, or the start ring plus one per step."""
+        return len(self.ports) if self.start is None else 1 + len(self.steps)
+
+    @property
+    def radii(self) -> tuple[float, ...]:
+        """Every tube radius of the run."""
+        if self.start is None:
+            return tuple(port.radius for port in self.ports)
+        return (self.start.radius, *(s.radius for s in self.steps if isinstance(s, Reduce)))
+
+
+@dataclass(frozen=True)
+class PartsSpec:
+    """A branch fitting: the union of ``parts`` (joints and runs), hollow where they have a wall.
+
+    Attributes
+    ----------
+    parts : tuple of Spec or RunSpec
+        Each already carries the top-level ``segments``, ``samples``, ``bias`` and ``wall`` unless
+        it overrides them; names distinct (case-insensitively).
+    """
+
+    name: str
+    parts: tuple[Spec | RunSpec, ...]
+    units: str = "mm"
+    source: str | None = None
+
+    def __post_init__(self) -> None:
+        _store(
+            self,
+            name=fields.name(self.name),
+            units=fields.choice(self.units, "units", UNITS),
+            parts=tuple(self.parts),
+        )
+        if not self.parts:
+            raise SpecError("parts", "must hold at least one run or joint")
+        seen: set[str] = set()
+        for index, part in enumerate(self.parts):
+            if not isinstance(part, Spec | RunSpec):
+                raise SpecError(
+                    f"parts[{index}]", f"must be a Spec or a RunSpec, got {fields.kind(part)}"
+                )
+            if part.name.lower() in seen:
+                raise SpecError(f"parts[{index}].name", f"repeats the name {part.name!r}")
+            seen.add(part.name.lower())
+
+    @property
+    def hollow(self) -> bool:
+        return any(part.wall is not None for part in self.parts)
+
+
+AnySpec = Spec | RunSpec | PartsSpec
+
+# --- parsing plain data ---------------------------------------------------------------------
+
+RUN_FORMS = ("path", "steps", "bend", "parts")
+"""Top-level keys that make a spec a run or a fitting rather than one joint."""
+
+_SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
+_PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
+_STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
+_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
+_INHERITED = ("segments", "samples", "bias", "wall")
+_PORT_KEYS = ("center", "tangent", "radius", "bias", "samples")
+_START_KEYS = ("center", "direction", "radius")
+_STEP_KEYS = {"bend": ("angle", "radius", "toward", "roll"), "reduce": ("length", "radius")}
+
+
+def is_run_form(data: Any) -> bool:
+    """Whether plain spec data is a ``path``, ``steps``/``bend`` or ``parts`` spec."""
+    return isinstance(data, Mapping) and any(key in data for key in RUN_FORMS)
+
+
+def parse_run_form(
+    data: Mapping[str, Any], default_name: str, source: str | None = None
+) -> RunSpec | PartsSpec:
+    """Validate a ``path``, ``steps``/``bend`` or ``parts`` spec given as plain data."""
+    if "parts" in data:
+        top = fields.mapping(data, "", _PARTS_KEYS)
+        return PartsSpec(
+            name=fields.lookup(top, "name", "name", default_name),
+            units=fields.lookup(top, "units", "units", "mm"),
+            parts=_parts(top),
+            source=source,
+        )
+    return _run(data, default_name, source)
+
+
+def _bias_data(data: Any) -> Any:
+    """A bias as plain data to :class:`Bias` (the joint parser's rules)."""
+    from .parse import _bias
+
+    return _bias(data)
+
+
+def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunSpec:
+    is_path = "path" in data
+    top = fields.mapping(data, "", _PATH_KEYS if is_path else _STEPS_KEYS)
+    bias = _bias_data(top.get("bias")) if top.get("bias") is not None else Bias()
+    common = dict(
+        name=fields.lookup(top, "name", "name", default_name),
+        units=fields.lookup(top, "units", "units", "mm"),
+        segments=fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS),
+        samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
+        seam=fields.lookup(top, "seam", "seam", None),
+        bias=bias,
+        wall=fields.lookup(top, "wall", "wall", None),
+        source=source,
+    )
+    if is_path:
+        return RunSpec(
+            ports=_ports(top["path"]),
+            closed=fields.lookup(top, "closed", "closed", False),
+            **common,
+        )
+    start = fields.mapping(fields.lookup(top, "start", "start"), "start", _START_KEYS)
+    with fields.within("start"):
+        start_end = TubeEnd(
+            center=fields.lookup(start, "center", "center"),
+            direction=fields.lookup(start, "direction", "direction"),
+            radius=fields.lookup(start, "radius", "radius"),
+        )
+    if "steps" in top and "bend" in top:
+        raise SpecError("bend", "is the short form of steps: give one, not both")
+    if "bend" in top:
+        try:
+            return RunSpec(start=start_end, steps=(_step({"bend": top["bend"]}, ""),), **common)
+        except SpecError as error:
+            field_path = error.field.replace("steps[0].bend", "bend", 1)
+            raise SpecError(field_path, error.message) from None
+    items = fields.lookup(top, "steps", "steps")
+    if not isinstance(items, list) or not items:
+        raise SpecError("steps", f"must be a non-empty list of steps, got {fields.kind(items)}")
+    steps = tuple(_step(item, f"steps[{index}]") for index, item in enumerate(items))
+    return RunSpec(start=start_end, steps=steps, **common)
+
+
+def _ports(items: Any) -> tuple[Port, ...]:
+    if not isinstance(items, list):
+        raise SpecError("path", f"must be a list of ports, got {fields.kind(items)}")
+    ports = []
+    for index, item in enumerate(items):
+        here = f"path[{index}]"
+        port = fields.mapping(item, here, _PORT_KEYS)
+        with fields.within(here):
+            bias = port.get("bias")
+            ports.append(
+                Port(
+                    center=fields.lookup(port, "center", "center"),
+                    radius=fields.lookup(port, "radius", "radius"),
+                    tangent=fields.lookup(port, "tangent", "tangent", None),
+                    bias=None if bias is None else _bias_data(bias),
+                    samples=fields.lookup(port, "samples", "samples", None),
+                )
+            )
+    return tuple(ports)
+
+
+def _step(item: Any, here: str) -> Step:
+    """One turtle step: a mapping with one key, ``straight``, ``bend`` or ``reduce``."""
+    kinds = tuple(STEP_KINDS)
+    if not isinstance(item, Mapping) or len(item) != 1:
+        raise SpecError(
+            here, f"must be a mapping with one of {', '.join(kinds)}, got {fields.kind(item)}"
+        )
+    ((key, value),) = item.items()
+    if key not in STEP_KINDS:
+        raise SpecError(fields.join(here, str(key)), fields.unknown_key(key, kinds))
+    where = fields.join(here, key)
+    if key == "straight":
+        return Straight(fields.number(value, where, exclusive_minimum=0.0))
+    with fields.within(where):
+        body = fields.mapping(value, "", _STEP_KEYS[key])
+        values = {name: body.get(name) for name in _STEP_KEYS[key]}
+        for name in ("angle", "radius", "length"):
+            if name in _STEP_KEYS[key]:
+                fields.lookup(body, name, name)
+        return STEP_KINDS[key](**values)
+
+
+def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
+    from .parse import _parse
+
+    items = top["parts"]
+    if not isinstance(items, list) or not items:
+        raise SpecError(
+            "parts", f"must be a non-empty list of runs and joints, got {fields.kind(items)}"
+        )
+    shared = {key: top[key] for key in _INHERITED if top.get(key) is not None}
+    units = fields.lookup(top, "units", "units", "mm")
+    parts: list[Spec | RunSpec] = []
+    for index, item in enumerate(items):
+        here = f"parts[{index}]"
+        if not isinstance(item, Mapping):
+            raise SpecError(here, f"must be a mapping (a run or a joint), got {fields.kind(item)}")
+        for key in ("units", "parts"):
+            if key in item:
+                raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
+        merged = {**shared, **item, "units": units}
+        with fields.within(here):
+            if is_run_form(merged):
+                parts.append(_run(merged, f"part-{index + 1}", None))
+            else:
+                parts.append(_parse(merged, f"part-{index + 1}", None))
+    return tuple(parts)
