@@ -30,9 +30,11 @@ LOCAL = "local"
 """The ``--scheduler`` value that starts a ``LocalCluster`` sized to this machine."""
 
 CLUSTER_CHUNK = 50
-"""Most joints in one Dask task. A task costs about 1 ms of scheduling on top of its transfer;
-a small joint takes 5-40 ms to build, check and write, and larger chunks leave workers idle at
-the end of a batch (measured: ``benchmarks/cluster.py``)."""
+"""Most joints in one Dask task. An empty task costs 1-5 ms of scheduling (4.5 ms measured on a
+loaded 2-core machine, ``benchmarks/cluster.py``) and a 64×32 joint 10-40 ms, so one joint a
+task loses a third of the time there; 50 makes a task 0.5-2 s (overhead below 1 %, a few
+hundred tasks a second even for hundreds of workers) while the idle tail at the end of a batch
+and the work redone after a worker dies stay at about one chunk per worker."""
 
 RECOUNT_SECONDS = 2.0
 """How often the batch asks the scheduler how many worker threads there are."""
@@ -107,7 +109,7 @@ def dask_workers(
     distributed = require_distributed()
     with _client(distributed, scheduler, jobs, wait) as client:
         before = _check_workers(client, Path(outdir))
-        threads = sum(client.nthreads().values())
+        threads = max(1, sum(client.nthreads().values()))
         yield Workers(
             client.get_executor(pure=False),
             parallel=threads,
@@ -142,14 +144,17 @@ def _client(distributed: Any, scheduler: str, jobs: int | None, wait: float) -> 
     if scheduler == LOCAL:
         from .execute import default_jobs
 
-        cluster = distributed.LocalCluster(
-            n_workers=jobs or default_jobs(),
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=":0",  # any free port: 8787 may be taken
-            silence_logs=logging.ERROR,
-        )
+        try:
+            cluster = distributed.LocalCluster(
+                n_workers=jobs or default_jobs(),
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=":0",  # any free port: 8787 may be taken
+                silence_logs=logging.ERROR,
+            )
+        except (OSError, RuntimeError) as error:
+            raise ClusterError(f"cannot start a local Dask cluster: {error}") from None
         with cluster, distributed.Client(cluster) as client:
             yield client
         return
