@@ -44,6 +44,17 @@ FIGURES = {
 
 WITH_SPLINES = {"paper-linear", "paper-exponential", "square-to-round", "oval-to-round"}
 
+RUNS = {
+    "tee": "tee: hollow, genus 2",
+    "reducing-tee": "reducing-tee: r 10 and 6",
+    "wye-45": "wye-45: 45° branch bent back",
+    "cross": "cross: hollow, genus 3",
+    "handrail": "handrail: closed loop, genus 1",
+    "pipe-run": "pipe-run: steps, four bends",
+}
+"""Runs and fittings (issue 10), drawn as a 3 × 2 sheet: sample name → title."""
+RUN_PANEL = (400, 300)
+
 
 def joint(name: str) -> tubejoin.Joint:
     """The joint of ``samples/<name>.yaml``."""
@@ -86,7 +97,20 @@ def main() -> int:
         )
         save(name, image)
     save("bridge", bridge_before_after())
+    save("runs", runs_sheet())
     return 0
+
+
+def runs_sheet() -> np.ndarray:
+    """The runs and fittings of :data:`RUNS`, three to a row; ``pipe-run`` with its construction
+    (centre curves, rings, tangents)."""
+    panels = [
+        render_joint(joint(name), size=RUN_PANEL, show_splines=name == "pipe-run", title=title)
+        for name, title in RUNS.items()
+    ]
+    return np.concatenate(
+        [np.concatenate(panels[:3], axis=1), np.concatenate(panels[3:], axis=1)], axis=0
+    )
 
 
 def bridge_before_after() -> np.ndarray:

@@ -568,3 +568,80 @@ def test_toward_along_the_travel_direction_is_an_error() -> None:
     with pytest.raises(SpecError, match="parallel to the travel direction") as raised:
         build(steps_data({"bend": {"angle": 90, "radius": 30, "toward": [0, 0, 2]}}))
     assert raised.value.field == "steps[0].bend.toward"
+
+
+# --- command line -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("sample", "counts"),
+    [
+        ("elbow", {"parts": 1, "ports": 2, "segments": 1}),
+        ("pipe-run", {"parts": 1, "ports": 11, "segments": 10}),
+        ("handrail", {"parts": 1, "ports": 4, "segments": 6}),
+        ("tee", {"parts": 2, "ports": 3, "segments": 2}),
+    ],
+)
+def test_build_json_reports_parts_ports_and_segments(tmp_path, sample: str, counts) -> None:
+    import json
+
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    out = tmp_path / f"{sample}.stl"
+    result = CliRunner().invoke(
+        main, ["build", f"samples/{sample}.yaml", "-o", str(out), "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert {key: data[key] for key in counts} == counts
+    assert data["status"] == "ok" and out.exists()
+
+
+@pytest.mark.parametrize("form", ["joint", "path", "steps", "parts"])
+def test_init_writes_a_starter_of_every_form_that_builds(tmp_path, form: str) -> None:
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    path = tmp_path / f"{form}-starter.yaml"
+    result = CliRunner().invoke(main, ["init", str(path), "--form", form])
+    assert result.exit_code == 0, result.output
+    assert tubejoin.build(tubejoin.load_spec(path)).report.passed
+
+
+def test_batch_builds_runs_and_fittings_and_names_a_bad_bend(tmp_path) -> None:
+    import json
+
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    fittings = tmp_path / "fittings.yaml"
+    fittings.write_text(
+        """
+defaults: {segments: 32, samples: 8}
+joints:
+  - {name: run, path: [{center: [0, 0, 0], radius: 5}, {center: [0, 0, 30], radius: 5}]}
+  - {name: u, start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 5},
+     bend: {angle: 180, radius: 20, toward: [1, 0, 0]}}
+  - {name: tee, wall: 1, parts: [{path: [{center: [-30, 0, 0], radius: 5},
+                                        {center: [30, 0, 0], radius: 5}]},
+                                 {start: {center: [0, 0, 0], direction: [0, 1, 0], radius: 4},
+                                  steps: [{straight: 20}]}]}
+  - {name: tight, start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 5},
+     bend: {angle: 90, radius: 3, toward: [1, 0, 0]}}
+"""
+    )
+    out = tmp_path / "out"
+    report_path = tmp_path / "report.json"
+    args = ["batch", str(fittings), "-o", str(out), "--report", str(report_path)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 1  # one invalid joint
+    report = json.loads(report_path.read_text())
+    statuses = {entry["name"]: entry["status"] for entry in report["joints"]}
+    assert statuses == {"run": "ok", "u": "ok", "tee": "ok", "tight": "invalid"}
+    tight = next(entry for entry in report["joints"] if entry["name"] == "tight")
+    assert "bend radius 3 is smaller than the tube radius 5" in tight["message"]
+    assert sorted(p.name for p in out.iterdir()) == ["run.stl", "tee.stl", "u.stl"]

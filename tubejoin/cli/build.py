@@ -29,6 +29,28 @@ def standard_output() -> BinaryIO:
     return sys.stdout.buffer
 
 
+def resolution(built: Any) -> dict[str, Any]:
+    """``start_segments``, ``end_segments``, ``samples`` and ``deviation`` of a built mesh: a
+    joint's from its layout; a run's (or a fitting's largest) from its spec, no deviation."""
+    layout = getattr(built, "layout", None)
+    if layout is not None:
+        return {
+            "start_segments": layout.start_segments,
+            "end_segments": layout.end_segments,
+            "samples": layout.samples,
+            "deviation": None if layout.deviation is None else layout.deviation.maximum,
+        }
+    specs = getattr(built.spec, "parts", None) or (built.spec,)
+    segments = max(spec.segments for spec in specs)
+    samples = max(spec.samples for spec in specs)
+    return {
+        "start_segments": segments,
+        "end_segments": segments,
+        "samples": samples,
+        "deviation": None,
+    }
+
+
 def summary(result: dict[str, Any]) -> str:
     """The one-line summary of a built joint."""
     units = result["units"]
@@ -152,8 +174,8 @@ def build_command(
     if target is not None and not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
     joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
-    report, layout = joint.report, joint.layout
-    assert report is not None and layout is not None
+    report = joint.report
+    assert report is not None
     result = {
         "name": joint.name,
         "source": joint_spec.source or spec,
@@ -169,10 +191,7 @@ def build_command(
         "bodies": report.bodies,
         **joint.counts,
         "check": report.to_dict(),
-        "start_segments": layout.start_segments,
-        "end_segments": layout.end_segments,
-        "samples": layout.samples,
-        "deviation": None if layout.deviation is None else layout.deviation.maximum,
+        **resolution(joint),
         "seconds": 0.0,
     }
 

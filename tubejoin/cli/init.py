@@ -16,24 +16,33 @@ SPEC_EXTENSIONS = (".yaml", ".yml")
 @click.argument(
     "path", required=False, default="joint.yaml", type=click.Path(dir_okay=False, allow_dash=True)
 )
+@click.option(
+    "--form",
+    type=click.Choice(["joint", "path", "steps", "parts"]),
+    default="joint",
+    show_default=True,
+    help="What the starter describes: one joint (start/end), a run through ports (path), a run "
+    "of straights and bends (steps) or a fitting (parts).",
+)
 @overwrite_option
 @debug_option
 @reports_errors
-def init_command(path: str, overwrite: bool, debug: bool) -> None:
+def init_command(path: str, form: str, overwrite: bool, debug: bool) -> None:
     """Write a commented starter spec to PATH (default: joint.yaml; - prints it).
 
     PATH must end in .yaml or .yml (exit 2 otherwise, nothing written).
     """
     from ..exchange import write_atomic
     from ..spec import default_name
-    from ..spec.starter import STARTER_SPEC
+    from ..spec.starter import STARTERS
 
+    starter = STARTERS[form]
     if path == "-":
-        click.echo(STARTER_SPEC.format(name="joint", filename="joint.yaml"), nl=False)
+        click.echo(starter.format(name=form, filename=f"{form}.yaml"), nl=False)
         return
     target = Path(path)
     if target.suffix.lower() not in SPEC_EXTENSIONS:
         raise click.BadParameter(f"{path}: a spec file ends in .yaml or .yml", param_hint="PATH")
-    text = STARTER_SPEC.format(name=default_name(target), filename=target)
+    text = starter.format(name=default_name(target), filename=target)
     write_atomic(target, text.encode("utf-8"), overwrite=overwrite)
     click.echo(f"wrote {target}; build it with: tubejoin build {target}")

@@ -49,3 +49,78 @@ bias:
 
 # wall: 2               # hollow joint with this wall thickness at both ends (genus 1)
 """
+
+PATH_STARTER = """\
+# A tubejoin run through several rings (a `path` of ports).
+# Build it with:  tubejoin build {filename}
+# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+
+name: {name}
+units: mm
+
+# Each `tangent` is the direction of TRAVEL along the path. An interior port without one gets
+# the centripetal Catmull-Rom direction; an end port without one the chord to its neighbour.
+path:
+  - {{center: [0, 0, 0], tangent: [0, 0, 1], radius: 10}}
+  - {{center: [0, 0, 60], radius: 10}}
+  - {{center: [40, 0, 100], tangent: [1, 0, 0], radius: 10, bias: arc}}   # leaving it
+  - {{center: [100, 0, 100], tangent: [1, 0, 0], radius: 10}}
+closed: false           # true: the last port joins back to the first (a loop)
+
+segments: 64            # vertices around each ring (>= 3)
+samples: 32             # rings along each segment, both end rings included (>= 2)
+bias: linear            # linear | exponential | constant | arc (catmull-rom kinks a run)
+# wall: 2               # hollow run with this wall thickness (< every radius; not on a loop)
+"""
+
+STEPS_STARTER = """\
+# A tubejoin run drawn as on a piping isometric: a start ring and turtle `steps`.
+# Build it with:  tubejoin build {filename}
+# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+
+name: {name}
+units: mm
+
+start: {{center: [0, 0, 0], direction: [0, 0, 1], radius: 10}}   # direction of travel
+steps:
+  - straight: 100
+  - bend: {{angle: 90, radius: 30, toward: [1, 0, 0]}}   # toward the centre of curvature
+  - straight: 50
+  - bend: {{angle: 45, radius: 30, roll: 90}}            # or roll the last bend's plane (degrees)
+  - reduce: {{length: 40, radius: 6}}                    # a straight joint to a new radius
+
+segments: 64
+samples: 32
+# wall: 2
+"""
+
+PARTS_STARTER = """\
+# A tubejoin fitting: the union of runs and joints (here an equal tee).
+# Build it with:  tubejoin build {filename}
+# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+
+name: {name}
+units: mm
+
+parts:
+  - name: main
+    path:
+      - {{center: [-60, 0, 0], tangent: [1, 0, 0], radius: 10}}
+      - {{center: [60, 0, 0], tangent: [1, 0, 0], radius: 10}}
+  - name: branch
+    start: {{center: [0, 0, 0], direction: [0, 1, 0], radius: 10}}   # starts inside the main run
+    steps: [{{straight: 50}}]
+
+# Top-level segments, samples, bias and wall apply to every part; a part may override them.
+segments: 64
+samples: 8
+wall: 2                 # hollow: the union minus the union of the bores, open at every port
+"""
+
+STARTERS = {
+    "joint": STARTER_SPEC,
+    "path": PATH_STARTER,
+    "steps": STEPS_STARTER,
+    "parts": PARTS_STARTER,
+}
+"""The starter spec of each form ``tubejoin init --form`` writes."""
