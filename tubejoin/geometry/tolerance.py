@@ -281,7 +281,8 @@ def surface_distance(
     :math:`t` clamped to :math:`[0, 1]`, :math:`\sigma` wrapped with ``periodic`` else clamped. A
     step is kept only where it brings the point closer, so the result never exceeds the distance
     at the guess; points stop iterating once a step gains less than :math:`10^{-12}` relative.
-    Three surface evaluations per step, over the points still moving.
+    Three surface evaluations per step, over the points still moving. ``iterations=0`` gives the
+    distance to the surface point of the guessed parameters, an upper bound.
 
     Parameters
     ----------
