@@ -141,6 +141,15 @@ def main() -> None:
             )
         )
 
+    for count in (500, 4000, 20000):
+        angle = np.linspace(0, 2 * math.pi, count, endpoint=False)
+        wavy = 1 + 0.3 * np.sin(7 * angle)
+        given = np.stack([wavy * np.cos(angle), wavy * np.sin(angle)], axis=1).tolist()
+        seconds = best_of(
+            repeat, functools.partial(profiles.make_profile, "points", {"points": given})
+        )
+        rows.append((f"validate a {count}-point profile (simple?)", f"{seconds * 1e3:.1f} ms", ""))
+
     print(f"Machine: {machine()} (shared with other work: compare within one run)\n")
     print("| case | time | notes |\n|---|---|---|")
     for row in rows:

@@ -521,3 +521,46 @@ def test_any_polygon_keeps_its_vertices(sides: int, radius: float, extra: int) -
     assert polygon_area(s.points) == pytest.approx(
         sides / 2 * radius**2 * math.sin(2 * math.pi / sides)
     )
+
+
+def crossing_by_hand(points: list[tuple[int, int]]) -> bool:
+    """Whether a closed polygon with integer vertices touches itself, in exact integer arithmetic
+    over every pair of edges."""
+    n = len(points)
+
+    def orient(o, s, t) -> int:
+        return (s[0] - o[0]) * (t[1] - o[1]) - (s[1] - o[1]) * (t[0] - o[0])
+
+    def on(o, s, t) -> bool:  # t on the closed segment o–s, given collinear
+        return min(o[0], s[0]) <= t[0] <= max(o[0], s[0]) and min(o[1], s[1]) <= t[1] <= max(
+            o[1], s[1]
+        )
+
+    for a in range(n):
+        for b in range(a + 1, n):
+            p1, q1, p2, q2 = points[a], points[(a + 1) % n], points[b], points[(b + 1) % n]
+            if b == a + 1 or (a == 0 and b == n - 1):  # neighbours: only folding back counts
+                e1 = (q1[0] - p1[0], q1[1] - p1[1])
+                e2 = (q2[0] - p2[0], q2[1] - p2[1])
+                if e1[0] * e2[1] - e1[1] * e2[0] == 0 and e1[0] * e2[0] + e1[1] * e2[1] < 0:
+                    return True
+                continue
+            d1, d2 = orient(p2, q2, p1), orient(p2, q2, q1)
+            d3, d4 = orient(p1, q1, p2), orient(p1, q1, q2)
+            if d1 * d2 < 0 and d3 * d4 < 0:
+                return True
+            if (d1 == 0 and on(p2, q2, p1)) or (d2 == 0 and on(p2, q2, q1)):
+                return True
+            if (d3 == 0 and on(p1, q1, p2)) or (d4 == 0 and on(p1, q1, q2)):
+                return True
+    return False
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=3, max_size=9))
+def test_self_intersection_sweep_agrees_with_every_pair_exactly(points: list) -> None:
+    distinct = all(points[k] != points[(k + 1) % len(points)] for k in range(len(points)))
+    if not distinct or len(set(points)) < 3 or points[0] == points[-1]:
+        return
+    found = profiles._first_crossing(np.array(points, dtype=np.float64))
+    assert (found is not None) == crossing_by_hand(points)
