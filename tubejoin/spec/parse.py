@@ -8,13 +8,16 @@ import re
 import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
 from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
+
+if TYPE_CHECKING:
+    from .run import AnySpec
 
 _TOP_KEYS = (
     "name",
@@ -34,7 +37,7 @@ _TOP_KEYS = (
 _END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
 
 
-def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> Spec:
+def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> AnySpec:
     """Read and validate a single-joint spec file.
 
     The joint's ``name`` defaults to the file's stem, made a valid name (:func:`default_name`).
@@ -80,9 +83,12 @@ def default_name(path: str | os.PathLike[str]) -> str:
 # --- validation -----------------------------------------------------------------------------
 
 
-def parse_spec(data: Any, *, source: str | None = None, default_name: str | None = None) -> Spec:
+def parse_spec(
+    data: Any, *, source: str | None = None, default_name: str | None = None
+) -> AnySpec:
     """Validate a spec given as plain data (the parsed YAML mapping, or a ``dict`` built in
-    Python).
+    Python): a joint (:class:`Spec`), a run (``path``, ``steps`` or ``bend``:
+    :class:`~.run.RunSpec`) or a fitting (``parts``: :class:`~.run.PartsSpec`).
 
     Parameters
     ----------
@@ -99,8 +105,11 @@ def parse_spec(data: Any, *, source: str | None = None, default_name: str | None
     SpecError
         ``"<source>: <field>: <problem>"``, e.g. ``end.radius: must be > 0, got -1``.
     """
+    from .run import is_run_form, parse_run_form
+
+    parser = parse_run_form if is_run_form(data) else _parse
     try:
-        return _parse(data, default_name or "joint", source)
+        return parser(data, default_name or "joint", source)
     except SpecError as error:
         if source is not None and error.source is None:
             raise error.with_source(source) from None
