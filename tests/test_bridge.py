@@ -250,6 +250,15 @@ def test_double_ply_in_gives_double_ply_out_bit_for_bit(tmp_path) -> None:
     assert np.array_equal(np.asarray(back.vertices)[: len(vertices)], vertices)
     assert canonical(faces) <= canonical(back.faces)
     assert back.is_watertight and back.volume > 0
+    # OBJ with 17 significant digits: the same coordinates, bit for bit
+    obj = tmp_path / "bridged.obj"
+    result = CliRunner().invoke(main, ["bridge", str(source), "-o", str(obj), "--json"])
+    assert result.exit_code == 0 and json.loads(result.output)["precision"] == "float64"
+    written = np.array(
+        [line.split()[1:] for line in obj.read_text().splitlines() if line.startswith("v ")],
+        dtype=np.float64,
+    )
+    assert np.array_equal(written[: len(vertices)], vertices)
     # STL stores float32: the originals come back rounded, no more
     stl = tmp_path / "bridged.stl"
     assert CliRunner().invoke(main, ["bridge", str(source), "-o", str(stl)]).exit_code == 0

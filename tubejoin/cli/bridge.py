@@ -114,7 +114,7 @@ def bridge_command(
     import numpy as np
 
     from ..errors import MeshError, OutputExists
-    from ..exchange import format_of, write_atomic
+    from ..exchange import DOUBLE_FORMATS, format_of, write_atomic
     from ..exchange.load import MeshLoadError, load_mesh, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
     from ..spec.parse import default_name
@@ -139,7 +139,7 @@ def bridge_command(
     fmt = format_of(output)
     if not overwrite and output.exists():
         raise OutputExists(os.fspath(output))
-    double = fmt == "ply" and (
+    double = fmt in DOUBLE_FORMATS and (
         stores_double(mesh)
         or not np.array_equal(vertices.astype(np.float32).astype(np.float64), vertices)
     )

@@ -36,8 +36,8 @@ class Surface:
         Where each vertex lies round and along the surface, for formats that carry texture
         coordinates (:mod:`~tubejoin.exchange.texture`); none are written without it.
     double : bool
-        Store vertex coordinates as float64 where the format can (PLY); STL and glTF store
-        float32 whatever this says.
+        Store vertex coordinates as float64 where the format can (:data:`DOUBLE_FORMATS`); the
+        others store float32 whatever this says.
     """
 
     vertices: FloatArray
@@ -46,6 +46,10 @@ class Surface:
     texture: TextureLayout | None = None
     double: bool = False
 
+
+DOUBLE_FORMATS = ("ply", "obj")
+"""Formats that store float64 vertex coordinates when :attr:`Surface.double` is set (PLY as
+``double`` properties, OBJ as 17 significant digits)."""
 
 GLTF_FRAMES = ("metres", "raw")
 """How glTF files place the mesh: ``metres`` (default) puts a root node on it that scales the

@@ -6,7 +6,8 @@ each corner gets the normal and texture coordinate of its smoothing group and se
 (:func:`~tubejoin.exchange.texture.shade`). trimesh's exporter writes one ``vt``/``vn`` per
 position, which would need the vertices split (cracks at every seam for such a reader); this
 writer formats the numpy arrays directly. Coordinates are the float32 values the other formats
-store (``%.9g`` round-trips them); ``vt`` follows OBJ's convention (``v`` up).
+store (``%.9g`` round-trips them), or with ``Surface.double`` the float64 values (``%.17g``
+round-trips those); ``vt`` follows OBJ's convention (``v`` up).
 """
 
 from __future__ import annotations
@@ -44,13 +45,20 @@ def export_obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
         ``name`` and ``units``.
     """
     shaded = shade(surface.vertices, surface.faces, surface.groups, surface.texture)
-    positions = np.asarray(surface.vertices, dtype=np.float32).astype(np.float64)
+    if surface.double:
+        positions, position_line = (
+            np.asarray(surface.vertices, np.float64),
+            "v %.17g %.17g %.17g\n",
+        )
+    else:
+        positions = np.asarray(surface.vertices, dtype=np.float32).astype(np.float64)
+        position_line = "v %.9g %.9g %.9g\n"
     position_index = shaded.source[shaded.faces] + 1  # (m, 3), 1-based
     corner_index = shaded.faces + 1
     parts = [
         f"# tubejoin {metadata.get('name', '')} units={metadata.get('units', 'mm')}\n",
         f"o {metadata.get('name') or 'joint'}\n",
-        format_lines("v %.9g %.9g %.9g\n", positions),
+        format_lines(position_line, positions),
     ]
     if shaded.uv is not None:
         uv = shaded.uv.astype(np.float32).astype(np.float64)
