@@ -38,13 +38,14 @@ def half_edges(faces: ArrayLike) -> IntArray:
     return np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
 
 
-def _edge_keys(edges: IntArray) -> IntArray:
-    """One int64 key per undirected edge :math:`\\{a, b\\}`."""
+def _edge_keys(edges: IntArray, size: int) -> tuple[IntArray, IntArray]:
+    r"""Undirected and directed int64 keys :math:`\min \cdot s + \max` and :math:`a s + b` of
+    edges :math:`(a, b)` over vertex indices below ``size``."""
     low, high = edges.min(axis=1), edges.max(axis=1)
-    return low * (int(edges.max(initial=0)) + 1) + high
+    return low * size + high, edges[:, 0] * size + edges[:, 1]
 
 
-def boundary_half_edges(faces: ArrayLike) -> IntArray:
+def boundary_half_edges(faces: ArrayLike) -> tuple[IntArray, IntArray]:
     """The half-edges whose edge belongs to one face only, in their face's direction.
 
     Parameters
@@ -53,8 +54,10 @@ def boundary_half_edges(faces: ArrayLike) -> IntArray:
 
     Returns
     -------
-    (k, 2) int
+    edges : (k, 2) int
         Sorted by start vertex.
+    owners : (k,) int
+        The face each belongs to.
 
     Raises
     ------
@@ -62,26 +65,30 @@ def boundary_half_edges(faces: ArrayLike) -> IntArray:
         For an edge shared by more than two faces (not a surface there) or by two faces that
         run it the same way (inconsistent winding), naming the edge.
     """
+    faces = np.asarray(faces, dtype=np.int64)
     edges = half_edges(faces)
-    keys = _edge_keys(edges)
-    _, inverse, counts = np.unique(keys, return_inverse=True, return_counts=True)
-    per_edge = counts[inverse]
-    crowded = np.flatnonzero(per_edge > 2)
-    if len(crowded):
-        a, b = edges[crowded[0]]
+    undirected, directed = _edge_keys(edges, int(edges.max(initial=0)) + 1)
+    order = np.argsort(undirected, kind="stable")
+    ordered = undirected[order]
+    starts = np.flatnonzero(np.concatenate([[True], ordered[1:] != ordered[:-1]]))
+    counts = np.diff(np.append(starts, len(ordered)))
+    if (counts > 2).any():
+        run = int(np.argmax(counts > 2))
+        a, b = edges[order[starts[run]]]
         raise MeshError(
-            f"edge ({a}, {b}) is shared by {per_edge[crowded[0]]} faces (the mesh is not a "
-            "surface there)"
+            f"edge ({a}, {b}) is shared by {counts[run]} faces (the mesh is not a surface there)"
         )
-    directed, directed_counts = np.unique(edges, axis=0, return_counts=True)
-    if (directed_counts > 1).any():
-        a, b = directed[np.argmax(directed_counts > 1)]
+    by_direction = np.sort(directed, kind="stable")
+    same = np.flatnonzero(by_direction[1:] == by_direction[:-1])
+    if len(same):
+        a, b = edges[np.argmax(directed == by_direction[same[0]])]
         raise MeshError(
             f"edge ({a}, {b}) is run the same way by two faces (inconsistent winding: some "
             "faces are flipped)"
         )
-    boundary = edges[per_edge == 1]
-    return boundary[np.argsort(boundary[:, 0], kind="stable")]
+    lone = order[starts[counts == 1]]
+    lone = lone[np.argsort(edges[lone, 0], kind="stable")]
+    return edges[lone], lone % len(faces)
 
 
 def _jump(successor: IntArray, values: IntArray, combine: np.ufunc) -> IntArray:
@@ -109,6 +116,27 @@ def boundary_loops(faces: ArrayLike) -> list[IntArray]:
     Returns
     -------
     list of (n_i,) int
+        See :func:`trace_loops`.
+
+    Raises
+    ------
+    MeshError
+        See :func:`boundary_half_edges` and :func:`trace_loops`.
+    """
+    return trace_loops(boundary_half_edges(faces)[0])
+
+
+def trace_loops(edges: IntArray) -> list[IntArray]:
+    """Join boundary half-edges head to tail into loops.
+
+    Parameters
+    ----------
+    edges : (k, 2) int
+        Boundary half-edges sorted by start vertex (:func:`boundary_half_edges`).
+
+    Returns
+    -------
+    list of (n_i,) int
         Vertex indices of each loop; loop ``i`` runs ``loop[0] → loop[1] → … → loop[0]`` along
         its boundary half-edges and starts at its smallest vertex index. Loops are sorted by
         that index, so the numbering depends on the mesh alone. Empty for a closed mesh.
@@ -116,10 +144,8 @@ def boundary_loops(faces: ArrayLike) -> list[IntArray]:
     Raises
     ------
     MeshError
-        For a vertex where two holes touch (two boundary half-edges leave it), naming it, and
-        for the conditions of :func:`boundary_half_edges`.
+        For a vertex where two holes touch (two boundary half-edges leave it), naming it.
     """
-    edges = boundary_half_edges(faces)
     if not len(edges):
         return []
     starts, ends = edges[:, 0], edges[:, 1]
@@ -161,9 +187,11 @@ def euler_characteristic(faces: ArrayLike) -> int:
     :math:`g = 1 - \\chi / 2`.
     """
     faces = np.asarray(faces, dtype=np.int64)
-    vertices = len(np.unique(faces))
-    edges = len(np.unique(_edge_keys(half_edges(faces))))
-    return vertices - edges + len(faces)
+    vertices = np.count_nonzero(np.bincount(faces.ravel()))
+    undirected, _ = _edge_keys(half_edges(faces), int(faces.max(initial=0)) + 1)
+    undirected = np.sort(undirected, kind="stable")  # radix sort for integers: 6× np.unique's
+    edges = 1 + np.count_nonzero(undirected[1:] != undirected[:-1]) if len(undirected) else 0
+    return int(vertices - edges + len(faces))
 
 
 @dataclass(frozen=True)
@@ -242,15 +270,16 @@ def newell_vector(points: ArrayLike) -> FloatArray:
     return 0.5 * np.cross(local, np.roll(local, -1, axis=0)).sum(axis=0)
 
 
-def loop_shape(vertices: ArrayLike, faces: ArrayLike, loop: ArrayLike) -> LoopShape:
+def loop_shape(vertices: ArrayLike, loop: ArrayLike, edge_faces: ArrayLike) -> LoopShape:
     r"""Centre, cap normal, equal-area radius and quality measures of one loop.
 
     Parameters
     ----------
     vertices : (n, 3) float
-    faces : (m, 3) int
     loop : (k,) int
         As returned by :func:`boundary_loops`.
+    edge_faces : (k, 3) int
+        The face owning each loop edge ``loop[i] → loop[i + 1]`` (for ``facing``).
 
     Returns
     -------
@@ -283,30 +312,23 @@ def loop_shape(vertices: ArrayLike, faces: ArrayLike, loop: ArrayLike) -> LoopSh
         length=length,
         circularity=float(circularity),
         planarity=planarity,
-        facing=_facing(vertices, faces, loop, centre, normal, lengths),
+        facing=_facing(vertices, np.asarray(edge_faces), loop, centre, normal, lengths),
     )
 
 
 def _facing(
     vertices: FloatArray,
-    faces: ArrayLike,
+    edge_faces: IntArray,
     loop: IntArray,
     centre: FloatArray,
     normal: FloatArray,
     lengths: FloatArray,
 ) -> float:
     """:attr:`LoopShape.facing` (see there)."""
-    faces = np.asarray(faces, dtype=np.int64)
-    edges = half_edges(faces)
-    size = int(edges.max()) + 1
-    keys = edges[:, 0] * size + edges[:, 1]
-    order = np.argsort(keys)
-    following = np.roll(loop, -1)
-    owners = order[np.searchsorted(keys[order], loop * size + following)] % len(faces)
-    triangles = vertices[faces[owners]]
+    triangles = vertices[edge_faces]
     face_normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     face_normals /= np.maximum(np.linalg.norm(face_normals, axis=1, keepdims=True), 1e-300)
-    midpoints = (vertices[loop] + vertices[following]) / 2.0 - centre
+    midpoints = (vertices[loop] + vertices[np.roll(loop, -1)]) / 2.0 - centre
     radial = midpoints - np.outer(midpoints @ normal, normal)
     radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-300)
     facing = np.einsum("ij,ij->i", face_normals, radial)

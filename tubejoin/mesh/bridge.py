@@ -57,7 +57,13 @@ from ..geometry.tolerance import slice_samples
 from ..limits import MAX_VERTICES
 from ..spec import Spec, parse_spec
 from ..typed import FloatArray, IntArray
-from .boundary import LoopShape, boundary_loops, euler_characteristic, loop_shape
+from .boundary import (
+    LoopShape,
+    boundary_half_edges,
+    euler_characteristic,
+    loop_shape,
+    trace_loops,
+)
 from .joint import Joint
 from .rings import JointFrame, joint_frame
 from .segment import loft_rings
@@ -130,12 +136,20 @@ def find_loops(vertices: ArrayLike, faces: ArrayLike) -> list[Loop]:
     Raises
     ------
     MeshError
-        See :func:`~tubejoin.mesh.boundary.boundary_loops`.
+        See :func:`~tubejoin.mesh.boundary.boundary_half_edges` and
+        :func:`~tubejoin.mesh.boundary.trace_loops`.
     """
     vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    edges, owners = boundary_half_edges(faces)
+    loops = trace_loops(edges)
     return [
-        Loop(number, loop, loop_shape(vertices, faces, loop))
-        for number, loop in enumerate(boundary_loops(faces))
+        Loop(
+            number,
+            loop,
+            loop_shape(vertices, loop, faces[owners[np.searchsorted(edges[:, 0], loop)]]),
+        )
+        for number, loop in enumerate(loops)
     ]
 
 
