@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from pathlib import Path
@@ -96,3 +97,42 @@ def test_an_error_that_is_not_a_lost_worker_propagates(tmp_path: Path) -> None:
     (tmp_path / "out").mkdir()
     with pytest.raises(Lost):
         run(plan([tmp_path / "specs"], tmp_path / "out"), workers=Workers(LosingExecutor(1)))
+
+
+class SlowPool(Executor):
+    """Threads that start each call 50 ms late, recording how many calls are in flight at each
+    submit."""
+
+    def __init__(self) -> None:
+        self.pool = ThreadPoolExecutor(8)
+        self.pending: set[Future[Any]] = set()
+        self.in_flight: list[int] = []
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
+        def late() -> Any:
+            time.sleep(0.05)
+            return fn(*args, **kwargs)
+
+        future = self.pool.submit(late)
+        self.pending = {f for f in self.pending if not f.done()} | {future}
+        self.in_flight.append(len(self.pending))
+        return future
+
+
+def test_capacity_is_asked_again_as_chunks_finish(tmp_path: Path) -> None:
+    """Workers that join later get work: the loop re-reads ``capacity()`` as chunks finish."""
+    many(tmp_path / "specs", 40)  # chunks of 40 // 8 = 5
+    (tmp_path / "out").mkdir()
+    asked: list[int] = []
+
+    def capacity() -> int:
+        asked.append(len(asked))
+        return 1 if len(asked) <= 3 else 3
+
+    slow = SlowPool()
+    with slow.pool:
+        workers = Workers(slow, parallel=1, in_flight=1, chunk_cap=5, capacity=capacity)
+        results, summary = run(plan([tmp_path / "specs"], tmp_path / "out"), workers=workers)
+    assert summary.counts["ok"] == 40 and len(results) == 40
+    assert slow.in_flight[:3] == [1, 1, 1]  # one at a time while capacity() said 1
+    assert max(slow.in_flight) == 3 and len(slow.in_flight) == 8
