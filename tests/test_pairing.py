@@ -208,6 +208,9 @@ def test_pairing_functions_do_not_mutate_their_inputs() -> None:
     normal_costs(normals, normals, spread, spread)
     costs = frozen(distance_costs(ring, ring))
     staircase(costs, keys=frozen([[3, 3]]))
+    pairs = frozen(staircase(costs))
+    corners = frozen(np.arange(12) % 3 == 0)
+    complete_fans(pairs, costs, corners, frozen(np.zeros(12, dtype=bool)))
 
 
 def test_fans_are_completed_only_at_lone_corners() -> None:
