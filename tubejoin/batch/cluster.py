@@ -11,7 +11,9 @@ paths) go out, and only report rows come back. Workers write the files.
 A worker that dies while building a chunk makes Dask run the chunk again elsewhere; its joints
 written before the death are found existing and kept (writes are atomic), so each joint is
 reported once, by the run that finished. A chunk whose workers died too often
-(``KilledWorker``) reports its joints as ``error``.
+(``KilledWorker``) reports its joints as ``error``. An interrupted batch cancels its chunks on
+the scheduler; a chunk already running on a worker runs to its end there, and its result is
+dropped (its files are whole or absent).
 """
 
 from __future__ import annotations
@@ -110,14 +112,16 @@ def dask_workers(
     with _client(distributed, scheduler, jobs, wait) as client:
         before = _check_workers(client, Path(outdir))
         threads = max(1, sum(client.nthreads().values()))
+        executor = client.get_executor(pure=False)
         yield Workers(
-            client.get_executor(pure=False),
+            executor,
             parallel=threads,
             in_flight=2 * threads,
             chunk_cap=CLUSTER_CHUNK,
             capacity=_capacity(client, 2 * threads),
             lost=_lost,
             died=lambda: _died(client, before),
+            abort=lambda: executor.shutdown(wait=False),  # cancels every chunk it was given
         )
 
 
