@@ -645,3 +645,42 @@ joints:
     tight = next(entry for entry in report["joints"] if entry["name"] == "tight")
     assert "bend radius 3 is smaller than the tube radius 5" in tight["message"]
     assert sorted(p.name for p in out.iterdir()) == ["run.stl", "tee.stl", "u.stl"]
+
+
+# --- sections at ports ------------------------------------------------------------------------
+
+
+def test_a_closed_loop_of_one_ellipse_has_the_pappus_volume() -> None:
+    # V = A · 2π R for a section of area A = π a b swept round a circle of radius R
+    angles = np.arange(4) * math.pi / 2
+    ellipse = {"shape": "ellipse", "width": 20, "height": 12}
+    ports = [
+        {"center": [40 * math.cos(a), 40 * math.sin(a), 0], "profile": ellipse} for a in angles
+    ]
+    run = build({"path": ports, "closed": True, "bias": "arc", "segments": 128, "samples": 32})
+    assert run.report.passed, run.report.failures
+    assert run.report.genus == 1
+    assert run.report.volume == pytest.approx(math.pi * 10 * 6 * 2 * math.pi * 40, rel=1e-3)
+
+
+def test_a_path_from_a_square_duct_to_a_round_pipe_is_one_hollow_mesh() -> None:
+    square = {"shape": "rectangle", "width": 20, "height": 20, "corner": 3}
+    data = {
+        "path": [
+            {"center": [0, 0, 0], "tangent": [0, 0, 1], "profile": square},
+            {"center": [0, 0, 60], "radius": 10},
+            {"center": [40, 0, 100], "tangent": [1, 0, 0], "radius": 10},
+        ],
+        "segments": 48,
+        "samples": 16,
+        "wall": 1.5,
+    }
+    run = build(data)
+    assert run.report.passed, run.report.failures
+    assert (run.report.genus, run.report.bodies) == (1, 1)
+    # the first ring is the rounded square, in the plane z = 0
+    first = run.vertices[:48]
+    np.testing.assert_allclose(first[:, 2], 0.0, atol=1e-12)
+    assert np.abs(first[:, :2]).max() == pytest.approx(10.0, abs=1e-9)
+    with pytest.raises(SpecError, match="closed loop's ports share one section"):
+        parse_spec({**data, "wall": None, "closed": True})

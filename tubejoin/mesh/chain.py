@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +36,6 @@ from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
 from ..geometry.profiles import Circle
 from ..typed import FloatArray
-from .loft import identity_pairs
 from .rings import JointFrame, segment_frame
 from .sections import Section, place_section
 from .segment import Segment
@@ -43,7 +43,7 @@ from .segment import Segment
 
 @dataclass(frozen=True)
 class Chain:
-    """Placed rings and the segments between them.
+    r"""Placed rings and the segments between them.
 
     Attributes
     ----------
@@ -58,6 +58,10 @@ class Chain:
     samples : tuple of int
         Rings of each segment, both of its end rings included.
     closed : bool
+    outlines : tuple or None
+        Each ring's profile (:mod:`tubejoin.geometry.profiles`) where a port gives one, else
+        ``None`` (the circle of that radius); ``None`` altogether for circles only. ``radii``
+        then holds each profile's size :math:`P / 2\pi`.
     """
 
     centers: FloatArray
@@ -67,6 +71,7 @@ class Chain:
     params: tuple[Mapping[str, float | None], ...]
     samples: tuple[int, ...]
     closed: bool = False
+    outlines: tuple[Any, ...] | None = None
 
     @property
     def segment_count(self) -> int:
@@ -98,7 +103,7 @@ def split_arcs(chain: Chain) -> Chain:
     Chain
         The same chain when nothing needs splitting.
     """
-    centers, tangents, radii = [], [], []
+    centers, tangents, radii, outlines = [], [], [], []
     kinds: list[str] = []
     params: list[Mapping[str, float | None]] = []
     samples: list[int] = []
@@ -106,6 +111,7 @@ def split_arcs(chain: Chain) -> Chain:
         centers.append(chain.centers[index])
         tangents.append(chain.tangents[index])
         radii.append(chain.radii[index])
+        outlines.append(None if chain.outlines is None else chain.outlines[index])
         if index >= chain.segment_count:
             continue
         pieces = _pieces(chain, index)
@@ -113,6 +119,7 @@ def split_arcs(chain: Chain) -> Chain:
         centers.extend(points)
         tangents.extend(directions)
         radii.extend(piece_radii)
+        outlines.extend([outlines[-1]] * (pieces - 1))
         kinds.extend([chain.kinds[index]] * pieces)
         params.extend([chain.params[index]] * pieces)
         samples.extend(share_samples(chain.samples[index], pieces))
@@ -126,13 +133,17 @@ def split_arcs(chain: Chain) -> Chain:
         tuple(params),
         tuple(samples),
         chain.closed,
+        None if chain.outlines is None else tuple(outlines),
     )
 
 
 def _pieces(chain: Chain, index: int) -> int:
+    """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections."""
     if chain.kinds[index] != "arc":
         return 1
     first, last = chain.ends(index)
+    if chain.outlines is not None and chain.outlines[first] != chain.outlines[last]:
+        return 1
     theta = tangent_angle(chain.tangents[first], chain.tangents[last])
     return min(split_count(theta), chain.samples[index] - 1)
 
@@ -261,7 +272,7 @@ def _ring_order(chain: Chain) -> list[int]:
 def chain_sections(
     chain: Chain, frames: ChainFrames, segments: int, *, inset: float = 0.0
 ) -> list[Section]:
-    """The circle section of every ring, a closed chain's arrival ring last.
+    """The section of every ring, a closed chain's arrival ring last.
 
     Parameters
     ----------
@@ -270,16 +281,24 @@ def chain_sections(
     segments : int
         Vertices per ring, :math:`N`.
     inset : float
-        Subtracted from every radius (a hollow chain's inner surface: the wall).
+        The inward offset of every section (a hollow chain's inner surface: the wall); a circle's
+        radius :math:`r - w`, a profile's :func:`~tubejoin.geometry.profiles.offset`.
+
+    Raises
+    ------
+    ProfileError
+        When a profile's offset vanishes or splits.
     """
+    from ..geometry.profiles import offset
+
+    def outline(i: int) -> Any:
+        given = None if chain.outlines is None else chain.outlines[i]
+        if given is None:
+            return Circle(float(chain.radii[i] - inset))
+        return offset(given, inset) if inset else given
+
     return [
-        place_section(
-            Circle(float(chain.radii[i] - inset)),
-            segments,
-            chain.centers[i],
-            chain.tangents[i],
-            frames.seams[row],
-        )
+        place_section(outline(i), segments, chain.centers[i], chain.tangents[i], frames.seams[row])
         for row, i in enumerate(_ring_order(chain))
     ]
 
@@ -290,13 +309,15 @@ def chain_segments(
     sections: Sequence[Section],
 ) -> list[Segment]:
     """One :class:`~.segment.Segment` per segment of the chain, between consecutive
-    ``sections`` (:func:`chain_sections`), identity-paired."""
-    pairs = identity_pairs(sections[0].count)
+    ``sections`` (:func:`chain_sections`), paired by arc length (the identity between equal
+    sections, :func:`~.joint.staircase`)."""
+    from .joint import staircase
+
     return [
         Segment(
             sections[index],
             sections[index + 1],
-            pairs,
+            staircase(sections[index], sections[index + 1]),
             frame.bias_kind,
             frame.bias_params,
             chain.samples[index],
@@ -333,6 +354,7 @@ def resolved_chain(
     samples: Sequence[int],
     *,
     closed: bool = False,
+    outlines: Sequence[Any] | None = None,
 ) -> Chain:
     """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
     radius of each segment's two rings), arcs past 90° split."""
@@ -351,6 +373,7 @@ def resolved_chain(
         params,
         tuple(samples),
         closed,
+        None if outlines is None else tuple(outlines),
     )
     return split_arcs(chain)
 

@@ -42,7 +42,8 @@ from .chain import (
     loop_faces,
     resolved_chain,
 )
-from .joint import check_volume, swept_volume
+from .joint import check_volume, rim_staircase, swept_volume
+from .layout import cap_of
 from .loft import (
     TubeShape,
     hollow_structure,
@@ -112,16 +113,19 @@ class Run(BuiltMesh):
 
 def run_chain(spec: RunSpec) -> Chain:
     """The placed rings of a run (see the module docstring)."""
+    outlines = None
     if spec.start is None:
         centers = np.array([port.center for port in spec.ports], dtype=np.float64)
         given = np.array(
             [port.tangent if port.tangent is not None else (np.nan,) * 3 for port in spec.ports]
         )
         tangents = centripetal_tangents(centers, given, closed=spec.closed)
-        radii = np.array([port.radius for port in spec.ports])
+        radii = np.array([port.size for port in spec.ports])
         count = len(spec.ports) if spec.closed else len(spec.ports) - 1
         biases = [spec.ports[i].bias or spec.bias for i in range(count)]
         samples = [spec.ports[i].samples or spec.samples for i in range(count)]
+        if not all(port.circle for port in spec.ports):
+            outlines = [None if port.circle else port.outline for port in spec.ports]
     else:
         path = walk(spec.start.center, spec.start.direction, spec.start.radius, spec.steps)
         centers, tangents, radii = path.centers, path.tangents, path.radii
@@ -134,6 +138,7 @@ def run_chain(spec: RunSpec) -> Chain:
         [(bias.kind, bias.params) for bias in biases],
         samples,
         closed=spec.closed,
+        outlines=outlines,
     )
 
 
@@ -144,11 +149,15 @@ def run_frames(spec: RunSpec, chain: Chain) -> ChainFrames:
     seam = default_seam(first) if spec.seam is None else project_to_plane(spec.seam, first)
     if not chain.closed:
         return chain_frames(chain, seam)
-    return chain_frames(chain, seam, end_seam=seam, symmetry=spec.segments)
+    symmetry = spec.segments if chain.outlines is None else 1
+    return chain_frames(chain, seam, end_seam=seam, symmetry=symmetry)
 
 
 def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
-    """Vertices of the run's mesh, before it is built."""
+    """Vertices of the run's mesh, before it is built (for profile sections an upper bound:
+    a staircase row has at most twice the ring's vertices)."""
+    if chain.outlines is not None:
+        return 2 * (2 if spec.hollow else 1) * chain.rows * spec.segments + 2
     if chain.closed:
         return chain.rows * spec.segments
     return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)
@@ -157,10 +166,21 @@ def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
 def run_tube(
     spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float = 0.0
 ) -> tuple[list[Segment], list[FloatArray], TubeShape]:
-    """The segments, rows and tube shape of one surface of a run (radii :math:`r -` ``inset``)."""
-    segments = chain_segments(
-        chain, frames, chain_sections(chain, frames, spec.segments, inset=inset)
-    )
+    """The segments, rows and tube shape of one surface of a run (sections offset inward by
+    ``inset``).
+
+    Raises
+    ------
+    SpecError
+        Naming ``wall`` when a profile's offset vanishes or splits.
+    """
+    from ..geometry.profiles import ProfileError
+
+    try:
+        sections = chain_sections(chain, frames, spec.segments, inset=inset)
+    except ProfileError as error:
+        raise SpecError("wall", error.message, spec.source) from None
+    segments = chain_segments(chain, frames, sections)
     return (segments, *tube_rows(segments))
 
 
@@ -175,14 +195,21 @@ def run_mesh(
         Build only the solid of radii :math:`r - ` ``inset`` (a bore); default: the run itself
         (solid, or hollow with ``spec.wall``).
     """
-    _, rows, shape = run_tube(spec, chain, frames, inset=inset or 0.0)
+    segments, rows, shape = run_tube(spec, chain, frames, inset=inset or 0.0)
     if chain.closed:
         faces = loop_faces(tube_faces(shape)[0], len(rows), spec.segments, frames.shift)
         return np.concatenate(rows[:-1]), faces, np.zeros(len(faces), dtype=np.int64)
     if inset is not None or spec.wall is None:
-        return loft_solid(rows, shape)
-    _, inner_rows, inner_shape = run_tube(spec, chain, frames, inset=spec.wall)
-    return loft_hollow(rows, shape, inner_rows, inner_shape)
+        return loft_solid(rows, shape, cap_of(segments[0].start), cap_of(segments[-1].end))
+    inner, inner_rows, inner_shape = run_tube(spec, chain, frames, inset=spec.wall)
+    return loft_hollow(
+        rows,
+        shape,
+        inner_rows,
+        inner_shape,
+        rim_staircase(segments[0].start, inner[0].start),
+        rim_staircase(segments[-1].end, inner[-1].end),
+    )
 
 
 def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
@@ -199,8 +226,10 @@ def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
 def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
     """The quad grids of an open run's loft (:func:`~.loft.solid_structure`,
     :func:`~.loft.hollow_structure`), which speed up the self-intersection test; ``None`` for a
-    closed loop (tested in general)."""
+    closed loop or profile sections (tested in general)."""
     if chain.closed:
+        return None
+    if chain.outlines is not None:
         return None
     shape = run_tube(spec, chain, frames)[2]
     if spec.wall is None:

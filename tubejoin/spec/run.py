@@ -22,7 +22,16 @@ from typing import Any
 
 from ..errors import SpecError
 from . import fields
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, UNITS, Bias, Spec, TubeEnd, _store
+from .model import (
+    DEFAULT_SAMPLES,
+    DEFAULT_SEGMENTS,
+    UNITS,
+    Bias,
+    Profile,
+    Spec,
+    TubeEnd,
+    _store,
+)
 
 Vector = tuple[float, float, float]
 
@@ -53,31 +62,67 @@ class Port:
     Attributes
     ----------
     center : (3,) float
-    radius : float
+    radius : float or None
+        A circle's radius; or give ``profile`` (any closed profile, as for ``start``/``end``).
     tangent : (3,) float, unit, or None
         Direction of travel through the ring; ``None`` for the centripetal Catmull–Rom direction
         (interior ports) or the chord to the neighbour (end ports).
     bias, samples : optional
         Of the segment leaving this port; ``None`` for the run's.
+    profile : Profile or None
     """
 
     center: Vector
-    radius: float
+    radius: float | None = None
     tangent: Vector | None = None
     bias: Bias | None = None
     samples: int | None = None
+    profile: Profile | None = None
 
     def __post_init__(self) -> None:
+        profile = self.profile
+        if isinstance(profile, Mapping):
+            data = dict(profile)
+            with fields.within("profile"):
+                shape = fields.lookup(data, "shape", "shape")
+                profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
+        if profile is not None and not isinstance(profile, Profile):
+            raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
+        if profile is None and self.radius is None:
+            raise SpecError("radius", "is required (or give a profile)")
+        if profile is not None and self.radius is not None:
+            raise SpecError("profile", "give radius (a circle) or profile, not both")
         _store(
             self,
             center=fields.vector(self.center, "center"),
-            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             tangent=fields.optional_vector(self.tangent, "tangent", unit=True),
             bias=None if self.bias is None else _run_bias(self.bias),
             samples=None
             if self.samples is None
             else fields.integer(self.samples, "samples", minimum=2),
+            profile=profile,
         )
+
+    @property
+    def circle(self) -> bool:
+        return self.profile is None
+
+    @property
+    def outline(self) -> Any:
+        """The ring's profile object (:mod:`tubejoin.geometry.profiles`)."""
+        if self.profile is None:
+            from ..geometry.profiles import make_profile
+
+            return make_profile("circle", {"radius": self.radius})
+        return self.profile.outline
+
+    @property
+    def size(self) -> float:
+        r"""The radius, or :math:`P / 2\pi` of a profile's perimeter (as :attr:`TubeEnd.size`)."""
+        if self.radius is not None:
+            return self.radius
+        return self.outline.perimeter() / (2.0 * math.pi)
 
 
 @dataclass(frozen=True)
@@ -210,7 +255,7 @@ class RunSpec:
         count = len(ports) if self.closed else len(ports) - 1
         for index in range(count):
             here, there = ports[index], ports[(index + 1) % len(ports)]
-            if math.dist(here.center, there.center) <= 1e-9 * max(here.radius, there.radius):
+            if math.dist(here.center, there.center) <= 1e-9 * max(here.size, there.size):
                 raise SpecError(
                     f"path[{(index + 1) % len(ports)}].center",
                     f"coincides with path[{index}].center {list(here.center)}",
@@ -249,12 +294,17 @@ class RunSpec:
             bent = True
 
     def _check_wall(self) -> None:
+        if self.closed and any(port.profile != self.ports[0].profile for port in self.ports):
+            raise SpecError(
+                "path", "a closed loop's ports share one section (all circles, or one profile)"
+            )
         if self.wall is None:
             return
         if self.closed:
             raise SpecError("wall", "a closed loop has no open end to be hollow; leave out wall")
-        smallest = min(self.radii)
-        if self.wall >= smallest:
+        circles = [port.radius for port in self.ports if port.radius is not None]
+        smallest = min(circles) if self.start is None and circles else min(self.radii)
+        if (circles or self.start is not None) and self.wall >= smallest:
             raise SpecError(
                 "wall",
                 f"must be smaller than every radius (smallest {fields.fmt(smallest)}), "
@@ -274,7 +324,7 @@ class RunSpec:
     def radii(self) -> tuple[float, ...]:
         """Every tube radius of the run."""
         if self.start is None:
-            return tuple(port.radius for port in self.ports)
+            return tuple(port.size for port in self.ports)
         return (self.start.radius, *(s.radius for s in self.steps if isinstance(s, Reduce)))
 
 
@@ -330,7 +380,7 @@ _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
 _PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
 _INHERITED = ("segments", "samples", "bias", "wall")
-_PORT_KEYS = ("center", "tangent", "radius", "bias", "samples")
+_PORT_KEYS = ("center", "tangent", "radius", "profile", "bias", "samples")
 _START_KEYS = ("center", "direction", "radius")
 _STEP_KEYS = {"bend": ("angle", "radius", "toward", "roll"), "reduce": ("length", "radius")}
 
@@ -416,7 +466,8 @@ def _ports(items: Any) -> tuple[Port, ...]:
             ports.append(
                 Port(
                     center=fields.lookup(port, "center", "center"),
-                    radius=fields.lookup(port, "radius", "radius"),
+                    radius=fields.lookup(port, "radius", "radius", None),
+                    profile=fields.lookup(port, "profile", "profile", None),
                     tangent=fields.lookup(port, "tangent", "tangent", None),
                     bias=None if bias is None else _bias_data(bias),
                     samples=fields.lookup(port, "samples", "samples", None),

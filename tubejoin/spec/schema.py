@@ -232,9 +232,14 @@ def _path_form() -> dict[str, Any]:
         "type": "object",
         "description": "One ring of the path.",
         "additionalProperties": False,
-        "required": ["center", "radius"],
+        "required": ["center"],
+        "oneOf": [{"required": ["radius"]}, {"required": ["profile"]}],
         "properties": {
             "center": {**_VECTOR, "description": "Centre of the ring."},
+            "profile": {
+                "description": "A closed profile instead of a circle (as for start/end).",
+                "anyOf": [_profile_variant(name) for name in SHAPES],
+            },
             "tangent": {
                 **_VECTOR,
                 "description": "Direction of travel along the path; default: centripetal "
