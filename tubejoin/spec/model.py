@@ -125,6 +125,23 @@ def _points(value: Any, path: str) -> tuple[tuple[float, float], ...]:
     return tuple(points)
 
 
+def section_profile(radius: Any, profile: Any) -> Profile | None:
+    """The :class:`Profile` of a ring given as ``radius`` (a circle: ``None``) or ``profile``
+    (a :class:`Profile` or its mapping), exactly one of the two."""
+    if isinstance(profile, Mapping):
+        data = dict(profile)
+        with fields.within("profile"):
+            shape = fields.lookup(data, "shape", "shape")
+            profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
+    if profile is not None and not isinstance(profile, Profile):
+        raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
+    if profile is None and radius is None:
+        raise SpecError("radius", "is required (or give a profile)")
+    if profile is not None and radius is not None:
+        raise SpecError("profile", "give radius (a circle) or profile, not both")
+    return profile
+
+
 @dataclass(frozen=True)
 class TubeEnd:
     """One tube end: its ring's centre and axis, and its section.
@@ -149,18 +166,7 @@ class TubeEnd:
     wall: float | None = None
 
     def __post_init__(self) -> None:
-        profile = self.profile
-        if isinstance(profile, Mapping):
-            data = dict(profile)
-            with fields.within("profile"):
-                shape = fields.lookup(data, "shape", "shape")
-                profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
-        if profile is not None and not isinstance(profile, Profile):
-            raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
-        if profile is None and self.radius is None:
-            raise SpecError("radius", "is required (or give a profile)")
-        if profile is not None and self.radius is not None:
-            raise SpecError("profile", "give radius (a circle) or profile, not both")
+        profile = section_profile(self.radius, self.profile)
         _store(
             self,
             center=fields.vector(self.center, "center"),

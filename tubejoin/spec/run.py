@@ -31,6 +31,7 @@ from .model import (
     Spec,
     TubeEnd,
     _store,
+    section_profile,
 )
 
 Vector = tuple[float, float, float]
@@ -80,18 +81,7 @@ class Port:
     profile: Profile | None = None
 
     def __post_init__(self) -> None:
-        profile = self.profile
-        if isinstance(profile, Mapping):
-            data = dict(profile)
-            with fields.within("profile"):
-                shape = fields.lookup(data, "shape", "shape")
-                profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
-        if profile is not None and not isinstance(profile, Profile):
-            raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
-        if profile is None and self.radius is None:
-            raise SpecError("radius", "is required (or give a profile)")
-        if profile is not None and self.radius is not None:
-            raise SpecError("profile", "give radius (a circle) or profile, not both")
+        profile = section_profile(self.radius, self.profile)
         _store(
             self,
             center=fields.vector(self.center, "center"),
@@ -104,25 +94,9 @@ class Port:
             profile=profile,
         )
 
-    @property
-    def circle(self) -> bool:
-        return self.profile is None
-
-    @property
-    def outline(self) -> Any:
-        """The ring's profile object (:mod:`tubejoin.geometry.profiles`)."""
-        if self.profile is None:
-            from ..geometry.profiles import make_profile
-
-            return make_profile("circle", {"radius": self.radius})
-        return self.profile.outline
-
-    @property
-    def size(self) -> float:
-        r"""The radius, or :math:`P / 2\pi` of a profile's perimeter (as :attr:`TubeEnd.size`)."""
-        if self.radius is not None:
-            return self.radius
-        return self.outline.perimeter() / (2.0 * math.pi)
+    circle = TubeEnd.circle
+    outline = TubeEnd.outline
+    size = TubeEnd.size
 
 
 @dataclass(frozen=True)
