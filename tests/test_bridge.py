@@ -421,3 +421,32 @@ def test_two_holes_of_one_part_close_into_a_ring(tmp_path) -> None:
     assert result.exit_code == 1, result.output
     assert "self-intersection" in result.output and "tube 0 (loops 0–1) rows" in result.output
     assert not out.exists()
+
+
+def test_four_loops_named_or_paired_as_annuli(tmp_path) -> None:
+    vertices, faces = elbow_pair(maker=hollow_stub)
+    path, out = tmp_path / "pipes.ply", tmp_path / "out.stl"
+    trimesh.Trimesh(vertices, faces, process=False).export(path)
+    result = CliRunner().invoke(
+        main, ["bridge", str(path), "-o", str(out), "--loops", "0,2,1,3", "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert [tube["loops"] for tube in report["tubes"]] == [[0, 2], [1, 3]]
+    assert [tube["inward"] for tube in report["tubes"]] == [False, True]
+    assert report["genus"] == 1
+    # an outer loop named with a bore is refused, naming both
+    result = CliRunner().invoke(
+        main, ["bridge", str(path), "-o", str(out), "--overwrite", "--loops", "0,3,1,2"]
+    )
+    assert result.exit_code == 2 and "loops 0 and 3 cannot be bridged" in result.output
+    # four solid stubs are not two annuli: the loops are listed and --loops asked for
+    four = joined(
+        *(placed(stub(), [x, 0, 0], [0, 0, 1]) for x in (0, 30)),
+        *(placed(stub(), [x, 0, 60], [0, 0, -1]) for x in (0, 30)),
+    )
+    with pytest.raises(MeshError, match=r"has 4 boundary loops.*--loops.*loop 3: 16 vertices"):
+        tubejoin.bridge(*four)
+    # named in pairs they close into two separate bodies: refused, like every build
+    pairs = tubejoin.bridge(*four, loops=[[0, 2], [1, 3]])
+    assert pairs.report.failures == ["2 separate bodies, expected 1"]
