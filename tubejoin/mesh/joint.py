@@ -27,6 +27,7 @@ from ..spec import DEFAULT_VOLUME_BAND, Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
 from .chain import split_joint_segments
+from .hints import failure_hints
 from .layout import JointLayout
 from .loft import hollow_structure, identity_pairs, solid_structure
 from .output import BuiltMesh
@@ -386,7 +387,8 @@ def build(
         band = spec.volume_band if volume_band is None else volume_band
         report = check_volume(report, centreline_volume(layout, frame), band)
         if not report.passed:
-            report = replace(report, failures=[*report.failures, *direction_hints(spec)])
+            hints = [*failure_hints(spec, frame), *direction_hints(spec)]
+            report = replace(report, failures=[*report.failures, *hints])
     return Joint(
         spec, frame, vertices, faces, groups, report, time.perf_counter() - started, layout
     )
