@@ -75,3 +75,31 @@ def test_the_cli_never_leaves_an_invalid_file(tmp_path_factory, data):
     assert check(vertices, faces, expected_genus=1 if "wall" in data else 0).passed
     assert not isinstance(result.exception, (CheckFailed, SpecError))
     assert np.isfinite(vertices).all()
+
+
+@settings(
+    max_examples=15,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+@given(specs())
+def test_a_spec_validate_accepts_builds_or_fails_its_check_with_a_message(tmp_path_factory, data):
+    import yaml
+
+    folder = tmp_path_factory.mktemp("validate")
+    spec = folder / "prop.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    validated = CliRunner().invoke(main, ["validate", str(spec)])
+    assert validated.exit_code in (0, 2) and "Traceback" not in validated.output
+    if validated.exit_code == 2:
+        assert validated.output.startswith(f"prop ({spec}): invalid: ")
+        return
+    assert validated.output == f"prop ({spec}): ok\n"
+    # accepted: the build never raises anything but a size refusal, and a failure says why
+    try:
+        joint = build(parse_spec(yaml.safe_load(spec.read_text()), default_name="prop"))
+    except SpecError as error:
+        assert "vertices" in str(error) or "overflows" in str(error), error
+        return
+    report = joint.report
+    assert report.passed or (report.failures and all(report.failures))
