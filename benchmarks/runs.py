@@ -1,0 +1,96 @@
+"""Benchmark of runs and fittings (issue 10): where a run's and a tee's build time goes.
+
+    python benchmarks/runs.py            # pipe-run at 256 × 128, hollow tee at 256 segments
+    python benchmarks/runs.py --quick    # 64 × 32 and 64
+
+Each stage is timed as the best of three runs in this process (the undeclared self-test once). The run: its chain (turtle, arcs
+split), the frame carried across it, the mesh, the check without and with the self-intersection
+test. The fitting: every part built and checked, manifold3d's union minus bores
+(``batch_boolean``), the union's check. Prints a Markdown table with the machine's description.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+
+import numpy as np
+import yaml
+from bridge import best_of
+
+import tubejoin
+from tubejoin.checks import check
+from tubejoin.mesh.parts import part_bore, part_solid, to_manifold, union_mesh
+from tubejoin.mesh.run import run_chain, run_frames, run_mesh
+from tubejoin.spec import parse_spec
+
+SAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "samples")
+
+
+def sample(name: str, **changes: object) -> object:
+    with open(os.path.join(SAMPLES, f"{name}.yaml")) as file:
+        data = yaml.safe_load(file)
+    return parse_spec({**data, **changes})
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sizes")
+    arguments = parser.parse_args()
+    segments, samples = (64, 32) if arguments.quick else (256, 128)
+    run = sample("pipe-run", segments=segments, samples=samples)
+    chain = run_chain(run)
+    frames = run_frames(run, chain)
+    vertices, faces, _ = run_mesh(run, chain, frames)
+    tee = sample("tee", segments=segments)
+    parts = [
+        part_solid(part, check_mesh=True, max_vertices=10**8, self_check=True)
+        for part in tee.parts
+    ]
+    solids = [to_manifold(part.vertices, part.faces) for part in parts]
+    bores = [
+        to_manifold(*part_bore(spec, part)) for spec, part in zip(tee.parts, parts, strict=True)
+    ]
+    union = union_mesh(solids, bores)
+
+    def build_parts() -> object:
+        return [
+            part_solid(part, check_mesh=True, max_vertices=10**8, self_check=True)
+            for part in tee.parts
+        ]
+
+    rows = [
+        (f"pipe-run {segments} × {samples}: chain", best_of(3, lambda: run_chain(run))),
+        ("pipe-run: frame across the run", best_of(3, lambda: run_frames(run, chain))),
+        ("pipe-run: mesh", best_of(3, lambda: run_mesh(run, chain, frames))),
+        (
+            "pipe-run: check, no self-test",
+            best_of(3, lambda: check(vertices, faces, self_check=False)),
+        ),
+        ("pipe-run: check with self-test", best_of(3, lambda: check(vertices, faces))),
+        ("pipe-run: tubejoin.build (grids declared)", best_of(3, lambda: tubejoin.build(run))),
+        (f"hollow tee {segments}: parts built and checked", best_of(3, build_parts)),
+        (
+            "hollow tee: union − bores (batch_boolean)",
+            best_of(3, lambda: union_mesh(solids, bores)),
+        ),
+        ("hollow tee: check of the union", best_of(3, lambda: check(union[0], union[1]))),
+        ("hollow tee: tubejoin.build", best_of(3, lambda: tubejoin.build(tee))),
+    ]
+    print(
+        f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python "
+        f"{platform.python_version()}; numpy {np.__version__}\n"
+    )
+    print(
+        f"pipe-run: {len(faces):,} triangles, {chain.segment_count} segments; hollow tee: "
+        f"{len(union[1]):,} triangles\n"
+    )
+    print("| stage | best of 3 (s) |\n|---|---|")
+    for name, seconds in rows:
+        print(f"| {name} | {seconds:.3f} s |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
