@@ -73,18 +73,24 @@ def main() -> int:
             best_of(3, lambda: check(bridged.vertices, bridged.faces, self_check=False)),
         ),
     ]
+    print_table(
+        f"Input: {len(faces):,} triangles, two {segments}-vertex loops; result "
+        f"{len(bridged.faces):,} triangles, genus {bridged.report.genus}",
+        rows,
+    )
+    return 0
+
+
+def print_table(summary: str, rows: list[tuple[str, float]]) -> None:
+    """The machine's description, ``summary`` and a Markdown table of ``(stage, seconds)``."""
     print(
         f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python "
         f"{platform.python_version()}; numpy {np.__version__}\n"
     )
-    print(
-        f"Input: {len(faces):,} triangles, two {segments}-vertex loops; result "
-        f"{len(bridged.faces):,} triangles, genus {bridged.report.genus}\n"
-    )
+    print(f"{summary}\n")
     print("| stage | best of 3 |\n|---|---|")
     for name, seconds in rows:
         print(f"| {name} | {seconds:.3f} s |")
-    return 0
 
 
 if __name__ == "__main__":

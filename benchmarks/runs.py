@@ -3,21 +3,19 @@
     python benchmarks/runs.py            # pipe-run at 256 × 128, hollow tee at 256 segments
     python benchmarks/runs.py --quick    # 64 × 32 and 64
 
-Each stage is timed as the best of three runs in this process (the undeclared self-test once). The run: its chain (turtle, arcs
-split), the frame carried across it, the mesh, the check without and with the self-intersection
-test. The fitting: every part built and checked, manifold3d's union minus bores
-(``batch_boolean``), the union's check. Prints a Markdown table with the machine's description.
+Each stage is timed as the best of three runs in this process (the self-test without declared
+grids once). The run: its chain (turtle, arcs split), the frame carried across it, the mesh, the
+check without and with the self-intersection test, and the whole build. The fitting: every part
+built and checked, manifold3d's union minus bores (``batch_boolean``), the union's check. Prints a Markdown table with the machine's description.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import platform
 
-import numpy as np
 import yaml
-from bridge import best_of
+from bridge import best_of, print_table
 
 import tubejoin
 from tubejoin.checks import check
@@ -65,10 +63,13 @@ def main() -> int:
         ("pipe-run: frame across the run", best_of(3, lambda: run_frames(run, chain))),
         ("pipe-run: mesh", best_of(3, lambda: run_mesh(run, chain, frames))),
         (
-            "pipe-run: check, no self-test",
+            "pipe-run: check without self-test",
             best_of(3, lambda: check(vertices, faces, self_check=False)),
         ),
-        ("pipe-run: check with self-test", best_of(3, lambda: check(vertices, faces))),
+        (
+            "pipe-run: check, self-test without declared grids",
+            best_of(1, lambda: check(vertices, faces)),
+        ),
         ("pipe-run: tubejoin.build (grids declared)", best_of(3, lambda: tubejoin.build(run))),
         (f"hollow tee {segments}: parts built and checked", best_of(3, build_parts)),
         (
@@ -78,17 +79,11 @@ def main() -> int:
         ("hollow tee: check of the union", best_of(3, lambda: check(union[0], union[1]))),
         ("hollow tee: tubejoin.build", best_of(3, lambda: tubejoin.build(tee))),
     ]
-    print(
-        f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python "
-        f"{platform.python_version()}; numpy {np.__version__}\n"
-    )
-    print(
+    print_table(
         f"pipe-run: {len(faces):,} triangles, {chain.segment_count} segments; hollow tee: "
-        f"{len(union[1]):,} triangles\n"
+        f"{len(union[1]):,} triangles",
+        rows,
     )
-    print("| stage | best of 3 (s) |\n|---|---|")
-    for name, seconds in rows:
-        print(f"| {name} | {seconds:.3f} s |")
     return 0
 
 
