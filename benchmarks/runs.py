@@ -6,7 +6,8 @@
 Each stage is timed as the best of three runs in this process (the self-test without declared
 grids once). The run: its chain (turtle, arcs split), the frame carried across it, the mesh, the
 check without and with the self-intersection test, and the whole build. The fitting: every part
-built and checked, manifold3d's union minus bores (``batch_boolean``), the union's check. Prints a Markdown table with the machine's description.
+built and checked, manifold3d's union minus bores (``batch_boolean``), the union's check.
+Prints a Markdown table with the machine's description.
 """
 
 from __future__ import annotations
