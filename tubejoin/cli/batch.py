@@ -19,6 +19,7 @@ from .options import (
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    volume_band_option,
 )
 
 
@@ -109,6 +110,7 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
 @json_option
 @max_vertices_option
 @no_self_check_option
+@volume_band_option
 @debug_option
 @reports_errors
 def batch_command(
@@ -126,6 +128,7 @@ def batch_command(
     as_json: bool,
     max_vertices: int,
     no_self_check: bool,
+    volume_band: tuple[float, float] | str | None,
     debug: bool,
 ) -> None:
     """Build every joint in INPUT... into OUTDIR, in parallel.
@@ -190,6 +193,7 @@ def batch_command(
                     options=BuildOptions(
                         max_vertices=max_vertices,
                         self_check=not no_self_check,
+                        volume_band=volume_band,
                         gltf_frame=gltf_frame,
                     ),
                     on_result=None if bar is None else lambda _: bar.update(1),
@@ -228,12 +232,14 @@ def _finish(
     import json
 
     from ..batch import PROBLEMS, report
+    from ..batch.report import problem_line
+    from ..errors import for_command_line
     from ..exchange import write_atomic
 
+    results = [{**entry, "message": for_command_line(entry["message"])} for entry in results]
     for entry in results:
         if entry["status"] in PROBLEMS:
-            line = f"{entry['name']} ({entry['source']}): {entry['status']}: {entry['message']}"
-            click.echo(line, err=True)
+            click.echo(problem_line(entry), err=True)
     data = report(results, summary, **extra)
     if report_path is not None:
         text = json.dumps(data, indent=2) + "\n"

@@ -264,7 +264,7 @@ def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
         raise SpecError(
             field,
             f"{sizes} × {samples} samples make {count:,} vertices, more than the cap of "
-            f"{max_vertices:,} (raise it with --max-vertices)",
+            f"{max_vertices:,} (raise it with max_vertices=)",
             spec.source,
         )
     from ..checks.memory import build_peak_bytes, ensure_fits

@@ -10,6 +10,7 @@ from .fields import NAME_PATTERN
 from .model import (
     DEFAULT_SAMPLES,
     DEFAULT_SEGMENTS,
+    DEFAULT_VOLUME_BAND,
     PAIRINGS,
     UNITS,
     Bias,
@@ -23,6 +24,7 @@ from .reading import read_yaml_documents
 __all__ = [
     "DEFAULT_SAMPLES",
     "DEFAULT_SEGMENTS",
+    "DEFAULT_VOLUME_BAND",
     "NAME_PATTERN",
     "PAIRINGS",
     "UNITS",
