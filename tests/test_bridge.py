@@ -286,6 +286,8 @@ def test_existing_output_and_options(tmp_path) -> None:
         (["--loops", "0"], "two or four loop indices"),
         (["--loops", "0,5"], "no loop 5"),
         (["--bias", "wiggly"], "unknown bias rule"),
+        (["--bias", "constant"], "--bias (bias.length): is required"),
+        (["--bias", "arc:scale"], "'scale' is not NAME=VALUE"),
     ]:
         result = CliRunner().invoke(
             main, ["bridge", str(source), "-o", str(tmp_path / "x.stl"), *arguments]
@@ -294,6 +296,11 @@ def test_existing_output_and_options(tmp_path) -> None:
         assert message in result.output, (arguments, result.output)
     result = CliRunner().invoke(main, ["bridge", str(source)])
     assert result.exit_code == 2 and "-o" in result.output
+    # a rule's parameters: the constant rule's tangents are all 30 long
+    arguments = ["-o", str(tmp_path / "c.stl"), "--bias", "constant:length=30", "--json"]
+    result = CliRunner().invoke(main, ["bridge", str(source), *arguments])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output)["tubes"][0]["bias"] == {"kind": "constant", "length": 30.0}
 
 
 def test_sample_stubs(tmp_path) -> None:

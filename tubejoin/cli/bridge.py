@@ -23,6 +23,22 @@ from .options import (
 PAIRINGS = ("arclength", "normal", "distance")
 
 
+def bias_mapping(text: str) -> dict[str, Any]:
+    """``--bias KIND[:NAME=VALUE,...]`` as a spec's ``bias`` mapping (values read as numbers
+    where they are; the spec's validation judges them)."""
+    kind, _, given = text.partition(":")
+    mapping: dict[str, Any] = {"kind": kind.strip()}
+    for item in filter(None, (part.strip() for part in given.split(","))):
+        name, equals, value = item.partition("=")
+        if not equals:
+            raise click.BadParameter(f"{item!r} is not NAME=VALUE", param_hint="--bias")
+        try:
+            mapping[name.strip()] = float(value)
+        except ValueError:
+            mapping[name.strip()] = value.strip()
+    return mapping
+
+
 def summary(result: dict[str, Any]) -> str:
     """The one-line summary of a bridged mesh."""
     tubes = ", ".join(
@@ -55,7 +71,8 @@ def summary(result: dict[str, Any]) -> str:
     "bias_kind",
     default="linear",
     show_default=True,
-    help="Bias rule: linear, exponential, catmull-rom, arc (with their default parameters).",
+    help="Bias rule and optional parameters, as KIND or KIND:NAME=VALUE,...: linear, "
+    "exponential:power=2, catmull-rom, constant:length=30, arc.",
 )
 @click.option(
     "--samples",
@@ -113,7 +130,7 @@ def bridge_command(
 
     import numpy as np
 
-    from ..errors import MeshError, OutputExists
+    from ..errors import MeshError, OutputExists, SpecError
     from ..exchange import DOUBLE_FORMATS, format_of, write_atomic
     from ..exchange.load import MeshLoadError, load_mesh, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
@@ -149,7 +166,7 @@ def bridge_command(
             vertices,
             faces,
             loop_indices,
-            bias=bias_kind,
+            bias=bias_mapping(bias_kind),
             samples=samples,
             tolerance=tolerance,
             pairing=pairing,
@@ -165,6 +182,10 @@ def bridge_command(
         )
     except MeshError as error:
         raise MeshError(f"{source}: {error}") from None
+    except SpecError as error:
+        if error.field.startswith("bias"):
+            raise click.BadParameter(error.message, param_hint=f"--bias ({error.field})") from None
+        raise
     report = joint.report
     assert report is not None
     result = {
