@@ -9,6 +9,7 @@ from typing import Any, BinaryIO
 
 import click
 
+from ..text import quantity
 from .options import (
     debug_option,
     finish_build,
@@ -18,6 +19,7 @@ from .options import (
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    volume_band_option,
 )
 
 STDOUT = "-"
@@ -61,7 +63,7 @@ def summary(result: dict[str, Any]) -> str:
         counts += f", deviation {result['deviation']:.3g} {units}"
     return (
         f"{result['output']}: {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
-        f"volume {result['volume']:,.6g} {units}³, genus {result['genus']}, {counts}, "
+        f"volume {quantity(result['volume'])} {units}³, genus {result['genus']}, {counts}, "
         f"{result['seconds']:.2f} s"
     )
 
@@ -141,6 +143,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
 @json_option
 @max_vertices_option
 @no_self_check_option
+@volume_band_option
 @debug_option
 @reports_errors
 def build_command(
@@ -152,6 +155,7 @@ def build_command(
     as_json: bool,
     max_vertices: int,
     no_self_check: bool,
+    volume_band: tuple[float, float] | str | None,
     debug: bool,
 ) -> None:
     """Build the joint described by SPEC (- reads it from standard input), check it with
@@ -173,7 +177,12 @@ def build_command(
     target, fmt = output_target(output, fmt, joint_spec.name)
     if target is not None and not overwrite and target.exists():
         raise OutputExists(os.fspath(target))
-    joint = build(joint_spec, max_vertices=max_vertices, self_check=not no_self_check)
+    joint = build(
+        joint_spec,
+        max_vertices=max_vertices,
+        self_check=not no_self_check,
+        volume_band=volume_band,
+    )
     report = joint.report
     assert report is not None
     result = {
