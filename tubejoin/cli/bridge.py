@@ -61,7 +61,7 @@ def summary(result: dict[str, Any]) -> str:
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     help="Output file (required unless --list); its extension picks the format: .stl, .glb, "
-    ".gltf, .obj, .ply.",
+    ".gltf, .obj, .ply, .3mf.",
 )
 @loops_option
 @click.option(
@@ -118,8 +118,8 @@ def bridge_command(
     """Join the open ends (boundary loops) of MESH with tubes and write the closed result.
 
     The tubes' end rings are the loops' own vertices, so the original vertices and faces are
-    kept exactly (at the output format's precision: a double-precision PLY gives a
-    double-precision PLY). The result is checked like every build and never written when it
+    kept exactly (at the output format's precision: a double-precision input gives a
+    double-precision PLY or OBJ). The result is checked like every build and never written when it
     fails (exit 1). Exit 2 for an unreadable mesh, loops that cannot be bridged (the message
     lists them), an existing output without --overwrite, or bad options.
     """
