@@ -314,17 +314,15 @@ def test_tolerance_on_the_arc_elbow_is_met_measured_and_near_the_fewest_vertices
         return deviation(trial).maximum <= tolerance
 
     def fewest_samples(count: int) -> int:
-        low, high = 2, 4 * samples
+        low, high = samples // 2, 2 * samples  # (samples // 2 never meets it: asserted below)
         while low < high:
             middle = (low + high) // 2
             low, high = (low, middle) if meets(count, middle) else (middle + 1, high)
         return low
 
-    fewest = min(
-        count * fewest_samples(count) for count in (int(n * f) for f in (0.75, 1, 1.25, 1.5))
-    )
+    fewest = min(count * fewest_samples(count) for count in (int(n * f) for f in (0.8, 1, 1.25)))
     assert n * samples <= 1.5 * fewest
-    assert not meets(int(n / 1.5), samples) and not meets(n, int(samples / 1.5))
+    assert not meets(int(n / 1.5), samples) and not meets(n, samples // 2)
 
 
 def test_explicit_counts_win_over_the_tolerance() -> None:

@@ -227,7 +227,7 @@ def staircase(
         rule == "arclength"
         and not keys
         and start.count == end.count
-        and np.array_equal(start.fractions, end.fractions)
+        and ((start.circle and end.circle) or np.array_equal(start.fractions, end.fractions))
     ):
         return identity_pairs(start.count)
     try:

@@ -99,11 +99,13 @@ class TubeShape:
         if len(staircases) != len(sizes) - 1:
             raise ValueError(f"{len(sizes)} rows need {len(sizes) - 1} strips")
         return cls(
-            tuple(int(n) for n in sizes),
+            tuple(map(int, sizes)),
             tuple(
                 b"" if s is None else np.ascontiguousarray(s, dtype=np.int64).tobytes()
                 for s in staircases
-            ),
+            )
+            if any(s is not None for s in staircases)
+            else (b"",) * len(staircases),
         )
 
     @property

@@ -6,11 +6,14 @@ the slice's two ends move along the exact start and end profiles, and at every
 (:func:`tubejoin.geometry.tolerance.staircase_surface`). Mesh vertices lie on it by
 construction. The **deviation** (:func:`deviation`) is the largest distance from it over every
 wall quad's edge midpoints (along the ring, along the slice and across) and both triangles'
-centroids, each taken to the surface point of the same parameters (the corners' parameters
-combined as the point combines the corners). That is an upper bound of the distance to the
-surface; :func:`~tubejoin.geometry.tolerance.surface_distance` refines it by Gauss–Newton steps
-when asked (``iterations``; 6 steps take about 15 times as long). Caps, rims and sleeves are
-flat or straight: their deviation is the ring's, measured on the ring rows.
+centroids: from each point, Gauss–Newton steps
+(:func:`~tubejoin.geometry.tolerance.surface_distance`) start at the surface point of the same
+parameters (the corners' parameters combined as the point combines the corners) and move to the
+nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles
+lie along the surface away from their parameters' point: on ``samples/square-to-round.yaml``
+with ``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656.
+Caps, rims and sleeves are flat or straight: their deviation is the ring's, measured on the ring
+rows.
 
 Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
 each direction getting half the tolerance (the errors add at a quad's centre):
@@ -103,10 +106,11 @@ _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
 edge midpoints along the ring, along the slice and across, and both triangles' centroids."""
 
 
-def segment_deviation(segment: Segment, *, iterations: int = 0) -> Deviation:
-    """:class:`Deviation` of one segment's strips (see the module docstring); ``iterations``
-    Gauss–Newton steps toward the nearest surface point (0: the distance to the surface point of
-    the same parameters, an upper bound)."""
+def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
+    """:class:`Deviation` of one segment's strips (see the module docstring): the distance of
+    each measured point from the nearest surface point, after at most ``iterations``
+    Gauss–Newton steps from its own parameters (0: the distance to the surface point of the same
+    parameters, an upper bound)."""
     grid = segment.grid
     rows, slices = grid.shape[:2]
     surface = segment_surface(segment)
@@ -136,7 +140,7 @@ def segment_deviation(segment: Segment, *, iterations: int = 0) -> Deviation:
     )
 
 
-def deviation(layout: JointLayout, *, iterations: int = 0) -> Deviation:
+def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
     """The largest :class:`Deviation` over a joint's outer and inner surfaces
     (:func:`segment_deviation`)."""
     parts = [segment_deviation(layout.outer, iterations=iterations)]

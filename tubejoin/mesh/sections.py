@@ -51,14 +51,14 @@ def place_profile(
 
 @dataclass(frozen=True, eq=False)
 class Section:
-    r"""A sampled closed profile placed in 3D.
+    r"""A closed profile sampled into a ring and placed in 3D.
 
     Attributes
     ----------
-    profile : ProfileSamples
-        The ring's vertices in the ring frame :math:`(u, v)` — counter-clockwise, vertex 0 on
-        the seam ray — with their outward normals, corner spreads and arc-length fractions
-        (:func:`tubejoin.geometry.profiles.sampling`).
+    outline : profile object
+        The exact curve the ring samples (:mod:`tubejoin.geometry.profiles`).
+    count : int
+        Vertices of the ring.
     center : (3,) float
     tangent : (3,) float
         Unit travel direction :math:`t`.
@@ -67,17 +67,26 @@ class Section:
     radius : float or None
         Set for a circle: its vertices are placed as :func:`ring_points` places them and its
         cap is a centre fan.
-    outline : profile object or None
-        The exact curve the vertices sample (:mod:`tubejoin.geometry.profiles`), for measuring
-        the mesh against it; ``None`` for rings given as vertices.
+
+    The sampling (:attr:`profile`) is made when first asked for: a circle's ring, cap and
+    area need none of it.
     """
 
-    profile: ProfileSamples
+    outline: Any
+    count: int
     center: FloatArray
     tangent: FloatArray
     seam: FloatArray
     radius: float | None = None
-    outline: Any = None
+
+    @cached_property
+    def profile(self) -> ProfileSamples:
+        """The ring's vertices in the ring frame :math:`(u, v)` — counter-clockwise, vertex 0 on
+        the seam ray — with their outward normals, corner spreads and arc-length fractions
+        (:func:`tubejoin.geometry.profiles.sampling`)."""
+        from ..geometry.profiles import sampling
+
+        return sampling(self.outline, self.count)
 
     @property
     def points(self) -> FloatArray:
@@ -90,16 +99,14 @@ class Section:
         return self.profile.fractions
 
     @property
-    def count(self) -> int:
-        return len(self.profile.points)
-
-    @property
     def circle(self) -> bool:
         return self.radius is not None
 
     @cached_property
     def area(self) -> float:
         """Area enclosed by the *sampled* polygon (what the mesh encloses)."""
+        if self.radius is not None:
+            return 0.5 * self.count * np.sin(2.0 * np.pi / self.count) * self.radius**2
         return polygon_area(self.points)
 
     @cached_property
@@ -121,15 +128,15 @@ def polygon_area(points: ArrayLike) -> float:
 def place_section(
     outline: Any, segments: int, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
 ) -> Section:
-    """A profile (:mod:`tubejoin.geometry.profiles`) sampled into ``segments`` vertices by its
-    placement rule and placed at ``center``; a circle keeps the historical ring."""
-    from ..geometry.profiles import Circle, sampling
+    """A profile (:mod:`tubejoin.geometry.profiles`) to be sampled into ``segments`` vertices by
+    its placement rule, placed at ``center``; a circle keeps the historical ring."""
+    from ..geometry.profiles import Circle
 
     return Section(
-        profile=sampling(outline, segments),
+        outline=outline,
+        count=int(segments),
         center=np.asarray(center, dtype=np.float64),
         tangent=np.asarray(tangent, dtype=np.float64),
         seam=np.asarray(seam, dtype=np.float64),
         radius=float(outline.radius) if isinstance(outline, Circle) else None,
-        outline=outline,
     )

@@ -102,8 +102,15 @@ class Segment:
         return len(self.pairs)
 
     @cached_property
+    def identity(self) -> bool:
+        """Whether the staircase pairs vertex ``k`` with vertex ``k`` of two equal rings."""
+        return is_identity(self.pairs, self.start.count, self.end.count)
+
+    @cached_property
     def ends(self) -> tuple[FloatArray, FloatArray]:
         """:math:`A_{i_k}` and :math:`B_{j_k}`, ``(K, 3)`` each."""
+        if self.identity:
+            return self.start.vertices, self.end.vertices
         return self.start.vertices[self.pairs[:, 0]], self.end.vertices[self.pairs[:, 1]]
 
     @cached_property
@@ -150,6 +157,12 @@ class Segment:
         -------
         (s,) float
         """
+        weights = np.asarray(weights, dtype=np.float64)
+        a, b = weights[:, 0], weights[:, 1]
+        start, end = self.start, self.end
+        if start.circle and end.circle and self.identity:
+            radius = a * start.radius + b * end.radius
+            return 0.5 * start.count * np.sin(2.0 * np.pi / start.count) * radius**2
         x = self.start.points[self.pairs[:, 0]]
         y = self.end.points[self.pairs[:, 1]]
 
@@ -157,19 +170,19 @@ class Segment:
             after = np.roll(second, -1, axis=0)
             return 0.5 * float(np.sum(first[:, 0] * after[:, 1] - first[:, 1] * after[:, 0]))
 
-        weights = np.asarray(weights, dtype=np.float64)
-        a, b = weights[:, 0], weights[:, 1]
         mixed = cross_sum(x, y) + cross_sum(y, x)
         return a**2 * cross_sum(x, x) + a * b * mixed + b**2 * cross_sum(y, y)
 
     def rows(self) -> list[FloatArray]:
         """The segment's rows: the start ring, ``S − 2`` interior rows of ``K``, the end ring."""
-        if is_identity(self.pairs, self.start.count, self.end.count):
+        if self.identity:
             return list(self.grid)
         return [self.start.vertices, *self.grid[1:-1], self.end.vertices]
 
     def staircases(self) -> list[IntArray | None]:
         """The staircase of each of the ``S − 1`` strips (see :func:`segment_staircases`)."""
+        if self.identity:
+            return [None] * (self.samples - 1)
         return segment_staircases(self.pairs, self.start.count, self.end.count, self.samples)
 
 
