@@ -12,7 +12,6 @@ turns inside out can be a valid manifold at a fraction of the right volume, so a
 from __future__ import annotations
 
 import functools
-import os
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -21,13 +20,16 @@ from typing import Any
 import numpy as np
 
 from ..checks import CheckReport, check
-from ..errors import CheckFailed, OutputExists, SpecError
+from ..errors import SpecError
 from ..geometry.hermite import hermite_basis
 from ..limits import MAX_VERTICES
 from ..spec import Spec
+from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
+from .chain import split_joint_segments
 from .layout import JointLayout
-from .loft import identity_pairs
+from .loft import hollow_structure, identity_pairs, solid_structure
+from .output import BuiltMesh
 from .resolution import resolve
 from .rings import FRAME_SAMPLES, JointFrame, joint_frame
 from .sections import Section, place_section
@@ -35,7 +37,7 @@ from .segment import Segment, is_identity
 
 
 @dataclass(frozen=True)
-class Joint:
+class Joint(BuiltMesh):
     """A built joint.
 
     Attributes
@@ -66,15 +68,6 @@ class Joint:
     seconds: float
     layout: JointLayout | None = None
 
-    @property
-    def name(self) -> str:
-        return self.spec.name
-
-    @property
-    def metadata(self) -> dict[str, Any]:
-        """What exporters record: ``name`` and ``units``."""
-        return {"name": self.spec.name, "units": self.spec.units}
-
     @functools.cached_property
     def texture(self) -> Any:
         """Where each vertex lies round its ring and along the centre curve, for texture
@@ -83,59 +76,6 @@ class Joint:
         from .texturing import joint_texture
 
         return None if self.layout is None else joint_texture(self.layout)
-
-    def encode(self, fmt: str = "stl", *, gltf_frame: str = "metres") -> bytes:
-        """The joint's file contents in format ``fmt`` (``stl``, ``glb``, ``gltf``, ``obj``,
-        ``ply``, ``3mf``).
-
-        ``gltf_frame="raw"`` writes glTF without the root node that scales to metres and turns
-        +Z up into +Y up (:mod:`tubejoin.exchange.gltf`).
-        """
-        from ..exchange import TEXTURED_FORMATS, ExportOptions, Surface, encode, format_of
-
-        fmt = format_of("", fmt)
-        options = ExportOptions(gltf_frame=gltf_frame)
-        texture = self.texture if fmt in TEXTURED_FORMATS else None
-        surface = Surface(self.vertices, self.faces, self.groups, texture)
-        return encode(surface, fmt, self.metadata, options)
-
-    def export(
-        self,
-        path: str | os.PathLike[str],
-        *,
-        fmt: str | None = None,
-        overwrite: bool = False,
-        gltf_frame: str = "metres",
-    ) -> str:
-        """Write the joint atomically to ``path``, the format taken from its extension.
-
-        Raises
-        ------
-        OutputExists
-            When ``path`` exists and ``overwrite`` is false.
-        CheckFailed
-            When the joint failed its check (a failed mesh is never written).
-
-        Returns
-        -------
-        str
-            The path written.
-        """
-        from ..exchange import format_of, write_atomic
-
-        if self.report is not None and not self.report.passed:
-            raise CheckFailed(self.report, self.name)
-        fmt = format_of(path, fmt)
-        if not overwrite and os.path.exists(path):
-            raise OutputExists(os.fspath(path))
-        write_atomic(path, self.encode(fmt, gltf_frame=gltf_frame), overwrite=overwrite)
-        return os.fspath(path)
-
-    def to_trimesh(self) -> Any:
-        """The joint as a ``trimesh.Trimesh`` (vertices and faces as built)."""
-        import trimesh
-
-        return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
 
 
 def end_section(spec: Spec, frame: JointFrame, key: str, segments: int, *, inner: bool) -> Section:
@@ -181,7 +121,9 @@ def joint_layout(
     The counts default to the spec's. Solid: one segment between the outer sections. Hollow:
     also the inner segment between the inner sections, built with the same frames, pairing
     rule and resolved bias parameters (so the exponential ``L`` is the outer one's), and rims
-    joining each outer ring to the inner ring of its end.
+    joining each outer ring to the inner ring of its end. An ``arc`` joint turning more than 90°
+    between two circles of equal vertex counts is lofted from its pieces
+    (:func:`~.chain.split_joint_segments`).
     """
     counts = {
         "start": spec.segments_at("start") if start_segments is None else start_segments,
@@ -194,9 +136,20 @@ def joint_layout(
         pairs = staircase(start, end, spec.pairing, spec.keys)
         return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
 
+    def pieces(whole: Segment) -> tuple[Segment, ...]:
+        if whole.start.count != whole.end.count:
+            return ()
+        split = split_joint_segments(frame, whole.start, whole.end, samples)
+        return () if split is None else tuple(split)
+
     outer = segment(inner=False)
     if not spec.hollow:
-        return JointLayout(outer, start_extend=spec.start.extend, end_extend=spec.end.extend)
+        return JointLayout(
+            outer,
+            start_extend=spec.start.extend,
+            end_extend=spec.end.extend,
+            outer_pieces=pieces(outer),
+        )
     inner = segment(inner=True)
     return JointLayout(
         outer,
@@ -205,6 +158,8 @@ def joint_layout(
         end_extend=spec.end.extend,
         start_rim=rim_staircase(outer.start, inner.start),
         end_rim=rim_staircase(outer.end, inner.end),
+        outer_pieces=pieces(outer),
+        inner_pieces=pieces(inner),
     )
 
 
@@ -286,6 +241,28 @@ The sample joints lie within 0.65 (``u-turn``, whose rings flatten at the apex) 
 (``paper-exponential``); a joint folded into a bow-tie or turned inside out falls outside."""
 
 
+def swept_volume(
+    surfaces: Sequence[tuple[Segment, float]], frame: JointFrame, samples: int = FRAME_SAMPLES
+) -> float:
+    r"""The volume of one segment's blended cross-sections swept along its centre curve,
+    :math:`\int_0^1 \sum_s \sigma_s \mathcal A_s(h_{00}(t), h_{01}(t))\,\lVert c'(t) \rVert\,dt`
+    by the trapezoid rule (see :func:`centreline_volume`).
+
+    Parameters
+    ----------
+    surfaces : sequence of (Segment, float)
+        Each surface's segment and sign :math:`\sigma_s` (``+1`` outer, ``−1`` inner).
+    frame : JointFrame
+        Whose centre curve the cross-sections follow.
+    samples : int
+    """
+    _, derivatives = frame.centre_curve(samples)
+    weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
+    area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
+    swept = area * np.linalg.norm(derivatives, axis=1)
+    return float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+
+
 def centreline_volume(
     layout: JointLayout, frame: JointFrame, samples: int = FRAME_SAMPLES
 ) -> float:
@@ -313,16 +290,12 @@ def centreline_volume(
     -------
     float
     """
-    _, derivatives = frame.centre_curve(samples)
-    weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
     ends = np.array([[1.0, 0.0], [0.0, 1.0]])
     surfaces = [(layout.outer, 1.0)]
     if layout.inner is not None:
         surfaces.append((layout.inner, -1.0))
-    area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
     end_areas = sum(sign * segment.blend_areas(ends) for segment, sign in surfaces)
-    swept = area * np.linalg.norm(derivatives, axis=1)
-    body = float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+    body = swept_volume(surfaces, frame, samples)
     return (
         body + float(end_areas[0]) * layout.start_extend + float(end_areas[1]) * layout.end_extend
     )
@@ -336,18 +309,20 @@ def locate_faces(spec: Spec, which: np.ndarray) -> str:
 
 
 def build(
-    spec: Spec,
+    spec: Spec | RunSpec | PartsSpec,
     *,
     check_mesh: bool = True,
     max_vertices: int = MAX_VERTICES,
     self_check: bool = True,
 ) -> Joint:
-    """Build a joint from a validated spec.
+    """Build a joint, a run or a fitting from a validated spec.
 
     Parameters
     ----------
-    spec : Spec
-        From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`.
+    spec : Spec, RunSpec or PartsSpec
+        From :func:`tubejoin.load_spec` or :func:`tubejoin.spec.parse_spec`; a run gives a
+        :class:`~.run.Run`, a fitting an :class:`~.parts.Assembly`, both with the same
+        ``vertices``, ``faces``, ``report``, ``encode`` and ``export`` as a :class:`Joint`.
     check_mesh : bool
         Run the check (default): manifold3d status, volume sign, bodies, genus, the volume
         against its centreline estimate and, unless ``self_check`` is false, self-intersection,
@@ -369,6 +344,14 @@ def build(
     SpecError
         For too many vertices, or values so large that the geometry is not finite.
     """
+    if not isinstance(spec, Spec):  # a run or a fitting
+        from .parts import build_parts
+        from .run import build_run
+
+        builder = build_run if isinstance(spec, RunSpec) else build_parts
+        return builder(  # type: ignore[return-value]
+            spec, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
+        )
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
         frame, layout, vertices, faces, groups = build_mesh(spec, max_vertices=max_vertices)
@@ -388,6 +371,7 @@ def build(
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
             locate=lambda which: layout.locate(which, groups),
+            structure=layout_structure(layout),
         )
         report = check_volume(report, centreline_volume(layout, frame))
         if not report.passed:
@@ -395,6 +379,19 @@ def build(
     return Joint(
         spec, frame, vertices, faces, groups, report, time.perf_counter() - started, layout
     )
+
+
+def layout_structure(layout: JointLayout) -> Any:
+    """The quad grids the loft made (:mod:`tubejoin.checks.structured`): they only speed up the
+    self-intersection test, which verifies them against the faces."""
+    shape = layout.outer_tube[1]
+    if layout.inner_tube is None:
+        return solid_structure(shape, layout.outer.start.circle, layout.outer.end.circle)
+    rims = (
+        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
+        for rim in (layout.start_rim, layout.end_rim)
+    )
+    return hollow_structure(shape, layout.inner_tube[1], *rims)
 
 
 def direction_hints(spec: Spec) -> list[str]:

@@ -248,8 +248,10 @@ def raised(
 
 
 def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
-    """Refuse counts whose mesh could exceed ``max_vertices``, or whose pairing table would
-    exceed :data:`tubejoin.limits.MAX_PAIRING_CELLS`, before anything is allocated.
+    """Refuse counts whose mesh could exceed ``max_vertices``, or the memory available to
+    build and check it (:mod:`tubejoin.checks.memory`, raising
+    :class:`~tubejoin.errors.CheckTooLarge`), or whose pairing table would exceed
+    :data:`tubejoin.limits.MAX_PAIRING_CELLS`, before anything is allocated.
 
     Raises
     ------
@@ -269,6 +271,14 @@ def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
             f"{max_vertices:,} (raise it with --max-vertices)",
             spec.source,
         )
+    from ..checks.memory import build_peak_bytes, ensure_fits
+
+    ensure_fits(
+        build_peak_bytes(count),
+        f"{sizes} × {samples} samples ({count:,} vertices)",
+        "use fewer segments or samples",
+        spec.source,
+    )
     if not spec.identity_pairing(n0, n1) and n0 * n1 > MAX_PAIRING_CELLS:
         raise SpecError(
             field,
