@@ -74,7 +74,8 @@ class BuiltMesh:
         fmt = format_of("", fmt)
         options = ExportOptions(gltf_frame=gltf_frame)
         texture = self.texture if fmt in TEXTURED_FORMATS else None
-        surface = Surface(self.vertices, self.faces, self.groups, texture)
+        double = getattr(self, "double", False)  # float64 coordinates where the format can
+        surface = Surface(self.vertices, self.faces, self.groups, texture, double=double)
         return encode(surface, fmt, self.metadata, options)
 
     def export(
