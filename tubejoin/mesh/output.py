@@ -111,7 +111,9 @@ class BuiltMesh:
         return os.fspath(path)
 
     def to_trimesh(self) -> Any:
-        """The mesh as a ``trimesh.Trimesh`` (vertices and faces as built)."""
+        """The mesh as a ``trimesh.Trimesh``: vertices and faces as built, the spec's units."""
         import trimesh
 
-        return trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
+        mesh = trimesh.Trimesh(vertices=self.vertices, faces=self.faces, process=False)
+        mesh.units = self.spec.units
+        return mesh

@@ -1,5 +1,8 @@
 """The commented starter spec written by ``tubejoin init``."""
 
+COMMENT_COLUMN = 24
+"""Where the starter spec's end-of-line comments start (0-based)."""
+
 STARTER_SPEC = """\
 # A tubejoin spec: two tube end rings and how to join them.
 # Build it with:  tubejoin build {filename}
@@ -124,3 +127,14 @@ STARTERS = {
     "parts": PARTS_STARTER,
 }
 """The starter spec of each form ``tubejoin init --form`` writes."""
+
+
+def starter_spec(name: str, filename: str, template: str = STARTER_SPEC) -> str:
+    """``template`` (a value of :data:`STARTERS`) for a joint ``name`` in ``filename``, the
+    comment after ``name:`` kept in the column of the others whatever the name's length."""
+    lines = template.format(name=name, filename=filename).split("\n")
+    for index, line in enumerate(lines):
+        if line.startswith("name: ") and " #" in line:
+            code, comment = line.split(" #", 1)
+            lines[index] = f"{code.rstrip().ljust(COMMENT_COLUMN - 1)} #{comment}"
+    return "\n".join(lines)
