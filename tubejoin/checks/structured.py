@@ -638,7 +638,7 @@ def _failed_windows(
     ok = (length > 0) & (ct > 0).all(axis=1) & (spread < np.pi / 2 - CONE_MARGIN).all(axis=1)
     index = np.flatnonzero(ok)
     if len(index):
-        ok[index] = _star(vertices, patches, r[index], c[index], direction[index])
+        ok[index] = _star(vertices, _loops(patches), index, direction[index])
     failed = np.zeros(rp * cp, dtype=bool)
     failed[members[~ok].ravel()] = True
     return failed
@@ -672,24 +672,42 @@ def _boundary(patches: _Patches, r: IntArray, c: IntArray) -> tuple[IntArray, Bo
     return ids, pad
 
 
-def _star(
-    vertices: FloatArray, patches: _Patches, r: IntArray, c: IntArray, direction: FloatArray
-) -> BoolArray:
-    """Windows whose boundary, projected along ``direction``, is star-shaped and winds once."""
+_LOOPS: dict[tuple, tuple] = {}
+
+
+def _loops(patches: _Patches) -> tuple[Grid, IntArray, IntArray, BoolArray]:
+    """Every window's boundary: vertex ids, each one's successor, and the entries to skip
+    (padding, repeats of a collapsed row) — layout only, cached per grid and patch bounds."""
+    key = (id(patches.grid), patches.row_bounds.tobytes(), patches.column_bounds.tobytes())
+    known = _LOOPS.get(key)
+    if known is not None and known[0] is patches.grid:
+        return known
+    r, c = _windows(patches)
     ids, pad = _boundary(patches, r, c)
     following = np.roll(ids, -1, axis=1)
     last = (~pad).sum(axis=1) - 1
     following[np.arange(len(ids)), last] = ids[:, 0]  # close each loop
-    skip = pad | (ids == following)  # padding, and the repeated vertex of a collapsed row
+    skip = pad | (ids == following)
+    if len(_LOOPS) > 32:
+        _LOOPS.clear()
+    _LOOPS[key] = (patches.grid, ids, following, skip)
+    return _LOOPS[key]
+
+
+def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatArray) -> BoolArray:
+    """Windows ``index`` whose boundary, projected along ``direction``, is star-shaped and
+    winds once (else simple, :func:`_simple`)."""
+    _, ids, following, skip = loops
+    ids, following, skip = ids[index], following[index], skip[index]
     reference = np.where(np.abs(direction[:, :1]) < 0.6, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
     e1 = np.cross(direction, reference)
-    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    e1 /= np.sqrt((e1 * e1).sum(axis=1))[:, None]
     e2 = np.cross(direction, e1)  # e1 × e2 = direction: faces with n · v > 0 turn anticlockwise
+    basis = np.stack([e1, e2], axis=2)  # (W, 3, 2)
     origin = vertices[ids[:, 0]][:, None, :]
 
     def plane(which: IntArray) -> FloatArray:
-        d = vertices[which] - origin
-        return np.stack([np.einsum("wki,wi->wk", d, e1), np.einsum("wki,wi->wk", d, e2)], -1)
+        return (vertices[which] - origin) @ basis
 
     xy = plane(ids)
     ok = _star_about(xy, plane(following), skip)
