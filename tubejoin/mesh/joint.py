@@ -57,6 +57,9 @@ class Joint(BuiltMesh):
     layout : JointLayout or None
         The sections, segments and face blocks the mesh was made of (``None`` for a mesh not
         made by :func:`build`).
+    double : bool
+        Write the vertices as float64 where the format can (PLY); set by
+        :func:`tubejoin.bridge` for a double-precision input.
     """
 
     spec: Spec
@@ -67,6 +70,7 @@ class Joint(BuiltMesh):
     report: CheckReport | None
     seconds: float
     layout: JointLayout | None = None
+    double: bool = False
 
     @functools.cached_property
     def texture(self) -> Any:
