@@ -34,15 +34,15 @@ def init_command(path: str, form: str, overwrite: bool, debug: bool) -> None:
     """
     from ..exchange import write_atomic
     from ..spec import default_name
-    from ..spec.starter import STARTERS
+    from ..spec.starter import STARTERS, starter_spec
 
     starter = STARTERS[form]
     if path == "-":
-        click.echo(starter.format(name=form, filename=f"{form}.yaml"), nl=False)
+        click.echo(starter_spec(form, f"{form}.yaml", starter), nl=False)
         return
     target = Path(path)
     if target.suffix.lower() not in SPEC_EXTENSIONS:
         raise click.BadParameter(f"{path}: a spec file ends in .yaml or .yml", param_hint="PATH")
-    text = starter.format(name=default_name(target), filename=target)
+    text = starter_spec(default_name(target), str(target), starter)
     write_atomic(target, text.encode("utf-8"), overwrite=overwrite)
     click.echo(f"wrote {target}; build it with: tubejoin build {target}")

@@ -22,6 +22,11 @@ UNITS = ("mm", "cm", "m", "in")
 """Accepted ``units``; recorded in glTF metadata and used in summaries."""
 
 DEFAULT_SEGMENTS = 64
+DEFAULT_VOLUME_BAND = (0.5, 1.5)
+"""Accepted range of a joint's volume over its centreline estimate, unless the spec's
+``volume_band`` says otherwise. The sample joints lie within 0.65 (``u-turn``, whose rings
+flatten at the apex) and 1.17 (``paper-exponential``); a joint folded into a bow-tie or turned
+inside out falls outside."""
 DEFAULT_SAMPLES = 32
 
 
@@ -125,6 +130,23 @@ def _points(value: Any, path: str) -> tuple[tuple[float, float], ...]:
     return tuple(points)
 
 
+def section_profile(radius: Any, profile: Any) -> Profile | None:
+    """The :class:`Profile` of a ring given as ``radius`` (a circle: ``None``) or ``profile``
+    (a :class:`Profile` or its mapping), exactly one of the two."""
+    if isinstance(profile, Mapping):
+        data = dict(profile)
+        with fields.within("profile"):
+            shape = fields.lookup(data, "shape", "shape")
+            profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
+    if profile is not None and not isinstance(profile, Profile):
+        raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
+    if profile is None and radius is None:
+        raise SpecError("radius", "is required (or give a profile)")
+    if profile is not None and radius is not None:
+        raise SpecError("profile", "give radius (a circle) or profile, not both")
+    return profile
+
+
 @dataclass(frozen=True)
 class TubeEnd:
     """One tube end: its ring's centre and axis, and its section.
@@ -149,18 +171,7 @@ class TubeEnd:
     wall: float | None = None
 
     def __post_init__(self) -> None:
-        profile = self.profile
-        if isinstance(profile, Mapping):
-            data = dict(profile)
-            with fields.within("profile"):
-                shape = fields.lookup(data, "shape", "shape")
-                profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
-        if profile is not None and not isinstance(profile, Profile):
-            raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
-        if profile is None and self.radius is None:
-            raise SpecError("radius", "is required (or give a profile)")
-        if profile is not None and self.radius is not None:
-            raise SpecError("profile", "give radius (a circle) or profile, not both")
+        profile = section_profile(self.radius, self.profile)
         _store(
             self,
             center=fields.vector(self.center, "center"),
@@ -246,6 +257,9 @@ class Spec:
     Every field obeys the rules of the README's spec reference, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
+    ``volume_band`` is the accepted range of the joint's volume over its centreline estimate
+    (``(low, high)``, or ``"off"`` to skip that check; ``None`` means the default).
+
     ``segments`` is each end's vertex count unless the end gives its own; ``pairing`` the rule
     of the slices' staircase (:data:`PAIRINGS`) and ``keys`` pairs ``(i, j)`` it must pass
     through. With a ``tolerance`` the counts are chosen to meet it
@@ -275,6 +289,7 @@ class Spec:
     tolerance: float | None = None
     fixed_segments: bool = False
     fixed_samples: bool = False
+    volume_band: tuple[float, float] | str = DEFAULT_VOLUME_BAND
 
     def __post_init__(self) -> None:
         for key in ("start", "end"):
@@ -302,6 +317,11 @@ class Spec:
             tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
             fixed_segments=bool(self.fixed_segments),
             fixed_samples=bool(self.fixed_samples),
+            volume_band=(
+                DEFAULT_VOLUME_BAND
+                if self.volume_band is None
+                else fields.band(self.volume_band, "volume_band")
+            ),
         )
         self._check_together()
 
