@@ -24,6 +24,22 @@ from .options import (
 PAIRINGS = ("arclength", "normal", "distance")
 
 
+def bias_mapping(text: str) -> dict[str, Any]:
+    """``--bias KIND[:NAME=VALUE,...]`` as a spec's ``bias`` mapping (values read as numbers
+    where they are; the spec's validation judges them)."""
+    kind, _, given = text.partition(":")
+    mapping: dict[str, Any] = {"kind": kind.strip()}
+    for item in filter(None, (part.strip() for part in given.split(","))):
+        name, equals, value = item.partition("=")
+        if not equals:
+            raise click.BadParameter(f"{item!r} is not NAME=VALUE", param_hint="--bias")
+        try:
+            mapping[name.strip()] = float(value)
+        except ValueError:
+            mapping[name.strip()] = value.strip()
+    return mapping
+
+
 def summary(result: dict[str, Any]) -> str:
     """The one-line summary of a bridged mesh."""
     tubes = ", ".join(
@@ -45,7 +61,7 @@ def summary(result: dict[str, Any]) -> str:
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     help="Output file (required unless --list); its extension picks the format: .stl, .glb, "
-    ".gltf, .obj, .ply.",
+    ".gltf, .obj, .ply, .3mf.",
 )
 @loops_option
 @click.option(
@@ -56,7 +72,8 @@ def summary(result: dict[str, Any]) -> str:
     "bias_kind",
     default="linear",
     show_default=True,
-    help="Bias rule: linear, exponential, catmull-rom, arc (with their default parameters).",
+    help="Bias rule and optional parameters, as KIND or KIND:NAME=VALUE,...: linear, "
+    "exponential:power=2, catmull-rom, constant:length=30, arc.",
 )
 @click.option(
     "--samples",
@@ -101,8 +118,8 @@ def bridge_command(
     """Join the open ends (boundary loops) of MESH with tubes and write the closed result.
 
     The tubes' end rings are the loops' own vertices, so the original vertices and faces are
-    kept exactly (at the output format's precision: a double-precision PLY gives a
-    double-precision PLY). The result is checked like every build and never written when it
+    kept exactly (at the output format's precision: a double-precision input gives a
+    double-precision PLY or OBJ). The result is checked like every build and never written when it
     fails (exit 1). Exit 2 for an unreadable mesh, loops that cannot be bridged (the message
     lists them), an existing output without --overwrite, or bad options.
     """
@@ -114,7 +131,7 @@ def bridge_command(
 
     import numpy as np
 
-    from ..errors import MeshError, OutputExists
+    from ..errors import MeshError, OutputExists, SpecError
     from ..exchange import DOUBLE_FORMATS, format_of, write_atomic
     from ..exchange.load import MeshLoadError, load_mesh, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
@@ -150,7 +167,7 @@ def bridge_command(
             vertices,
             faces,
             loop_indices,
-            bias=bias_kind,
+            bias=bias_mapping(bias_kind),
             samples=samples,
             tolerance=tolerance,
             pairing=pairing,
@@ -166,6 +183,10 @@ def bridge_command(
         )
     except MeshError as error:
         raise MeshError(f"{source}: {error}") from None
+    except SpecError as error:
+        if error.field.startswith("bias"):
+            raise click.BadParameter(error.message, param_hint=f"--bias ({error.field})") from None
+        raise
     report = joint.report
     assert report is not None
     result = {
