@@ -7,6 +7,7 @@ import os
 import shutil
 import struct
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -145,6 +146,29 @@ def test_obj_shares_positions_and_indexes_uvs_and_normals_separately() -> None:
     assert corners[:, :, 1:].max() == count and corners[:, :, 1:].min() == 1
     normals = np.array([line.split()[1:] for line in lines if line.startswith("vn ")], float)
     np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-6)
+
+
+def test_obj_with_uvs_reads_back_without_pillow(tmp_path: Path) -> None:
+    # a base install has no Pillow, which trimesh's texture visuals need: our own OBJ files
+    # (they carry vt lines) must still read in `check` and `bridge`
+    joint = build_data(sample_data("hollow-elbow"), segments=16, samples=6)
+    path = tmp_path / "h.obj"
+    joint.export(path)
+    script = (
+        "import sys\n"
+        "class NoPillow:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] == 'PIL': raise ImportError('no Pillow')\n"
+        "sys.meta_path.insert(0, NoPillow())\n"
+        "from tubejoin.exchange.load import load_mesh\n"
+        "v, f = load_mesh(sys.argv[1])\n"
+        "print(len(v), len(f))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(path)], capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [str(len(joint.vertices)), str(len(joint.faces))]
 
 
 def test_ply_carries_unit_outward_vertex_normals(tmp_path: Path) -> None:

@@ -212,6 +212,21 @@ def test_cli_renders_a_mesh_file(tmp_path: Path, elbow: tubejoin.Joint) -> None:
     assert not (tmp_path / "x.png").exists()
 
 
+def test_a_gltf_in_metres_y_up_is_drawn_the_way_its_spec_is(
+    tmp_path: Path, elbow: tubejoin.Joint
+) -> None:
+    # the default GLB carries a root node turning +Z up into glTF's +Y up: the picture must
+    # be the one of the STL (the spec's own numbers), not the elbow tipped over
+    masks = []
+    for name in ("elbow.stl", "elbow.glb"):
+        target = tmp_path / f"{name}.png"
+        mesh = elbow.export(tmp_path / name)
+        result = run("preview", mesh, "-o", str(target), "--size", "160x120", "--view", "front")
+        assert result.exit_code == 0, result.output
+        masks.append(object_mask(decode_png(target.read_bytes()) * 255))
+    assert (masks[0] == masks[1]).mean() > 0.99
+
+
 def test_cli_draws_a_bridge_over_the_open_mesh(tmp_path: Path) -> None:
     stubs = str(SAMPLES / "stubs.ply")
     plain, drawn = tmp_path / "plain.png", tmp_path / "drawn.png"

@@ -117,12 +117,13 @@ def preview_command(
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
         from ..errors import MeshError, SpecError
-        from ..exchange.load import MeshLoadError, load_mesh
+        from ..exchange.load import MeshLoadError, load_mesh, z_up
 
         try:
             vertices, faces = load_mesh(source, keep_order=True)
         except MeshLoadError as error:
             raise SpecError("", str(error), os.fspath(source)) from None
+        vertices = z_up(source, vertices)
         overlay = None
         if show_splines:
             from ..mesh.bridge import plan

@@ -94,7 +94,14 @@ def load_mesh(
             raise MeshLoadError("holds no triangles")
         return merge_vertices(vertices, faces, keep_order=keep_order)
     try:
+        if suffix == ".obj":
+            vertices, faces = _load_obj(source)
+            if not len(faces):
+                raise MeshLoadError("holds no triangles")
+            return merge_vertices(vertices, faces, keep_order=keep_order)
         mesh = trimesh.load(source, force="mesh", process=False)
+    except MeshLoadError:
+        raise
     except Exception as error:
         # an ImportError is trimesh reaching for an optional decoder, not the file's fault
         detail = "" if isinstance(error, ImportError) else f" ({error})"
@@ -106,6 +113,26 @@ def load_mesh(
     if faces.ndim != 2 or faces.shape[1] != 3 or not len(faces):
         raise MeshLoadError("holds no triangles")
     return merge_vertices(vertices.reshape(-1, 3), faces, keep_order=keep_order)
+
+
+def _load_obj(source: str) -> tuple[FloatArray, IntArray]:
+    """Vertices and faces of every object of an OBJ file, through trimesh's parser alone.
+
+    ``trimesh.load`` would wrap an OBJ with ``vt`` lines in texture visuals, whose copy needs
+    Pillow; only the geometry is wanted here, so the parsed arrays are stacked directly.
+    """
+    from trimesh.exchange.obj import load_obj
+
+    with open(source, "rb") as stream:
+        parsed = load_obj(stream, skip_materials=True)
+    parts = list(parsed.get("geometry", {}).values()) or [parsed]
+    vertices = [np.asarray(part["vertices"], dtype=np.float64).reshape(-1, 3) for part in parts]
+    offsets = np.cumsum([0] + [len(v) for v in vertices[:-1]])
+    faces = [
+        np.asarray(part["faces"], dtype=np.int64).reshape(-1, 3) + offset
+        for part, offset in zip(parts, offsets, strict=True)
+    ]
+    return np.concatenate(vertices), np.concatenate(faces)
 
 
 def stores_double(path: str | os.PathLike[str]) -> bool:
@@ -163,3 +190,33 @@ def declared_units(path: str | os.PathLike[str]) -> str | None:
     except Exception:
         return None
     return None
+
+
+def z_up(path: str | os.PathLike[str], vertices: FloatArray) -> FloatArray:
+    """Vertices of a loaded mesh turned into tubejoin's +Z-up frame, for drawing.
+
+    glTF is +Y up (glTF 2.0 §3.4), so a glTF/GLB file's coordinates after its scene graph are
+    turned by +90° about x, :math:`(x, y, z) \\mapsto (x, -z, y)` — the inverse of the root
+    node's rotation that tubejoin writes by default. A file written with ``--gltf-frame raw``
+    (``asset.extras.frame == "raw"``) holds the spec's +Z-up numbers and is returned as it is,
+    as are the other formats, which have no declared up axis.
+
+    Parameters
+    ----------
+    path : path-like
+        The file the vertices came from.
+    vertices : (n, 3) float
+
+    Returns
+    -------
+    (n, 3) float
+    """
+    if Path(path).suffix.lower() not in (".glb", ".gltf"):
+        return vertices
+    try:
+        extras = _gltf_tree(Path(path)).get("asset", {}).get("extras", {})
+    except Exception:
+        extras = {}
+    if isinstance(extras, dict) and extras.get("frame") == "raw":
+        return vertices
+    return np.stack([vertices[:, 0], -vertices[:, 2], vertices[:, 1]], axis=1)
