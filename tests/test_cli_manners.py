@@ -180,3 +180,47 @@ def test_starter_comments_are_aligned(name: str) -> None:
 def test_a_long_name_still_leaves_a_space_before_its_comment() -> None:
     text = starter_spec("a-much-longer-joint-name", "x.yaml")
     assert "name: a-much-longer-joint-name # " in text
+
+
+def test_joint_picks_one_joint_of_a_fittings_file(tmp_path: Path) -> None:
+    fittings = SAMPLES / "batch.yaml"
+    refused = CliRunner().invoke(main, ["build", str(fittings), "-o", str(tmp_path)])
+    assert refused.exit_code == 2
+    assert "pick one with --joint NAME" in refused.output
+    built = CliRunner().invoke(
+        main, ["build", str(fittings), "--joint", "reducer-8-5", "-o", str(tmp_path)]
+    )
+    assert built.exit_code == 0, built.output
+    assert (tmp_path / "reducer-8-5.stl").is_file()
+    # the same joint as the batch builds it (the fittings defaults merged)
+    out = tmp_path / "batch"
+    CliRunner().invoke(main, ["batch", str(fittings), "-o", str(out), "-j", "1"])
+    assert (out / "reducer-8-5.stl").read_bytes() == (tmp_path / "reducer-8-5.stl").read_bytes()
+    missing = CliRunner().invoke(main, ["build", str(fittings), "--joint", "nope"])
+    assert missing.exit_code == 2
+    assert "holds no joint named 'nope'; it holds: elbow-30, elbow-45" in missing.output
+
+
+def test_joint_picks_a_document_of_a_multi_document_file(tmp_path: Path) -> None:
+    good = BAD.replace("radius: -1", "radius: 1")
+    multi = tmp_path / "multi.yaml"
+    multi.write_text("name: one\n" + good + "---\nname: two\n" + good.replace("9]", "12]"))
+    result = CliRunner().invoke(main, ["build", str(multi), "--joint", "two", "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "two.stl").is_file() and not (tmp_path / "one.stl").exists()
+
+
+def test_preview_of_a_failing_joint_warns_and_draws(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    tight = tmp_path / "tight.yaml"
+    tight.write_text(
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}\n"
+        "end: {center: [5, 0, 5], direction: [-1, 0, 0], radius: 10}\nsegments: 16\nsamples: 8\n"
+    )
+    result = CliRunner().invoke(
+        main, ["preview", str(tight), "-o", str(tmp_path / "t.png"), "--size", "64x48"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "warning: this joint fails its check: self-intersection: " in result.output
+    assert "bends with radius" in result.output
+    assert (tmp_path / "t.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

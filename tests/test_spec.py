@@ -170,7 +170,8 @@ def test_null_means_the_default(tmp_path: Path) -> None:
 def test_a_fittings_file_points_to_batch(tmp_path: Path) -> None:
     path = write(tmp_path, "joints:\n  - name: a\n", "fittings.yaml")
     with pytest.raises(
-        SpecError, match="fittings file of several joints; build it with tubejoin batch"
+        SpecError,
+        match="fittings file of several joints; pick one with --joint NAME, or build them all",
     ):
         tubejoin.load_spec(path)
 

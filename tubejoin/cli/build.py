@@ -14,7 +14,9 @@ from .options import (
     debug_option,
     finish_build,
     gltf_frame_option,
+    joint_option,
     json_option,
+    load_joint_spec,
     max_vertices_option,
     no_self_check_option,
     overwrite_option,
@@ -138,6 +140,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
     help="Output format (stl, glb, gltf, obj, ply, 3mf) where -o gives no extension: for -o -, "
     "a folder or the default output. Default: stl.",
 )
+@joint_option
 @gltf_frame_option
 @overwrite_option
 @json_option
@@ -150,6 +153,7 @@ def build_command(
     spec: str,
     output: str | None,
     fmt: str | None,
+    joint_name: str | None,
     gltf_frame: str,
     overwrite: bool,
     as_json: bool,
@@ -170,10 +174,9 @@ def build_command(
     from ..errors import OutputExists
     from ..exchange import write_atomic
     from ..mesh.joint import build
-    from ..spec import load_spec
 
     started = time.perf_counter()
-    joint_spec = load_spec(spec)
+    joint_spec = load_joint_spec(spec, joint_name)
     target, fmt = output_target(output, fmt, joint_spec.name)
     if target is not None and not overwrite and target.exists():
         raise OutputExists(os.fspath(target))

@@ -109,6 +109,42 @@ volume_band_option = click.option(
 )
 
 
+joint_option = click.option(
+    "--joint",
+    "joint_name",
+    metavar="NAME",
+    help="The joint to use from a file of several (a fittings or multi-document file).",
+)
+
+
+def load_joint_spec(source: str | os.PathLike[str], joint_name: str | None) -> Any:
+    """The spec of ``source``, or with ``joint_name`` that joint of a file holding several
+    (fittings defaults merged as ``batch`` merges them).
+
+    Raises
+    ------
+    SpecError
+        For a bad spec, or a name the file does not hold (the names it holds are listed).
+    """
+    from ..spec import load_spec
+
+    if joint_name is None or os.fspath(source) == "-":
+        return load_spec(source)
+    from ..batch import file_items
+    from ..errors import SpecError
+
+    items = file_items(source, ".", ())
+    for item in items:
+        if item.name == joint_name:
+            if item.spec is None:
+                raise SpecError("", item.error or "invalid spec", item.where)
+            return item.spec
+    names = ", ".join(item.name for item in items)
+    raise SpecError(
+        "", f"holds no joint named {joint_name!r}; it holds: {names}", os.fspath(source)
+    )
+
+
 class TubejoinClickError(click.ClickException):
     """A library error shown as one line, with the library's exit code."""
 

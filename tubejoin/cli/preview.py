@@ -10,6 +10,8 @@ import click
 
 from .options import (
     debug_option,
+    joint_option,
+    load_joint_spec,
     loops_option,
     max_vertices_option,
     overwrite_option,
@@ -66,6 +68,7 @@ class SizeType(click.ParamType):
     "would build, over the original mesh.",
 )
 @loops_option
+@joint_option
 @overwrite_option
 @max_vertices_option
 @debug_option
@@ -77,6 +80,7 @@ def preview_command(
     view: str,
     show_splines: bool,
     loop_indices: tuple[int, ...] | None,
+    joint_name: str | None,
     overwrite: bool,
     max_vertices: int,
     debug: bool,
@@ -84,9 +88,9 @@ def preview_command(
     """Render SOURCE — a spec (.yaml, .yml) or a mesh (.stl, .glb, .obj, .ply, .3mf) — as a shaded
     PNG image.
 
-    A spec is built without the manifold check, so a joint that would fail it can still be
-    looked at. Exit 2 for a bad spec or mesh, an existing output without --overwrite, or when
-    matplotlib is missing.
+    A joint that fails its check is drawn all the same, with a warning on stderr saying why.
+    Exit 2 for a bad spec or mesh, an existing output without --overwrite, or when matplotlib
+    is missing.
     """
     import time
 
@@ -103,13 +107,15 @@ def preview_command(
         raise click.UsageError("--loops goes with --show-splines on a mesh file")
     if is_spec:
         from ..mesh.joint import build
-        from ..spec import load_spec
 
-        spec = load_spec(source)
+        spec = load_joint_spec(source, joint_name)
         target = output if output is not None else Path(f"{spec.name}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
-        joint = build(spec, check_mesh=False, max_vertices=max_vertices)
+        joint = build(spec, max_vertices=max_vertices)
+        if joint.report is not None and not joint.report.passed:
+            failures = "; ".join(joint.report.failures)
+            click.echo(f"warning: this joint fails its check: {failures}", err=True)
         image = render_joint(joint, size=size, view=view, show_splines=show_splines)
         triangles = len(joint.faces)
     else:

@@ -57,12 +57,15 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
         raise SpecError(
             "",
             f"holds {len(documents)} YAML documents; a spec holds exactly one "
-            "(build a file of several joints with tubejoin batch)",
+            "(pick one with --joint NAME, or build them all with tubejoin batch)",
             label,
         )
     if isinstance(documents[0], Mapping) and "joints" in documents[0]:
         raise SpecError(
-            "", "is a fittings file of several joints; build it with tubejoin batch", label
+            "",
+            "is a fittings file of several joints; pick one with --joint NAME, or build them "
+            "all with tubejoin batch",
+            label,
         )
     name = "joint" if source == STDIN else default_name(source)
     return parse_spec(documents[0], source=label, default_name=name)
