@@ -290,3 +290,19 @@ def test_preview_writes_only_png(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["preview", str(SAMPLES / "elbow.yaml"), "-o", str(out)])
     assert result.exit_code == 2 and "pictures are written as .png" in result.output
     assert not out.exists()
+
+
+def test_construction_behind_the_surface_is_found_for_dimming() -> None:
+    from tubejoin.preview import hidden_points
+
+    # one triangle in the plane z = 0 (screen coordinates; larger z is nearer the viewer)
+    triangle = np.array([[[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]]])
+    points = np.array(
+        [
+            [1.0, 1.0, -1.0],  # behind the triangle
+            [1.0, 1.0, 1.0],  # in front of it
+            [3.0, 3.0, -1.0],  # behind its plane but beside it
+            [1.0, 1.0, -1e-9],  # on it (within the margin): visible
+        ]
+    )
+    assert hidden_points(points, triangle).tolist() == [True, False, False, False]

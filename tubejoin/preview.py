@@ -23,6 +23,7 @@ when a picture is drawn.
 from __future__ import annotations
 
 import io
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -32,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import TubejoinError
 from .geometry.hermite import normalize
-from .typed import FloatArray
+from .typed import BoolArray, FloatArray, IntArray
 
 if TYPE_CHECKING:
     from .mesh.bridge import Tube
@@ -328,7 +329,7 @@ def render(
         rasterized=False,
     )
     if overlay is not None:
-        _draw_overlay(figure, axes, overlay, matrix)
+        _draw_overlay(figure, axes, overlay, matrix, screen[visible])
     if title:
         axes.text(
             0.02,
@@ -359,40 +360,126 @@ def _project(points: FloatArray, matrix: FloatArray) -> FloatArray:
     return np.reshape(points, (-1, 3)) @ matrix[:2].T
 
 
-def _draw_overlay(figure: Any, axes: Any, overlay: Overlay, matrix: FloatArray) -> None:
-    """Draw ``overlay`` on ``axes`` and its colour bar on ``figure``."""
+HIDDEN_ALPHA = 0.2
+"""Opacity of construction lines behind the surface (those in front are opaque)."""
+
+HIDDEN_TEST_BUDGET = 200_000_000
+"""Most point-in-triangle tests spent on finding hidden construction lines; beyond it (meshes
+of millions of triangles) every line is drawn opaque."""
+
+
+def hidden_points(points: FloatArray, triangles: FloatArray, chunk: int = 256) -> BoolArray:
+    r"""Which screen-space ``points`` lie behind the surface.
+
+    A point :math:`(x, y, z)` is hidden when it falls inside the screen projection of a
+    triangle (barycentric coordinates :math:`\lambda_i \ge 0`) whose depth there,
+    :math:`\sum_i \lambda_i z_i`, is nearer the viewer (larger :math:`z`) by more than a
+    thousandth of the scene's size (so lines on the surface, like the end rings, stay
+    visible).
+
+    Parameters
+    ----------
+    points : (k, 3) float
+        Screen coordinates (``world @ matrix.T``).
+    triangles : (t, 3, 3) float
+        The front-facing triangles' corners in screen coordinates.
+    chunk : int
+        Points tested at a time (memory: ``chunk × t`` floats per array).
+
+    Returns
+    -------
+    (k,) bool
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    hidden = np.zeros(len(points), dtype=bool)
+    if not len(triangles) or len(points) * len(triangles) > HIDDEN_TEST_BUDGET:
+        return hidden
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    e1, e2 = (b - a)[:, :2], (c - a)[:, :2]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    usable = np.abs(det) > 1e-12
+    a, e1, e2, det = a[usable], e1[usable], e2[usable], det[usable]
+    dz1, dz2 = (b - triangles[:, 0])[usable, 2], (c - triangles[:, 0])[usable, 2]
+    extent = float(np.ptp(triangles.reshape(-1, 3), axis=0).max())
+    margin = 1e-3 * max(extent, 1e-12)
+    for start in range(0, len(points), chunk):
+        block = points[start : start + chunk]
+        d = block[:, None, :2] - a[None, :, :2]  # (p, t, 2)
+        u = (d[..., 0] * e2[:, 1] - d[..., 1] * e2[:, 0]) / det
+        v = (e1[:, 0] * d[..., 1] - e1[:, 1] * d[..., 0]) / det
+        inside = (u >= 0) & (v >= 0) & (u + v <= 1)
+        surface = a[:, 2] + u * dz1 + v * dz2
+        hidden[start : start + chunk] = (inside & (surface > block[:, None, 2] + margin)).any(1)
+    return hidden
+
+
+def _runs(
+    polylines: Sequence[FloatArray], matrix: FloatArray, triangles: FloatArray
+) -> tuple[list[FloatArray], BoolArray, IntArray]:
+    """The polylines cut where they pass behind the surface or come out again: the runs'
+    screen points ``(n_i, 2)``, whether each run is hidden (:func:`hidden_points` of its
+    segments' midpoints) and the polyline it comes from."""
+    pieces = [np.reshape(line, (-1, 3)) for line in polylines]
+    starts = np.vstack([p[:-1] for p in pieces])
+    ends = np.vstack([p[1:] for p in pieces])
+    owner = np.repeat(np.arange(len(pieces)), [len(p) - 1 for p in pieces])
+    hidden = hidden_points(((starts + ends) / 2.0) @ matrix.T, triangles)
+    cut = np.flatnonzero((np.diff(owner) != 0) | (np.diff(hidden) != 0)) + 1
+    bounds = np.concatenate([[0], cut, [len(owner)]])
+    runs = [
+        _project(np.vstack([starts[low:high], ends[high - 1 : high]]), matrix)
+        for low, high in itertools.pairwise(bounds)
+    ]
+    return runs, hidden[bounds[:-1]], owner[bounds[:-1]]
+
+
+def _add_lines(
+    axes: Any,
+    polylines: Sequence[FloatArray],
+    matrix: FloatArray,
+    triangles: FloatArray,
+    colors: Any,
+    **style: Any,
+) -> None:
+    """``polylines`` drawn opaque in front of the surface and faint behind it."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import to_rgba_array
+
+    runs, hidden, owner = _runs(polylines, matrix, triangles)
+    rgba = to_rgba_array(colors)
+    rgba = rgba[owner] if len(rgba) > 1 else np.repeat(rgba, len(owner), axis=0)
+    rgba[hidden, 3] *= HIDDEN_ALPHA
+    axes.add_collection(LineCollection(runs, colors=rgba, **style))
+
+
+def _draw_overlay(
+    figure: Any, axes: Any, overlay: Overlay, matrix: FloatArray, triangles: FloatArray
+) -> None:
+    """Draw ``overlay`` on ``axes`` (lines behind the surface faint, see
+    :func:`hidden_points`; ``triangles`` are the front-facing ones, ``(t, 3, 3)`` on screen)
+    and its colour bar on ``figure``."""
     from matplotlib import colormaps
     from matplotlib.cm import ScalarMappable
-    from matplotlib.collections import LineCollection
     from matplotlib.colors import Normalize
 
     norm = Normalize(*overlay.value_range())
     cmap = colormaps[COLORMAP]
     if overlay.curves:
-        axes.add_collection(
-            LineCollection(
-                [_project(c, matrix) for c in overlay.curves],
-                colors=cmap(norm(overlay.curve_values)),
-                linewidths=1.3,
-            )
-        )
+        colors = cmap(norm(overlay.curve_values))
+        _add_lines(axes, overlay.curves, matrix, triangles, colors, linewidths=1.3)
     dark = "#202020"
     if overlay.loops:
-        axes.add_collection(
-            LineCollection(
-                [_project(np.vstack([loop, loop[:1]]), matrix) for loop in overlay.loops],
-                colors=dark,
-                linewidths=1.6,
-            )
-        )
+        closed = [np.vstack([loop, loop[:1]]) for loop in overlay.loops]
+        _add_lines(axes, closed, matrix, triangles, dark, linewidths=1.6)
     if overlay.dashed:
-        axes.add_collection(
-            LineCollection(
-                [_project(c, matrix) for c in overlay.dashed],
-                colors=dark,
-                linewidths=1.0,
-                linestyles=(0, (6, 3)),
-            )
+        _add_lines(
+            axes,
+            overlay.dashed,
+            matrix,
+            triangles,
+            dark,
+            linewidths=1.0,
+            linestyles=(0, (6, 3)),
         )
     if len(overlay.arrow_tails):
         tails = _project(overlay.arrow_tails, matrix)
