@@ -23,11 +23,12 @@ from .validate import validate_command
 @click.group(cls=InterruptibleGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="tubejoin")
 def main() -> None:
-    """Procedural tube-joint meshes: two tube end rings in a YAML spec, joined by biased
-    per-slice hermite splines, lofted into a watertight solid, checked with manifold3d and
-    written as STL, glTF/GLB, OBJ or PLY.
+    """Procedural tube-joint meshes: tube ends, runs and branches in a YAML spec, joined by
+    biased per-slice hermite splines, lofted into a watertight solid, checked with manifold3d and
+    written as STL, glTF/GLB, 3MF, OBJ or PLY.
 
-    Exit codes: 0 done; 1 a mesh failed its check (nothing written); 2 bad spec or usage.
+    Exit codes: 0 done; 1 a mesh failed its check (nothing written); 2 bad spec or usage;
+    130 / 143 interrupted by SIGINT / SIGTERM; 141 output pipe closed.
     """
 
 

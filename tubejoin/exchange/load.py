@@ -78,6 +78,8 @@ def load_mesh(
         raise MeshLoadError("is a directory")
     if not os.path.isfile(source):
         raise MeshLoadError("no such file")
+    if suffix in (".yaml", ".yml"):
+        raise MeshLoadError("not a mesh file but a spec: build it with tubejoin build")
     if suffix not in MESH_SUFFIXES:
         raise MeshLoadError(
             f"not a mesh file: unknown extension {suffix or '(none)'}; expected one of "
