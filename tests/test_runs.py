@@ -684,3 +684,32 @@ def test_a_path_from_a_square_duct_to_a_round_pipe_is_one_hollow_mesh() -> None:
     assert np.abs(first[:, :2]).max() == pytest.approx(10.0, abs=1e-9)
     with pytest.raises(SpecError, match="closed loop's ports share one section"):
         parse_spec({**data, "wall": None, "closed": True})
+
+
+def test_a_reduce_to_a_profile_continues_as_that_prism() -> None:
+    # two runs that differ only by 20 more of straight after reducing to a rounded rectangle:
+    # their volumes differ by that prism, A · 20, A = w h − (4 − π) c² (exact rounded rectangle)
+    rectangle = {"shape": "rectangle", "width": 16, "height": 12, "corner": 2}
+
+    def run(straight: float) -> Any:
+        return build(
+            steps_data(
+                {"straight": 30},
+                {"reduce": {"length": 40, "profile": rectangle}},
+                {"straight": straight},
+                {"bend": {"angle": 90, "radius": 30, "toward": [1, 0, 0]}},
+                segments=96,
+                samples=16,
+            )
+        )
+
+    short, long = run(30), run(50)
+    assert short.report.passed and long.report.passed, long.report.failures
+    area = 16 * 12 - (4 - math.pi) * 2**2
+    assert long.report.volume - short.report.volume == pytest.approx(area * 20, rel=2e-3)
+    # the last ring is the 16 × 12 rectangle, in the plane across the final travel direction +x
+    # the end ring comes last before the start cap's centre (the end's profile cap is
+    # triangulated: no centre of its own)
+    last = long.vertices[-97:-1]
+    assert np.ptp(last[:, 0]) < 1e-9
+    assert sorted(np.ptp(last[:, 1:], axis=0)) == pytest.approx([12, 16], abs=1e-9)

@@ -12,8 +12,9 @@ The turtle has a position :math:`p`, a unit travel direction :math:`t`, a unit *
     (:func:`~tubejoin.geometry.path.bend_points`), in :math:`\lceil \theta / 90° \rceil` equal
     pieces so each is one ``arc`` segment; afterwards :math:`t \leftarrow \cos\theta\, t +
     \sin\theta\, n` and :math:`n \leftarrow \cos\theta\, n - \sin\theta\, t`.
-``reduce`` :math:`\ell, r'`
-    :math:`p \leftarrow p + \ell\, t`, :math:`r \leftarrow r'`.
+``reduce`` :math:`\ell, r'` (or a profile)
+    :math:`p \leftarrow p + \ell\, t`, :math:`r \leftarrow r'` (a profile's size
+    :math:`P / 2\pi`).
 
 The steps are few; the turtle walks them in order (each step starts where the previous one
 ended), vectorised within a bend.
@@ -48,6 +49,9 @@ class TurtlePath:
         Per segment (``n − 1``): ``"straight"``, ``"bend"`` or ``"reduce"``.
     steps : tuple of int
         Per segment, the index of the step it comes from (a bend past 90° gives several).
+    outlines : tuple
+        Per ring, the profile a ``reduce`` changed to (``None`` while the section is the start
+        circle or a ``reduce`` circle of ``radii``).
     """
 
     centers: FloatArray
@@ -55,6 +59,7 @@ class TurtlePath:
     radii: FloatArray
     kinds: tuple[str, ...]
     steps: tuple[int, ...]
+    outlines: tuple[object, ...] = ()
 
 
 def walk(
@@ -91,16 +96,20 @@ def walk(
     travel = normalize(start_direction)
     normal: FloatArray | None = None
     radius = float(start_radius)
+    outline: object = None
     centers, tangents, radii = [position], [travel], [radius]
+    outlines: list[object] = [None]
     kinds: list[str] = []
     origins: list[int] = []
     for index, step in enumerate(steps):
         if isinstance(step, Straight | Reduce):
             position = position + step.length * travel
-            radius = step.radius if isinstance(step, Reduce) else radius
+            if isinstance(step, Reduce):
+                radius, outline = step.size, None if step.circle else step.outline
             centers.append(position)
             tangents.append(travel)
             radii.append(radius)
+            outlines.append(outline)
             kinds.append("straight" if isinstance(step, Straight) else "reduce")
             origins.append(index)
             continue
@@ -123,6 +132,7 @@ def walk(
         centers.extend(points)
         tangents.extend(directions)
         radii.extend([radius] * pieces)
+        outlines.extend([outline] * pieces)
         kinds.extend(["bend"] * pieces)
         origins.extend([index] * pieces)
         position = points[-1]
@@ -136,4 +146,5 @@ def walk(
         np.array(radii),
         tuple(kinds),
         tuple(origins),
+        tuple(outlines),
     )

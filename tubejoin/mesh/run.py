@@ -131,6 +131,8 @@ def run_chain(spec: RunSpec) -> Chain:
         centers, tangents, radii = path.centers, path.tangents, path.radii
         biases = [STEP_BIAS.get(kind, spec.bias) for kind in path.kinds]
         samples = [spec.samples] * len(path.kinds)
+        if any(outline is not None for outline in path.outlines):
+            outlines = list(path.outlines)
     return resolved_chain(
         centers,
         tangents,

@@ -151,17 +151,25 @@ class Bend:
 
 @dataclass(frozen=True)
 class Reduce:
-    """A straight joint of ``length`` to a new ``radius`` (the run's bias rule)."""
+    """A straight joint of ``length`` to a new section: a circle of ``radius`` or a ``profile``
+    (the run's bias rule)."""
 
     length: float
-    radius: float
+    radius: float | None = None
+    profile: Profile | None = None
 
     def __post_init__(self) -> None:
+        profile = section_profile(self.radius, self.profile)
         _store(
             self,
             length=fields.number(self.length, "length", exclusive_minimum=0.0),
-            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
+            radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
+            profile=profile,
         )
+
+    circle = TubeEnd.circle
+    outline = TubeEnd.outline
+    size = TubeEnd.size
 
 
 Step = Straight | Bend | Reduce
@@ -250,7 +258,7 @@ class RunSpec:
                     here, f"must be a Straight, Bend or Reduce, got {fields.kind(step)}"
                 )
             if isinstance(step, Reduce):
-                radius = step.radius
+                radius = step.size
             if not isinstance(step, Bend):
                 continue
             if step.radius <= radius:
@@ -299,7 +307,7 @@ class RunSpec:
         """Every tube radius of the run."""
         if self.start is None:
             return tuple(port.size for port in self.ports)
-        return (self.start.radius, *(s.radius for s in self.steps if isinstance(s, Reduce)))
+        return (self.start.radius, *(s.size for s in self.steps if isinstance(s, Reduce)))
 
 
 @dataclass(frozen=True)
@@ -356,7 +364,11 @@ _PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
 _INHERITED = ("segments", "samples", "bias", "wall")
 _PORT_KEYS = ("center", "tangent", "radius", "profile", "bias", "samples")
 _START_KEYS = ("center", "direction", "radius")
-_STEP_KEYS = {"bend": ("angle", "radius", "toward", "roll"), "reduce": ("length", "radius")}
+_STEP_KEYS = {
+    "bend": ("angle", "radius", "toward", "roll"),
+    "reduce": ("length", "radius", "profile"),
+}
+_STEP_REQUIRED = {"bend": ("angle", "radius"), "reduce": ("length",)}
 
 
 def is_run_form(data: Any) -> bool:
@@ -466,9 +478,8 @@ def _step(item: Any, here: str) -> Step:
     with fields.within(where):
         body = fields.mapping(value, "", _STEP_KEYS[key])
         values = {name: body.get(name) for name in _STEP_KEYS[key]}
-        for name in ("angle", "radius", "length"):
-            if name in _STEP_KEYS[key]:
-                fields.lookup(body, name, name)
+        for name in _STEP_REQUIRED[key]:
+            fields.lookup(body, name, name)
         return STEP_KINDS[key](**values)
 
 

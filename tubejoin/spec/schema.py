@@ -303,10 +303,15 @@ def _steps_form() -> dict[str, Any]:
     reduce = {
         "type": "object",
         "additionalProperties": False,
-        "required": ["length", "radius"],
+        "required": ["length"],
+        "oneOf": [{"required": ["radius"]}, {"required": ["profile"]}],
         "properties": {
             "length": {"type": "number", "exclusiveMinimum": 0},
             "radius": {"type": "number", "exclusiveMinimum": 0},
+            "profile": {
+                "description": "A closed profile to reduce to instead of a circle.",
+                "anyOf": [_profile_variant(name) for name in SHAPES],
+            },
         },
     }
     step = {
