@@ -150,11 +150,10 @@ def test_signals_at_random_moments_leave_nothing_half_done(
         if process.poll() is None:
             os.kill(process.pid, signum)
     _, stderr = process.communicate(timeout=60)
-    if process.returncode == -signum:
-        # the signal came before the interpreter had imported tubejoin: nothing was started
-        assert not out.exists()
-        return
-    assert process.returncode in (0, 128 + signum), stderr
+    # -signum is the signal's default action: before tubejoin installed its handlers (nothing
+    # started yet), or in interpreter shutdown after the handlers were restored (everything
+    # written by then); either way the folder must be as clean as after an orderly stop
+    assert process.returncode in (0, 128 + signum, -signum), stderr
     assert "Traceback" not in stderr
     if out.is_dir():
         assert [p.name for p in out.iterdir() if p.name.startswith(".")] == []
