@@ -58,7 +58,8 @@ def test_check_help_and_json_list(tmp_path: Path) -> None:
     assert isinstance(data, list) and data[0]["passed"] is True
 
 
-def test_validate_reads_without_building(tmp_path: Path) -> None:
+def test_validate_reads_without_building(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)  # where a build would write elbow.stl
     (tmp_path / "bad.yaml").write_text(BAD)
     result = CliRunner().invoke(main, ["validate", str(SAMPLES / "batch.yaml"), str(tmp_path)])
     assert result.exit_code == 2
@@ -76,7 +77,7 @@ def test_validate_reads_without_building(tmp_path: Path) -> None:
             "message": "valid",
         }
     ]
-    assert not list(Path.cwd().glob("elbow.stl"))  # nothing built
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]  # nothing built
 
 
 def test_batch_lines_do_not_repeat_the_source(tmp_path: Path) -> None:
