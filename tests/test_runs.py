@@ -713,3 +713,44 @@ def test_a_reduce_to_a_profile_continues_as_that_prism() -> None:
     last = long.vertices[-97:-1]
     assert np.ptp(last[:, 0]) < 1e-9
     assert sorted(np.ptp(last[:, 1:], axis=0)) == pytest.approx([12, 16], abs=1e-9)
+
+
+U_TURN = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 8},
+    "end": {"center": [40, 0, 0], "direction": [0, 0, 1], "radius": 8},
+    "segments": 48,
+    "samples": 24,
+    "bias": {"kind": "arc"},
+}
+
+
+@pytest.mark.parametrize(
+    "walls",
+    [
+        {"wall": 2},  # an arc past 90°: the bore must follow the split pieces, as the wall does
+        {"start": {"wall": 2}, "end": {"wall": 2}},  # per-end walls make the part hollow too
+    ],
+)
+def test_a_hollow_joint_part_is_the_hollow_joint(walls: dict[str, Any]) -> None:
+    data = {
+        **U_TURN,
+        **{key: value for key, value in walls.items() if key == "wall"},
+        "start": {**U_TURN["start"], **walls.get("start", {})},
+        "end": {**U_TURN["end"], **walls.get("end", {})},
+    }
+    joint = build(data)
+    fitting = build({"parts": [{"name": "u", **data}]})
+    assert joint.report.passed and joint.report.genus == 1
+    assert fitting.report.passed, fitting.report.failures
+    assert fitting.report.genus == 1  # two ports: one through-bore
+    # the union less the lengthened bore is the joint's own hollow solid (same inner surface)
+    assert fitting.report.volume == pytest.approx(joint.report.volume, rel=1e-6)
+
+
+def test_the_volume_band_reaches_runs_and_fittings() -> None:
+    run = steps_data({"straight": 40}, {"bend": {"angle": 90, "radius": 30, "toward": [1, 0, 0]}})
+    assert build(run).report.passed
+    for data in (run, {"parts": [{"name": "r", **run}]}):
+        report = build(data, volume_band=(0.1, 0.5)).report  # the true ratio is about 1
+        assert not report.passed
+        assert any("outside the volume band 0.1–0.5" in failure for failure in report.failures)

@@ -361,7 +361,11 @@ def build(
 
         builder = build_run if isinstance(spec, RunSpec) else build_parts
         return builder(  # type: ignore[return-value]
-            spec, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
+            spec,
+            check_mesh=check_mesh,
+            max_vertices=max_vertices,
+            self_check=self_check,
+            volume_band=volume_band,
         )
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):

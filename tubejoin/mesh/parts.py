@@ -31,6 +31,7 @@ from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
 from .joint import Joint, build, joint_layout
+from .layout import cap_of
 from .loft import loft_solid
 from .output import BuiltMesh
 from .run import Run, build_run, run_tube
@@ -86,39 +87,56 @@ class Assembly(BuiltMesh):
 
 
 def part_solid(
-    spec: Spec | RunSpec, *, check_mesh: bool, max_vertices: int, self_check: bool
+    spec: Spec | RunSpec,
+    *,
+    check_mesh: bool,
+    max_vertices: int,
+    self_check: bool,
+    volume_band: tuple[float, float] | str | None = None,
 ) -> Joint | Run:
-    """A part built and checked as a solid (its wall left out)."""
-    solid = replace(spec, wall=None)
-    if isinstance(solid, Spec):
-        return build(
-            solid, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
-        )
-    return build_run(
-        solid, check_mesh=check_mesh, max_vertices=max_vertices, self_check=self_check
-    )
+    """A part built and checked as a solid: its walls (top-level and per end) left out."""
+    options = {
+        "check_mesh": check_mesh,
+        "max_vertices": max_vertices,
+        "self_check": self_check,
+        "volume_band": volume_band,
+    }
+    if isinstance(spec, Spec):
+        start, end = (replace(tube, wall=None) for tube in (spec.start, spec.end))
+        return build(replace(spec, wall=None, start=start, end=end), **options)
+    return build_run(replace(spec, wall=None), **options)
 
 
 def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntArray] | None:
-    """The bore of a part with a wall: radii :math:`r - w`, lengthened past both ends."""
-    wall = spec.wall
-    if wall is None:
+    """The bore of a part with a wall: the inner surface of the same counts and pieces as the
+    part's solid (an ``arc`` past 90° split alike), lengthened past both ends, capped as its
+    sections are."""
+    if not spec.hollow:
         return None
-    margin = BORE_MARGIN * wall
     if isinstance(part, Joint):
-        assert isinstance(spec, Spec)
-        layout = joint_layout(spec, part.frame)
-        assert layout.inner is not None
-        rows, shape = tube_rows(
-            [layout.inner],
-            start_extend=spec.start.extend + margin,
-            end_extend=spec.end.extend + margin,
+        assert isinstance(spec, Spec) and part.layout is not None
+        walls = [wall for wall in (spec.wall_at("start"), spec.wall_at("end")) if wall]
+        margin = BORE_MARGIN * min(walls)
+        solid = part.layout
+        layout = joint_layout(
+            spec,
+            part.frame,
+            start_segments=solid.start_segments,
+            end_segments=solid.end_segments,
+            samples=solid.samples,
         )
+        assert layout.inner is not None
+        segments = list(layout.inner_pieces) or [layout.inner]
+        start_extend, end_extend = spec.start.extend + margin, spec.end.extend + margin
     else:
-        assert isinstance(spec, RunSpec)
-        segments, _, _ = run_tube(spec, part.chain, part.frames, inset=wall)
-        rows, shape = tube_rows(segments, start_extend=margin, end_extend=margin)
-    vertices, faces, _ = loft_solid(rows, shape)
+        assert isinstance(spec, RunSpec) and spec.wall is not None
+        margin = BORE_MARGIN * spec.wall
+        segments, _, _ = run_tube(spec, part.chain, part.frames, inset=spec.wall)
+        start_extend = end_extend = margin
+    rows, shape = tube_rows(segments, start_extend=start_extend, end_extend=end_extend)
+    vertices, faces, _ = loft_solid(
+        rows, shape, cap_of(segments[0].start), cap_of(segments[-1].end)
+    )
     return vertices, faces
 
 
@@ -183,9 +201,9 @@ def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray])
     closed loop; ``None`` when a hollow fitting has no port (a sealed void)."""
     loops = sum(1 for spec in specs if isinstance(spec, RunSpec) and spec.closed)
     hollow_ports = sum(
-        int(ends.sum()) for spec, ends in zip(specs, exposed, strict=True) if spec.wall
+        int(ends.sum()) for spec, ends in zip(specs, exposed, strict=True) if spec.hollow
     )
-    if not any(spec.wall for spec in specs):
+    if not any(spec.hollow for spec in specs):
         return loops
     return None if hollow_ports == 0 else loops + hollow_ports - 1
 
@@ -211,6 +229,7 @@ def build_parts(
     check_mesh: bool = True,
     max_vertices: int = MAX_VERTICES,
     self_check: bool = True,
+    volume_band: tuple[float, float] | str | None = None,
 ) -> Assembly:
     """Build a fitting; parameters as :func:`tubejoin.build` (``max_vertices`` applies to each
     part and to the union).
@@ -230,6 +249,7 @@ def build_parts(
                     check_mesh=check_mesh,
                     max_vertices=max_vertices,
                     self_check=self_check,
+                    volume_band=volume_band,
                 )
             )
         except SpecError as error:

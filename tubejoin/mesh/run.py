@@ -42,7 +42,7 @@ from .chain import (
     loop_faces,
     resolved_chain,
 )
-from .joint import check_volume, rim_staircase, swept_volume
+from .joint import VOLUME_BAND, check_volume, rim_staircase, swept_volume
 from .layout import cap_of
 from .loft import (
     TubeShape,
@@ -262,8 +262,10 @@ def build_run(
     check_mesh: bool = True,
     max_vertices: int = MAX_VERTICES,
     self_check: bool = True,
+    volume_band: tuple[float, float] | str | None = None,
 ) -> Run:
-    """Build a run; parameters as :func:`tubejoin.build`.
+    """Build a run; parameters as :func:`tubejoin.build` (``volume_band`` ``None``: the
+    default band).
 
     Raises
     ------
@@ -296,5 +298,6 @@ def build_run(
             self_check=self_check,
             structure=run_structure(spec, chain, frames),
         )
-        report = check_volume(report, run_volume(spec, chain, frames))
+        band = VOLUME_BAND if volume_band is None else volume_band
+        report = check_volume(report, run_volume(spec, chain, frames), band)
     return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)

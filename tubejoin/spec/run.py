@@ -347,7 +347,7 @@ class PartsSpec:
 
     @property
     def hollow(self) -> bool:
-        return any(part.wall is not None for part in self.parts)
+        return any(part.hollow for part in self.parts)
 
 
 AnySpec = Spec | RunSpec | PartsSpec
