@@ -400,3 +400,20 @@ def test_vertex_cap_is_checked_before_allocation(tmp_path: Path) -> None:
         match=r"segments: .* more than the cap of 12,000,000 \(raise it with max_vertices=\)",
     ):
         tubejoin.build(spec)
+
+
+def test_an_integer_too_large_for_a_float_is_a_spec_error(tmp_path: Path) -> None:
+    huge = "1" + "0" * 400
+    path = tmp_path / "huge.yaml"
+    path.write_text(
+        f"start: {{center: [0, 0, 0], direction: [0, 0, 1], radius: {huge}}}\n"
+        "end: {center: [0, 0, 30], direction: [0, 0, -1], radius: 5}\n"
+    )
+    with pytest.raises(
+        SpecError,
+        match=r"start\.radius: is too large for a number, got an "
+        r"integer of 401 digits",
+    ):
+        tubejoin.load_spec(path)
+    with pytest.raises(SpecError, match=r"^center\[1\]: is too large"):
+        TubeEnd((0, 10**400, 0), (0, 0, 1), 5)

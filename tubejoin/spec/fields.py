@@ -127,9 +127,7 @@ def number(
     """A finite float within the given bounds."""
     if not is_number(value):
         raise SpecError(path, f"must be a number, got {kind(value)}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise SpecError(path, f"must be finite, got {value}")
+    value = as_float(value, path)
     if exclusive_minimum is not None and not value > exclusive_minimum:
         raise SpecError(path, f"must be > {fmt(exclusive_minimum)}, got {fmt(value)}")
     if minimum is not None and value < minimum:
@@ -137,6 +135,19 @@ def number(
     if maximum is not None and value > maximum:
         raise SpecError(path, f"must be <= {fmt(maximum)}, got {fmt(value)}")
     return value
+
+
+def as_float(value: int | float, path: str) -> float:
+    """``value`` as a finite float; an integer too large for a float is an error too."""
+    try:
+        number = float(value)
+    except OverflowError:
+        raise SpecError(
+            path, f"is too large for a number, got an integer of {len(str(abs(value)))} digits"
+        ) from None
+    if not math.isfinite(number):
+        raise SpecError(path, f"must be finite, got {number}")
+    return number
 
 
 def optional_number(value: Any, path: str, **bounds: float | None) -> float | None:
@@ -148,7 +159,7 @@ def integer(value: Any, path: str, *, minimum: int) -> int:
     """An integer ``>= minimum``; a float is accepted when it is whole (``64.0``)."""
     if not is_number(value):
         raise SpecError(path, f"must be an integer, got {kind(value)}")
-    if not float(value).is_integer():
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
         raise SpecError(path, f"must be an integer, got {value}")
     if value < minimum:
         raise SpecError(path, f"must be >= {minimum}, got {fmt(value)}")
