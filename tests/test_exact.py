@@ -286,3 +286,18 @@ def test_all_twelve_sign_combinations_are_symmetric():
             == base
         ).all()
     assert (triangle_pairs_intersect(q, p) == base).all()
+
+
+def test_plane_sides_of_a_triangle_whose_minors_underflow_are_exact() -> None:
+    # double-precision input (a PLY): edges of 1e-170 make the float normal's products
+    # underflow to zero, though the point is plainly above the plane
+    from tubejoin.checks.predicates import normals_and_minors, orient3d_exact, plane_sides
+
+    triangle = np.array([[[0.0, 0.0, 0.0], [1e-170, 0.0, 0.0], [0.0, 1e-170, 0.0]]])
+    points = np.array([[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [5e-171, 5e-171, 0.0]]])
+    normal, minors = normals_and_minors(triangle)
+    signs = plane_sides(normal, minors, *triangle.transpose(1, 0, 2), points)
+    a, b, c = (np.repeat(triangle[:, k], 3, axis=0) for k in range(3))
+    expected = orient3d_exact(a, b, c, points[0])
+    assert expected.tolist() == [1, -1, 0]
+    assert signs[0].tolist() == expected.tolist()

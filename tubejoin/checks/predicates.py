@@ -177,8 +177,15 @@ def plane_sides(
     value = np.einsum("ki,kji->kj", normal, w)
     permanent = np.einsum("ki,kji->kj", minors, np.abs(w))
     signs = _sign_of(value)
+    # the edges too: minors that underflowed to zero would otherwise pass as an exact zero
+    edges = [np.broadcast_to(np.abs(e)[:, None, :], w.shape) for e in (b - a, c - a)]
     unsure = _unsure(
-        value, permanent, ORIENT3D_BOUND, np.abs(w), np.broadcast_to(minors[:, None, :], w.shape)
+        value,
+        permanent,
+        ORIENT3D_BOUND,
+        np.abs(w),
+        np.broadcast_to(minors[:, None, :], w.shape),
+        *edges,
     )
     if unsure.any():
         row, column = np.nonzero(unsure)
