@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..text import quantity
+from ..typed import FloatArray
 
 if TYPE_CHECKING:
     from .structured import MeshStructure
@@ -73,6 +74,23 @@ class CheckReport:
     def to_dict(self) -> dict[str, Any]:
         """The report as JSON-ready data, with ``passed``."""
         return {**asdict(self), "passed": self.passed}
+
+
+def as_stored(vertices: ArrayLike) -> FloatArray:
+    """Vertices rounded to float32, as STL, glTF, OBJ and PLY store them, back in float64.
+
+    The check looks at these rather than the computed values: a wall thinner than float32 can
+    resolve passes in float64 and intersects once written.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+
+    Returns
+    -------
+    (n, 3) float64
+    """
+    return np.asarray(vertices).astype(np.float32).astype(np.float64)
 
 
 def to_manifold(vertices: ArrayLike, faces: ArrayLike) -> Any:

@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..checks import check
+from ..checks import as_stored, check
 from ..errors import MeshError, SpecError
 from ..geometry.bias import slice_tangents
 from ..geometry.hermite import normalize
@@ -717,7 +717,7 @@ def stitch(
         raise MeshError("the bridge's geometry is not finite")
     report = None
     if check_mesh:
-        stored = all_vertices if precision == "float64" else _as_float32(all_vertices)
+        stored = all_vertices if precision == "float64" else as_stored(all_vertices)
         firsts = np.cumsum([len(part) for part in parts])[:-1]
 
         def locate(which: IntArray) -> str:
@@ -783,7 +783,3 @@ def locate_bridge_faces(
         listed = ", ".join(str(int(i)) for i in original[:5]) + (" …" if len(original) > 5 else "")
         parts.append(f"original faces {listed}")
     return "; ".join(parts)
-
-
-def _as_float32(vertices: FloatArray) -> FloatArray:
-    return vertices.astype(np.float32).astype(np.float64)

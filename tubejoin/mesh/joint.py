@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..checks import CheckReport, check
+from ..checks import CheckReport, as_stored, check
 from ..errors import SpecError
 from ..geometry.hermite import hermite_basis
 from ..limits import MAX_VERTICES
@@ -378,10 +378,8 @@ def build(
         )
     report = None
     if check_mesh:
-        # check the coordinates as the formats store them (float32), not as computed: a wall
-        # thinner than float32 can resolve passes in float64 and intersects once written
         report = check(
-            vertices.astype(np.float32).astype(np.float64),
+            as_stored(vertices),
             faces,
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,

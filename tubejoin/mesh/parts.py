@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..checks import CheckReport, check
+from ..checks import CheckReport, as_stored, check
 from ..errors import SpecError
 from ..geometry.winding import winding_numbers
 from ..limits import MAX_VERTICES
@@ -293,7 +293,7 @@ def build_parts(
     report = None
     if check_mesh:
         report = check(
-            vertices.astype(np.float32).astype(np.float64),
+            as_stored(vertices),
             faces,
             expected_genus=expected_genus(spec.parts, exposed),
             self_check=self_check,

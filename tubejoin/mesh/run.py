@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..checks import CheckReport, check
+from ..checks import CheckReport, as_stored, check
 from ..errors import SpecError
 from ..geometry.frames import default_seam, project_to_plane
 from ..geometry.path import centripetal_tangents
@@ -292,7 +292,7 @@ def build_run(
     report = None
     if check_mesh:
         report = check(
-            vertices.astype(np.float32).astype(np.float64),
+            as_stored(vertices),
             faces,
             expected_genus=run_genus(spec),
             self_check=self_check,
