@@ -494,6 +494,26 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
 
 
 @lru_cache(maxsize=32)
+def loop_structure(shape: TubeShape) -> MeshStructure:
+    """The quad grids of a closed loop's tube (:func:`~.chain.loop_faces`): the identity runs of
+    ``shape`` short of its last row, which the loop re-indexes onto the first.
+
+    The closing strip (last row → first) is not declared, so the check tests it in general; the
+    face numbering is :func:`tube_faces`', which the loop keeps.
+    """
+    from ..checks.structured import Grid, MeshStructure
+
+    last_row = len(shape.sizes) - 1
+    grids = []
+    for first, last in _grid_runs(shape):
+        last = min(last, last_row - 1)
+        if last > first:
+            vertices, faces = _run_grid(shape, (first, last), 0)
+            grids.append(Grid(_read_only(vertices), _read_only(faces)))
+    return MeshStructure(tuple(grids))
+
+
+@lru_cache(maxsize=32)
 def hollow_structure(
     outer: TubeShape, inner: TubeShape, start_rim: bytes = b"", end_rim: bytes = b""
 ) -> MeshStructure:

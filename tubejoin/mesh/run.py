@@ -49,6 +49,7 @@ from .loft import (
     hollow_structure,
     loft_hollow,
     loft_solid,
+    loop_structure,
     solid_structure,
     tube_faces,
 )
@@ -226,14 +227,14 @@ def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
 
 
 def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
-    """The quad grids of an open run's loft (:func:`~.loft.solid_structure`,
-    :func:`~.loft.hollow_structure`), which speed up the self-intersection test; ``None`` for a
-    closed loop or profile sections (tested in general)."""
-    if chain.closed:
-        return None
+    """The quad grids of a run's loft (:func:`~.loft.solid_structure`,
+    :func:`~.loft.hollow_structure`, :func:`~.loft.loop_structure` for a closed loop), which
+    speed up the self-intersection test; ``None`` for profile sections (tested in general)."""
     if chain.outlines is not None:
         return None
     shape = run_tube(spec, chain, frames)[2]
+    if chain.closed:
+        return loop_structure(shape)
     if spec.wall is None:
         return solid_structure(shape, True, True)
     return hollow_structure(shape, run_tube(spec, chain, frames, inset=spec.wall)[2])
