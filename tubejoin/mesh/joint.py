@@ -314,6 +314,22 @@ def locate_faces(spec: Spec, which: np.ndarray) -> str:
     return layout.locate(which, groups)
 
 
+def require_finite(vertices: FloatArray, what: str, source: str | None) -> None:
+    """Refuse geometry that overflowed (values so large the vertices are not finite).
+
+    Raises
+    ------
+    SpecError
+        ``"the <what>'s geometry overflows …"``, naming ``source``.
+    """
+    if not np.isfinite(vertices).all():
+        raise SpecError(
+            "",
+            f"the {what}'s geometry overflows (non-finite vertices); use smaller values",
+            source,
+        )
+
+
 def build(
     spec: Spec | RunSpec | PartsSpec,
     *,
@@ -370,12 +386,7 @@ def build(
     started = time.perf_counter()
     with np.errstate(over="ignore", invalid="ignore"):
         frame, layout, vertices, faces, groups = build_mesh(spec, max_vertices=max_vertices)
-    if not np.isfinite(vertices).all():
-        raise SpecError(
-            "",
-            "the joint's geometry overflows (non-finite vertices); use smaller values",
-            spec.source,
-        )
+    require_finite(vertices, "joint", spec.source)
     report = None
     if check_mesh:
         report = check(

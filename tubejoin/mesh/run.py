@@ -42,7 +42,7 @@ from .chain import (
     loop_faces,
     resolved_chain,
 )
-from .joint import VOLUME_BAND, check_volume, rim_staircase, swept_volume
+from .joint import VOLUME_BAND, check_volume, require_finite, rim_staircase, swept_volume
 from .layout import cap_of
 from .loft import (
     TubeShape,
@@ -284,12 +284,7 @@ def build_run(
     with np.errstate(over="ignore", invalid="ignore"):
         frames = run_frames(spec, chain)
         vertices, faces, groups = run_mesh(spec, chain, frames)
-    if not np.isfinite(vertices).all():
-        raise SpecError(
-            "",
-            "the run's geometry overflows (non-finite vertices); use smaller values",
-            spec.source,
-        )
+    require_finite(vertices, "run", spec.source)
     report = None
     if check_mesh:
         report = check(
