@@ -15,23 +15,12 @@ import functools
 import math
 import os
 import platform
-import time
-from collections.abc import Callable
 
 import numpy as np
+from bridge import best_of
 
 from tubejoin.geometry import pairing, profiles
 from tubejoin.geometry.frames import ring_points
-
-
-def best_of(repeat: int, run: Callable[[], object]) -> float:
-    """Least wall time of ``repeat`` runs, in seconds."""
-    times = []
-    for _ in range(repeat):
-        started = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - started)
-    return min(times)
 
 
 def cell_by_cell(costs: np.ndarray) -> float:
