@@ -19,8 +19,8 @@ import yaml
 from bridge import best_of, print_table
 
 import tubejoin
-from tubejoin.checks import check
-from tubejoin.mesh.parts import part_bore, part_solid, to_manifold, union_mesh
+from tubejoin.checks import check, to_manifold
+from tubejoin.mesh.parts import part_bore, part_solid, union_mesh
 from tubejoin.mesh.run import run_chain, run_frames, run_mesh
 from tubejoin.spec import parse_spec
 

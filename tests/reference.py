@@ -323,9 +323,8 @@ def cylinder_between(a, b, radius: float, segments: int = 256):
     import manifold3d
 
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    solid = manifold3d.Manifold.cylinder(
-        float(np.linalg.norm(b - a)), radius, circular_segments=segments
-    )
+    # the segment count positionally: manifold3d 3 calls it circular_segments, 4 quality
+    solid = manifold3d.Manifold.cylinder(float(np.linalg.norm(b - a)), radius, -1.0, segments)
     return solid.transform(_frame_to(b - a, a))
 
 

@@ -93,21 +93,63 @@ def as_stored(vertices: ArrayLike) -> FloatArray:
     return np.asarray(vertices).astype(np.float32).astype(np.float64)
 
 
-def to_manifold(vertices: ArrayLike, faces: ArrayLike) -> Any:
-    """A ``manifold3d.Manifold`` from double-precision vertices and faces.
+def manifold_and_status(
+    vertices: ArrayLike, faces: ArrayLike, face_ids: ArrayLike | None = None
+) -> tuple[Any | None, str]:
+    """A ``manifold3d.Manifold`` and manifold3d's status name for double-precision input.
+
+    manifold3d 3.x returns a Manifold whose ``status()`` names what is wrong; 4.x raises
+    ``ManifoldError`` (its ``code`` the same status) for a mesh that is not an oriented
+    2-manifold. Both come back here the same way.
 
     Parameters
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
+    face_ids : (m,) int, optional
+        Carried through booleans (a fitting's parts keep their faces' origin).
+
+    Returns
+    -------
+    solid : manifold3d.Manifold or None
+        ``None`` unless the status is ``"NoError"``.
+    status : str
+        e.g. ``"NoError"``, ``"NotManifold"``.
     """
     import manifold3d
 
     mesh = manifold3d.Mesh64(
         vert_properties=np.ascontiguousarray(vertices, dtype=np.float64),
         tri_verts=np.ascontiguousarray(faces, dtype=np.uint64),
+        face_id=None if face_ids is None else np.ascontiguousarray(face_ids, dtype=np.uint64),
     )
-    return manifold3d.Manifold(mesh)
+    refused: type[Exception] | tuple[()] = getattr(manifold3d, "ManifoldError", ())
+    try:
+        solid = manifold3d.Manifold(mesh)
+        status = solid.status().name
+    except refused as error:
+        return None, error.code.name  # type: ignore[attr-defined]
+    return (solid if status == "NoError" else None), status
+
+
+def to_manifold(vertices: ArrayLike, faces: ArrayLike, face_ids: ArrayLike | None = None) -> Any:
+    """A ``manifold3d.Manifold`` of a mesh that is known to be valid (it passed :func:`check`).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    face_ids : (m,) int, optional
+
+    Raises
+    ------
+    ValueError
+        When manifold3d does not take the mesh as an oriented 2-manifold: a caller's bug.
+    """
+    solid, status = manifold_and_status(vertices, faces, face_ids)
+    if solid is None:
+        raise ValueError(f"not a valid manifold: manifold3d status {status}")
+    return solid
 
 
 MAX_LISTED = 20
@@ -181,10 +223,9 @@ def check(
     triangles = len(faces)
     if triangles == 0:
         return CheckReport("Empty", 0.0, 0.0, 0, 0, expected_genus, 0, ["mesh has no triangles"])
-    solid = to_manifold(vertices, faces)
-    status = solid.status().name
+    solid, status = manifold_and_status(vertices, faces)
     failures: list[str] = []
-    if status != "NoError":
+    if solid is None:
         failures.append(f"manifold3d status {status} (not a closed, oriented 2-manifold)")
         return CheckReport(status, 0.0, 0.0, 0, 0, expected_genus, triangles, failures)
     volume = float(solid.volume())

@@ -257,9 +257,7 @@ def echo_json(data: Any, *, err: bool = False) -> None:
     """Print ``data`` as indented JSON on standard output (standard error with ``err``)."""
     import json
 
-    stream = sys.stderr if err else sys.stdout
-    json.dump(data, stream, indent=2, sort_keys=False)
-    stream.write("\n")
+    click.echo(json.dumps(data, indent=2, sort_keys=False), err=err)
 
 
 def finish_build(

@@ -184,13 +184,70 @@ def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: boo
     return np.stack(order, axis=-1).astype(np.int64)
 
 
+FLAT_EAR = 1e-9
+"""A cap triangle whose doubled signed area is at most this times its longest edge squared is
+flat: three ring vertices on one straight side, or within the triangulator's own tolerance of
+it."""
+
+
+def flip_flat_ears(points: FloatArray, triangles: IntArray) -> IntArray:
+    """A triangulation of the same polygon without flat triangles, by edge flips.
+
+    A flat triangle :math:`(a, b, m)` has :math:`m` on its longest edge :math:`ab`, a diagonal
+    shared with a triangle :math:`(b, a, c)` whose :math:`c` lies off the line; flipping that
+    diagonal gives :math:`(b, m, c)` and :math:`(m, a, c)`, both of positive area, and leaves
+    the polygon's boundary edges as they were. A flat triangle would otherwise touch the wall
+    face that meets the ring at :math:`m` (a T-junction the exact self-intersection test finds).
+
+    Parameters
+    ----------
+    points : (n, 2) float
+        The polygon, counter-clockwise.
+    triangles : (n - 2, 3) int
+        A counter-clockwise triangulation of it.
+
+    Returns
+    -------
+    (n - 2, 3) int
+    """
+    triangles = triangles.copy()
+    for _ in range(len(triangles)):  # a flip per flat triangle, and there are few
+        corners = points[triangles]
+        sides = np.roll(corners, -1, axis=1) - corners  # side k runs from corner k to k + 1
+        ab, ac = sides[:, 0], corners[:, 2] - corners[:, 0]
+        doubled_area = ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0]
+        longest = np.einsum("fki,fki->fk", sides, sides)
+        flat = np.flatnonzero(doubled_area <= FLAT_EAR * longest.max(axis=1))
+        if not len(flat):
+            break
+        face = int(flat[0])
+        k = int(np.argmax(longest[face]))
+        a, b, m = np.roll(triangles[face], -k)
+        shared = (triangles == b) & (np.roll(triangles, -1, axis=1) == a)
+        neighbour = np.flatnonzero(shared.any(axis=1))
+        if not len(neighbour):
+            break  # the long side is the polygon's own: a degenerate polygon, left as it is
+        other = int(neighbour[0])
+        c = triangles[other][np.roll(shared[other], 2)][0]
+        triangles[face], triangles[other] = (b, m, c), (m, a, c)
+    return triangles
+
+
 def polygon_cap_faces(profile: ArrayLike, ring_start: int, *, facing_travel: bool) -> IntArray:
     """A flat cap: the triangulation of a ring's profile polygon, no vertex added.
 
     The polygon is triangulated by manifold3d (``triangulate``, ear clipping that handles
-    non-convex polygons); each triangle is then wound so that its normal, in the ring frame
-    where the profile is counter-clockwise about :math:`t`, is :math:`+t` (``facing_travel``,
-    end cap) or :math:`-t` (start cap).
+    non-convex polygons). The cap is a disc whose boundary is exactly the ring, so all its
+    triangles are wound one way, from the ring's orientation, never each by its own sign: an ear
+    at a vertex on a straight side has zero area and no sign of its own (manifold3d 4 returns
+    such ears; :func:`flip_flat_ears` then replaces them). With the triangles' total signed area
+
+    .. math:: A = \\tfrac12 \\sum_f (b_f - a_f) \\times (c_f - a_f),
+
+    which is the polygon's area :math:`> 0` for the counter-clockwise profile, the triangulator's
+    winding is kept when :math:`A > 0` and reversed otherwise; then the cap faces :math:`+t`
+    (``facing_travel``, end cap) or :math:`-t` (start cap) in the ring frame where the profile is
+    counter-clockwise about :math:`t`.
 
     Parameters
     ----------
@@ -210,9 +267,11 @@ def polygon_cap_faces(profile: ArrayLike, ring_start: int, *, facing_travel: boo
     triangles = np.asarray(manifold3d.triangulate([points]), dtype=np.int64).reshape(-1, 3)
     corners = points[triangles]
     ab, ac = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
-    counter_clockwise = ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0] > 0
-    flip = counter_clockwise != facing_travel
-    triangles[flip] = triangles[flip][:, ::-1]
+    if float(np.sum(ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0])) < 0:
+        triangles = triangles[:, ::-1]
+    triangles = flip_flat_ears(points, triangles)
+    if not facing_travel:
+        triangles = triangles[:, ::-1]
     return ring_start + triangles
 
 

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..checks import CheckReport, as_stored, check
+from ..checks import CheckReport, as_stored, check, to_manifold
 from ..errors import SpecError
 from ..geometry.winding import winding_numbers
 from ..limits import MAX_VERTICES
@@ -166,18 +166,6 @@ def exposed_ends(parts: tuple[Joint | Run, ...]) -> list[np.ndarray]:
                 inside |= winding_numbers(points, part.vertices, part.faces) > 0.5
         exposed.append(~inside)
     return exposed
-
-
-def to_manifold(vertices: FloatArray, faces: IntArray, face_ids: IntArray | None = None) -> Any:
-    """A ``manifold3d.Manifold``; ``face_ids`` are carried through booleans."""
-    import manifold3d
-
-    mesh = manifold3d.Mesh64(
-        vert_properties=np.array(vertices, dtype=np.float64),
-        tri_verts=np.array(faces, dtype=np.uint64),
-        face_id=None if face_ids is None else np.array(face_ids, dtype=np.uint64),
-    )
-    return manifold3d.Manifold(mesh)
 
 
 def union_mesh(solids: list[Any], bores: list[Any]) -> tuple[FloatArray, IntArray, IntArray]:
