@@ -4,9 +4,10 @@ form, pinned by SHA-256, so a change that should not change behaviour can show i
 ``tests/data/corpus.json`` holds the generated specs (made once by :func:`generated_specs`,
 kept as data so the corpus never depends on a random generator's stream); each
 ``tests/data/digests/manifold3d-<version>-numpy-<x.y>.json`` holds, for one manifold3d release
-(and numpy feature release), the outcome of every case: the SHA-256 of its STL and GLB bytes and its check's verdict, or the one-line
-message of the error it raises. manifold3d takes part in every mesh (cap triangulation, the
-fittings' booleans), and its releases build different fittings, so each release has its own.
+(and numpy feature release), the outcome of every case: the SHA-256 of its STL and GLB bytes
+and its check's verdict, or the one-line message of the error it raises. manifold3d takes part
+in every mesh (cap triangulation, the fittings' booleans), and its releases build different
+fittings, so each release has its own.
 
 Record (after a change that means to change meshes, in the commit that says why)::
 
