@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from click.testing import CliRunner
 from conftest import brute_force_intersections
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from independent import verdict
 
 from tubejoin.checks import check
 from tubejoin.cli import main
@@ -41,19 +43,70 @@ def specs(draw):
     return data
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=120, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(specs())
 def test_any_spec_builds_a_valid_joint_or_is_refused(data):
+    """Accepted joints are valid and refused ones invalid, by a check sharing no code with
+    tubejoin's (:mod:`independent`: manifold3d asked directly, exact triangle tests on the
+    float32 mesh, pairs sharing a vertex included)."""
     try:
-        joint = build(parse_spec(data, default_name="prop"))
+        spec = parse_spec(data, default_name="prop")
+        joint = build(spec)
     except SpecError as error:
         assert str(error)
         return
     report = joint.report
-    if not report.passed:
+    truth = verdict(joint.vertices, joint.faces, genus=1 if spec.hollow else 0)
+    if report.passed:
+        assert truth.valid, (truth.problems, truth.crossing_shared[:5], data)
+        assert report.volume == pytest.approx(truth.volume, rel=1e-9)
+        assert len(brute_force_intersections(joint.vertices, joint.faces)) == 0
         return
-    assert report.volume > 0 and report.bodies == 1
-    assert len(brute_force_intersections(joint.vertices, joint.faces)) == 0
+    if truth.valid:
+        # the volume band may still refuse a valid mesh (issue 25 §4, see
+        # test_valid_joints_the_volume_band_refuses); every other failure must be real
+        unbanded = build(spec, volume_band="off").report
+        assert unbanded.passed, (report.failures, data)
+        assert report.volume == pytest.approx(truth.volume, rel=1e-9)
+
+
+VALID_BUT_OUTSIDE_THE_BAND = {
+    # found by the property test above; independently valid closed manifolds of one body
+    "sheared-arc": {
+        "start": {
+            "center": [-0.4, -50, -22.77],
+            "direction": [-0.9126, 1, -0.7778],
+            "radius": 1.5,
+        },
+        "end": {"center": [0, 0, 0], "direction": [1, -0.7778, 0], "radius": 1},
+        "segments": 12,
+        "samples": 12,
+        "bias": {"kind": "arc"},
+        "twist": -68,
+    },
+    "exponential-drop": {
+        "start": {"center": [-32.9, -1.5, 50], "direction": [1, 0, 0], "radius": 4.3},
+        "end": {"center": [-17.9, -25.6, -17.9], "direction": [0, 0, -1], "radius": 1},
+        "segments": 8,
+        "samples": 13,
+        "bias": {"kind": "exponential"},
+    },
+}
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 25 §4: the volume band refuses valid joints (owned by the geometry fix); "
+    "when this passes, drop this mark and the band allowance in the property test above",
+)
+@pytest.mark.parametrize("name", sorted(VALID_BUT_OUTSIDE_THE_BAND))
+def test_valid_joints_the_volume_band_refuses(name: str) -> None:
+    data = VALID_BUT_OUTSIDE_THE_BAND[name]
+    joint = build(parse_spec(data, default_name=name))
+    assert verdict(joint.vertices, joint.faces, genus=0).valid
+    assert joint.report.passed, joint.report.failures
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
