@@ -156,20 +156,28 @@ class Exact:
         return hit
 
 
-def box_pairs(vertices: np.ndarray, faces: np.ndarray, chunk: int = 256) -> np.ndarray:
-    """Every pair (i < j) of faces whose closed bounding boxes overlap, (k, 2)."""
+def box_pairs(vertices: np.ndarray, faces: np.ndarray, batch: int = 2_000_000) -> np.ndarray:
+    """Every pair (i < j) of faces whose closed bounding boxes overlap, (k, 2).
+
+    Sweep and prune: sorted by the lower corner along the widest axis, face ``i`` can only
+    overlap the faces after it whose lower corner is at most its upper corner there."""
     corners = vertices[faces]
     low, high = corners.min(axis=1), corners.max(axis=1)
+    axis = int(np.argmax(high.max(axis=0) - low.min(axis=0)))
+    order = np.argsort(low[:, axis], kind="stable")
+    low, high = low[order], high[order]
+    reach = np.searchsorted(low[:, axis], high[:, axis], side="right")
+    counts = np.maximum(reach - np.arange(len(order)) - 1, 0)
     found = []
-    for start in range(0, len(faces), chunk):
-        rows = slice(start, start + chunk)
-        overlap = np.all(
-            (low[rows, None, :] <= high[None, :, :]) & (low[None, :, :] <= high[rows, None, :]),
-            axis=2,
-        )
-        i, j = np.nonzero(overlap)
-        i += start
-        found.append(np.stack([i[i < j], j[i < j]], axis=1))
+    start = 0
+    while start < len(order):
+        stop = start + max(1, int(np.searchsorted(np.cumsum(counts[start:]), batch)))
+        first = np.repeat(np.arange(start, stop), counts[start:stop])
+        offsets = np.cumsum(counts[start:stop]) - counts[start:stop]
+        second = first + 1 + np.arange(len(first)) - np.repeat(offsets, counts[start:stop])
+        keep = np.all((low[first] <= high[second]) & (low[second] <= high[first]), axis=1)
+        found.append(np.sort(order[np.stack([first[keep], second[keep]], axis=1)], axis=1))
+        start = stop
     return np.concatenate(found) if found else np.zeros((0, 2), dtype=np.int64)
 
 
@@ -230,8 +238,9 @@ def manifold_verdict(vertices: np.ndarray, faces: np.ndarray) -> tuple[str, floa
     return status, float(solid.volume()), int(solid.genus()), len(solid.decompose())
 
 
-def verdict(vertices, faces, *, genus: int | None) -> Verdict:
-    """The independent verdict on a mesh as a file would store it."""
+def verdict(vertices, faces, *, genus: int | None, intersections: bool = True) -> Verdict:
+    """The independent verdict on a mesh as a file would store it (without the exact
+    triangle tests when ``intersections`` is false: those take seconds for 20k faces)."""
     v, f = stored(vertices, faces)
     status, volume, found_genus, bodies = manifold_verdict(v, f)
     result = Verdict(status, volume, found_genus if status == "NoError" else None, bodies)
@@ -249,6 +258,8 @@ def verdict(vertices, faces, *, genus: int | None) -> Verdict:
             problems.append(f"{bodies} bodies")
         if genus is not None and found_genus != genus:
             problems.append(f"genus {found_genus}, not {genus}")
+    if not intersections:
+        return result
     degenerate = Exact(v).degenerate(f)
     if degenerate.any():
         problems.append(f"{degenerate.sum()} faces of zero area")

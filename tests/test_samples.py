@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import JOINT_SAMPLES, SAMPLES, SPEC_SAMPLES, build_data, sample_data, with_changes
+from independent import verdict
 from reference import (
     arclength_curve,
     circle_curve,
@@ -84,10 +85,102 @@ polygons (a 96-gon has 0.07% less area than its circle) and the staircase's disc
 the lowpoly rings are their own polygons, paired vertex to vertex rather than at equal
 fractions."""
 CIRCLE_SAMPLES = [p for p in JOINT_SAMPLES if p.stem not in SECTION_SAMPLES]
+ROUND_ENDED_SAMPLES = [
+    p
+    for p in JOINT_SAMPLES
+    if not {"profile", "segments"} & {*sample_data(p.stem)["start"], *sample_data(p.stem)["end"]}
+]
+"""Joint samples with a circle at both ends: their mesh is the reference's own polyhedron."""
+
+RUNS, BATCH = "test_runs.py::test_", "test_batch.py::test_"
+OTHER_SAMPLES = {
+    # every sample that is not a joint, and the test asserting its volume and genus against an
+    # independent expectation (continuous volumes, manifold3d unions of primitives)
+    "pipe-run.yaml": RUNS + "pipe_run_sample_volume_is_cylinders_torus_sections_and_the_reducer",
+    "handrail.yaml": RUNS + "handrail_sample_is_two_straights_and_two_half_turns",
+    "tee.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
+    "reducing-tee.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
+    "cross.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
+    "wye-45.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
+    "batch.yaml": BATCH + "sample_fittings_file",
+    "stubs.ply": "test_samples.py::"
+    "test_stubs_sample_bridges_to_two_prisms_and_the_reference_elbow",
+}
 
 
 def test_the_sample_set_is_complete() -> None:
     assert {p.stem for p in SPEC_SAMPLES} >= EXPECTED_SAMPLES
+
+
+def test_every_sample_file_has_a_test_of_its_volume_and_genus() -> None:
+    joints = {p.name for p in JOINT_SAMPLES}
+    assert {p.name for p in SAMPLES.iterdir()} - joints == set(OTHER_SAMPLES)
+    assert not joints & set(OTHER_SAMPLES)
+    for test in set(OTHER_SAMPLES.values()):
+        module, name = test.split("::")
+        assert f"def {name}(" in (Path(__file__).parent / module).read_text(), test
+
+
+def _radius(end: dict) -> float:
+    return end["radius"] if "radius" in end else end["diameter"] / 2
+
+
+@pytest.mark.parametrize("path", ROUND_ENDED_SAMPLES, ids=lambda p: p.stem)
+def test_round_ended_sample_is_the_reference_polyhedron(path: Path) -> None:
+    """The mesh of two circles is the reference's grid of ``segments × samples`` points of the
+    slice hermites (:func:`reference.section_volume` with the spec's own counts), to float32."""
+    data = yaml.safe_load(path.read_text())
+    joint = tubejoin.build(tubejoin.load_spec(path))
+    n, s = data["segments"], data["samples"]
+    start, end = data["start"], data["end"]
+    mean = (_radius(start) + _radius(end)) / 2  # the inner surface keeps the outer's bias
+
+    def solid(r0: float, r1: float) -> float:
+        return section_volume(
+            data, circle_curve(r0), circle_curve(r1), m=n, steps=s, mean_radius=mean
+        )
+
+    expected = solid(_radius(start), _radius(end))
+    hollow = "wall" in data or "wall" in start
+    if hollow:
+        walls = [end_data.get("wall", data.get("wall")) for end_data in (start, end)]
+        expected -= solid(_radius(start) - walls[0], _radius(end) - walls[1])
+    assert joint.report.volume == pytest.approx(expected, rel=1e-6)
+    truth = verdict(joint.vertices, joint.faces, genus=1 if hollow else 0, intersections=False)
+    assert truth.valid, truth.problems
+    assert (joint.report.genus, joint.report.bodies) == (truth.genus, 1)
+    assert truth.volume == pytest.approx(expected, rel=1e-6)
+
+
+def test_stubs_sample_bridges_to_two_prisms_and_the_reference_elbow(tmp_path: Path) -> None:
+    """samples/stubs.ply: two closed 32-gon stubs of radius 10 and length 30, open at the elbow's
+    ends; bridged with 24 rows, the result is the two prisms plus the reference polyhedron of the
+    elbow between their rings (its flat caps are the prisms' open ends, so they cancel)."""
+    import json
+
+    import trimesh
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    out = tmp_path / "bridged.ply"
+    command = ["bridge", str(SAMPLES / "stubs.ply"), "-o", str(out), "--samples", "24", "--json"]
+    result = CliRunner().invoke(main, command)
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    elbow = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 10},
+    }
+    prism = 0.5 * 32 * 10**2 * math.sin(2 * math.pi / 32) * 30
+    ring = circle_curve(10)
+    expected = 2 * prism + section_volume(elbow, ring, ring, m=32, steps=24)
+    written = trimesh.load(out, process=False)
+    assert written.volume == pytest.approx(expected, rel=1e-9)
+    assert report["volume"] == pytest.approx(expected, rel=1e-9)
+    truth = verdict(written.vertices, written.faces, genus=0)
+    assert truth.valid, truth.problems
+    assert (report["genus"], report["bodies"]) == (0, 1)
 
 
 @pytest.mark.parametrize("name", sorted(SECTION_SAMPLES))
