@@ -10,15 +10,18 @@ import click
 
 from ..text import quantity
 from .options import (
+    SPEC_UNITS,
     debug_option,
     echo_json,
     finish_build,
+    gltf_frame_flag,
     json_option,
     loops_option,
     max_vertices_option,
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    units_flag,
 )
 
 PAIRINGS = ("arclength", "normal", "distance")
@@ -50,7 +53,8 @@ def summary(result: dict[str, Any]) -> str:
     return (
         f"{result['output']}: bridged loops {tubes}: +{result['triangles_added']:,} "
         f"triangles, {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
-        f"volume {quantity(result['volume'])}, genus {result['genus']}, {result['seconds']:.2f} s"
+        f"volume {quantity(result['volume'])} {result['units']}³, genus {result['genus']}, "
+        f"{result['seconds']:.2f} s"
     )
 
 
@@ -94,6 +98,18 @@ def summary(result: dict[str, Any]) -> str:
     help="Which vertex of one loop each slice joins to which of the other, for loops of "
     "different sizes.",
 )
+@units_flag(
+    SPEC_UNITS,
+    "Unit of MESH's coordinates, for formats without units (STL, OBJ, PLY): a 3MF output "
+    "records it and a glTF output scales it to metres. A 3MF or glTF input declares its own "
+    "(and is written back in it). Default: mm.",
+)
+@gltf_frame_flag(
+    None,
+    "glTF/GLB placement: 'metres' adds a root node that scales the units to metres and turns "
+    "+Z up into glTF's +Y up; 'raw' writes the numbers as given. Default: a glTF input's own "
+    "(so the output lies where the input did), else metres.",
+)
 @overwrite_option
 @json_option
 @max_vertices_option
@@ -109,6 +125,8 @@ def bridge_command(
     samples: int | None,
     tolerance: float | None,
     pairing: str,
+    units: str | None,
+    gltf_frame: str | None,
     overwrite: bool,
     as_json: bool,
     max_vertices: int,
@@ -119,9 +137,12 @@ def bridge_command(
 
     The tubes' end rings are the loops' own vertices, so the original vertices and faces are
     kept exactly (at the output format's precision: a double-precision input gives a
-    double-precision PLY or OBJ). The result is checked like every build and never written when it
-    fails (exit 1). Exit 2 for an unreadable mesh, loops that cannot be bridged (the message
-    lists them), an existing output without --overwrite, or bad options.
+    double-precision PLY or OBJ), and so are their units and placement: a 3MF or glTF input's
+    declared units, --units for the others (recorded in a 3MF output, scaled to metres in a
+    glTF one), and a glTF input's scene graph (a GLB in gives a GLB out where it was). The
+    result is checked like every build and never written when it fails (exit 1). Exit 2 for an
+    unreadable mesh, loops that cannot be bridged (the message lists them), an existing output
+    without --overwrite, or bad options.
     """
     if samples is not None and tolerance is not None:
         raise click.UsageError("give --samples or --tolerance, not both")
@@ -133,14 +154,14 @@ def bridge_command(
 
     from ..errors import MeshError, OutputExists, SpecError
     from ..exchange import DOUBLE_FORMATS, format_of, write_atomic
-    from ..exchange.load import MeshLoadError, load_mesh, stores_double
+    from ..exchange.load import MeshLoadError, load_placed, stores_double
     from ..mesh.bridge import find_loops, plan, stitch
     from ..spec.parse import default_name
 
     started = time.perf_counter()
     source = os.fspath(mesh)
     try:
-        vertices, faces = load_mesh(mesh, keep_order=True)
+        vertices, faces, declared, input_frame = load_placed(mesh, keep_order=True)
         loops = find_loops(vertices, faces)
     except (MeshLoadError, MeshError) as error:
         raise MeshError(f"{source}: {error}") from None
@@ -154,6 +175,15 @@ def bridge_command(
                 click.echo(f"{source}: no boundary loops (the mesh is closed)")
         return
     assert output is not None
+    if declared is not None and units not in (None, declared):
+        raise click.UsageError(
+            f"{source} declares its units ({declared}); --units is for STL, OBJ and PLY files"
+        )
+    units = units or declared or "mm"
+    if units not in SPEC_UNITS:
+        raise MeshError(
+            f"{source}: its unit {units} is not one tubejoin writes ({', '.join(SPEC_UNITS)})"
+        )
     fmt = format_of(output)
     if not overwrite and output.exists():
         raise OutputExists(os.fspath(output))
@@ -172,6 +202,7 @@ def bridge_command(
             tolerance=tolerance,
             pairing=pairing,
             name=name,
+            units=units,
         )
         joint = stitch(
             vertices,
@@ -195,6 +226,7 @@ def bridge_command(
         "output": os.fspath(output),
         "format": fmt,
         "precision": "float64" if double else "float32",
+        "units": units,
         "status": "ok" if report.passed else "failed",
         "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
         "tubes": [tube.to_dict() for tube in tubes],
@@ -215,7 +247,11 @@ def bridge_command(
         report,
         started,
         as_json=as_json,
-        write=lambda: write_atomic(output, joint.encode(fmt), overwrite=overwrite),
+        write=lambda: write_atomic(
+            output,
+            joint.encode(fmt, gltf_frame=gltf_frame or input_frame or "metres"),
+            overwrite=overwrite,
+        ),
         summary=summary,
         name=f"{source}: bridge",
     )

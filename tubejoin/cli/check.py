@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from ..text import quantity
-from .options import debug_option, echo_json, no_self_check_flag, reports_errors
+from .options import debug_option, echo_json, no_self_check_flag, reports_errors, units_flag
 
 CHECK_UNITS = ("mm", "cm", "m", "in", "um", "ft")
 """Units ``--units`` accepts: the spec's, and the other units a 3MF file may declare."""
@@ -82,10 +82,9 @@ def report_line(result: dict[str, Any]) -> str:
 
 @click.command("check")
 @click.argument("meshes", nargs=-1, required=True, type=click.Path(path_type=Path))
-@click.option(
-    "--units",
-    type=click.Choice(CHECK_UNITS),
-    help="Unit of the files' coordinates, for the report. Default: what the file declares "
+@units_flag(
+    CHECK_UNITS,
+    "Unit of the files' coordinates, for the report. Default: what the file declares "
     "(3MF's unit; glTF's metre, or the spec's units for --gltf-frame raw), else none.",
 )
 @click.option(

@@ -50,15 +50,34 @@ GLTF_FRAME_CHOICES = ("metres", "raw")
 """The values of ``--gltf-frame`` (:data:`tubejoin.exchange.GLTF_FRAMES`, spelled out here so
 that ``--help`` needs no numpy)."""
 
-gltf_frame_option = click.option(
-    "--gltf-frame",
-    type=click.Choice(GLTF_FRAME_CHOICES),
-    default="metres",
-    show_default=True,
-    help="glTF/GLB placement: 'metres' adds a root node that scales the spec's units to metres "
-    "and turns +Z up into glTF's +Y up (the mesh data stays in spec units); 'raw' writes the "
-    "numbers as given.",
-)
+
+def gltf_frame_flag(
+    default: str | None = "metres",
+    help_text: str = "glTF/GLB placement: 'metres' adds a root node that scales the spec's units "
+    "to metres and turns +Z up into glTF's +Y up (the mesh data stays in spec units); 'raw' "
+    "writes the numbers as given.",
+) -> Callable[[F], F]:
+    """``--gltf-frame``, with the default and help of the command that has it."""
+    return click.option(
+        "--gltf-frame",
+        type=click.Choice(GLTF_FRAME_CHOICES),
+        default=default,
+        show_default=default is not None,
+        help=help_text,
+    )
+
+
+gltf_frame_option = gltf_frame_flag()
+
+SPEC_UNITS = ("mm", "cm", "m", "in")
+"""The units a spec may have (:data:`tubejoin.spec.UNITS`, spelled out here so that ``--help``
+needs no numpy): the units tubejoin writes."""
+
+
+def units_flag(choices: tuple[str, ...], help_text: str) -> Callable[[F], F]:
+    """``--units``: the unit of a mesh file's coordinates, with the choices and help of the
+    command that has it."""
+    return click.option("--units", type=click.Choice(choices), help=help_text)
 
 
 class LoopsType(click.ParamType):

@@ -165,6 +165,16 @@ def _gltf_tree(path: Path) -> dict:
     return tree if isinstance(tree, dict) else {}
 
 
+def _gltf_extras(path: Path) -> dict:
+    """``asset.extras`` of a glTF/GLB file (tubejoin records ``units``, ``name`` and ``frame``
+    there); empty for an unreadable file or none."""
+    try:
+        extras = _gltf_tree(path).get("asset", {}).get("extras", {})
+    except Exception:
+        return {}
+    return extras if isinstance(extras, dict) else {}
+
+
 def declared_units(path: str | os.PathLike[str]) -> str | None:
     """The unit of a mesh file's coordinates, as the file declares it, or ``None``.
 
@@ -184,8 +194,8 @@ def declared_units(path: str | os.PathLike[str]) -> str | None:
 
             return READ_UNITS.get(model_unit(source))
         if suffix in (".glb", ".gltf"):
-            extras = _gltf_tree(source).get("asset", {}).get("extras", {})
-            if isinstance(extras, dict) and extras.get("frame") == "raw":
+            extras = _gltf_extras(source)
+            if extras.get("frame") == "raw":
                 units = extras.get("units")
                 return str(units) if isinstance(units, str) else None
             return "m"
@@ -215,10 +225,92 @@ def z_up(path: str | os.PathLike[str], vertices: FloatArray) -> FloatArray:
     """
     if Path(path).suffix.lower() not in (".glb", ".gltf"):
         return vertices
-    try:
-        extras = _gltf_tree(Path(path)).get("asset", {}).get("extras", {})
-    except Exception:
-        extras = {}
-    if isinstance(extras, dict) and extras.get("frame") == "raw":
+    if _gltf_extras(Path(path)).get("frame") == "raw":
         return vertices
     return np.stack([vertices[:, 0], -vertices[:, 2], vertices[:, 1]], axis=1)
+
+
+def _tubejoin_root_unit(matrix: FloatArray) -> str | None:
+    r"""The unit ``u`` whose root node tubejoin writes with ``--gltf-frame metres`` when
+    ``matrix`` (a mesh's ``(4, 4)`` world transform) is that node's
+    :math:`s_u R_x(-90°)` (:data:`~tubejoin.exchange.gltf.METRES_PER_UNIT`), else ``None``.
+
+    The comparison allows :math:`10^{-9} s_u` per entry, far below float32's resolution, for a
+    quaternion written with fewer digits by another tool.
+    """
+    from .gltf import METRES_PER_UNIT
+
+    turn = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
+    for unit, scale in METRES_PER_UNIT.items():
+        expected = np.eye(4)
+        expected[:3, :3] = scale * turn
+        if np.allclose(matrix, expected, rtol=0.0, atol=1e-9 * scale):
+            return unit
+    return None
+
+
+def _gltf_local(source: str) -> tuple[FloatArray, IntArray, str] | None:
+    """The mesh data of a glTF/GLB file of one mesh placed as tubejoin places it (a root node
+    of :func:`_tubejoin_root_unit`), in that unit; ``None`` for any other file."""
+    import trimesh
+
+    try:
+        scene = trimesh.load(source, force="scene", process=False)
+        (node,) = scene.graph.nodes_geometry
+        matrix, name = scene.graph[node]
+        mesh = scene.geometry[name]
+        unit = _tubejoin_root_unit(np.asarray(matrix, dtype=np.float64))
+        vertices = np.asarray(mesh.vertices, dtype=np.float64).reshape(-1, 3)
+        faces = np.asarray(mesh.faces, dtype=np.int64).reshape(-1, 3)
+    except Exception:
+        return None
+    if unit is None or not len(faces):
+        return None
+    return vertices, faces, unit
+
+
+def load_placed(
+    path: str | os.PathLike[str], *, keep_order: bool = False
+) -> tuple[FloatArray, IntArray, str | None, str | None]:
+    """A mesh file's vertices in tubejoin's frame (+Z up, in the file's units), so that writing
+    them back with those units and frame places them as the file did.
+
+    * glTF/GLB of one mesh under tubejoin's root node (``--gltf-frame metres``, any unit): the
+      mesh data as stored, bit for bit, in that node's unit, frame ``metres``;
+    * other glTF/GLB: the scene graph applied (metres, +Y up) and turned +Z up by :func:`z_up`
+      (a permutation and a negation: exact), in metres, frame ``metres``; a file written with
+      ``--gltf-frame raw`` as it is, in its recorded units, frame ``raw``;
+    * 3MF: build items' transforms applied, the model's unit; STL, OBJ, PLY: as stored, no
+      units. Their frame is ``None``.
+
+    Parameters
+    ----------
+    path : path-like
+    keep_order : bool
+        Passed to :func:`merge_vertices`.
+
+    Returns
+    -------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    units : str or None
+        As :func:`declared_units` names them.
+    gltf_frame : {"metres", "raw"} or None
+        For glTF/GLB files: the ``--gltf-frame`` that writes the vertices back in place.
+
+    Raises
+    ------
+    MeshLoadError
+        As :func:`load_mesh`.
+    """
+    source = os.fspath(path)
+    gltf = Path(source).suffix.lower() in (".glb", ".gltf")
+    local = _gltf_local(source) if gltf and os.path.isfile(source) else None
+    if local is not None:
+        vertices, faces, unit = local
+        return (*merge_vertices(vertices, faces, keep_order=keep_order), unit, "metres")
+    vertices, faces = load_mesh(source, keep_order=keep_order)
+    frame = None
+    if gltf:
+        frame = "raw" if _gltf_extras(Path(source)).get("frame") == "raw" else "metres"
+    return z_up(source, vertices), faces, declared_units(source), frame
