@@ -38,6 +38,10 @@ class Surface:
     double : bool
         Store vertex coordinates as float64 where the format can (:data:`DOUBLE_FORMATS`); the
         others store float32 whatever this says.
+    crease : float or None
+        For formats that carry split normals (glTF, OBJ): also split them where faces of one
+        group meet at more than this angle, in degrees
+        (:func:`~tubejoin.exchange.normals.crease_fans`); ``None``: by groups alone.
     """
 
     vertices: FloatArray
@@ -45,6 +49,7 @@ class Surface:
     groups: IntArray | None = None
     texture: TextureLayout | None = None
     double: bool = False
+    crease: float | None = None
 
 
 DOUBLE_FORMATS = ("ply", "obj")

@@ -134,7 +134,9 @@ def gltf_document(
     """
     name = str(metadata.get("name") or "joint")
     units = str(metadata.get("units", "mm"))
-    shaded = shade(surface.vertices, surface.faces, surface.groups, surface.texture)
+    shaded = shade(
+        surface.vertices, surface.faces, surface.groups, surface.texture, surface.crease
+    )
     buffer = _Buffer()
     indices = buffer.accessor(
         np.ascontiguousarray(shaded.faces, dtype="<u4").ravel(), "SCALAR", _ELEMENT_ARRAY_BUFFER

@@ -44,7 +44,9 @@ def export_obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
     metadata : mapping
         ``name`` and ``units``.
     """
-    shaded = shade(surface.vertices, surface.faces, surface.groups, surface.texture)
+    shaded = shade(
+        surface.vertices, surface.faces, surface.groups, surface.texture, surface.crease
+    )
     if surface.double:
         positions, position_line = (
             np.asarray(surface.vertices, np.float64),

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..typed import FloatArray, IntArray
-from .normals import vertex_normals
+from .normals import crease_fans, vertex_normals
 
 
 @dataclass(frozen=True)
@@ -113,12 +113,16 @@ def shade(
     faces: IntArray,
     groups: IntArray | None,
     layout: TextureLayout | None = None,
+    crease: float | None = None,
 ) -> ShadedMesh:
-    """Split vertices between smoothing groups (and across the seam) and give each copy its
-    normal and texture coordinate.
+    """Split vertices between smoothing groups (and across the seam, and creases) and give each
+    copy its normal and texture coordinate.
 
     Normals are :func:`~tubejoin.exchange.normals.vertex_normals` of each group's faces, so a
-    wall is smooth and a cap flat; the two copies of a seam vertex share one normal.
+    wall is smooth and a cap flat; the two copies of a seam vertex share one normal. With
+    ``crease``, a group's vertex is split further into its smooth fans
+    (:func:`~tubejoin.exchange.normals.crease_fans`), each with the normal of its own faces; a
+    mesh without creases sharper than that is split as without it.
 
     Parameters
     ----------
@@ -128,6 +132,8 @@ def shade(
         Smoothing group of each face; ``None`` puts every face in group 0.
     layout : TextureLayout, optional
         Without it no texture coordinates are made and only groups split vertices.
+    crease : float, optional
+        Crease angle in degrees; ``None`` splits by groups alone.
 
     Returns
     -------
@@ -142,6 +148,11 @@ def shade(
         else np.asarray(groups, dtype=np.int64)
     )
     group_vertex = face_groups[:, None] * count + faces  # (m, 3): one key per (group, vertex)
+    fans = 1
+    if crease is not None:  # one key per (group, vertex, smooth fan)
+        fan = crease_fans(vertices, faces, face_groups, crease)
+        fans = int(fan.max(initial=0)) + 1
+        group_vertex = group_vertex * fans + fan
     if layout is None:
         wrapped = np.zeros(faces.shape, dtype=bool)
     else:
@@ -156,12 +167,13 @@ def shade(
     halves = keys // 2  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
     first = np.concatenate([[True], halves[1:] != halves[:-1]])
     pairs, pair_of_copy = halves[first], np.cumsum(first) - 1
-    source = pairs[pair_of_copy] % count
-    normals = vertex_normals(vertices[pairs % count], pair_of_copy[split_faces])[pair_of_copy]
+    owners = pairs // fans  # (group, vertex) of each pair
+    source = owners[pair_of_copy] % count
+    normals = vertex_normals(vertices[owners % count], pair_of_copy[split_faces])[pair_of_copy]
     uv = (
         None
         if layout is None
-        else texture_coordinates(vertices, layout, source, pairs[pair_of_copy] // count, keys % 2)
+        else texture_coordinates(vertices, layout, source, owners[pair_of_copy] // count, keys % 2)
     )
     return ShadedMesh(vertices[source], split_faces, normals, uv, source)
 

@@ -57,6 +57,13 @@ class BuiltMesh:
         return {"name": self.spec.name, "units": self.spec.units}
 
     @property
+    def crease(self) -> float | None:
+        """Crease angle (degrees) at which exported normals split within a smoothing group
+        (:attr:`tubejoin.exchange.Surface.crease`); ``None`` where the groups follow every
+        crease (joints and runs)."""
+        return None
+
+    @property
     def texture(self) -> Any:
         """Texture layout of the mesh's vertices (:attr:`tubejoin.Joint.texture`); ``None``
         where there is none (runs and fittings)."""
@@ -75,7 +82,9 @@ class BuiltMesh:
         options = ExportOptions(gltf_frame=gltf_frame)
         texture = self.texture if fmt in TEXTURED_FORMATS else None
         double = getattr(self, "double", False)  # float64 coordinates where the format can
-        surface = Surface(self.vertices, self.faces, self.groups, texture, double=double)
+        surface = Surface(
+            self.vertices, self.faces, self.groups, texture, double=double, crease=self.crease
+        )
         return encode(surface, fmt, self.metadata, options)
 
     def export(

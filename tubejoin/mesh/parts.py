@@ -85,6 +85,22 @@ class Assembly(BuiltMesh):
         """Segments (joints) of every part."""
         return sum(part.segment_count for part in self.parts)
 
+    @property
+    def crease(self) -> float:
+        r"""Crease angle (degrees) of the exported normals: the union's smoothing groups need
+        not follow its junctions (manifold3d 4 gives the tee's walls one group), so normals
+        also split where faces meet at more than
+        :math:`\max(\theta_0, 1.5\,\theta_p)`, with :math:`\theta_0` =
+        :data:`~tubejoin.exchange.normals.CREASE_DEGREES` and :math:`\theta_p` the largest
+        angle between neighbouring faces of a part's smooth surfaces, measured on the parts'
+        own meshes (whose groups are right): 5.6° round a 64-sided tube, 45° round an 8-sided
+        one. Faces the union cuts keep their part's planes, so no tube is split.
+        """
+        from ..exchange.normals import CREASE_DEGREES, largest_smooth_angle
+
+        turns = [largest_smooth_angle(p.vertices, p.faces, p.groups) for p in self.parts]
+        return max(CREASE_DEGREES, 1.5 * max(turns, default=0.0))
+
 
 def part_solid(
     spec: Spec | RunSpec,
