@@ -206,8 +206,9 @@ def test_an_interrupt_keeps_what_finished_and_removes_partial_files(tmp_path: Pa
         run(items, jobs=1, on_result=interrupt_after_three)
     results, summary = caught.value.partial
     assert caught.value.exit_code == 130
-    assert [entry["name"] for entry in results] == ["j00", "j01", "j02"]
-    assert summary.interrupted == "SIGINT" and summary.not_run == 13
+    # j03 shared j02's chunk: written, so reported, though the interrupt came before its entry
+    assert [entry["name"] for entry in results] == ["j00", "j01", "j02", "j03"]
+    assert summary.interrupted == "SIGINT" and summary.not_run == 12
     assert not stray.exists()
     assert partial_files(path for item in items for _, path in item.outputs) == []
 

@@ -27,6 +27,10 @@ from .task import prepare_task, triage, write_prepared
 POLL_SECONDS = 0.1
 """How often a batch that can be asked to stop looks at its :class:`~.stopping.StopRequest`."""
 
+CLOCK_SLACK_NS = 100_000_000
+"""How far a file's modification time may lag :func:`time.time_ns` (Linux stamps files from a
+coarse clock, a few milliseconds behind): 0.1 s."""
+
 
 def default_jobs() -> int:
     """The number of CPUs this process may use."""
@@ -92,9 +96,10 @@ def run(
         On a :class:`KeyboardInterrupt` (Ctrl-C, a second stop signal, a stop whose grace period
         ran out): the running chunks are aborted, their temporary files removed, and
         :attr:`~tubejoin.errors.Interrupted.partial` holds ``(results, summary)`` of the joints
-        that finished.
+        that finished — also those of an aborted chunk whose files were all written
+        (:func:`_written`).
     """
-    started = time.perf_counter()
+    started, started_ns = time.perf_counter(), time.time_ns()
     notify = on_result or (lambda _: None)
     results: list[dict[str, Any]] = []
     tasks: list[Task] = []
@@ -125,6 +130,11 @@ def run(
         if chosen is not None:
             chosen.abort()  # interrupted while closing the workers
         _remove_partial_files(pending)
+        reported = {entry["name"] for entry in results}
+        for task in pending:
+            if task.name not in reported and (entry := _written(task, started_ns)) is not None:
+                results.append(entry)
+                notify(entry)
         signum = getattr(error, "signum", signal.SIGINT)
         summary = _summary(items, results, started, signal.Signals(signum).name)
         raise Interrupted(signum, (results, summary)) from error
@@ -145,9 +155,40 @@ def _summary(
     for entry in results:
         summary.counts[entry["status"]] += 1
         if entry["status"] == "ok":
-            summary.triangles += entry["triangles"]
+            summary.triangles += entry["triangles"] or 0
     summary.seconds = time.perf_counter() - started
     return summary
+
+
+def _written(task: Task, since_ns: int) -> dict[str, Any] | None:
+    """The ``ok`` entry of a task whose every output is on disk, written by this run (after
+    ``since_ns``, a :func:`time.time_ns` value), although its chunk's report was lost.
+
+    The joints of a chunk are written one by one but reported together, so an interrupted
+    chunk (the grace period ran out, a second signal) leaves finished joints behind; a joint is
+    only written once it passed its check. Its triangles are counted in the first mesh file
+    written; its volume and genus went with the chunk (``None``). A joint with only some of its
+    outputs written is not reported (a rerun writes the rest), nor, with ``overwrite``, one
+    whose outputs are older than the run.
+    """
+    from ..exchange.load import MESH_SUFFIXES, load_mesh
+
+    paths = [path for _, path in task.outputs if path not in task.kept]
+    try:
+        stamps = [os.stat(path).st_mtime_ns for path in paths]
+    except OSError:
+        return None
+    # without overwrite these outputs were missing when the run began; with it, they must be
+    # newer than its start (less a tick of the file system's coarse clock)
+    if not paths or (task.overwrite and min(stamps) < since_ns - CLOCK_SLACK_NS):
+        return None
+    triangles = None
+    meshes = [path for path in paths if os.path.splitext(path)[1].lower() in MESH_SUFFIXES]
+    with contextlib.suppress(Exception):
+        triangles = len(load_mesh(meshes[0])[1])
+    names = ", ".join(os.path.basename(path) for path in paths)
+    message = f"wrote {names} before the batch was interrupted (its report was lost)"
+    return result(task, "ok", message, outputs=[p for _, p in task.outputs], triangles=triangles)
 
 
 def _opened(
