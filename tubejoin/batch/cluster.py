@@ -159,8 +159,14 @@ def _client(distributed: Any, scheduler: str, jobs: int | None, wait: float) -> 
             )
         except (OSError, RuntimeError) as error:
             raise ClusterError(f"cannot start a local Dask cluster: {error}") from None
-        with cluster, distributed.Client(cluster) as client:
-            yield client
+        # the quiet stack is left last, once the client and the cluster have closed
+        with contextlib.ExitStack() as quiet, cluster, distributed.Client(cluster) as client:
+            try:
+                yield client
+            finally:
+                with contextlib.suppress(Exception):
+                    client.run(silence_shutdown_logs)
+                quiet.enter_context(_quiet_logs())
         return
     if jobs is not None:
         raise ClusterError(f"-j/--jobs sets the workers of --scheduler {LOCAL} only")
@@ -176,6 +182,38 @@ def _client(distributed: Any, scheduler: str, jobs: int | None, wait: float) -> 
             message = f"no Dask worker connected to {scheduler} within {wait:g} s"
             raise ClusterError(message) from error
         yield client
+
+
+SHUTDOWN_LOGGERS = ("distributed", "tornado", "asyncio")
+"""Loggers that a closing local cluster writes to: the scheduler's, nannies' and workers' (e.g. a
+worker's heartbeat meeting the closed scheduler, ``CommClosedError`` with its traceback, once in
+a few runs), tornado's callbacks and asyncio's tasks."""
+
+
+def silence_shutdown_logs() -> None:
+    """On a worker of a local cluster about to be closed: log nothing more (its stderr is the
+    batch's; the process ends with the cluster)."""
+    import logging
+
+    for name in SHUTDOWN_LOGGERS:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
+@contextlib.contextmanager
+def _quiet_logs() -> Iterator[None]:
+    """:data:`SHUTDOWN_LOGGERS` of this process silenced for the block, their levels restored
+    after it."""
+    import logging
+
+    loggers = [logging.getLogger(name) for name in SHUTDOWN_LOGGERS]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels, strict=True):
+            logger.setLevel(level)
 
 
 def _check_workers(client: Any, outdir: Path) -> dict[str, int]:
