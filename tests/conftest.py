@@ -64,23 +64,31 @@ def box(low, high):
 
 
 def brute_force_intersections(vertices, faces):
-    """Every intersecting pair of faces sharing no vertex, by testing all pairs.
+    """Every pair of faces that meet beyond the vertices they share, by testing all pairs.
 
     Independent of :mod:`tubejoin.checks.intersect`: two non-coplanar triangles meet iff an edge of
-    one crosses the other, tested with signed tetrahedron volumes. Coplanar pairs are not
-    handled (the meshes used here have none that meet).
+    one crosses the other, tested with signed tetrahedron volumes; two sharing one vertex meet
+    elsewhere iff the edge of one opposite that vertex crosses the other. Coplanar pairs and pairs
+    sharing an edge are not handled (the meshes used here have none that meet).
     """
     v = np.asarray(vertices, float)
     f = np.asarray(faces)
     a, b = np.triu_indices(len(f), k=1)
-    shared = (f[a][:, :, None] == f[b][:, None, :]).any(axis=(1, 2))
-    a, b = a[~shared], b[~shared]
+    common = (f[a][:, :, None] == f[b][:, None, :]).any(axis=2)  # corners of f[a] in f[b]
+    shared = common.sum(axis=1)
     hit = np.zeros(len(a), bool)
     for first, second in ((a, b), (b, a)):
         tri = v[f[second]]
         for i, j in ((0, 1), (1, 2), (2, 0)):
             p, q = v[f[first][:, i]], v[f[first][:, j]]
-            hit |= _segment_hits_triangle(p, q, tri)
+            hit |= (shared == 0) & _segment_hits_triangle(p, q, tri)
+    # one shared vertex: each face's edge opposite it against the other face
+    single = np.flatnonzero(shared == 1)
+    fa, fb = f[a[single]], f[b[single]]
+    for one, other in ((fa, fb), (fb, fa)):
+        mine = ~(one[:, :, None] == other[:, None, :]).any(axis=2)
+        ends = one[mine].reshape(-1, 2)
+        hit[single] |= _segment_hits_triangle(v[ends[:, 0]], v[ends[:, 1]], v[other])
     return np.stack([a[hit], b[hit]], axis=1)
 
 

@@ -1,4 +1,4 @@
-r"""Self-intersection of a triangle mesh: which pairs of faces sharing no vertex meet.
+r"""Self-intersection of a triangle mesh: which pairs of faces meet beyond what they share.
 
 manifold3d's status accepts a closed, oriented mesh that passes through itself (an over-long
 tangent looping a joint through its own wall, an inner wall crossing the outer one, slices folding
@@ -30,6 +30,13 @@ touching means exactly touching. For triangles :math:`P, Q` with
   the three coordinate projections (at least one of which is one-to-one on their common plane),
   where 2-D triangles meet iff two edges meet or a corner of one lies in the other. Two
   degenerate (collinear) triangles must also be coplanar: all nine mixed determinants zero.
+
+**Neighbours.** Faces that share vertex ids are tested too (a sliver rounded to float32 can pass
+through the face beside it): two sharing one vertex :math:`w` meet elsewhere iff the edge of one
+opposite :math:`w` meets the other (:meth:`TriangleTests.share_vertex_meet`), after exact
+proofs that most are apart (boxes; their angles at :math:`w` disjoint in a coordinate
+projection); two sharing an edge only by a coplanar fold (:func:`share_edge_fold`); two with the
+same three vertices always.
 """
 
 from __future__ import annotations
@@ -48,6 +55,8 @@ if TYPE_CHECKING:
     from .structured import MeshStructure
 
 _EDGES = ((0, 1), (1, 2), (2, 0))
+_OPPOSITE = np.array([1, 2, 2])
+"""Steps from a shared corner to the opposite edge's ends, as a flat triangle (the last twice)."""
 
 
 def self_intersections(
@@ -57,14 +66,15 @@ def self_intersections(
     structure: MeshStructure | None = None,
     chunk: int = CHUNK_PAIRS,
 ) -> IntArray:
-    """Pairs of faces that intersect each other and share no vertex.
+    """Pairs of faces that meet beyond the vertices they share.
 
     Parameters
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
-        Indices into ``vertices``; faces that share a vertex index are never reported (on a
-        closed surface neighbours always touch).
+        Indices into ``vertices``; faces sharing vertex ids are reported when they meet
+        elsewhere too (one shared vertex: the opposite edge meets the other face; a shared
+        edge: they fold onto each other).
     structure : MeshStructure, optional
         The grids the mesh is made of (declared by the loft); only speeds the test up.
     chunk : int
@@ -164,16 +174,97 @@ class TriangleTests:
         return self._normals
 
     def intersecting(self, pairs: IntArray) -> IntArray:
-        """The pairs ``(k, 2)`` among ``pairs`` whose faces share no vertex and meet."""
+        """The pairs ``(k, 2)`` among ``pairs`` whose faces meet beyond the vertices they share."""
         a, b = pairs[:, 0], pairs[:, 1]
+        distinct = a != b
+        if not distinct.all():
+            a, b = a[distinct], b[distinct]
         fa, fb = self.faces[a], self.faces[b]
-        shared = a == b
-        for i in range(3):
-            for j in range(3):
-                shared |= fa[:, i] == fb[:, j]
-        keep = ~shared
-        if not keep.all():
-            a, b = a[keep], b[keep]
+        common = _corners_in(fa, fb)
+        shared = common.sum(axis=1)
+        found = []
+        if shared.any():
+            near = shared > 0
+            found.append(self._neighbours(a[near], b[near], common[near], shared[near]))
+            a, b = a[~near], b[~near]
+        found.append(self._apart(a, b))
+        return np.concatenate(found) if len(found) > 1 else found[0]
+
+    def _neighbours(
+        self, a: IntArray, b: IntArray, common: BoolArray, shared: IntArray
+    ) -> IntArray:
+        """Pairs sharing vertices (``common``: which corners of ``a`` are ``b``'s) that meet
+        beyond them: see :func:`share_vertex_meet` and :func:`share_edge_fold`."""
+        hit = shared == 3
+        fa, fb = self.faces[a], self.faces[b]
+        vertex, edge = shared == 1, shared == 2
+        if vertex.any():
+            rows = np.flatnonzero(vertex)
+            hit[rows] = self.share_vertex_meet(
+                a[rows], b[rows], common[rows], _corners_in(fb[rows], fa[rows])
+            )
+        if edge.any():
+            rows = np.flatnonzero(edge)
+            own_a = np.take_along_axis(fa[rows], np.argmin(common[rows], axis=1)[:, None], 1)
+            other = _corners_in(fb[rows], fa[rows])
+            own_b = np.take_along_axis(fb[rows], np.argmin(other, axis=1)[:, None], 1)
+            ends = np.sort(np.where(common[rows], fa[rows], -1), axis=1)[:, 1:]  # the shared two
+            v = self.vertices
+            hit[rows] = share_edge_fold(
+                v[ends[:, 0]], v[ends[:, 1]], v[own_a[:, 0]], v[own_b[:, 0]]
+            )
+        return np.stack([a[hit], b[hit]], axis=1)
+
+    def share_vertex_meet(
+        self, a: IntArray, b: IntArray, common_a: BoolArray, common_b: BoolArray
+    ) -> BoolArray:
+        r"""Exactly whether faces ``a[i]``, ``b[i]`` sharing one vertex :math:`w` meet elsewhere.
+
+        With :math:`P = w p_1 p_2` and :math:`Q = w q_1 q_2`: :math:`P \cap Q \neq \{w\}` iff
+        the opposite edge :math:`p_1 p_2` meets :math:`Q` or :math:`q_1 q_2` meets :math:`P`
+        (touching included). Out of one plane, each triangle meets the planes' common line
+        :math:`L \ni w` in a segment :math:`[w, x]` with :math:`x` on its opposite edge; two such
+        segments overlap beyond :math:`w` iff the shorter one's end lies in the other triangle. In
+        one plane, :math:`P \cap Q` is a convex polygon whose corners are corners of one triangle
+        in the other or crossings of their edges; the edges from :math:`w` only cross beyond
+        :math:`w` by overlapping, when an end of one lies in the other. Each segment is tested as
+        the degenerate triangle :math:`(p_1, p_2, p_2)` by :func:`triangle_pairs_intersect`. (A
+        collinear face whose opposite edge passes through :math:`w` counts as meeting: it touches
+        the other face at a point that is not its corner :math:`w`.)
+
+        Parameters
+        ----------
+        a, b : (k,) int
+            Faces sharing exactly one vertex id.
+        common_a, common_b : (k, 3) bool
+            Which corners of ``faces[a]`` (of ``faces[b]``) are the shared one.
+
+        Returns
+        -------
+        (k,) bool
+        """
+        v, fa, fb = self.vertices, self.faces[a], self.faces[b]
+        shared = np.argmax(common_a, axis=1)[:, None]
+        # the corners after the shared one, in order: the opposite edge, as a flat triangle
+        ends_a = np.take_along_axis(fa, (shared + _OPPOSITE) % 3, axis=1)
+        ends_b = np.take_along_axis(fb, (np.argmax(common_b, axis=1)[:, None] + _OPPOSITE) % 3, 1)
+        w = v[np.take_along_axis(fa, shared, axis=1)[:, 0]]
+        edge_p, edge_q = v[ends_a[:, :2]], v[ends_b[:, :2]]
+        # exact comparisons: an opposite edge outside the other's box cannot meet it
+        near = _edge_box_meets(edge_p, self.lower[b], self.upper[b])
+        near |= _edge_box_meets(edge_q, self.lower[a], self.upper[a])
+        rows = np.flatnonzero(near)
+        p, q = v[fa[rows]], v[fb[rows]]
+        unsure = ~_apart_in_projection(w[rows], p, q, edge_p[rows], edge_q[rows])
+        rows, p, q = rows[unsure], p[unsure], q[unsure]
+        hit = np.zeros(len(a), dtype=bool)
+        hit[rows] = triangle_pairs_intersect(v[ends_a[rows]], q) | triangle_pairs_intersect(
+            v[ends_b[rows]], p
+        )
+        return hit
+
+    def _apart(self, a: IntArray, b: IntArray) -> IntArray:
+        """The pairs sharing no vertex that meet."""
         if 4 * len(a) < len(self.faces) and "triangles" not in self.__dict__:
             # a few pairs of a large mesh: gather just their triangles
             p, q = self.vertices[self.faces[a]], self.vertices[self.faces[b]]
@@ -201,6 +292,85 @@ class TriangleTests:
         a, b = a[near], b[near]
         hit = _meet(p[near], q[near], side_p[near], side_q[near])
         return np.stack([a[hit], b[hit]], axis=1)
+
+
+def _corners_in(faces: IntArray, others: IntArray) -> BoolArray:
+    """``(k, 3)``: which corners of ``faces`` are corners of ``others``."""
+    return (faces == others[:, :1]) | (faces == others[:, 1:2]) | (faces == others[:, 2:])
+
+
+def _edge_box_meets(edge: FloatArray, lower: FloatArray, upper: FloatArray) -> BoolArray:
+    """Whether segments ``edge`` ``(k, 2, 3)`` have boxes meeting boxes ``lower``–``upper``."""
+    low, high = np.minimum(edge[:, 0], edge[:, 1]), np.maximum(edge[:, 0], edge[:, 1])
+    return ((low <= upper) & (lower <= high)).all(axis=1)
+
+
+def _apart_in_projection(
+    w: FloatArray, p: FloatArray, q: FloatArray, edge_p: FloatArray, edge_q: FloatArray
+) -> BoolArray:
+    """A proof that triangles sharing one vertex ``w`` meet only there, from one projection.
+
+    If ``p`` and ``q`` both project to non-degenerate triangles whose angles at ``w`` (convex
+    cones, under 180°) meet only at their apex, the projections meet only at ``w`` and the
+    projection is one-to-one on each triangle. Two such angles overlap iff a side of one lies in
+    the other (arcs of the circle). The axis dropped is where ``p``'s float normal is largest (a
+    choice, not a decision: every step after it is exact); False where this proves nothing.
+    """
+    normal, _ = normals_and_minors(p)
+    drop = np.argmax(np.abs(normal), axis=1)
+    keep = np.stack([(drop + 1) % 3, (drop + 2) % 3], axis=1)
+
+    def flat(points: FloatArray) -> FloatArray:
+        return np.take_along_axis(points, keep, axis=1)
+
+    centre = flat(w)
+    p1, p2, q1, q2 = (flat(x) for x in (edge_p[:, 0], edge_p[:, 1], edge_q[:, 0], edge_q[:, 1]))
+    turn_p, turn_q = orient2d(centre, p1, p2), orient2d(centre, q1, q2)
+    proper = (turn_p != 0) & (turn_q != 0)
+    # sides of each angle, anticlockwise
+    p1, p2 = np.where((turn_p > 0)[:, None], p1, p2), np.where((turn_p > 0)[:, None], p2, p1)
+    q1, q2 = np.where((turn_q > 0)[:, None], q1, q2), np.where((turn_q > 0)[:, None], q2, q1)
+
+    def within(side: FloatArray, first: FloatArray, last: FloatArray) -> BoolArray:
+        return (orient2d(centre, first, side) >= 0) & (orient2d(centre, side, last) >= 0)
+
+    meet = within(q1, p1, p2) | within(q2, p1, p2) | within(p1, q1, q2) | within(p2, q1, q2)
+    return proper & ~meet
+
+
+def share_edge_fold(u: FloatArray, v: FloatArray, p: FloatArray, q: FloatArray) -> BoolArray:
+    r"""Exactly whether triangles :math:`uvp` and :math:`uvq` sharing edge :math:`uv` overlap.
+
+    Out of one plane they meet only in :math:`uv` (each meets the planes' common line in its
+    edge). In one plane (:math:`\operatorname{orient3d}(u, v, p, q) = 0`) they overlap — a fold
+    — iff :math:`p` and :math:`q` lie strictly on one side of the line :math:`uv`: the same
+    nonzero :math:`\operatorname{orient2d}` sign in a coordinate projection (one is one-to-one
+    on the plane; degenerate ones give zeros). A collinear :math:`p` or :math:`q` makes a
+    segment on the line, which meets the other triangle in :math:`uv` only.
+
+    Parameters
+    ----------
+    u, v, p, q : (k, 3) float
+
+    Returns
+    -------
+    (k,) bool
+    """
+    fold = np.zeros(len(u), dtype=bool)
+    # opposite strict sides in any projection: that projection is one-to-one on the common plane
+    # if there is one, so no fold (2-D signs, cheap where 3-D ones are near zero)
+    opposite = np.zeros(len(u), dtype=bool)
+    for drop in range(3):
+        keep = [axis for axis in range(3) if axis != drop]
+        uu, vv, pp, qq = (x[:, keep] for x in (u, v, p, q))
+        opposite |= orient2d(uu, vv, pp).astype(np.int16) * orient2d(uu, vv, qq) < 0
+    rows = np.flatnonzero(~opposite)
+    flat = rows[orient3d(u[rows], v[rows], p[rows], q[rows]) == 0]
+    for drop in range(3):
+        keep = [axis for axis in range(3) if axis != drop]
+        uu, vv, pp, qq = (x[flat][:, keep] for x in (u, v, p, q))
+        fold[flat] |= orient2d(uu, vv, pp).astype(np.int16) * orient2d(uu, vv, qq) > 0
+    return fold
 
 
 def triangle_pairs_intersect(p: ArrayLike, q: ArrayLike) -> BoolArray:

@@ -7,7 +7,7 @@ status check with a negative volume, and two bodies show as genus −1. A mesh p
 * its volume is positive (outward winding),
 * it is exactly one body (or the number of bodies asked for), and
 * its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given, and
-* no two faces that share no vertex intersect (:mod:`~tubejoin.checks.intersect`):
+* no two faces meet beyond the vertices they share (:mod:`~tubejoin.checks.intersect`):
   manifold3d's status accepts a closed mesh that passes through itself.
 """
 
@@ -46,7 +46,7 @@ class CheckReport:
     failures : list of str
         One message per failed check; empty when the mesh passed.
     intersections : int or None
-        Pairs of faces sharing no vertex that intersect; ``None`` when not checked.
+        Pairs of faces meeting beyond the vertices they share; ``None`` when not checked.
     intersecting_faces : (k, 2) list of int
         The first (at most :data:`MAX_LISTED`) intersecting pairs, by face index.
     expected_volume : float or None

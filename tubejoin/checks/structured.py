@@ -33,11 +33,14 @@ patches at grid distance :math:`\le 1` — then in one *window* of 2 × 2 patche
    :math:`n \cdot v > 0` for every triangle and the window's boundary projected along :math:`v` is
    a simple closed curve: the projection is then one-to-one (at a point inside, its degree is the
    number of triangles over the point, each counted +1, and equals the boundary's winding number,
-   1; two faces sharing no vertex and touching would make a point covered twice or a boundary
-   point visited twice). :math:`n \cdot v > 0` follows from per-patch normal cones (axis
-   :math:`a`, half-angle :math:`\theta` widened by each normal's rounding bound) with
+   1; two faces touching beyond the vertices they share would make a point covered twice or a
+   boundary point visited twice). :math:`n \cdot v > 0` follows from per-patch normal cones
+   (axis :math:`a`, half-angle :math:`\theta` widened by each normal's rounding bound) with
    :math:`\angle(a, v) + \theta < 90°`; simplicity from a star test: seen from the boundary's mean
    point every boundary edge turns strictly counter-clockwise, and the boundary winds once.
+   Sectors far apart around a collapsed row's vertex (a cap's centre) share it and lie in no
+   common window: each fan is proved one-to-one by its own exact sweep test
+   (:func:`_unproven_fans`), or its faces are left uncleared.
 2. Farther patch pairs (and pairs of patches of different grids) are apart if their axis-aligned
    boxes are (:func:`~.broad.box_pairs`), or else their oriented boxes (axes: cone axis, along the
    rows, their cross product; 15-axis separating-axis test). The face pairs of the rest are tested
@@ -61,6 +64,7 @@ import numpy as np
 
 from ..typed import BoolArray, FloatArray, IntArray
 from .broad import box_pairs
+from .predicates import orient2d
 
 PATCH_COLUMNS = 8
 """Patch columns per periodic grid (at least 3, so that a window of two is a disk)."""
@@ -311,6 +315,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
             continue
         declared = grid.faces[grid.faces >= 0]
         uncleared[declared] = False
+        uncleared[_unproven_fans(vertices, grid)] = True
         axis, cos_theta, lower, upper = _cones_and_boxes(patches)
         failed = _failed_windows(vertices, patches, axis, cos_theta)
         if failed.any():
@@ -390,7 +395,9 @@ def _far(
     dc = np.abs(column[i] - column[j])
     dc = np.where(same & periodic_columns, np.minimum(dc, columns[i] - dc), dc)
     keep = ~same | (np.maximum(dr, dc) >= 2)
-    return keep & ((apex[i] < 0) | (apex[i] != apex[j]))  # else every face pair shares it
+    # two sectors around one collapsed vertex: every face pair shares it, and
+    # :func:`_unproven_fans` proved (or uncleared) the fan
+    return keep & ((apex[i] < 0) | (apex[i] != apex[j]))
 
 
 _FAR_CACHE: dict[tuple, tuple[tuple[_Patches, ...], IntArray, IntArray]] = {}
@@ -411,6 +418,58 @@ def _far_candidates(cut: tuple[_Patches, ...], count: int) -> tuple[IntArray, In
         _FAR_CACHE.clear()
     _FAR_CACHE[key] = (cut, i[keep], j[keep])
     return i[keep], j[keep]
+
+
+def _unproven_fans(vertices: FloatArray, grid: Grid) -> IntArray:
+    r"""Faces of the fans around a grid's collapsed rows that are not proved embedded.
+
+    A fan's faces :math:`(w, r_j, r_{j+1})` all share the apex :math:`w`, so sectors far apart
+    around it are in no common window. In one coordinate projection (dropping the axis where
+    the fan's summed float normal is largest: a choice; the signs are exact), the fan is
+    one-to-one when every sector turns the same way, :math:`\operatorname{orient2d}(w, r_j,
+    r_{j+1}) \ne 0` of one sign, and no sector but the first and (closed fans) the last
+    contains the ray :math:`w r_0`: the sectors then sweep once, without overlap, around
+    :math:`w`, so two faces meet only in their shared vertex or edge.
+
+    Returns
+    -------
+    (k,) int
+        Face ids of the fans that fail (to be tested exactly with every partner).
+    """
+    ids, quads = np.asarray(grid.vertices), np.asarray(grid.faces)
+    rows = len(ids)
+    collapsed = np.flatnonzero((ids == ids[:, :1]).all(axis=1))
+    failed: list[IntArray] = []
+    for row in collapsed:
+        for quad_row, rim in ((row, row + 1), (row - 1, row - 1)):
+            if grid.periodic_rows:
+                quad_row, rim = quad_row % rows, rim % rows
+            elif not (0 <= quad_row < len(quads) and 0 <= rim < rows):
+                continue
+            ring = ids[rim]
+            following = np.roll(ring, -1) if grid.periodic_columns else ring[1:]
+            ring = ring[: len(following)]
+            apex = vertices[ids[row, 0]]
+            corners, ahead = vertices[ring], vertices[following]
+            normal = np.cross(corners - apex, ahead - apex).sum(axis=0)
+            drop = int(np.argmax(np.abs(normal)))
+            keep = [axis for axis in range(3) if axis != drop]
+            centre = np.broadcast_to(apex[keep], (len(ring), 2))
+            first, last = corners[:, keep], ahead[:, keep]
+            turn = orient2d(centre, first, last).astype(np.int64)
+            sense = turn[0]
+            good = bool(sense != 0 and (turn == sense).all())
+            if good:
+                start = np.broadcast_to(first[0], first.shape)
+                inside = (orient2d(centre, first, start) * sense >= 0) & (
+                    orient2d(centre, start, last) * sense >= 0
+                )
+                end = len(ring) - 1 if grid.periodic_columns else len(ring)
+                good = not inside[1:end].any()
+            if not good:
+                fan = quads[quad_row]
+                failed.append(fan[fan >= 0])
+    return np.concatenate(failed) if failed else np.zeros(0, dtype=np.int64)
 
 
 def _patch_coordinates(patches: _Patches) -> tuple[np.ndarray, ...]:
