@@ -12,7 +12,9 @@ An open end of a part whose centre lies inside another part's solid (winding num
 *port* of the fitting. The union is checked as any mesh — manifold3d status, positive volume, one
 body, no self-intersection — with the genus the parts imply: :math:`P - 1` for a hollow fitting
 with :math:`P` ports of hollow parts, plus one per closed loop; and its volume must lie between
-the largest part's and the sum of all parts'.
+the largest part's and the sum of all parts'. The check looks at the union as stored (float32);
+when rounding makes its slivers cross their neighbours, they are collapsed
+(:func:`stored_repair`) and the repaired mesh is checked again, and that is what is stored.
 """
 
 from __future__ import annotations
@@ -196,6 +198,55 @@ def union_mesh(solids: list[Any], bores: list[Any]) -> tuple[FloatArray, IntArra
     return vertices, faces, ids
 
 
+SLIVER_TOLERANCES = (0.125, 1.0, 8.0, 64.0)
+"""Tolerances tried by :func:`stored_repair`, in float32 spacings at the mesh's largest
+coordinate: the least change that makes the stored mesh clean is kept."""
+
+
+def stored_repair(
+    vertices: FloatArray, faces: IntArray, ids: IntArray
+) -> tuple[FloatArray, IntArray, IntArray] | None:
+    """The union as stored (float32) with the slivers that rounding made cross collapsed.
+
+    A boolean's sliver triangles can meet their neighbours only at a shared vertex in float64
+    and pass through them once rounded to float32 (the stored precision). The rounded mesh is
+    simplified by manifold3d (edge collapses that keep it a closed manifold, each moving the
+    surface by at most the tolerance, smallest first from :data:`SLIVER_TOLERANCES`) until the
+    exact self-intersection test finds nothing in its float32 rounding.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    ids : (m,) int
+        Face ids, carried through.
+
+    Returns
+    -------
+    tuple of (n', 3) float, (m', 3) int, (m',) int, or None
+        The repaired mesh (float32 values), or ``None`` when no tolerance makes it clean.
+    """
+    import manifold3d
+
+    from ..checks.intersect import self_intersections
+
+    stored = as_stored(vertices)
+    spacing = float(np.spacing(np.float32(np.abs(stored).max())))
+    solid = to_manifold(stored, faces, ids)
+    if solid.status() != manifold3d.Error.NoError:
+        return None
+    for tolerance in SLIVER_TOLERANCES:
+        mesh = solid.simplify(tolerance * spacing).to_mesh64()
+        repaired = as_stored(np.array(mesh.vert_properties, dtype=np.float64)[:, :3])
+        tri = np.array(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
+        face_ids = np.array(mesh.face_id, dtype=np.int64)
+        if len(face_ids) != len(tri):
+            return None
+        if len(tri) and not len(self_intersections(repaired, tri)):
+            return repaired, tri, face_ids
+    return None
+
+
 def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
     """:math:`P - 1` for a hollow fitting with :math:`P` ports of hollow parts, plus one per
     closed loop; ``None`` when a hollow fitting has no port (a sealed void)."""
@@ -289,17 +340,16 @@ def build_parts(
             "(raise it with --max-vertices)",
             spec.source,
         )
-    groups = np.unique(ids, return_inverse=True)[1].astype(np.int64)
     report = None
     if check_mesh:
-        report = check(
-            as_stored(vertices),
-            faces,
-            expected_genus=expected_genus(spec.parts, exposed),
-            self_check=self_check,
-        )
+        genus = expected_genus(spec.parts, exposed)
+        report = check(as_stored(vertices), faces, expected_genus=genus, self_check=self_check)
+        if report.intersections and (repaired := stored_repair(vertices, faces, ids)):
+            vertices, faces, ids = repaired
+            report = check(vertices, faces, expected_genus=genus, self_check=self_check)
         if report.status == "NoError":
             volumes = [part.report.volume for part in built if part.report is not None]
             extra = _volume_failures(report.volume, volumes, bool(bores))
             report = replace(report, failures=[*report.failures, *extra])
+    groups = np.unique(ids, return_inverse=True)[1].astype(np.int64)
     return finish(vertices, faces, groups, report)
