@@ -39,16 +39,18 @@ def meshes(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("name", "message"),
+    ("name", "options", "message"),
     [
-        ("open", r"manifold3d status"),
-        ("inside-out", r"inside out"),
-        ("two-bodies", r"2 separate bodies"),
-        ("crossing", r"self-intersection: \d+ triangle pairs, faces \d+"),
+        ("open", [], r"manifold3d status"),
+        ("inside-out", [], r"inside out"),
+        ("two-bodies", [], r"2 separate bodies"),
+        # two bodies fail first (the self-intersection test is not run); accepted, they cross
+        ("crossing", [], r"FAILED: 2 separate bodies, expected 1$"),
+        ("crossing", ["--any-bodies"], r"self-intersection: \d+ triangle pairs, faces \d+"),
     ],
 )
-def test_bad_mesh_fails(meshes, name, message):
-    result = CliRunner().invoke(main, ["check", meshes[name]])
+def test_bad_mesh_fails(meshes, name, options, message):
+    result = CliRunner().invoke(main, ["check", *options, meshes[name]])
     assert result.exit_code == 1, result.output
     assert "FAILED" in result.output
     assert pytest.importorskip("re").search(message, result.output), result.output

@@ -41,6 +41,7 @@ same three vertices always.
 
 from __future__ import annotations
 
+import itertools
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -65,6 +66,7 @@ def self_intersections(
     *,
     structure: MeshStructure | None = None,
     chunk: int = CHUNK_PAIRS,
+    limit: int | None = None,
 ) -> IntArray:
     """Pairs of faces that meet beyond the vertices they share.
 
@@ -79,6 +81,9 @@ def self_intersections(
         The grids the mesh is made of (declared by the loft); only speeds the test up.
     chunk : int
         Candidate pairs tested at a time (bounds memory).
+    limit : int, optional
+        Stop once this many pairs are found (then at least ``limit`` are returned, some of
+        all the pairs); default: find every one.
 
     Returns
     -------
@@ -89,25 +94,34 @@ def self_intersections(
     faces = np.asarray(faces, dtype=np.int64)
     if len(faces) < 2:
         return np.zeros((0, 2), dtype=np.int64)
-    if structure is not None:
+    tests = TriangleTests(vertices, faces)
+    if structure is None:
+        pieces = box_pairs(tests.lower, tests.upper, chunk=chunk)
+    else:
         from .structured import certify
 
         certificate = certify(vertices, faces, structure)
-        tests = TriangleTests(vertices, faces)
-        found = [tests.intersecting(pairs) for pairs in certificate.far_pairs(chunk)]
+        pieces = certificate.far_pairs(chunk)
         if certificate.uncleared.any():
-            found += [
-                tests.intersecting(pairs)
-                for pairs in box_pairs(
-                    tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk
-                )
-            ]
-        return _sorted_unique(found, len(faces))
-    tests = TriangleTests(vertices, faces)
-    found = [
-        tests.intersecting(pairs) for pairs in box_pairs(tests.lower, tests.upper, chunk=chunk)
-    ]
-    return _sorted_unique(found, len(faces))
+            uncleared = box_pairs(
+                tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk
+            )
+            pieces = itertools.chain(pieces, uncleared)
+    if limit is None:
+        return _sorted_unique([tests.intersecting(pairs) for pairs in pieces], len(faces))
+    found = np.zeros((0, 2), dtype=np.int64)
+    for piece in pieces:
+        for start in range(0, len(piece), LIMITED_PIECE):
+            hits = tests.intersecting(piece[start : start + LIMITED_PIECE])
+            found = _sorted_unique([found, hits], len(faces))
+            if len(found) >= limit:
+                return found
+    return found
+
+
+LIMITED_PIECE = 1 << 14
+"""Candidate pairs tested at a time when :func:`self_intersections` has a ``limit`` (it stops
+after the piece that reaches it)."""
 
 
 def candidate_count(vertices: ArrayLike, faces: ArrayLike, *, chunk: int = CHUNK_PAIRS) -> int:

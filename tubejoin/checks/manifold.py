@@ -1,4 +1,4 @@
-"""Stage 5: check a triangle mesh with manifold3d before anything is written.
+r"""Stage 5: check a triangle mesh with manifold3d before anything is written.
 
 The report looks at everything manifold3d's status alone does not: an inside-out mesh passes the
 status check with a negative volume, and two bodies show as genus −1. A mesh passes when
@@ -9,6 +9,13 @@ status check with a negative volume, and two bodies show as genus −1. A mesh p
 * its genus is the one expected (0 for a solid joint, 1 for a hollow one), when one is given, and
 * no two faces meet beyond the vertices they share (:mod:`~tubejoin.checks.intersect`):
   manifold3d's status accepts a closed mesh that passes through itself.
+
+The checks stop at the first stage that fails: a mesh that is not a manifold, is inside out, has
+the wrong number of bodies or the wrong genus is not tested for self-intersection (the costly
+stage); and that test stops once it has found the pairs a report lists (:data:`MAX_LISTED`),
+reporting their count as "at least". The genus is a property of one body: a mesh of several
+reports each body's (manifold3d's genus of the whole, :math:`1 - \chi/2` with the Euler
+characteristic of all bodies together, is −1 for two spheres).
 """
 
 from __future__ import annotations
@@ -39,32 +46,39 @@ class CheckReport:
         Enclosed volume (negative when inside out) and surface area; 0 when not a manifold.
     bodies : int
         Connected components.
-    genus : int
-        manifold3d's genus of the whole mesh.
+    genus : int or None
+        manifold3d's genus of the mesh when it is one body; ``None`` (not defined) otherwise.
     expected_genus : int or None
     triangles : int
     failures : list of str
         One message per failed check; empty when the mesh passed.
     intersections : int or None
-        Pairs of faces meeting beyond the vertices they share; ``None`` when not checked.
+        Pairs of faces meeting beyond the vertices they share; ``None`` when not checked (not
+        asked for, or an earlier stage failed).
     intersecting_faces : (k, 2) list of int
         The first (at most :data:`MAX_LISTED`) intersecting pairs, by face index.
     expected_volume : float or None
         An independent estimate of the volume, when the caller has one (a joint's centreline
         estimate, see :func:`tubejoin.mesh.joint.centreline_volume`).
+    body_genus : list of int
+        Each body's genus, in manifold3d's ``decompose`` order.
+    intersections_at_least : bool
+        True when the test stopped early: ``intersections`` is a lower bound.
     """
 
     status: str
     volume: float
     area: float
     bodies: int
-    genus: int
+    genus: int | None
     expected_genus: int | None
     triangles: int
     failures: list[str] = field(default_factory=list)
     intersections: int | None = None
     intersecting_faces: list[list[int]] = field(default_factory=list)
     expected_volume: float | None = None
+    body_genus: list[int] = field(default_factory=list)
+    intersections_at_least: bool = False
 
     @property
     def passed(self) -> bool:
@@ -189,27 +203,31 @@ def check(
         return CheckReport(status, 0.0, 0.0, 0, 0, expected_genus, triangles, failures)
     volume = float(solid.volume())
     area = float(solid.surface_area())
-    bodies = len(solid.decompose())
-    genus = int(solid.genus())
+    pieces = solid.decompose()
+    bodies = len(pieces)
+    body_genus = [int(piece.genus()) for piece in pieces] if bodies > 1 else [int(solid.genus())]
+    genus = int(solid.genus()) if bodies == 1 else None
     if not volume > 0:
         failures.append(f"volume {quantity(volume)} is not positive (the mesh is inside out)")
     if expected_bodies is not None and bodies != expected_bodies:
         failures.append(f"{bodies} separate bodies, expected {expected_bodies}")
-    if expected_genus is not None and genus != expected_genus:
+    elif expected_genus is not None and genus is not None and genus != expected_genus:
         failures.append(f"genus {genus}, expected {expected_genus}")
-    intersections, listed = None, []
-    if self_check:
+    intersections, listed, at_least = None, [], False
+    if self_check and not failures:
         from .intersect import self_intersections
 
-        pairs = self_intersections(vertices, faces, structure=structure)
+        pairs = self_intersections(vertices, faces, structure=structure, limit=MAX_LISTED)
         intersections, listed = len(pairs), pairs[:MAX_LISTED].tolist()
+        at_least = len(pairs) >= MAX_LISTED
         if len(pairs):
             where = (
                 locate(pairs.ravel())
                 if locate is not None
                 else describe_faces(vertices, faces, pairs.ravel())
             )
-            failures.append(f"self-intersection: {len(pairs):,} triangle pairs, {where}")
+            count = f"at least {len(pairs):,}" if at_least else f"{len(pairs):,}"
+            failures.append(f"self-intersection: {count} triangle pairs, {where}")
     return CheckReport(
         status,
         volume,
@@ -221,4 +239,6 @@ def check(
         failures,
         intersections,
         listed,
+        body_genus=body_genus,
+        intersections_at_least=at_least,
     )

@@ -68,10 +68,15 @@ def report_line(result: dict[str, Any]) -> str:
         return f"{result['file']}: FAILED: {'; '.join(result['failures'])}"
     units = result.get("units")
     bodies = result["bodies"]
+    genus = (
+        f"genus {result['genus']}"
+        if result["genus"] is not None
+        else f"genus {', '.join(map(str, result['body_genus']))} (per body)"
+    )
     return (
         f"{result['file']}: ok: {result['triangles']:,} triangles, volume "
         f"{quantity(result['volume'])} {f'{units}³' if units else '(no units)'}, "
-        f"{bodies} {'body' if bodies == 1 else 'bodies'}, genus {result['genus']}, "
+        f"{bodies} {'body' if bodies == 1 else 'bodies'}, {genus}, "
         + (
             "no self-intersection"
             if result["intersections"] == 0
