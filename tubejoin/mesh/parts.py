@@ -14,12 +14,13 @@ body, no self-intersection — with the genus the parts imply: :math:`P - 1` for
 with :math:`P` ports of hollow parts, plus one per closed loop; and its volume must lie between
 the largest part's and the sum of all parts'. The check looks at the union as stored (float32);
 when rounding makes its slivers cross their neighbours, they are collapsed
-(:func:`stored_repair`) and the repaired mesh is checked again, and that is what is stored.
+(:func:`sliver_repairs`), and the first repaired mesh that passes its check is what is stored.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -199,20 +200,20 @@ def union_mesh(solids: list[Any], bores: list[Any]) -> tuple[FloatArray, IntArra
 
 
 SLIVER_TOLERANCES = (0.125, 1.0, 8.0, 64.0)
-"""Tolerances tried by :func:`stored_repair`, in float32 spacings at the mesh's largest
-coordinate: the least change that makes the stored mesh clean is kept."""
+"""Tolerances tried by :func:`sliver_repairs`, in float32 spacings at the mesh's largest
+coordinate: the least change that makes the stored mesh pass its check is kept."""
 
 
-def stored_repair(
+def sliver_repairs(
     vertices: FloatArray, faces: IntArray, ids: IntArray
-) -> tuple[FloatArray, IntArray, IntArray] | None:
-    """The union as stored (float32) with the slivers that rounding made cross collapsed.
+) -> Iterator[tuple[FloatArray, IntArray, IntArray]]:
+    """The union as stored (float32), its slivers collapsed ever more boldly: candidates to check.
 
     A boolean's sliver triangles can meet their neighbours only at a shared vertex in float64
     and pass through them once rounded to float32 (the stored precision). The rounded mesh is
     simplified by manifold3d (edge collapses that keep it a closed manifold, each moving the
-    surface by at most the tolerance, smallest first from :data:`SLIVER_TOLERANCES`) until the
-    exact self-intersection test finds nothing in its float32 rounding.
+    surface by at most the tolerance), for each tolerance of :data:`SLIVER_TOLERANCES` in turn;
+    the caller checks each candidate and keeps the first that passes.
 
     Parameters
     ----------
@@ -221,30 +222,25 @@ def stored_repair(
     ids : (m,) int
         Face ids, carried through.
 
-    Returns
-    -------
-    tuple of (n', 3) float, (m', 3) int, (m',) int, or None
-        The repaired mesh (float32 values), or ``None`` when no tolerance makes it clean.
+    Yields
+    ------
+    tuple of (n', 3) float, (m', 3) int, (m',) int
+        A simplified mesh (float32 values), its faces and their ids.
     """
     import manifold3d
-
-    from ..checks.intersect import self_intersections
 
     stored = as_stored(vertices)
     spacing = float(np.spacing(np.float32(np.abs(stored).max())))
     solid = to_manifold(stored, faces, ids)
     if solid.status() != manifold3d.Error.NoError:
-        return None
+        return
     for tolerance in SLIVER_TOLERANCES:
         mesh = solid.simplify(tolerance * spacing).to_mesh64()
         repaired = as_stored(np.array(mesh.vert_properties, dtype=np.float64)[:, :3])
         tri = np.array(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
         face_ids = np.array(mesh.face_id, dtype=np.int64)
-        if len(face_ids) != len(tri):
-            return None
-        if len(tri) and not len(self_intersections(repaired, tri)):
-            return repaired, tri, face_ids
-    return None
+        if len(tri) and len(face_ids) == len(tri):
+            yield repaired, tri, face_ids
 
 
 def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
@@ -344,9 +340,12 @@ def build_parts(
     if check_mesh:
         genus = expected_genus(spec.parts, exposed)
         report = check(as_stored(vertices), faces, expected_genus=genus, self_check=self_check)
-        if report.intersections and (repaired := stored_repair(vertices, faces, ids)):
-            vertices, faces, ids = repaired
-            report = check(vertices, faces, expected_genus=genus, self_check=self_check)
+        if report.intersections:
+            for repaired in sliver_repairs(vertices, faces, ids):
+                again = check(*repaired[:2], expected_genus=genus, self_check=self_check)
+                if again.intersections == 0:
+                    (vertices, faces, ids), report = repaired, again
+                    break
         if report.status == "NoError":
             volumes = [part.report.volume for part in built if part.report is not None]
             extra = _volume_failures(report.volume, volumes, bool(bores))
