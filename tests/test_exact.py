@@ -16,7 +16,13 @@ from click.testing import CliRunner
 
 from tubejoin.checks import check
 from tubejoin.checks.intersect import self_intersections, triangle_pairs_intersect
-from tubejoin.checks.predicates import orient2d, orient3d, orient3d_exact
+from tubejoin.checks.predicates import (
+    normals_and_minors,
+    orient2d,
+    orient3d,
+    orient3d_exact,
+    plane_sides,
+)
 from tubejoin.cli import main
 
 EDGES = ((0, 1), (1, 2), (2, 0))
@@ -197,16 +203,80 @@ def test_degenerate_triangles_are_their_edges():
     assert triangle_pairs_intersect(skew, across).tolist() == [True]
 
 
+ROWS = 40_000
+
+
+def _nearly_coplanar(rng, rows: int = ROWS):
+    """Rows a, b, c, d with d on the plane abc up to float64 rounding, at varied scales."""
+    scale = 10.0 ** rng.uniform(-3, 4, (rows, 1, 1))
+    a, b, c = (rng.normal(size=(rows, 3)) * scale[:, 0] for _ in range(3))
+    s, t = rng.uniform(-1, 2, (rows, 1)), rng.uniform(-1, 2, (rows, 1))
+    d = a + s * (b - a) + t * (c - a)
+    return a, b, c, d
+
+
+def _float_and_permanent(a, b, c, d):
+    """The filter's inputs, restated: float determinant and permanent (same order of terms)."""
+    u, v, w = b - a, c - a, d - a
+    value = (
+        (u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]) * w[:, 0]
+        + (u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]) * w[:, 1]
+        + (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]) * w[:, 2]
+    )
+    au, av, aw = np.abs(u), np.abs(v), np.abs(w)
+    permanent = (
+        (au[:, 1] * av[:, 2] + au[:, 2] * av[:, 1]) * aw[:, 0]
+        + (au[:, 2] * av[:, 0] + au[:, 0] * av[:, 2]) * aw[:, 1]
+        + (au[:, 0] * av[:, 1] + au[:, 1] * av[:, 0]) * aw[:, 2]
+    )
+    return value, permanent
+
+
+def _fraction_orient3d(a, b, c, d) -> int:
+    a, b, c, d = ([Fraction(float(x)) for x in p] for p in (a, b, c, d))
+    u = [y - x for x, y in zip(a, b, strict=True)]
+    v = [y - x for x, y in zip(a, c, strict=True)]
+    w = [y - x for x, y in zip(a, d, strict=True)]
+    det = (
+        (u[1] * v[2] - u[2] * v[1]) * w[0]
+        + (u[2] * v[0] - u[0] * v[2]) * w[1]
+        + (u[0] * v[1] - u[1] * v[0]) * w[2]
+    )
+    return (det > 0) - (det < 0)
+
+
 def test_orientation_filter_agrees_with_integers():
+    # float32 rows: d lands off the plane abc by float32 rounding (outside the filter's bound)
     rng = np.random.default_rng(3)
     base = rng.normal(size=(2000, 4, 3)).astype(np.float32).astype(np.float64)
-    # push d almost onto plane abc so that many rows fall inside the filter's bound
     a, b, c, d = base[:, 0], base[:, 1], base[:, 2], base[:, 3]
     weights = rng.dirichlet([1, 1, 1], size=2000)
     d = _float32(weights[:, :1] * a + weights[:, 1:2] * b + weights[:, 2:] * c)
     d[::2] = base[::2, 3]
     assert orient3d(a, b, c, d).tolist() == orient3d_exact(a, b, c, d).tolist()
     assert (orient3d(a, b, c, d) == 0).sum() < 2000
+    # float64 rows with d on the plane up to float64 rounding: inside the bound
+    rng = np.random.default_rng(2025)
+    a, b, c, d = _nearly_coplanar(rng)
+    exact = orient3d_exact(a, b, c, d)
+    value, permanent = _float_and_permanent(a, b, c, d)
+    # most rows are inside the bound 1e-15 · permanent, and on a good share of them the float
+    # sign is wrong: only the exact fallback gets them right
+    inside = np.abs(value) <= 1e-15 * permanent
+    assert inside.mean() > 0.5
+    wrong = np.sign(value).astype(np.int8) != exact
+    assert wrong.sum() > 1000
+    # rows a bound 100 × too small would trust: outside 1e-17 · P, inside 1e-15 · P
+    assert (wrong & (np.abs(value) > 1e-17 * permanent)).sum() > 100
+    assert orient3d(a, b, c, d).tolist() == exact.tolist()
+    # the same rows through the per-triangle form the intersection test uses
+    normal, minors = normals_and_minors(np.stack([a, b, c], axis=1))
+    sides = plane_sides(normal, minors, a, b, c, d[:, None, :])[:, 0]
+    assert sides.tolist() == exact.tolist()
+    # and the integer reference itself against rational arithmetic, on rows it disagrees on
+    sample = np.flatnonzero(wrong)[:200]
+    assert [_fraction_orient3d(a[k], b[k], c[k], d[k]) for k in sample] == exact[sample].tolist()
+
     # 2-D: collinear points exactly
     xy = np.array([[0.1, 0.1], [0.3, 0.3], [0.7, 0.7]])
     assert orient2d(xy[:1], xy[1:2], xy[2:]).tolist() == [
