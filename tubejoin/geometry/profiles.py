@@ -243,9 +243,10 @@ class Circle:
 class Ellipse:
     r"""``ellipse``: :math:`(a\cos\tau, b\sin\tau)`, :math:`a` = width/2 along :math:`u`.
 
-    ``inset`` :math:`w` (internal; made by :func:`offset`) moves every point inward along its
-    normal: the exact parallel curve :math:`p(\tau) - w\,n(\tau)`, valid for :math:`w` below the
-    smallest curvature radius :math:`\min(a, b)^2 / \max(a, b)`. Area
+    ``inset`` :math:`w` (internal; made by :func:`offset`) is the inward offset: the points at
+    distance :math:`\ge w` from the outside, :math:`0 \le w < \min(a, b)`. Its boundary is the
+    parallel curve :math:`p(\tau) - w\,n(\tau)`. Below the smallest curvature radius
+    :math:`\rho_0 = \min(a, b)^2 / \max(a, b)` that is the whole curve, with area
     :math:`\pi ab - wP_0 + \pi w^2` and perimeter :math:`P_0 - 2\pi w` (Steiner), where
     :math:`P_0 = 4a\,E(e)` is the ellipse's perimeter, computed exactly with the
     arithmetic–geometric mean:
@@ -253,6 +254,19 @@ class Ellipse:
     .. math:: P_0 = \frac{2\pi}{\mathrm{AGM}(a, b)}
               \Bigl(\frac{a^2 + b^2}{2} - \sum_{n \ge 1} 2^{n-1} c_n^2\Bigr),
               \qquad c_{n+1} = \tfrac12 (a_n - b_n).
+
+    Above :math:`\rho_0` the parallel curve folds into a swallowtail at both ends of the major
+    axis; the offset is the curve with the swallowtails cut off, two sharp (pinned) corners on
+    the major axis where its two branches cross. For :math:`a > b` they cross at
+    :math:`\pm\tau^*`, :math:`\sqrt{Q(\tau^*)} = wa/b` with :math:`Q = a^2\sin^2\tau +
+    b^2\cos^2\tau`, i.e.
+
+    .. math:: \sin^2\tau^* = \frac{w^2a^2/b^2 - b^2}{a^2 - b^2}, \qquad
+              x^* = \cos\tau^*\,\frac{a^2 - b^2}{a},
+
+    (and the same with :math:`a, b` and :math:`\sin, \cos` exchanged for :math:`b > a`). Area
+    and perimeter are then :math:`\tfrac12\oint x\,dy - y\,dx` and :math:`\oint ds` over the
+    kept arcs, by Gauss–Legendre quadrature.
     """
 
     width: float
@@ -264,6 +278,10 @@ class Ellipse:
     """Samples of :math:`\\tau` on which the placement measure is tabulated and inverted; the
     vertices themselves are exact points of the curve."""
 
+    PIECE: ClassVar[int] = 16
+    """Dense samples per curved stretch of the tolerance estimate (``DENSE / PIECE`` stretches
+    over a whole turn)."""
+
     def _ellipse_perimeter(self) -> float:
         a, b = self.width / 2.0, self.height / 2.0
         total = (a * a + b * b) / 2.0
@@ -274,7 +292,46 @@ class Ellipse:
             power *= 2.0
         return TWO_PI * total / a
 
+    def _arcs(self) -> FloatArray:
+        r"""The kept ranges of :math:`\tau`, ``(K, 2)``: increasing, the first starting at the
+        seam (:math:`\tau = 0`, or the corner :math:`\tau^*` on :math:`+u`); ``[[0, 2π]]`` when
+        nothing is cut off."""
+        a, b, w = self.width / 2.0, self.height / 2.0, self.inset
+        if a == b or w <= min(a, b) ** 2 / max(a, b):
+            return np.array([[0.0, TWO_PI]])
+        big, small = max(a, b) ** 2, min(a, b) ** 2
+        share = math.sqrt(min(1.0, (w * w * big / small - small) / (big - small)))
+        if a > b:  # the corners on ±u: sin τ* = share
+            cut = math.asin(share)
+            return np.array([[cut, np.pi - cut], [np.pi + cut, TWO_PI - cut]])
+        cut = math.acos(share)  # on ±v: cos τ* = share
+        return np.array(
+            [[0.0, cut], [np.pi - cut, np.pi + cut], [TWO_PI - cut, TWO_PI]], dtype=np.float64
+        )
+
+    def _quadrature(self) -> tuple[float, float]:
+        """Area and perimeter of the kept arcs, by composite Gauss–Legendre quadrature."""
+        a, b, w = self.width / 2.0, self.height / 2.0, self.inset
+        nodes, weights = np.polynomial.legendre.leggauss(16)
+        arcs = self._arcs()
+        edges = arcs[:, :1] + (arcs[:, 1:] - arcs[:, :1]) * np.linspace(0.0, 1.0, 257)
+        low, high = edges[:, :-1].ravel(), edges[:, 1:].ravel()
+        half = (high - low)[:, None] / 2.0
+        tau = ((low + high)[:, None] / 2.0 + half * nodes).ravel()
+        q = a * a * np.sin(tau) ** 2 + b * b * np.cos(tau) ** 2
+        points, _ = self._curve(tau)
+        stretch = 1.0 - w * a * b / q**1.5  # |p_w'| / |p'|
+        dx, dy = -a * np.sin(tau) * stretch, b * np.cos(tau) * stretch
+        weight = (half * weights).ravel()
+        area = 0.5 * np.sum(weight * (points[:, 0] * dy - points[:, 1] * dx))
+        return float(area), float(np.sum(weight * np.sqrt(q) * stretch))
+
+    def _trimmed(self) -> bool:
+        return len(self._arcs()) > 1
+
     def area(self) -> float:
+        if self._trimmed():
+            return self._quadrature()[0]
         w = self.inset
         return (
             math.pi * self.width * self.height / 4.0
@@ -283,6 +340,8 @@ class Ellipse:
         )
 
     def perimeter(self) -> float:
+        if self._trimmed():
+            return self._quadrature()[1]
         return self._ellipse_perimeter() - TWO_PI * self.inset
 
     def _curve(self, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -295,32 +354,63 @@ class Ellipse:
 
     def _outline(self) -> _Outline:
         a, b, w = self.width / 2.0, self.height / 2.0, self.inset
-        tau = np.linspace(0.0, TWO_PI, self.DENSE + 1)
+        arcs = self._arcs()
+        # each kept arc tabulated on whole stretches of PIECE samples, DENSE over a full turn
+        stretches = np.maximum(
+            1, np.round((arcs[:, 1] - arcs[:, 0]) / TWO_PI * self.DENSE / self.PIECE)
+        ).astype(np.int64)
+        steps = stretches * self.PIECE
+        arc_id = np.repeat(np.arange(len(arcs)), steps + 1)
+        local = np.arange(len(arc_id)) - np.repeat(np.cumsum(steps + 1) - steps - 1, steps + 1)
+        tau = arcs[arc_id, 0] + (arcs[arc_id, 1] - arcs[arc_id, 0]) * local / steps[arc_id]
+        if len(arcs) == 1:  # exactly the historical table
+            tau = np.linspace(0.0, TWO_PI, self.DENSE + 1)
+        first = local == 0
         q = a * a * np.sin(tau) ** 2 + b * b * np.cos(tau) ** 2
         turning = a * b / q  # dθ/dτ
         speed = np.sqrt(q) - w * turning  # |p'(τ)| of the parallel curve
-        step = np.diff(tau)
-        arc = np.concatenate([[0.0], np.cumsum((speed[1:] + speed[:-1]) / 2 * step)])
+        piece = (speed[1:] + speed[:-1]) / 2 * np.diff(tau)
+        arc = np.concatenate([[0.0], np.cumsum(np.where(first[1:], 0.0, piece))])
         # the turning angle integrates exactly: θ(τ) = atan2(a sin τ, b cos τ), unwrapped
-        theta = np.unwrap(np.arctan2(a * np.sin(tau), b * np.cos(tau)))
-        theta -= theta[0]
+        normal_angle = np.unwrap(np.arctan2(a * np.sin(tau), b * np.cos(tau)))
+        jump = np.where(first[1:], np.diff(normal_angle), 0.0)  # a corner's turn is not smooth
+        theta = normal_angle - normal_angle[0] - np.concatenate([[0.0], np.cumsum(jump)])
         perimeter = self.perimeter()
         arc *= perimeter / arc[-1]
         measure = arc / perimeter + theta / TWO_PI
+        starts = measure[first]
+        corner_turn = _wrap(normal_angle[first] - np.roll(normal_angle[np.roll(first, -1)], 1))
+        corner_turn = np.where(np.abs(corner_turn) > 1e-12, corner_turn, 0.0)
+        key = measure + 4.0 * arc_id  # strictly increasing: each arc its own range of keys
 
         def evaluate(m: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-            at = np.interp(m, measure, tau)
-            points, normals = self._curve(at)
-            return points, normals, np.interp(m, measure, arc)
+            at = np.clip(np.searchsorted(starts, m, side="right") - 1, 0, len(starts) - 1)
+            where = m + 4.0 * at
+            points, normals = self._curve(np.interp(where, key, tau))
+            return points, normals, np.interp(where, key, arc)
 
-        pieces = 512  # curved stretches for the tolerance estimate, ρ at each one's middle
-        edges = np.linspace(0, self.DENSE, pieces + 1).astype(np.int64)
-        middle = (edges[1:] + edges[:-1]) // 2
+        # curved stretches for the tolerance estimate, ρ at each one's middle
+        owner = np.repeat(np.arange(len(arcs)), stretches)
+        within = np.arange(len(owner)) - np.repeat(np.cumsum(stretches) - stretches, stretches)
+        lower = np.flatnonzero(first)[owner] + self.PIECE * within
+        upper = lower + self.PIECE
+        middle = (lower + upper) // 2
         curved = np.stack(
-            [np.diff(measure[edges]), np.diff(theta[edges]), q[middle] ** 1.5 / (a * b) - w],
+            [measure[upper] - measure[lower], theta[upper] - theta[lower],
+             q[middle] ** 1.5 / (a * b) - w],
             axis=1,
+        )  # fmt: skip
+        pinned = np.flatnonzero((corner_turn != 0) | (np.arange(len(starts)) == 0))
+        return _Outline(
+            2.0 if len(arcs) == 1 else float(measure[-1]),
+            perimeter,
+            starts[pinned],
+            corner_turn[pinned],
+            evaluate,
+            curved,
+            arc,
+            measure,
         )
-        return _Outline(2.0, perimeter, np.zeros(1), np.zeros(1), evaluate, curved, arc, measure)
 
 
 @dataclass(frozen=True)
@@ -979,8 +1069,10 @@ def offset(profile: Profile, wall: float) -> Profile:
     :math:`h - 2\,\text{wall}`, corner :math:`\max(c - \text{wall}, 0)` (a corner arc smaller than
     the wall becomes a sharp mitre). ``polygon``: circumradius :math:`R - \text{wall}/\cos(\pi/n)`
     (the apothem shrinks by the wall). ``ellipse``: the exact parallel curve
-    :math:`p(\tau) - \text{wall}\,n(\tau)` (not an ellipse). ``points``: every edge moved inward by
-    ``wall``, joined with mitres, vertex :math:`k` at
+    :math:`p(\tau) - \text{wall}\,n(\tau)` (not an ellipse), its swallowtails cut off at two
+    corners when the wall exceeds the smallest curvature radius (see :class:`Ellipse`): the
+    points at distance :math:`\ge` ``wall`` from the outside. ``points``: every edge moved
+    inward by ``wall``, joined with mitres, vertex :math:`k` at
 
     .. math:: q_k = p_k - \text{wall}\,\frac{n_{k-1} + n_k}{1 + n_{k-1} \cdot n_k}
 
@@ -991,9 +1083,9 @@ def offset(profile: Profile, wall: float) -> Profile:
     Raises
     ------
     ProfileError
-        Field ``"wall"`` if ``wall`` is not > 0, or the offset vanishes (a side, the radius or a
-        curvature radius used up) or splits / turns inside out (an edge reverses, or the offset
-        polygon intersects itself).
+        Field ``"wall"`` if ``wall`` is not > 0, or the offset vanishes (a side, the radius, the
+        apothem or the ellipse's smaller semi-axis used up) or splits / turns inside out (an
+        edge reverses, or the offset polygon intersects itself).
     """
     if not (isinstance(wall, (int, float)) and math.isfinite(wall) and wall > 0):
         raise ProfileError("wall", f"must be > 0, got {wall!r}")
@@ -1019,10 +1111,9 @@ def offset(profile: Profile, wall: float) -> Profile:
             raise vanishes("apothem (centre to side)", apothem)
         return Polygon(profile.sides, profile.radius - wall / math.cos(math.pi / profile.sides))
     if isinstance(profile, Ellipse):
-        a, b = profile.width / 2.0, profile.height / 2.0
-        smallest = min(a, b) ** 2 / max(a, b) - profile.inset
+        smallest = min(profile.width, profile.height) / 2.0 - profile.inset
         if wall >= smallest:
-            raise vanishes("smallest curvature radius", smallest)
+            raise vanishes("smaller semi-axis", smallest)
         return Ellipse(profile.width, profile.height, profile.inset + wall)
     return _offset_points(profile, wall)
 

@@ -1,0 +1,101 @@
+"""Valid joints that were refused: ellipse walls thicker than the smallest curvature radius, sharp
+rectangles with one vertex per corner, and sheared joints outside the old volume estimate."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from manifold3d import CrossSection, JoinType
+
+import tubejoin
+from tubejoin.geometry import profiles
+from tubejoin.geometry.profiles import ProfileError, make_profile, sample
+from tubejoin.spec import parse_spec
+
+
+def dense_ellipse(width: float, height: float, count: int = 20000) -> np.ndarray:
+    t = np.linspace(0.0, 2.0 * math.pi, count, endpoint=False)
+    return np.stack([width / 2 * np.cos(t), height / 2 * np.sin(t)], axis=1)
+
+
+def distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    edge = b - a
+    out = np.empty(len(points))
+    for k, p in enumerate(points):
+        t = np.clip(np.sum((p - a) * edge, axis=1) / np.sum(edge * edge, axis=1), 0, 1)
+        out[k] = np.linalg.norm(p - a - t[:, None] * edge, axis=1).min()
+    return out
+
+
+# --- ellipse walls thicker than the smallest curvature radius -----------------------------------
+
+
+@pytest.mark.parametrize(
+    ("width", "height", "wall"), [(40, 10, 1.3), (10, 40, 1.3), (40, 10, 4.5), (30, 12, 3.0)]
+)
+def test_an_ellipse_offset_past_its_curvature_is_the_rounded_offset(
+    width: float, height: float, wall: float
+) -> None:
+    assert wall > min(width, height) ** 2 / 4 / (max(width, height) / 2)  # past the curvature
+    inner = profiles.offset(make_profile("ellipse", {"width": width, "height": height}), wall)
+    # independently: manifold3d's inward offset of a dense ellipse polygon (round joins)
+    reference = CrossSection([dense_ellipse(width, height).tolist()]).offset(
+        -wall, JoinType.Round, 2.0, 2000
+    )
+    assert reference.num_contour() == 1
+    assert inner.area() == pytest.approx(reference.area(), rel=1e-6)
+    low, high = np.array(reference.bounds()).reshape(2, 2)
+    points = sample(inner, 96)
+    np.testing.assert_allclose(points.min(axis=0), low, atol=1e-5)
+    np.testing.assert_allclose(points.max(axis=0), high, atol=1e-5)
+    # every vertex (the two corners included) is exactly the wall from the outside
+    distance = distance_to_polygon(points, dense_ellipse(width, height))
+    np.testing.assert_allclose(distance, wall, atol=1e-5)
+    assert abs(points[0, 1]) < 1e-12 * width and points[0, 0] > 0  # the seam on the +u ray
+    assert profiles.corner_count(inner) == 2
+    assert polygon_area(sample(inner, 4000)) == pytest.approx(inner.area(), rel=1e-5)
+
+
+def polygon_area(points: np.ndarray) -> float:
+    x, y = points[:, 0], points[:, 1]
+    return float(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_the_issues_ellipse_bore_is_37_4_by_7_4() -> None:
+    inner = profiles.offset(make_profile("ellipse", {"width": 40, "height": 10}), 1.3)
+    extent = np.ptp(sample(inner, 200), axis=0)
+    # the corners where the parallel curve's branches cross: sin²τ = (w²a²/b² − b²)/(a² − b²)
+    a, b, w = 20.0, 5.0, 1.3
+    tau = math.asin(math.sqrt((w * w * a * a / (b * b) - b * b) / (a * a - b * b)))
+    assert extent[0] == pytest.approx(2 * math.cos(tau) * (a * a - b * b) / a, rel=1e-12)
+    assert extent[0] == pytest.approx(37.4, abs=0.01) and extent[1] == pytest.approx(7.4)
+
+
+def test_an_ellipse_wall_refused_only_when_nothing_is_left() -> None:
+    ellipse = make_profile("ellipse", {"width": 40, "height": 10})
+    assert profiles.offset(ellipse, 4.99).area() > 0
+    with pytest.raises(ProfileError, match=r"^wall: 5 leaves no inside: .* semi-axis is 5$"):
+        profiles.offset(ellipse, 5.0)
+
+
+def test_a_hollow_ellipse_pipe_with_the_thick_wall_builds() -> None:
+    end = {"profile": {"shape": "ellipse", "width": 40, "height": 10}}
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], **end},
+            "end": {"center": [0, 0, 30], "direction": [0, 0, -1], **end},
+            "wall": 1.3,
+            "segments": 200,
+            "samples": 2,
+        }
+    )
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    reference = CrossSection([dense_ellipse(40, 10).tolist()]).offset(
+        -1.3, JoinType.Round, 2.0, 2000
+    )
+    expected = (math.pi * 20 * 5 - reference.area()) * 30  # the wall's cross-section × length
+    assert joint.report.volume == pytest.approx(expected, rel=2e-3)
