@@ -202,7 +202,7 @@ def test_corner_counts_and_minimum_segments() -> None:
         ("circle", {"radius": 1}, 0, 3),
         ("ellipse", {"width": 3, "height": 1}, 0, 3),
         ("rectangle", {"width": 3, "height": 1, "corner": 0.2}, 0, 3),
-        ("rectangle", {"width": 3, "height": 1}, 4, 5),
+        ("rectangle", {"width": 3, "height": 1}, 4, 4),  # the seam may be a corner
         ("polygon", {"sides": 8, "radius": 1}, 8, 8),
         ("points", {"points": [[0, 0], [1, 0], [2, 0], [1, 1]]}, 4, 4),
     ]
@@ -429,7 +429,7 @@ def test_ellipse_segments_for_tolerance_meet_it() -> None:
 
 def test_flat_profiles_need_only_their_corners() -> None:
     for shape, params, count in [
-        ("rectangle", {"width": 4, "height": 3}, 5),
+        ("rectangle", {"width": 4, "height": 3}, 4),  # the seam may be a corner
         ("polygon", {"sides": 7, "radius": 3}, 7),
         ("points", {"points": [[0, 0], [3, 0], [0, 3]]}, 3),
     ]:

@@ -99,3 +99,32 @@ def test_a_hollow_ellipse_pipe_with_the_thick_wall_builds() -> None:
     )
     expected = (math.pi * 20 * 5 - reference.area()) * 30  # the wall's cross-section × length
     assert joint.report.volume == pytest.approx(expected, rel=2e-3)
+
+
+# --- a sharp rectangle with one vertex per corner ----------------------------------------------
+
+
+def test_a_sharp_rectangle_takes_as_many_segments_as_corners() -> None:
+    rectangle = make_profile("rectangle", {"width": 30, "height": 20})
+    assert profiles.minimum_segments(rectangle) == 4
+    points = sample(rectangle, 4)
+    assert points.tolist() == [[15, 10], [-15, 10], [-15, -10], [15, -10]]
+    assert sample(rectangle, 5)[0].tolist() == [15, 0]  # with room, the seam point comes back
+    with pytest.raises(ProfileError, match=r"^segments: 3 is fewer than the 4 vertices a "):
+        sample(rectangle, 3)
+
+
+def test_a_four_segment_square_duct_builds_with_its_exact_volume() -> None:
+    end = {"profile": {"shape": "rectangle", "width": 30, "height": 20}}
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], **end},
+            "end": {"center": [0, 0, 25], "direction": [0, 0, -1], **end},
+            "segments": 4,
+            "samples": 3,
+        }
+    )
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    assert len(joint.vertices) == 12
+    assert joint.report.volume == pytest.approx(30 * 20 * 25, rel=1e-6)

@@ -808,10 +808,21 @@ def corner_count(profile: Profile) -> int:
     return int(np.count_nonzero(np.abs(_outline_of(profile).pinned_turn) > 1e-12))
 
 
+def _pins(outline: _Outline, count: int) -> tuple[FloatArray, FloatArray]:
+    """The pinned measures and turns :func:`sample` keeps for ``count`` vertices: all of them,
+    or without a smooth seam when only the sharp corners fit (a sharp rectangle with four
+    vertices: vertex 0 is then the first corner after the seam)."""
+    pinned, turn = outline.pinned, outline.pinned_turn
+    if count < len(pinned) and len(pinned) > 1 and turn[0] == 0:
+        return pinned[1:], turn[1:]
+    return pinned, turn
+
+
 def minimum_segments(profile: Profile) -> int:
-    """The fewest vertices :func:`sample` accepts: every pinned point (the seam and each sharp
-    corner) and at least 3."""
-    return max(3, len(_outline_of(profile).pinned))
+    """The fewest vertices :func:`sample` accepts: every sharp corner (and the seam point, when
+    it is not one, as soon as there is room for it), and at least 3."""
+    outline = _outline_of(profile)
+    return max(3, len(_pins(outline, len(outline.pinned) - 1)[0]))
 
 
 def check_segments(profile: Profile, count: int) -> None:
@@ -822,8 +833,7 @@ def check_segments(profile: Profile, count: int) -> None:
         raise ProfileError(
             "segments",
             f"{count} is fewer than the {needed} vertices a {profile.shape} with {corners} sharp "
-            f"corner{'s' if corners != 1 else ''} needs"
-            + ("" if needed == corners or needed == 3 else " (its corners and the seam point)"),
+            f"corner{'s' if corners != 1 else ''} needs",
         )
 
 
@@ -874,13 +884,13 @@ def sample(profile: Profile, count: int) -> FloatArray:
 
 def _placement(outline: _Outline, count: int) -> tuple[FloatArray, FloatArray]:
     """Measures of the ``count`` vertices, and each one's index within its run (0 = pinned)."""
-    pinned = outline.pinned
-    runs = np.diff(np.append(pinned, outline.total))
+    pinned = _pins(outline, count)[0]
+    runs = np.diff(np.append(pinned, outline.total + pinned[0]))
     intervals = _apportion(runs, count)
     run = np.repeat(np.arange(len(runs)), intervals)
     first = np.repeat(np.cumsum(intervals) - intervals, intervals)
     step = np.arange(count) - first
-    return pinned[run] + runs[run] * step / intervals[run], step
+    return np.mod(pinned[run] + runs[run] * step / intervals[run], outline.total), step
 
 
 def sampling(profile: Profile, count: int) -> ProfileSamples:
@@ -906,7 +916,7 @@ def sampling(profile: Profile, count: int) -> ProfileSamples:
     points, normals, arc = outline.evaluate(measure)
     at_pin = step == 0
     turn = np.zeros(count)
-    turn[at_pin] = outline.pinned_turn
+    turn[at_pin] = _pins(outline, count)[1]
     # at a corner, the piece that starts there gave its normal; turn it back by half the corner
     half = -turn / 2.0
     cos, sin = np.cos(half), np.sin(half)
