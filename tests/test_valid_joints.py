@@ -128,3 +128,49 @@ def test_a_four_segment_square_duct_builds_with_its_exact_volume() -> None:
     assert joint.report.passed, joint.report.failures
     assert len(joint.vertices) == 12
     assert joint.report.volume == pytest.approx(30 * 20 * 25, rel=1e-6)
+
+
+# --- the volume band: the section's area times the centre's advance along its normal ------------
+
+
+def regular_polygon_area(sides: int, radius: float) -> float:
+    return 0.5 * sides * radius**2 * math.sin(2 * math.pi / sides)
+
+
+def test_a_sheared_s_offset_is_its_ring_area_times_its_rise() -> None:
+    # two r 10 circles 40 apart sideways and 15 along z: every ring is horizontal, so the solid
+    # is a sheared prism, volume = the 16-gon's area × 15 (the old estimate, area × the centre
+    # curve's length, put it at 0.32 of that and refused it)
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+            "end": {"center": [40, 0, 15], "direction": [0, 0, -1], "radius": 10},
+            "segments": 16,
+            "samples": 2,
+        }
+    )
+    joint = tubejoin.build(spec)
+    exact = regular_polygon_area(16, 10) * 15
+    assert joint.report.passed, joint.report.failures
+    assert joint.report.volume == pytest.approx(exact, rel=1e-6)
+    assert joint.report.expected_volume == pytest.approx(exact, rel=1e-4)
+
+
+def test_a_tilted_shear_keeps_its_estimate() -> None:
+    # ends tilted by 30° about y and moved sideways: the rings stay parallel planes, so the
+    # volume is the ring area times the distance between the planes along their normal
+    normal = [math.sin(math.pi / 6), 0, math.cos(math.pi / 6)]
+    end = [30.0, 12.0, 20.0]
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": normal, "radius": 8},
+            "end": {"center": end, "direction": [-x for x in normal], "radius": 8},
+            "segments": 24,
+            "samples": 2,
+        }
+    )
+    joint = tubejoin.build(spec)
+    exact = regular_polygon_area(24, 8) * float(np.dot(end, normal))
+    assert joint.report.passed, joint.report.failures
+    assert joint.report.volume == pytest.approx(exact, rel=1e-6)
+    assert joint.report.expected_volume == pytest.approx(exact, rel=1e-4)

@@ -251,8 +251,12 @@ def swept_volume(
     surfaces: Sequence[tuple[Segment, float]], frame: JointFrame, samples: int = FRAME_SAMPLES
 ) -> float:
     r"""The volume of one segment's blended cross-sections swept along its centre curve,
-    :math:`\int_0^1 \sum_s \sigma_s \mathcal A_s(h_{00}(t), h_{01}(t))\,\lVert c'(t) \rVert\,dt`
-    by the trapezoid rule (see :func:`centreline_volume`).
+    :math:`\int_0^1 \sum_s \sigma_s \mathcal A_s(h_{00}(t), h_{01}(t))\,c'(t) \cdot n(t)\,dt`
+    by the trapezoid rule (see :func:`centreline_volume`): each section's area times the
+    centre curve's advance along the section's normal :math:`n(t)`
+    (:meth:`~.segment.Segment.ring_normals` of the first surface; :math:`c'/\lVert c' \rVert`
+    where a ring degenerates). A section carried sideways sweeps no volume: an S-offset of two
+    circles is exactly the ring polygon's area times the offset along its normal.
 
     Parameters
     ----------
@@ -265,7 +269,11 @@ def swept_volume(
     _, derivatives = frame.centre_curve(samples)
     weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
     area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
-    swept = area * np.linalg.norm(derivatives, axis=1)
+    speed = np.linalg.norm(derivatives, axis=1)
+    normals = surfaces[0][0].ring_normals(samples)
+    advance = np.sum(derivatives * normals, axis=1)
+    degenerate = ~np.any(normals != 0.0, axis=1)
+    swept = area * np.where(degenerate, speed, advance)
     return float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
 
 

@@ -173,6 +173,36 @@ class Segment:
         mixed = cross_sum(x, y) + cross_sum(y, x)
         return a**2 * cross_sum(x, x) + a * b * mixed + b**2 * cross_sum(y, y)
 
+    def ring_normals(self, samples: int) -> FloatArray:
+        r"""Unit normals of the segment's rings at :math:`t = i / (S - 1)`: the direction of each
+        ring's vector area :math:`\tfrac12 \sum_k P_k \times P_{k+1}` over the slices'
+        points :math:`P_k(t)` (:func:`~.slices.slice_grid`), so the true plane of a ring that
+        is carried sideways or tilted; a ring that degenerates (vector area below
+        :math:`10^{-9}` of its largest) gives a zero row.
+
+        Parameters
+        ----------
+        samples : int
+            :math:`S \ge 2`.
+
+        Returns
+        -------
+        (S, 3) float
+        """
+        grid = slice_grid(
+            *self.ends,
+            self.start.tangent,
+            self.end.tangent,
+            self.bias_kind,
+            self.bias_params,
+            samples,
+        )
+        grid = grid - grid.mean(axis=1, keepdims=True)
+        area = 0.5 * np.cross(grid, np.roll(grid, -1, axis=1)).sum(axis=1)
+        size = np.linalg.norm(area, axis=1)
+        keep = size > 1e-9 * size.max()
+        return np.where(keep[:, None], area / np.where(keep, size, 1.0)[:, None], 0.0)
+
     def rows(self) -> list[FloatArray]:
         """The segment's rows: the start ring, ``S − 2`` interior rows of ``K``, the end ring."""
         if self.identity:
