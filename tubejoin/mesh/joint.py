@@ -4,9 +4,12 @@ r"""The pipeline: spec → rings/frames → slice splines → loft → check →
 left to :meth:`Joint.export`, so a library user decides where bytes go.
 
 Besides :func:`tubejoin.checks.check`, a built joint's volume :math:`V` is compared with its
-centreline estimate :math:`V_c` (:func:`centreline_volume`); a loft that folds into a bow-tie or
-turns inside out can be a valid manifold at a fraction of the right volume, so a ratio
-:math:`V / V_c` outside :data:`VOLUME_BAND` fails the check.
+centreline estimate :math:`V_c` (:func:`centreline_volume`); a ratio :math:`V / V_c` outside
+:data:`VOLUME_BAND` fails the check. A loft that folds into a bow-tie or turns inside out
+passes through itself, which the exact self-intersection test finds; the band is what still
+catches it when that test is skipped (``self_check=False``), and it refuses a valid solid that
+is not the joint asked for: a waist pinched to a sliver (a twist that collapses the rings) or
+slices that bulge far outside the sections.
 """
 
 from __future__ import annotations
@@ -243,8 +246,9 @@ VOLUME_BAND = DEFAULT_VOLUME_BAND
 """The default accepted range of a joint's volume over its centreline estimate
 (:func:`centreline_volume`); a spec's ``volume_band`` or ``build(volume_band=...)`` changes it.
 
-The sample joints lie within 0.65 (``u-turn``, whose rings flatten at the apex) and 1.17
-(``paper-exponential``); a joint folded into a bow-tie or turned inside out falls outside."""
+The sample joints lie within 0.74 (``u-turn``, whose rings flatten at the apex) and 1.17
+(``paper-exponential``, whose slices bulge); a joint folded into a bow-tie or pinched to a
+sliver falls outside."""
 
 
 def swept_volume(
@@ -284,10 +288,11 @@ def centreline_volume(
 
     .. math::
 
-        V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,\lVert c'(t) \rVert\,dt
+        V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,c'(t) \cdot n(t)\,dt
               + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
 
-    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`\mathcal A(a,
+    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`n(t)` the unit
+    normal of the rings at :math:`t` (:func:`swept_volume`), :math:`\mathcal A(a,
     b)` the area of the paired ring polygons blended by the hermite weights of the slices' end
     points (:meth:`~.segment.Segment.blend_areas`; for two circles the regular polygon of
     radius :math:`h_{00} r_s + h_{01} r_e`), :math:`\mathcal A_s, \mathcal A_e` the end ring
