@@ -28,10 +28,13 @@ each direction getting half the tolerance (the errors add at a quad's centre):
   :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 + 2m_1)/3
   \rVert)`, the largest over all slices of both surfaces.
 
-The joint is then built and measured; while the deviation is over :math:`\varepsilon`, the
+The joint is then built and measured; while the deviation is over :math:`\varepsilon`, only the
 count of each direction whose own edges are over :math:`\varepsilon/2` (or, when none is, every
-free count) is raised by :math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with
-the square of the count).
+free count: the two errors add inside the quads) is raised by
+:math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with the square of the count).
+A round that does not lower the deviation stops the refinement with a :class:`SpecError`
+naming the deviation reached: what is left is not a chord error that finer counts reduce (a
+97-gon lofted to a 3-point sliver keeps 0.64 inside its fan triangles at any ``samples``).
 """
 
 from __future__ import annotations
@@ -199,21 +202,38 @@ def resolve(
             slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
             for s in segments
         )
+    previous: tuple[dict[str, int], Deviation] | None = None
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
         layout = make_layout(spec, frame, **counts)
         measured = deviation(layout)
         if measured.maximum <= tolerance or not any(free.values()):
             return layout, measured
+        if previous is not None and measured.maximum >= previous[1].maximum:
+            raise SpecError(
+                "tolerance",
+                f"{tolerance:g} cannot be met: the deviation reached {previous[1].maximum:.4g} "
+                f"with {describe(previous[0])} and {describe(counts)} did not lower it; give a "
+                "larger tolerance or other counts",
+                spec.source,
+            )
         more = raised(counts, free, measured, tolerance)
         if more is None:  # the counts given explicitly limit the deviation
             return layout, measured
-        counts = more
+        previous, counts = (counts, measured), more
     raise SpecError(
         "tolerance",
         f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
-        f"{measured.maximum:.3g}); give larger counts or a larger tolerance",
+        f"{measured.maximum:.4g}); give larger counts or a larger tolerance",
+        spec.source,
     )
+
+
+def describe(counts: dict[str, int]) -> str:
+    """``"97 and 3 segments × 201 samples"``, as :func:`check_counts` names counts."""
+    n0, n1 = counts["start_segments"], counts["end_segments"]
+    sizes = f"{n0} segments" if n0 == n1 else f"{n0} and {n1} segments"
+    return f"{sizes} × {counts['samples']} samples"
 
 
 def raised(
@@ -262,7 +282,7 @@ def check_counts(spec: Spec, counts: dict[str, int], max_vertices: int) -> None:
 
     n0, n1, samples = counts["start_segments"], counts["end_segments"], counts["samples"]
     field = "tolerance" if spec.tolerance is not None else "segments"
-    sizes = f"{n0} segments" if n0 == n1 else f"{n0} and {n1} segments"
+    sizes = describe(counts).removesuffix(f" × {samples} samples")
     count = spec.vertex_bound(n0, n1, samples)
     if count > max_vertices:
         raise SpecError(
