@@ -89,3 +89,64 @@ def test_a_closed_loop_of_an_ellipse_takes_its_whole_mismatch() -> None:
     sections = chain_sections(run.chain, run.frames, 32)
     np.testing.assert_allclose(sections[-1].vertices, sections[0].vertices, atol=1e-9)
     np.testing.assert_array_equal(run.vertices[:32], sections[0].vertices)
+
+
+# --- fittings ------------------------------------------------------------------------------------
+
+RING = {  # a closed ring of radius 40 (tube radius 10) with a straight stub out of its side
+    "parts": [
+        {
+            "name": "ring",
+            "path": [
+                {"center": [40 * math.cos(a), 40 * math.sin(a), 0], "radius": 10}
+                for a in np.arange(4) * math.pi / 2
+            ],
+            "closed": True,
+            "bias": "arc",
+        },
+        {
+            "name": "stub",
+            "path": [
+                {"center": [40, 0, 0], "tangent": [1, 0, 0], "radius": 6},
+                {"center": [90, 0, 0], "tangent": [1, 0, 0], "radius": 6},
+            ],
+        },
+    ],
+    "segments": 48,
+    "samples": 16,
+}
+
+
+def euler_genus(faces: np.ndarray) -> int:
+    """Genus of a closed connected triangle mesh from V − E + F = 2 − 2g, counted here."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    vertices, edge_count = len(np.unique(faces)), len(np.unique(edges, axis=0))
+    chi = vertices - edge_count + len(faces)
+    assert chi % 2 == 0
+    return (2 - chi) // 2
+
+
+def test_a_solid_fitting_with_a_closed_loop_has_the_loops_genus() -> None:
+    fitting = tubejoin.build(parse_spec(RING))
+    assert fitting.report.passed, fitting.report.failures
+    assert fitting.report.bodies == 1
+    assert fitting.report.genus == 1 == euler_genus(np.asarray(fitting.faces))
+
+
+def test_a_fittings_union_lies_between_its_largest_part_and_the_sum() -> None:
+    from tubejoin.mesh.parts import _volume_failures
+
+    fitting = tubejoin.build(parse_spec(RING))
+    ring, stub = (part.report.volume for part in fitting.parts)
+    # independently: the ring is nearly the torus 2π² R r², the stub the 6-radius cylinder
+    assert ring == pytest.approx(2 * math.pi**2 * 40 * 10**2, rel=0.02)
+    assert stub == pytest.approx(math.pi * 6**2 * 50, rel=0.01)
+    union = fitting.report.volume
+    assert ring < union < ring + stub  # the stub's first 10 or so lie inside the ring
+    assert _volume_failures(union, [ring, stub], hollow=False) == []
+    # a union smaller than its largest part lost something: refused even if above the smallest
+    between = (ring + stub) / 2
+    assert stub < between < ring
+    (failure,) = _volume_failures(between, [ring, stub], hollow=False)
+    assert f"outside {ring:.6g}–{ring + stub:.6g}" in failure
+    assert _volume_failures(ring + stub * 1.01, [ring, stub], hollow=False)
