@@ -174,3 +174,29 @@ def test_a_tilted_shear_keeps_its_estimate() -> None:
     assert joint.report.passed, joint.report.failures
     assert joint.report.volume == pytest.approx(exact, rel=1e-6)
     assert joint.report.expected_volume == pytest.approx(exact, rel=1e-4)
+
+
+def test_a_two_row_elbow_is_estimated_along_its_chord() -> None:
+    # samples: 2 lofts straight from ring to ring, whatever the centre curve does: the estimate
+    # follows the rows (the old one, along the bulging curve, put this valid mesh at 0.21)
+    spec = parse_spec(
+        {
+            "start": {
+                "center": [-51.801732, -99.87261, -61.908416],
+                "direction": [-0.363561, -0.905979, 0.216853],
+                "radius": 23.2904,
+                "segments": 4,
+            },
+            "end": {
+                "center": [-181.429445, -95.314351, -106.55555],
+                "direction": [0.095446, -0.92212, 0.374947],
+                "radius": 18.349695,
+                "segments": 64,
+            },
+            "samples": 2,
+            "wall": 1.83497,
+        }
+    )
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    assert joint.report.volume / joint.report.expected_volume == pytest.approx(1.0, abs=0.06)

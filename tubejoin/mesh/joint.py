@@ -35,7 +35,7 @@ from .layout import JointLayout
 from .loft import hollow_structure, identity_pairs, solid_structure
 from .output import BuiltMesh
 from .resolution import resolve
-from .rings import FRAME_SAMPLES, JointFrame, joint_frame
+from .rings import JointFrame, joint_frame
 from .sections import Section, place_section
 from .segment import Segment, is_identity
 
@@ -252,15 +252,24 @@ sliver falls outside."""
 
 
 def swept_volume(
-    surfaces: Sequence[tuple[Segment, float]], frame: JointFrame, samples: int = FRAME_SAMPLES
+    surfaces: Sequence[tuple[Segment, float]], frame: JointFrame, samples: int | None = None
 ) -> float:
     r"""The volume of one segment's blended cross-sections swept along its centre curve,
     :math:`\int_0^1 \sum_s \sigma_s \mathcal A_s(h_{00}(t), h_{01}(t))\,c'(t) \cdot n(t)\,dt`
-    by the trapezoid rule (see :func:`centreline_volume`): each section's area times the
-    centre curve's advance along the section's normal :math:`n(t)`
-    (:meth:`~.segment.Segment.ring_normals` of the first surface; :math:`c'/\lVert c' \rVert`
-    where a ring degenerates). A section carried sideways sweeps no volume: an S-offset of two
-    circles is exactly the ring polygon's area times the offset along its normal.
+    (see :func:`centreline_volume`): each section's area times the centre curve's advance
+    along the section's normal :math:`n(t)` (:meth:`~.segment.Segment.ring_normals` of the
+    first surface). A section carried sideways sweeps no volume: an S-offset of two circles is
+    exactly the ring polygon's area times the offset along its normal.
+
+    Evaluated on the mesh's own rows :math:`t_r` (the centre curve as the rows approximate it:
+    with ``samples: 2`` the chord between the end rings) by the trapezoid rule on the area
+    vectors,
+
+    .. math:: V \approx \sum_r \tfrac12 \bigl(\mathcal A_r n_r + \mathcal A_{r+1}
+              n_{r+1}\bigr) \cdot (c_{r+1} - c_r),
+
+    a degenerate ring's normal (a zero row of :meth:`~.segment.Segment.ring_normals`) replaced
+    by the chord's direction.
 
     Parameters
     ----------
@@ -268,21 +277,25 @@ def swept_volume(
         Each surface's segment and sign :math:`\sigma_s` (``+1`` outer, ``−1`` inner).
     frame : JointFrame
         Whose centre curve the cross-sections follow.
-    samples : int
+    samples : int, optional
+        Rows to evaluate on; default the segment's own :attr:`~.segment.Segment.samples`.
     """
-    _, derivatives = frame.centre_curve(samples)
+    samples = surfaces[0][0].samples if samples is None else samples
+    centres, _ = frame.centre_curve(samples)
     weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
     area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
-    speed = np.linalg.norm(derivatives, axis=1)
+    chords = np.diff(centres, axis=0)
     normals = surfaces[0][0].ring_normals(samples)
-    advance = np.sum(derivatives * normals, axis=1)
+    lengths = np.linalg.norm(chords, axis=1, keepdims=True)
+    along = chords / np.where(lengths > 0, lengths, 1.0)
     degenerate = ~np.any(normals != 0.0, axis=1)
-    swept = area * np.where(degenerate, speed, advance)
-    return float(((swept[1:] + swept[:-1]) / 2.0).sum() / (samples - 1))
+    normals = np.where(degenerate[:, None], np.concatenate([along, along[-1:]]), normals)
+    vectors = area[:, None] * normals
+    return float(np.sum((vectors[1:] + vectors[:-1]) / 2.0 * chords))
 
 
 def centreline_volume(
-    layout: JointLayout, frame: JointFrame, samples: int = FRAME_SAMPLES
+    layout: JointLayout, frame: JointFrame, samples: int | None = None
 ) -> float:
     r"""The volume a joint should have: its cross-section swept along the centre curve.
 
@@ -297,13 +310,14 @@ def centreline_volume(
     points (:meth:`~.segment.Segment.blend_areas`; for two circles the regular polygon of
     radius :math:`h_{00} r_s + h_{01} r_e`), :math:`\mathcal A_s, \mathcal A_e` the end ring
     polygons' areas and :math:`e_s, e_e` the sleeve lengths; for a hollow joint the inner
-    surface's areas are subtracted. The integral is the trapezoid rule over ``samples`` points.
+    surface's areas are subtracted. The integral is taken on the mesh's rows
+    (:func:`swept_volume`), or on ``samples`` rows.
 
     Parameters
     ----------
     layout : JointLayout
     frame : JointFrame
-    samples : int
+    samples : int, optional
 
     Returns
     -------
