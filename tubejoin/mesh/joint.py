@@ -294,9 +294,7 @@ def swept_volume(
     return float(np.sum((vectors[1:] + vectors[:-1]) / 2.0 * chords))
 
 
-def centreline_volume(
-    layout: JointLayout, frame: JointFrame, samples: int | None = None
-) -> float:
+def centreline_volume(layout: JointLayout, frame: JointFrame, samples: int | None = None) -> float:
     r"""The volume a joint should have: its cross-section swept along the centre curve.
 
     .. math::
