@@ -362,7 +362,7 @@ def test_ellipse_offset_area_is_steiners() -> None:
         ("rectangle", {"width": 10, "height": 4}, 2.0, "the rectangle's smaller side is 4"),
         ("polygon", {"sides": 4, "radius": 2}, 1.5, "apothem"),
         ("ellipse", {"width": 20, "height": 10}, 5.0, "the ellipse.s smaller semi-axis is 5"),
-        ("points", {"points": [[0, 0], [10, 0], [10, 10], [5, 2], [0, 10]]}, 3.0, "vanishes"),
+        ("points", {"points": [[0, 0], [10, 0], [10, 10], [5, 2], [0, 10]]}, 3.0, "no inside"),
         ("circle", {"radius": 2}, -1.0, "must be > 0"),
     ],
 )

@@ -101,6 +101,41 @@ def test_a_hollow_ellipse_pipe_with_the_thick_wall_builds() -> None:
     assert joint.report.volume == pytest.approx(expected, rel=2e-3)
 
 
+CHAMFERED = [[0, 0], [10, 0], [10, 8], [9, 9], [0, 9]]  # a rectangle with one corner cut off
+
+
+@pytest.mark.parametrize("first", range(5))
+@pytest.mark.parametrize("wall", [1.0, 2.0, 3.0])
+def test_a_points_offset_drops_the_edges_the_wall_uses_up(first: int, wall: float) -> None:
+    # the 1.41-long chamfer is used up at a wall of 1/(2 − √2) = 1.71: beyond it the inner
+    # profile is the rectangle the other four sides leave, as manifold3d's mitred offset says
+    given = CHAMFERED[first:] + CHAMFERED[:first]
+    inner = profiles.offset(make_profile("points", {"points": given}), wall)
+    reference = CrossSection([given]).offset(-wall, JoinType.Miter, 100.0)
+    assert reference.num_contour() == 1
+    assert inner.area() == pytest.approx(reference.area(), rel=1e-12)
+    assert len(inner.points) == (5 if wall < 1 / (2 - math.sqrt(2)) else 4)
+    low, high = np.array(reference.bounds()).reshape(2, 2)
+    np.testing.assert_allclose(np.min(inner.points, axis=0), low, atol=1e-12)
+    np.testing.assert_allclose(np.max(inner.points, axis=0), high, atol=1e-12)
+
+
+def test_a_chamfered_duct_with_the_thick_wall_builds() -> None:
+    end = {"profile": {"shape": "points", "points": CHAMFERED}}
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], **end},
+            "end": {"center": [0, 0, 20], "direction": [0, 0, -1], **end},
+            "wall": 2.0,
+            "segments": 5,
+            "samples": 2,
+        }
+    )
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    assert joint.report.volume == pytest.approx((10 * 9 - 0.5 - 6 * 5) * 20, rel=1e-9)
+
+
 # --- a sharp rectangle with one vertex per corner ----------------------------------------------
 
 
