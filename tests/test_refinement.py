@@ -151,3 +151,35 @@ def test_a_refinement_that_cannot_converge_stops_when_a_round_does_not_improve()
         "tolerance or other counts"
     )
     assert "\n" not in str(error) and math.isclose(float(reached), 0.6434, abs_tol=1e-4)
+
+
+def test_a_round_that_rises_before_the_tolerance_is_met_does_not_stop_it() -> None:
+    # a circle to a sharp 80 × 164 rectangle, normal pairing: the second round's staircase is
+    # worse than the first, the third meets the tolerance
+    data = {
+        "start": {
+            "center": [0, 0, 0],
+            "direction": [-0.417106, -0.209683, -0.884339],
+            "radius": 25.9135,
+        },
+        "end": {
+            "center": [-53.913806, -81.737817, -29.344548],
+            "direction": [0.259623, 0.816293, -0.516005],
+            "profile": {"shape": "rectangle", "width": 80.1668, "height": 164.37809},
+        },
+        "pairing": "normal",
+        "tolerance": 5.0,
+    }
+    rounds: list[float] = []
+    measure = resolution.deviation
+
+    def counted(layout, **options):
+        found = measure(layout, **options)
+        rounds.append(found.maximum)
+        return found
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(resolution, "deviation", counted)
+        joint = tubejoin.build(parse_spec(data), check_mesh=False)
+    assert len(rounds) == 3 and rounds[1] > rounds[0] > 5.0 >= rounds[2]
+    assert joint.layout.deviation.maximum == rounds[2]

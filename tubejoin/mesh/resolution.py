@@ -32,9 +32,12 @@ The joint is then built and measured; while the deviation is over :math:`\vareps
 count of each direction whose own edges are over :math:`\varepsilon/2` (or, when none is, every
 free count: the two errors add inside the quads) is raised by
 :math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with the square of the count).
-A round that does not lower the deviation stops the refinement with a :class:`SpecError`
-naming the deviation reached: what is left is not a chord error that finer counts reduce (a
-97-gon lofted to a 3-point sliver keeps 0.64 inside its fan triangles at any ``samples``).
+The deviation need not fall every round (the staircase changes with the counts: a round may
+rise before the next one meets the tolerance), but once a free count has doubled since the
+lowest deviation so far without lowering it (:func:`stalled`), what is left is not a chord
+error that finer counts reduce, and the refinement stops with a :class:`SpecError` naming the
+deviation reached (a 97-vertex triangle lofted to a 3-point one keeps 0.64 inside its fan
+triangles at any ``samples``).
 """
 
 from __future__ import annotations
@@ -202,30 +205,48 @@ def resolve(
             slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
             for s in segments
         )
-    previous: tuple[dict[str, int], Deviation] | None = None
+    best: tuple[dict[str, int], Deviation] | None = None
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
         layout = make_layout(spec, frame, **counts)
         measured = deviation(layout)
         if measured.maximum <= tolerance or not any(free.values()):
             return layout, measured
-        if previous is not None and measured.maximum >= previous[1].maximum:
+        if best is None or measured.maximum < best[1].maximum:
+            best = (counts, measured)
+        elif stalled(best[0], counts, free):
             raise SpecError(
                 "tolerance",
-                f"{tolerance:g} cannot be met: the deviation reached {previous[1].maximum:.4g} "
-                f"with {describe(previous[0])} and {describe(counts)} did not lower it; give a "
+                f"{tolerance:g} cannot be met: the deviation reached {best[1].maximum:.4g} "
+                f"with {describe(best[0])} and {describe(counts)} did not lower it; give a "
                 "larger tolerance or other counts",
                 spec.source,
             )
         more = raised(counts, free, measured, tolerance)
         if more is None:  # the counts given explicitly limit the deviation
             return layout, measured
-        previous, counts = (counts, measured), more
+        counts = more
     raise SpecError(
         "tolerance",
         f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
         f"{measured.maximum:.4g}); give larger counts or a larger tolerance",
         spec.source,
+    )
+
+
+STALL_GROWTH = 2.0
+"""Refinement stops when a free count has grown this much since the best deviation so far
+without lowering it: a chord error would have fallen to a quarter."""
+
+
+def stalled(best: dict[str, int], counts: dict[str, int], free: dict[str, bool]) -> bool:
+    """Whether some free count's intervals are :data:`STALL_GROWTH` times those at ``best``
+    (the counts of the lowest deviation so far); the rounds in between may rise and fall, as
+    a staircase changes with the counts."""
+    return any(
+        free[key]
+        and counts[key] - (key == "samples") >= STALL_GROWTH * (best[key] - (key == "samples"))
+        for key in counts
     )
 
 
