@@ -64,16 +64,12 @@ def test_any_spec_builds_a_valid_joint_or_is_refused(data):
         assert report.volume == pytest.approx(truth.volume, rel=1e-9)
         assert len(brute_force_intersections(joint.vertices, joint.faces)) == 0
         return
-    if truth.valid:
-        # the volume band may still refuse a valid mesh (issue 25 §4, see
-        # test_valid_joints_the_volume_band_refuses); every other failure must be real
-        unbanded = build(spec, volume_band="off").report
-        assert unbanded.passed, (report.failures, data)
-        assert report.volume == pytest.approx(truth.volume, rel=1e-9)
+    assert not truth.valid, (report.failures, data)
 
 
 VALID_BUT_OUTSIDE_THE_BAND = {
-    # found by the property test above; independently valid closed manifolds of one body
+    # found by the property test above, once refused by the volume band alone; independently
+    # valid closed manifolds of one body (the exponential one bulges to 2.6× its estimate)
     "sheared-arc": {
         "start": {
             "center": [-0.4, -50, -22.77],
@@ -96,13 +92,8 @@ VALID_BUT_OUTSIDE_THE_BAND = {
 }
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 25 §4: the volume band refuses valid joints (owned by the geometry fix); "
-    "when this passes, drop this mark and the band allowance in the property test above",
-)
 @pytest.mark.parametrize("name", sorted(VALID_BUT_OUTSIDE_THE_BAND))
-def test_valid_joints_the_volume_band_refuses(name: str) -> None:
+def test_valid_joints_outside_the_old_volume_band_pass(name: str) -> None:
     data = VALID_BUT_OUTSIDE_THE_BAND[name]
     joint = build(parse_spec(data, default_name=name))
     assert verdict(joint.vertices, joint.faces, genus=0).valid

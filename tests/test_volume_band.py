@@ -24,8 +24,9 @@ ELBOW = {
 
 @pytest.fixture(scope="module")
 def clean_report() -> tubejoin.CheckReport:
-    report = tubejoin.build(parse_spec(ELBOW)).report
-    assert report.passed
+    # the band applies where the exact self-intersection test did not run
+    report = tubejoin.build(parse_spec(ELBOW), self_check=False).report
+    assert report.passed and report.intersections is None
     return report
 
 
@@ -76,11 +77,14 @@ def test_a_wider_band_or_none(
 def test_spec_library_and_command_line_options(tmp_path: Path) -> None:
     # the elbow's ratio is about 1.0: a band of 1.2–2 makes it fail, off makes it pass again
     narrow = {**ELBOW, "volume_band": [1.2, 2]}
-    failed = tubejoin.build(parse_spec(narrow)).report
+    unchecked = {"self_check": False}
+    failed = tubejoin.build(parse_spec(narrow), **unchecked).report
     assert [f for f in failed.failures if "outside the volume band 1.2–2" in f]
-    assert tubejoin.build(parse_spec(narrow), volume_band="off").report.passed
-    assert tubejoin.build(parse_spec({**ELBOW, "volume_band": "off"})).report.passed
-    assert not tubejoin.build(parse_spec(ELBOW), volume_band=(1.2, 2)).report.passed
+    assert tubejoin.build(parse_spec(narrow), volume_band="off", **unchecked).report.passed
+    assert tubejoin.build(parse_spec({**ELBOW, "volume_band": "off"}), **unchecked).report.passed
+    assert not tubejoin.build(parse_spec(ELBOW), volume_band=(1.2, 2), **unchecked).report.passed
+    # with the exact test, a mesh it passed is valid and the band does not refuse it
+    assert tubejoin.build(parse_spec(narrow)).report.passed
 
     spec = tmp_path / "elbow.yaml"
     spec.write_text(
@@ -90,17 +94,47 @@ def test_spec_library_and_command_line_options(tmp_path: Path) -> None:
     )
     runner = CliRunner()
     result = runner.invoke(
-        main, ["build", str(spec), "-o", str(tmp_path / "a.stl"), "--volume-band", "1.2,2"]
+        main,
+        [
+            "build",
+            str(spec),
+            "-o",
+            str(tmp_path / "a.stl"),
+            "--volume-band",
+            "1.2,2",
+            "--no-self-check",
+        ],
     )
     assert result.exit_code == 1 and "outside the volume band 1.2–2" in result.output
     assert not (tmp_path / "a.stl").exists()
     result = runner.invoke(
         main,
-        ["batch", str(spec), "-o", str(tmp_path / "out"), "-j", "1", "--volume-band", "1.2,2"],
+        [
+            "batch",
+            str(spec),
+            "-o",
+            str(tmp_path / "out"),
+            "-j",
+            "1",
+            "--volume-band",
+            "1.2,2",
+            "--no-self-check",
+        ],
     )
     assert result.exit_code == 1 and "outside the volume band 1.2–2" in result.output
     result = runner.invoke(
-        main, ["batch", str(spec), "-o", str(tmp_path / "out"), "-j", "1", "--volume-band", "off"]
+        main,
+        [
+            "batch",
+            str(spec),
+            "-o",
+            str(tmp_path / "out"),
+            "-j",
+            "1",
+            "--volume-band",
+            "off",
+            "--no-self-check",
+        ],
     )
     assert result.exit_code == 0, result.output
     result = runner.invoke(main, ["build", str(spec), "--volume-band", "2,1"])

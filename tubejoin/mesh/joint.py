@@ -467,8 +467,13 @@ def direction_hints(spec: Spec) -> list[str]:
 def check_volume(
     report: CheckReport, expected: float, band: tuple[float, float] | str = VOLUME_BAND
 ) -> CheckReport:
-    """``report`` with ``expected_volume`` set and a failure when the volume over ``expected``
-    lies outside ``band``.
+    """``report`` with ``expected_volume`` set and, when the exact self-intersection test did
+    not run (``report.intersections`` is ``None``: ``self_check=False``, or an earlier stage
+    failed), a failure when the volume over ``expected`` lies outside ``band``.
+
+    A loft that folds passes through itself, and the exact test finds that; a mesh it passed
+    is a valid solid, which the band never refuses (a bulging or pinched joint is still the
+    mesh its spec describes). Without the exact test the band is the guard against folds.
 
     Parameters
     ----------
@@ -490,6 +495,8 @@ def check_volume(
     band = valid_band(band, "volume_band")
     report = replace(report, expected_volume=expected)
     if band == OFF or report.status != "NoError" or not expected > 0:
+        return report
+    if report.intersections is not None:
         return report
     ratio = report.volume / expected
     low, high = band
