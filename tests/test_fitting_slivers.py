@@ -7,7 +7,10 @@ checks), which tests faces sharing one vertex too.
 
 from __future__ import annotations
 
+from importlib.metadata import version
+
 import numpy as np
+import pytest
 import yaml
 from conftest import brute_force_intersections
 
@@ -36,8 +39,12 @@ def spec():
     return parse_spec(yaml.safe_load(ISSUE_FITTING), default_name="fitting")
 
 
+@pytest.mark.skipif(
+    int(version("manifold3d").split(".")[0]) < 4,
+    reason="the premise holds for manifold3d 4's union; 3.x unions this spec without the sliver",
+)
 def test_the_unrepaired_union_crosses_itself_once_rounded():
-    """The premise: the union as manifold3d returns it, rounded to float32, is not clean."""
+    """The premise: the union as manifold3d 4 returns it, rounded to float32, is not clean."""
     built = build_parts(spec(), check_mesh=False)
     stored = built.vertices.astype(np.float32).astype(np.float64)
     assert len(self_intersections(stored, built.faces)) > 0

@@ -113,11 +113,12 @@ def test_a_points_offset_drops_the_edges_the_wall_uses_up(first: int, wall: floa
     inner = profiles.offset(make_profile("points", {"points": given}), wall)
     reference = CrossSection([given]).offset(-wall, JoinType.Miter, 100.0)
     assert reference.num_contour() == 1
-    assert inner.area() == pytest.approx(reference.area(), rel=1e-12)
+    # manifold3d rounds its offsets to its own precision (3.1: about 2e-11 of the area)
+    assert inner.area() == pytest.approx(reference.area(), rel=1e-9)
     assert len(inner.points) == (5 if wall < 1 / (2 - math.sqrt(2)) else 4)
     low, high = np.array(reference.bounds()).reshape(2, 2)
-    np.testing.assert_allclose(np.min(inner.points, axis=0), low, atol=1e-12)
-    np.testing.assert_allclose(np.max(inner.points, axis=0), high, atol=1e-12)
+    np.testing.assert_allclose(np.min(inner.points, axis=0), low, atol=1e-9)
+    np.testing.assert_allclose(np.max(inner.points, axis=0), high, atol=1e-9)
 
 
 def test_a_chamfered_duct_with_the_thick_wall_builds() -> None:
