@@ -179,7 +179,9 @@ def staircase(
     Raises
     ------
     SpecError
-        Naming ``keys`` when they are outside the rings or cannot lie on one staircase.
+        Naming ``keys`` (or ``keys[k]``) when they are outside the rings or cannot lie on one
+        staircase; any other error (a ring too coarse for its profile, which the spec's
+        validation refuses first) is not the keys' and passes through as it is.
     """
     from ..geometry.pairing import pair
 
@@ -190,18 +192,19 @@ def staircase(
         and ((start.circle and end.circle) or np.array_equal(start.fractions, end.fractions))
     ):
         return identity_pairs(start.count)
+    profiles, vertices = (start.profile, end.profile), (start.vertices, end.vertices)
     try:
         return pair(
             rule,
-            start.profile,
-            end.profile,
-            start.vertices,
-            end.vertices,
+            *profiles,
+            *vertices,
             keys=np.asarray(keys, dtype=np.int64).reshape(-1, 2) if keys else None,
         )
     except ValueError as error:
-        message = str(error).removeprefix("keys: ")
-        raise SpecError("keys", message) from None
+        field, _, message = str(error).partition(": ")
+        if not (keys and field.startswith("keys")):
+            raise
+        raise SpecError(field, message) from None
 
 
 def rim_staircase(outer: Section, inner: Section) -> IntArray | None:

@@ -147,6 +147,62 @@ def section_profile(radius: Any, profile: Any) -> Profile | None:
     return profile
 
 
+def check_section(
+    section: Any,
+    segments: int | None,
+    where: str,
+    *,
+    wall: float | None = None,
+    wall_field: str = "wall",
+) -> None:
+    """Refuse a profile section that its ring cannot be built from, naming the field.
+
+    A ring of ``segments`` vertices must hold every pinned point of the profile
+    (:func:`~tubejoin.geometry.profiles.check_segments`), and with a ``wall`` the profile's
+    inward offset must exist (:func:`~tubejoin.geometry.profiles.offset`) and hold its own
+    pinned points at the same count (an offset deeper than a rounded corner makes it sharp).
+    A circle passes: every count ``>= 3`` holds it, and its wall is checked against its radius
+    by whoever knows which radius that is.
+
+    Parameters
+    ----------
+    section : TubeEnd, Port or Reduce
+        Anything with ``circle`` and ``outline``.
+    segments : int or None
+        The ring's vertex count; ``None`` when a tolerance chooses it (then only the offset is
+        checked).
+    where : str
+        The profile's field, named in the message (``end.profile``, ``path[1].profile``).
+    wall, wall_field : optional
+        The wall thickness at this section and the field it was given in.
+
+    Raises
+    ------
+    SpecError
+        Naming ``where`` (``path[1].profile: segments 4 is fewer than the 5 vertices a polygon
+        with 5 sharp corners needs``), or ``wall_field`` when the offset vanishes or splits.
+    """
+    if section.circle:
+        return
+    from ..geometry.profiles import ProfileError, check_segments, offset
+
+    outlines = [(section.outline, "")]
+    if wall is not None:
+        try:
+            outlines.append((offset(section.outline, wall), f"offset by the wall {wall:g}, "))
+        except ProfileError as error:
+            raise SpecError(
+                wall_field, f"{fields.fmt(wall)} is too thick for {where}: {error.message}"
+            ) from None
+    if segments is None:
+        return
+    for outline, offset_by in outlines:
+        try:
+            check_segments(outline, segments)
+        except ProfileError as error:
+            raise SpecError(where, f"{offset_by}segments {error.message}") from None
+
+
 @dataclass(frozen=True)
 class TubeEnd:
     """One tube end: its ring's centre and axis, and its section.
@@ -184,13 +240,7 @@ class TubeEnd:
             else fields.integer(self.segments, "segments", minimum=3),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
         )
-        if self.profile is not None and self.segments is not None:
-            from ..geometry.profiles import ProfileError, check_segments
-
-            try:
-                check_segments(self.outline, self.segments)
-            except ProfileError as error:
-                raise SpecError("segments", error.message) from None
+        check_section(self, self.segments, "profile")
 
     @property
     def circle(self) -> bool:
@@ -361,40 +411,26 @@ class Spec:
                     f"{fields.fmt(end.radius)}), got {fields.fmt(self.wall)}",
                 )
             return
-        from ..geometry import profiles
-
         for key, tube_end in (("start", start), ("end", end)):
             wall = walls[key]
-            path = f"{key}.wall" if tube_end.wall is not None else "wall"
-            if tube_end.circle:
-                if wall >= tube_end.radius:
-                    raise SpecError(
-                        path,
-                        f"must be smaller than the {key} radius {fields.fmt(tube_end.radius)}, "
-                        f"got {fields.fmt(wall)}",
-                    )
-                continue
-            try:
-                profiles.offset(tube_end.outline, wall)
-            except profiles.ProfileError as error:
+            if tube_end.circle and wall >= tube_end.radius:
                 raise SpecError(
-                    path,
-                    f"{fields.fmt(wall)} is too thick for the {key} section: {error.message}",
-                ) from None
+                    f"{key}.wall" if tube_end.wall is not None else "wall",
+                    f"must be smaller than the {key} radius {fields.fmt(tube_end.radius)}, "
+                    f"got {fields.fmt(wall)}",
+                )
 
     def _check_segments(self) -> None:
-        from ..geometry.profiles import ProfileError, check_segments
-
         for key in ("start", "end"):
             tube_end: TubeEnd = getattr(self, key)
-            if tube_end.circle or tube_end.segments is not None:
-                continue
-            if self.tolerance is not None and not self.fixed_segments:
-                continue
-            try:
-                check_segments(tube_end.outline, self.segments)
-            except ProfileError as error:
-                raise SpecError("segments", f"{error.message} ({key}.profile)") from None
+            free = self.tolerance is not None and not self.fixed_segments
+            check_section(
+                tube_end,
+                None if tube_end.segments is None and free else self.segments_at(key),
+                f"{key}.profile",
+                wall=self.wall_at(key),
+                wall_field=f"{key}.wall" if tube_end.wall is not None else "wall",
+            )
         if self.keys and (
             self.tolerance is None
             or self.fixed_segments

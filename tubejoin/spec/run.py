@@ -31,6 +31,7 @@ from .model import (
     Spec,
     TubeEnd,
     _store,
+    check_section,
     section_profile,
 )
 
@@ -224,6 +225,8 @@ class RunSpec:
         else:
             self._check_steps()
         self._check_wall()
+        for section, where in self.sections:
+            check_section(section, self.segments, f"{where}.profile", wall=self.wall)
 
     def _check_path(self) -> None:
         ports = self.ports
@@ -296,6 +299,21 @@ class RunSpec:
     @property
     def hollow(self) -> bool:
         return self.wall is not None
+
+    @property
+    def sections(self) -> tuple[tuple[Port | TubeEnd | Reduce, str], ...]:
+        """Every section the run is given, with its field: ``path[i]``, or ``start`` and each
+        ``steps[i].reduce``."""
+        if self.start is None:
+            return tuple((port, f"path[{index}]") for index, port in enumerate(self.ports))
+        return (
+            (self.start, "start"),
+            *(
+                (step, f"steps[{index}].reduce")
+                for index, step in enumerate(self.steps)
+                if isinstance(step, Reduce)
+            ),
+        )
 
     @property
     def port_count(self) -> int:
