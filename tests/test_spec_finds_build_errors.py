@@ -9,6 +9,7 @@ corner shallower than the wall is sharp inside), so ``validate`` refuses them wi
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -116,3 +117,23 @@ def test_staircase_names_the_key_that_is_outside_the_rings():
     assert raised.value.field == "keys[0]"
     pairs = staircase(coarse, circle, "distance", keys=[(2, 1)])
     assert any(np.array_equal(pair, (2, 1)) for pair in pairs)
+
+
+UPWARD = {"angle": 90, "radius": 5, "toward": [0, 0, 3]}
+"""A bend whose centre would lie along the travel direction (+z): there is none."""
+
+
+@pytest.mark.parametrize(
+    ("steps", "field"),
+    [
+        (
+            {"steps": [{"bend": {"angle": 90, "radius": 5, "toward": [0, 0, 3]}}]},
+            "steps[0].bend.toward",
+        ),
+        ({"bend": {"angle": 90, "radius": 5, "toward": [0, 0, 3]}}, "bend.toward"),
+    ],
+)
+def test_a_bend_toward_along_the_travel_is_refused_when_read(steps, field):
+    data = {"start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 2}, **steps}
+    with pytest.raises(SpecError, match=rf"^{re.escape(field)}: is parallel to the travel"):
+        parse_spec(data)

@@ -277,6 +277,9 @@ class RunSpec:
                     "is required for the first bend (roll turns a previous bend's plane)",
                 )
             bent = True
+        from ..geometry.turtle import walk
+
+        walk(self.start.center, self.start.direction, self.start.radius, self.steps)
 
     def _check_wall(self) -> None:
         if self.closed and any(port.profile != self.ports[0].profile for port in self.ports):
