@@ -131,7 +131,7 @@ def run_chain(spec: RunSpec) -> Chain:
         path = walk(spec.start.center, spec.start.direction, spec.start.radius, spec.steps)
         centers, tangents, radii = path.centers, path.tangents, path.radii
         biases = [STEP_BIAS.get(kind, spec.bias) for kind in path.kinds]
-        samples = [spec.samples] * len(path.kinds)
+        samples = [spec.steps[step].samples or spec.samples for step in path.steps]
         if any(outline is not None for outline in path.outlines):
             outlines = list(path.outlines)
     return resolved_chain(

@@ -32,6 +32,7 @@ from .model import (
     TubeEnd,
     _store,
     check_section,
+    radius_or_diameter,
     section_profile,
 )
 
@@ -55,6 +56,11 @@ def _run_bias(value: Any, path: str = "bias") -> Bias:
             "use linear, exponential, constant or arc",
         )
     return value
+
+
+def _samples(value: Any) -> int | None:
+    """A segment's own ``samples`` (rings along it, at least 2), or ``None`` for the run's."""
+    return None if value is None else fields.integer(value, "samples", minimum=2)
 
 
 @dataclass(frozen=True)
@@ -89,9 +95,7 @@ class Port:
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             tangent=fields.optional_vector(self.tangent, "tangent", unit=True),
             bias=None if self.bias is None else _run_bias(self.bias),
-            samples=None
-            if self.samples is None
-            else fields.integer(self.samples, "samples", minimum=2),
+            samples=_samples(self.samples),
             profile=profile,
         )
 
@@ -102,12 +106,18 @@ class Port:
 
 @dataclass(frozen=True)
 class Straight:
-    """A straight sleeve of ``length`` along the travel direction."""
+    """A straight sleeve of ``length`` along the travel direction; ``samples`` rings along it
+    (``None``: the run's)."""
 
     length: float
+    samples: int | None = None
 
     def __post_init__(self) -> None:
-        _store(self, length=fields.number(self.length, "", exclusive_minimum=0.0))
+        _store(
+            self,
+            length=fields.number(self.length, "", exclusive_minimum=0.0),
+            samples=_samples(self.samples),
+        )
 
 
 @dataclass(frozen=True)
@@ -126,12 +136,15 @@ class Bend:
     roll : float or None
         Instead of ``toward``: degrees the previous bend's plane is turned counter-clockwise about
         the travel direction (0 when neither is given: the previous plane).
+    samples : int or None
+        Rings along each piece of the bend (one piece per 90° or less); ``None``: the run's.
     """
 
     angle: float
     radius: float
     toward: Vector | None = None
     roll: float | None = None
+    samples: int | None = None
 
     def __post_init__(self) -> None:
         angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
@@ -147,17 +160,19 @@ class Bend:
             radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
             toward=toward,
             roll=roll,
+            samples=_samples(self.samples),
         )
 
 
 @dataclass(frozen=True)
 class Reduce:
     """A straight joint of ``length`` to a new section: a circle of ``radius`` or a ``profile``
-    (the run's bias rule)."""
+    (the run's bias rule), with ``samples`` rings along it (``None``: the run's)."""
 
     length: float
     radius: float | None = None
     profile: Profile | None = None
+    samples: int | None = None
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
@@ -166,6 +181,7 @@ class Reduce:
             length=fields.number(self.length, "length", exclusive_minimum=0.0),
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             profile=profile,
+            samples=_samples(self.samples),
         )
 
     circle = TubeEnd.circle
@@ -383,12 +399,14 @@ _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
 _PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
 _INHERITED = ("segments", "samples", "bias", "wall")
-_PORT_KEYS = ("center", "tangent", "radius", "profile", "bias", "samples")
-_START_KEYS = ("center", "direction", "radius")
+_PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples")
+_START_KEYS = ("center", "direction", "radius", "diameter")
 _STEP_KEYS = {
     "bend": ("angle", "radius", "toward", "roll"),
-    "reduce": ("length", "radius", "profile"),
+    "reduce": ("length", "radius", "diameter", "profile"),
 }
+_STEP_OPTIONS = ("samples",)
+"""Keys a step may hold beside its kind (``{straight: 30, samples: 2}``)."""
 _STEP_REQUIRED = {"bend": ("angle", "radius"), "reduce": ("length",)}
 
 
@@ -444,7 +462,7 @@ def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunS
         start_end = TubeEnd(
             center=fields.lookup(start, "center", "center"),
             direction=fields.lookup(start, "direction", "direction"),
-            radius=fields.lookup(start, "radius", "radius"),
+            radius=_required_radius(start),
         )
     if "steps" in top and "bend" in top:
         raise SpecError("bend", "is the short form of steps: give one, not both")
@@ -473,7 +491,7 @@ def _ports(items: Any) -> tuple[Port, ...]:
             ports.append(
                 Port(
                     center=fields.lookup(port, "center", "center"),
-                    radius=fields.lookup(port, "radius", "radius", None),
+                    radius=radius_or_diameter(port, ""),
                     profile=fields.lookup(port, "profile", "profile", None),
                     tangent=fields.lookup(port, "tangent", "tangent", None),
                     bias=None if bias is None else _bias_data(bias),
@@ -484,24 +502,39 @@ def _ports(items: Any) -> tuple[Port, ...]:
 
 
 def _step(item: Any, here: str) -> Step:
-    """One turtle step: a mapping with one key, ``straight``, ``bend`` or ``reduce``."""
+    """One turtle step: a mapping with one of ``straight``, ``bend`` or ``reduce``, and
+    optionally its own ``samples``."""
     kinds = tuple(STEP_KINDS)
-    if not isinstance(item, Mapping) or len(item) != 1:
+    if not isinstance(item, Mapping):
         raise SpecError(
             here, f"must be a mapping with one of {', '.join(kinds)}, got {fields.kind(item)}"
         )
-    ((key, value),) = item.items()
-    if key not in STEP_KINDS:
-        raise SpecError(fields.join(here, str(key)), fields.unknown_key(key, kinds))
-    where = fields.join(here, key)
+    fields.mapping(item, here, (*kinds, *_STEP_OPTIONS))
+    given = [key for key in item if key in STEP_KINDS]
+    if len(given) != 1:
+        raise SpecError(here, f"must hold exactly one of {', '.join(kinds)}, got {len(given)}")
+    (key,) = given
+    value, where = item[key], fields.join(here, key)
+    with fields.within(here):
+        samples = _samples(item.get("samples"))
     if key == "straight":
-        return Straight(fields.number(value, where, exclusive_minimum=0.0))
+        return Straight(fields.number(value, where, exclusive_minimum=0.0), samples)
     with fields.within(where):
         body = fields.mapping(value, "", _STEP_KEYS[key])
-        values = {name: body.get(name) for name in _STEP_KEYS[key]}
         for name in _STEP_REQUIRED[key]:
             fields.lookup(body, name, name)
-        return STEP_KINDS[key](**values)
+        values = {name: body.get(name) for name in _STEP_KEYS[key] if name != "diameter"}
+        if "diameter" in _STEP_KEYS[key]:
+            values["radius"] = radius_or_diameter(body, "")
+        return STEP_KINDS[key](**values, samples=samples)
+
+
+def _required_radius(data: Mapping[str, Any]) -> float:
+    """The ``radius`` (or ``diameter``) of a ring that can only be a circle."""
+    radius = radius_or_diameter(data, "")
+    if radius is None:
+        raise SpecError("radius", "is required (or give diameter)")
+    return radius
 
 
 def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:

@@ -15,6 +15,23 @@ from .model import PAIRINGS
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
+_RADIUS = {"type": "number", "exclusiveMinimum": 0}
+_DIAMETER = {**_RADIUS, "description": "Twice the radius, instead of it."}
+_SAMPLES = {"type": "integer", "minimum": 2}
+
+
+def _section(*, profile: str | None) -> dict[str, Any]:
+    """A ring's section: a circle of ``radius`` or ``diameter`` or, with ``profile`` (its
+    description), a closed profile; exactly one."""
+    alternatives = [{"required": ["radius"]}, {"required": ["diameter"]}]
+    properties: dict[str, Any] = {"radius": _RADIUS, "diameter": _DIAMETER}
+    if profile is not None:
+        alternatives.append({"required": ["profile"]})
+        properties["profile"] = {
+            "description": profile,
+            "anyOf": [_profile_variant(name) for name in SHAPES],
+        }
+    return {"oneOf": alternatives, "properties": properties}
 
 
 def _parameter(parameter: Parameter) -> dict[str, Any]:
@@ -81,29 +98,21 @@ def _profile_variant(name: str) -> dict[str, Any]:
 
 
 def _tube_end(which: str) -> dict[str, Any]:
+    section = _section(profile="A closed profile in the ring frame (u = seam, v = t × u).")
     return {
         "type": "object",
         "description": f"The {which} tube's end: its ring and its section (a circle of radius "
         "or diameter, or a profile).",
         "additionalProperties": False,
         "required": ["center", "direction"],
-        "oneOf": [{"required": ["radius"]}, {"required": ["diameter"]}, {"required": ["profile"]}],
+        "oneOf": section["oneOf"],
         "properties": {
             "center": {**_VECTOR, "description": "Centre of the ring."},
             "direction": {
                 **_VECTOR,
                 "description": "Axis pointing out of this tube toward the joint (any length > 0).",
             },
-            "radius": {"type": "number", "exclusiveMinimum": 0},
-            "diameter": {
-                "type": "number",
-                "exclusiveMinimum": 0,
-                "description": "Twice the radius, instead of it.",
-            },
-            "profile": {
-                "description": "A closed profile in the ring frame (u = seam, v = t × u).",
-                "anyOf": [_profile_variant(name) for name in SHAPES],
-            },
+            **section["properties"],
             "segments": {
                 "type": "integer",
                 "minimum": 3,
@@ -160,7 +169,7 @@ def _joint_form() -> dict[str, Any]:
             "start": _tube_end("start"),
             "end": _tube_end("end"),
             "segments": {"type": "integer", "minimum": 3, "default": DEFAULT_SEGMENTS},
-            "samples": {"type": "integer", "minimum": 2, "default": DEFAULT_SAMPLES},
+            "samples": {**_SAMPLES, "default": DEFAULT_SAMPLES},
             "seam": {
                 **_VECTOR,
                 "description": "Direction of ring vertex 0, projected into the start plane.",
@@ -242,26 +251,23 @@ def _bias_schema(description: str) -> dict[str, Any]:
 
 
 def _path_form() -> dict[str, Any]:
+    section = _section(profile="A closed profile instead of a circle (as for start/end).")
     port = {
         "type": "object",
         "description": "One ring of the path.",
         "additionalProperties": False,
         "required": ["center"],
-        "oneOf": [{"required": ["radius"]}, {"required": ["profile"]}],
+        "oneOf": section["oneOf"],
         "properties": {
             "center": {**_VECTOR, "description": "Centre of the ring."},
-            "profile": {
-                "description": "A closed profile instead of a circle (as for start/end).",
-                "anyOf": [_profile_variant(name) for name in SHAPES],
-            },
+            **section["properties"],
             "tangent": {
                 **_VECTOR,
                 "description": "Direction of travel along the path; default: centripetal "
                 "Catmull-Rom (interior ports) or the chord to the neighbour (end ports).",
             },
-            "radius": {"type": "number", "exclusiveMinimum": 0},
             "bias": _bias_schema("Bias of the segment leaving this port."),
-            "samples": {"type": "integer", "minimum": 2},
+            "samples": {**_SAMPLES, "description": "Rings along the segment leaving this port."},
         },
     }
     return _form(
@@ -300,51 +306,41 @@ def _steps_form() -> dict[str, Any]:
             },
         },
     }
+    section = _section(profile="A closed profile to reduce to instead of a circle.")
     reduce = {
         "type": "object",
         "additionalProperties": False,
         "required": ["length"],
-        "oneOf": [{"required": ["radius"]}, {"required": ["profile"]}],
+        "oneOf": section["oneOf"],
         "properties": {
             "length": {"type": "number", "exclusiveMinimum": 0},
-            "radius": {"type": "number", "exclusiveMinimum": 0},
-            "profile": {
-                "description": "A closed profile to reduce to instead of a circle.",
-                "anyOf": [_profile_variant(name) for name in SHAPES],
-            },
+            **section["properties"],
         },
     }
+    samples = {**_SAMPLES, "description": "Rings along this step (each piece of a bend)."}
+    kinds = {"straight": {"type": "number", "exclusiveMinimum": 0}, "bend": bend, "reduce": reduce}
     step = {
         "oneOf": [
             {
                 "type": "object",
                 "additionalProperties": False,
-                "required": ["straight"],
-                "properties": {"straight": {"type": "number", "exclusiveMinimum": 0}},
-            },
-            {
-                "type": "object",
-                "additionalProperties": False,
-                "required": ["bend"],
-                "properties": {"bend": bend},
-            },
-            {
-                "type": "object",
-                "additionalProperties": False,
-                "required": ["reduce"],
-                "properties": {"reduce": reduce},
-            },
+                "required": [kind],
+                "properties": {kind: body, "samples": samples},
+            }
+            for kind, body in kinds.items()
         ]
     }
+    circle = _section(profile=None)
     start = {
         "type": "object",
-        "description": "The run's first ring.",
+        "description": "The run's first ring, a circle.",
         "additionalProperties": False,
-        "required": ["center", "direction", "radius"],
+        "required": ["center", "direction"],
+        "oneOf": circle["oneOf"],
         "properties": {
             "center": {**_VECTOR, "description": "Centre of the ring."},
             "direction": {**_VECTOR, "description": "Direction of travel."},
-            "radius": {"type": "number", "exclusiveMinimum": 0},
+            **circle["properties"],
         },
     }
     form = _form(
