@@ -68,11 +68,11 @@ def test_good_mesh_and_json(meshes):
 def test_unreadable_file_is_a_failure(tmp_path, meshes):
     junk = tmp_path / "junk.stl"
     junk.write_bytes(b"\x00\x01 not a mesh")
-    result = CliRunner().invoke(main, ["check", meshes["good"], str(junk), "missing.glb"])
+    result = CliRunner().invoke(main, ["check", meshes["good"], str(junk)])
     assert result.exit_code == 1
     lines = result.output.strip().splitlines()
-    assert len(lines) == 3
-    assert "missing.glb: FAILED: no such file" in lines[2]
+    assert len(lines) == 2
+    assert lines[1] == f"{junk}: FAILED: holds no triangles"
     assert "Traceback" not in result.output
 
 

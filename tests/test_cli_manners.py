@@ -32,7 +32,7 @@ def test_check_says_what_is_wrong_with_a_file(tmp_path: Path) -> None:
     (tmp_path / "noise.bin").write_bytes(noise)
     (tmp_path / "folder").mkdir()
     (tmp_path / "spec.yaml").write_text(BAD)
-    names = ("noise.stl", "noise.bin", "folder", "missing.stl", "spec.yaml")
+    names = ("noise.stl", "noise.bin", "folder", "spec.yaml")
     files = [tmp_path / name for name in names]
     result = CliRunner().invoke(main, ["check", *map(str, files)])
     assert result.exit_code == 1
@@ -42,8 +42,7 @@ def test_check_says_what_is_wrong_with_a_file(tmp_path: Path) -> None:
         f"{files[1]}: FAILED: not a mesh file: unknown extension .bin; expected one of .stl, "
         ".glb, .gltf, .obj, .ply, .3mf",
         f"{files[2]}: FAILED: is a directory",
-        f"{files[3]}: FAILED: no such file",
-        f"{files[4]}: FAILED: not a mesh file but a spec: build it with tubejoin build",
+        f"{files[3]}: FAILED: not a mesh file but a spec: build it with tubejoin build",
     ]
 
 

@@ -81,7 +81,7 @@ def test_folder_outputs_get_the_joint_name(runner, tmp_path: Path) -> None:
 
 def test_a_missing_folder_is_a_usage_error(runner, tmp_path: Path) -> None:
     result = runner.invoke(main, ["build", ELBOW, "-o", f"{tmp_path}/missing/"])
-    assert result.exit_code == 2 and "folder does not exist" in result.output
+    assert result.exit_code == 2 and f"folder {tmp_path}/missing does not exist" in result.output
     assert list(tmp_path.iterdir()) == []
 
 

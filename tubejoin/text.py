@@ -8,6 +8,12 @@ SIGNIFICANT = 5
 """Significant digits of a quantity in a message: enough to compare two runs by eye."""
 
 
+def counted(count: int, noun: str, plural: str | None = None) -> str:
+    """``count`` and ``noun``, plural unless the count is one: ``counted(1, "loop") → "1 loop"``,
+    ``counted(3, "body", "bodies") → "3 bodies"``; thousands separated."""
+    return f"{count:,} {noun if count == 1 else plural or noun + 's'}"
+
+
 def quantity(value: float, digits: int = SIGNIFICANT) -> str:
     """``value`` rounded to ``digits`` significant digits, with thousands separators and no
     exponent: ``2885620.4 → "2,885,600"``, ``18799.3 → "18,799"``, ``0.012345678 →

@@ -99,7 +99,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
         An unknown format (exit 2); a folder that does not exist (exit 2).
     """
     from ..errors import OutputError
-    from ..exchange import EXPORTERS, TEXT_FORMATS, format_of
+    from ..exchange import EXPORTERS, TEXT_FORMATS, format_of, missing_folder
 
     if output == STDOUT:
         if fmt is None:
@@ -114,7 +114,7 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
     if output is None or output.endswith(("/", os.sep)) or Path(output).is_dir():
         folder = Path(output or ".")
         if not folder.is_dir():
-            raise OutputError(f"{output}: folder does not exist")
+            raise OutputError(f"{output}: {missing_folder(folder)}")
         fmt = format_of("", fmt or "stl")
         return folder / f"{name}.{fmt}", fmt
     extension = Path(output).suffix.lstrip(".").lower()

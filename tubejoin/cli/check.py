@@ -124,10 +124,16 @@ def check_command(
     bodies, genus and self-intersection, one report line per file.
 
     Duplicate vertices are merged first (STL stores every triangle's corners separately).
-    Exit 0 when every file passes; 1 when any fails or cannot be read as a mesh.
+    Exit 0 when every file passes; 1 when any fails or cannot be read as a mesh; 2 (before
+    checking any) when a file does not exist.
     """
+    from ..errors import MeshError
+
     if any_bodies and bodies is not None:
         raise click.UsageError("--bodies and --any-bodies exclude each other")
+    for mesh in meshes:
+        if not os.path.lexists(mesh):
+            raise MeshError(f"{mesh}: no such file")
     expected_bodies = None if any_bodies else (bodies or 1)
     results = [
         check_file(

@@ -39,7 +39,7 @@ class SizeType(click.ParamType):
 
 
 @click.command("preview")
-@click.argument("source", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.argument("source", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
     "-o",
     "--output",

@@ -10,7 +10,7 @@ from .options import debug_option, echo_json, reports_errors
 
 
 @click.command("validate")
-@click.argument("inputs", metavar="SPEC...", nargs=-1, required=True, type=click.Path(exists=True))
+@click.argument("inputs", metavar="SPEC...", nargs=-1, required=True, type=click.Path())
 @click.option(
     "--json",
     "as_json",

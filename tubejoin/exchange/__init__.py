@@ -185,6 +185,16 @@ _PARTIAL_SUFFIX = ".part"
 """Temporary files of :func:`write_atomic` are ``.<name>.<8 random characters>.part``."""
 
 
+def missing_folder(folder: Path) -> str:
+    """Why ``folder``, which is not a directory, cannot hold an output: ``folder out does not
+    exist``, or ``hose.stl is a file, not a folder`` when it or the first of its parents that
+    exists is a file."""
+    existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
+    if existing is not None and not existing.is_dir():
+        return f"{os.fspath(existing)} is a file, not a folder"
+    return f"folder {os.fspath(folder)} does not exist"
+
+
 def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:
     """Write ``data`` to ``path`` so that no reader ever sees a partial file.
 
@@ -197,14 +207,14 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     OutputExists
         When ``path`` exists and ``overwrite`` is false; ``path`` is left untouched.
     OutputError
-        When the folder of ``path`` does not exist.
+        When the folder of ``path`` does not exist (:func:`missing_folder`).
     """
     target = Path(path)
     if not overwrite and target.exists():
         raise OutputExists(os.fspath(path))
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        raise OutputError(f"{os.fspath(path)}: folder {os.fspath(folder)} does not exist")
+        raise OutputError(f"{os.fspath(path)}: {missing_folder(folder)}")
     handle, temporary = tempfile.mkstemp(
         prefix=f".{target.name}.", suffix=_PARTIAL_SUFFIX, dir=folder
     )

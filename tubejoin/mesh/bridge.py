@@ -56,6 +56,7 @@ from ..geometry.profiles import ProfileSamples
 from ..geometry.tolerance import slice_samples
 from ..limits import MAX_VERTICES
 from ..spec import Spec, parse_spec
+from ..text import counted
 from ..typed import FloatArray, IntArray
 from .boundary import (
     LoopShape,
@@ -191,8 +192,8 @@ def choose_pairs(
         if annuli is not None:
             return annuli
         raise MeshError(
-            f"the mesh has {len(loops)} boundary loops; bridging needs 2 (or two annular "
-            f"openings of 2 each); name them with --loops I,J: {_listing(loops)}"
+            f"the mesh has {counted(len(loops), 'boundary loop')}; bridging needs 2 (or two "
+            f"annular openings of 2 each); name them with --loops I,J: {_listing(loops)}"
         )
     flat = [int(i) for i in np.asarray(requested, dtype=np.int64).ravel()]
     if not flat or len(flat) % 2:

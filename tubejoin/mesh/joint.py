@@ -472,11 +472,16 @@ def check_volume(
     ratio = report.volume / expected
     low, high = band
     if not low <= ratio <= high:
+        # widening the band cannot pass a mesh that fails another check too (a twist of 180°
+        # also self-intersects), so the advice is given only when the band is all that failed
+        widen = (
+            "; for a joint pinched on purpose widen the band: volume_band in the spec, "
+            "--volume-band"
+        )
         message = (
             f"volume {quantity(report.volume)} is {ratio:.2f} × its centreline estimate "
             f"{quantity(expected)}, outside the volume band {low:g}–{high:g} (a folded or "
-            "inside-out loft; for a joint pinched on purpose widen the band: volume_band in "
-            "the spec, --volume-band)"
+            f"inside-out loft{'' if report.failures else widen})"
         )
         report = replace(report, failures=[*report.failures, message])
     return report

@@ -53,6 +53,8 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     source = os.fspath(path)
     documents = read_yaml_documents(source, max_bytes=max_bytes)
     label = STDIN_LABEL if source == STDIN else source
+    if not documents:
+        raise SpecError("", "holds no YAML documents (it is empty, or only comments)", label)
     if len(documents) != 1:
         raise SpecError(
             "",
