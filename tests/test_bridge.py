@@ -215,7 +215,7 @@ def test_other_loop_counts_list_the_loops(tmp_path, holes) -> None:
     out = tmp_path / "out.stl"
     result = CliRunner().invoke(main, ["bridge", str(path), "-o", str(out)])
     assert result.exit_code == 2, result.output
-    assert f"has {holes} boundary loops" in result.output
+    assert f"has {holes} boundary {'loop' if holes == 1 else 'loops'};" in result.output
     assert "--loops" in result.output
     for index in range(holes):
         assert f"loop {index}: 16 vertices" in result.output
