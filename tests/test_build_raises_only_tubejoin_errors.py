@@ -64,13 +64,18 @@ def counts(draw, data):
 
 @st.composite
 def joints(draw):
-    """:func:`test_properties.specs` with profile ends and small counts."""
+    """:func:`test_properties.specs` with profile ends and small counts, or a coarse tolerance
+    choosing them."""
     data = draw(specs())
     for key in ("start", "end"):
         del data[key]["radius"]
         data[key].update(draw(sections()))
     data.pop("wall", None)
-    return counts(draw, data)
+    data = counts(draw, data)
+    if draw(st.integers(0, 3)) == 0:  # the counts chosen by a coarse tolerance instead
+        del data["segments"], data["samples"]
+        data["tolerance"] = draw(st.sampled_from([2.0, 5.0, 20.0]))
+    return data
 
 
 @st.composite

@@ -18,7 +18,7 @@ from click.testing import CliRunner
 from tubejoin.cli import main
 from tubejoin.errors import SpecError
 from tubejoin.geometry.profiles import ProfileError, make_profile
-from tubejoin.mesh.joint import staircase
+from tubejoin.mesh.joint import build, staircase
 from tubejoin.mesh.sections import place_section
 from tubejoin.spec import parse_spec
 
@@ -137,3 +137,22 @@ def test_a_bend_toward_along_the_travel_is_refused_when_read(steps, field):
     data = {"start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 2}, **steps}
     with pytest.raises(SpecError, match=rf"^{re.escape(field)}: is parallel to the travel"):
         parse_spec(data)
+
+
+COARSE_TOLERANCE = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "profile": {**ROUNDED, "corner": 1}},
+    "end": {"center": [0, 0, 30], "direction": [0, 0, -1], "profile": {**ROUNDED, "corner": 1}},
+    "tolerance": 20,
+}
+
+
+def test_a_tolerance_chooses_no_fewer_vertices_than_the_bore_needs():
+    # a 20 × 10 rectangle with corners of 1 pins only its seam; its offset by 2 is a sharp
+    # 16 × 6 rectangle pinning 4 corners and the seam: 5, more than a tolerance of 20 asks
+    solid = parse_spec(COARSE_TOLERANCE)
+    assert solid.fewest_segments("start") == 3
+    hollow = parse_spec({**COARSE_TOLERANCE, "wall": 2})
+    assert hollow.fewest_segments("start") == hollow.fewest_segments("end") == 5
+    joint = build(hollow, check_mesh=False)
+    assert joint.layout.outer.start.count == joint.layout.inner.start.count == 5
+    assert joint.layout.outer.end.count == joint.layout.inner.end.count == 5

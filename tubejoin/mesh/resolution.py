@@ -189,9 +189,12 @@ def resolve(
         "end_segments": spec.end.segments is None and not spec.fixed_segments,
         "samples": not spec.fixed_samples,
     }
-    for key, tube_end in (("start_segments", spec.start), ("end_segments", spec.end)):
+    for key, end in (("start_segments", "start"), ("end_segments", "end")):
         if free[key]:
-            counts[key] = segments_for_tolerance(tube_end.outline, tolerance / 2.0)
+            outline = getattr(spec, end).outline
+            counts[key] = max(
+                segments_for_tolerance(outline, tolerance / 2.0), spec.fewest_segments(end)
+            )
     if free["samples"]:
         rings = make_layout(spec, frame, **{**counts, "samples": 2})
         segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])

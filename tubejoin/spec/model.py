@@ -147,6 +147,36 @@ def section_profile(radius: Any, profile: Any) -> Profile | None:
     return profile
 
 
+def section_outlines(
+    section: Any, where: str, *, wall: float | None = None, wall_field: str = "wall"
+) -> list[tuple[Any, str]]:
+    """The outlines a ring of ``section`` is sampled on: its profile and, with a ``wall``, the
+    profile's inward offset (:func:`~tubejoin.geometry.profiles.offset`), each with the words
+    that say which it is in a message (``""``, ``"offset by the wall 1.13, "``). None for a
+    circle: every count ``>= 3`` holds it, and its wall is checked against its radius by whoever
+    knows which radius that is.
+
+    Raises
+    ------
+    SpecError
+        Naming ``wall_field`` when the offset vanishes or splits (``wall: 5 is too thick for
+        path[0].profile: …``); ``where`` is the profile's field.
+    """
+    if section.circle:
+        return []
+    from ..geometry.profiles import ProfileError, offset
+
+    outlines = [(section.outline, "")]
+    if wall is not None:
+        try:
+            outlines.append((offset(section.outline, wall), f"offset by the wall {wall:g}, "))
+        except ProfileError as error:
+            raise SpecError(
+                wall_field, f"{fields.fmt(wall)} is too thick for {where}: {error.message}"
+            ) from None
+    return outlines
+
+
 def check_section(
     section: Any,
     segments: int | None,
@@ -157,12 +187,10 @@ def check_section(
 ) -> None:
     """Refuse a profile section that its ring cannot be built from, naming the field.
 
-    A ring of ``segments`` vertices must hold every pinned point of the profile
-    (:func:`~tubejoin.geometry.profiles.check_segments`), and with a ``wall`` the profile's
-    inward offset must exist (:func:`~tubejoin.geometry.profiles.offset`) and hold its own
-    pinned points at the same count (an offset deeper than a rounded corner makes it sharp).
-    A circle passes: every count ``>= 3`` holds it, and its wall is checked against its radius
-    by whoever knows which radius that is.
+    A ring of ``segments`` vertices must hold every pinned point
+    (:func:`~tubejoin.geometry.profiles.check_segments`) of each of the
+    :func:`section_outlines`: the profile and, with a ``wall``, its inward offset, which must
+    exist (an offset deeper than a rounded corner makes that corner sharp).
 
     Parameters
     ----------
@@ -170,7 +198,7 @@ def check_section(
         Anything with ``circle`` and ``outline``.
     segments : int or None
         The ring's vertex count; ``None`` when a tolerance chooses it (then only the offset is
-        checked).
+        checked, and the tolerance chooses no fewer than :meth:`Spec.fewest_segments`).
     where : str
         The profile's field, named in the message (``end.profile``, ``path[1].profile``).
     wall, wall_field : optional
@@ -182,18 +210,9 @@ def check_section(
         Naming ``where`` (``path[1].profile: segments 4 is fewer than the 5 vertices a polygon
         with 5 sharp corners needs``), or ``wall_field`` when the offset vanishes or splits.
     """
-    if section.circle:
-        return
-    from ..geometry.profiles import ProfileError, check_segments, offset
+    from ..geometry.profiles import ProfileError, check_segments
 
-    outlines = [(section.outline, "")]
-    if wall is not None:
-        try:
-            outlines.append((offset(section.outline, wall), f"offset by the wall {wall:g}, "))
-        except ProfileError as error:
-            raise SpecError(
-                wall_field, f"{fields.fmt(wall)} is too thick for {where}: {error.message}"
-            ) from None
+    outlines = section_outlines(section, where, wall=wall, wall_field=wall_field)
     if segments is None:
         return
     for outline, offset_by in outlines:
@@ -444,6 +463,16 @@ class Spec:
                         f"[{i}, {j}] is outside the rings ({counts[0]} start and {counts[1]} end "
                         "vertices)",
                     )
+
+    def fewest_segments(self, key: str) -> int:
+        """The fewest vertices end ``key``'s ring can have: every pinned point of its profile
+        and, when hollow, of its bore (:func:`section_outlines`); 3 for a circle. A tolerance
+        chooses no fewer."""
+        from ..geometry.profiles import minimum_segments
+
+        tube_end = getattr(self, key)
+        outlines = section_outlines(tube_end, f"{key}.profile", wall=self.wall_at(key))
+        return max([3, *(minimum_segments(outline) for outline, _ in outlines)])
 
     def wall_at(self, key: str) -> float | None:
         """The wall thickness at end ``key`` (``"start"`` or ``"end"``): its own, else the
