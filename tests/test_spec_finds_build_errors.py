@@ -156,3 +156,28 @@ def test_a_tolerance_chooses_no_fewer_vertices_than_the_bore_needs():
     joint = build(hollow, check_mesh=False)
     assert joint.layout.outer.start.count == joint.layout.inner.start.count == 5
     assert joint.layout.outer.end.count == joint.layout.inner.end.count == 5
+
+
+KEYED = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+    "end": {"center": [0, 0, 40], "direction": [0, 0, -1], "radius": 8},
+    "keys": [[0, 0], [20, 30]],
+    "tolerance": 5,  # alone it asks for a few vertices a ring
+    "samples": 4,
+}
+
+
+def test_a_tolerance_gives_the_rings_the_vertices_their_keys_name():
+    spec = parse_spec(KEYED)
+    assert (spec.fewest_segments("start"), spec.fewest_segments("end")) == (21, 31)
+    joint = build(spec, check_mesh=False)
+    assert (joint.layout.outer.start.count, joint.layout.outer.end.count) == (21, 31)
+    assert [20, 30] in joint.layout.outer.pairs.tolist()
+
+
+def test_a_key_outside_a_ring_of_given_count_is_refused_when_read_despite_the_tolerance():
+    data = {**KEYED, "start": {**KEYED["start"], "segments": 16}}
+    with pytest.raises(
+        SpecError, match=r"^keys\[1\]: \[20, 30\] is outside the rings \(16 start vertices\)$"
+    ):
+        parse_spec(data)

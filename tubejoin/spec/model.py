@@ -440,39 +440,43 @@ class Spec:
                 )
 
     def _check_segments(self) -> None:
-        for key in ("start", "end"):
+        free = self.tolerance is not None and not self.fixed_segments
+        known = {  # None: the tolerance chooses it, holding profile and keys (fewest_segments)
+            key: None if free and getattr(self, key).segments is None else self.segments_at(key)
+            for key in ("start", "end")
+        }
+        for key, count in known.items():
             tube_end: TubeEnd = getattr(self, key)
-            free = self.tolerance is not None and not self.fixed_segments
             check_section(
                 tube_end,
-                None if tube_end.segments is None and free else self.segments_at(key),
+                count,
                 f"{key}.profile",
                 wall=self.wall_at(key),
                 wall_field=f"{key}.wall" if tube_end.wall is not None else "wall",
             )
-        if self.keys and (
-            self.tolerance is None
-            or self.fixed_segments
-            or (self.start.segments and self.end.segments)
-        ):
-            counts = (self.segments_at("start"), self.segments_at("end"))
-            for index, (i, j) in enumerate(self.keys):
-                if i >= counts[0] or j >= counts[1]:
-                    raise SpecError(
-                        f"keys[{index}]",
-                        f"[{i}, {j}] is outside the rings ({counts[0]} start and {counts[1]} end "
-                        "vertices)",
-                    )
+        for index, pair in enumerate(self.keys):
+            if any(n is not None and at >= n for at, n in zip(pair, known.values(), strict=True)):
+                rings = " and ".join(f"{n} {key}" for key, n in known.items() if n is not None)
+                raise SpecError(
+                    f"keys[{index}]", f"{list(pair)} is outside the rings ({rings} vertices)"
+                )
 
     def fewest_segments(self, key: str) -> int:
         """The fewest vertices end ``key``'s ring can have: every pinned point of its profile
-        and, when hollow, of its bore (:func:`section_outlines`); 3 for a circle. A tolerance
-        chooses no fewer."""
+        and, when hollow, of its bore (:func:`section_outlines`; 3 for a circle), and a vertex
+        for every index of ``keys`` on that ring. A tolerance chooses no fewer."""
         from ..geometry.profiles import minimum_segments
 
         tube_end = getattr(self, key)
         outlines = section_outlines(tube_end, f"{key}.profile", wall=self.wall_at(key))
-        return max([3, *(minimum_segments(outline) for outline, _ in outlines)])
+        side = 0 if key == "start" else 1
+        return max(
+            [
+                3,
+                *(minimum_segments(outline) for outline, _ in outlines),
+                *(pair[side] + 1 for pair in self.keys),
+            ]
+        )
 
     def wall_at(self, key: str) -> float | None:
         """The wall thickness at end ``key`` (``"start"`` or ``"end"``): its own, else the
