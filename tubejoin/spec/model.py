@@ -147,6 +147,81 @@ def section_profile(radius: Any, profile: Any) -> Profile | None:
     return profile
 
 
+def section_outlines(
+    section: Any, where: str, *, wall: float | None = None, wall_field: str = "wall"
+) -> list[tuple[Any, str]]:
+    """The outlines a ring of ``section`` is sampled on: its profile and, with a ``wall``, the
+    profile's inward offset (:func:`~tubejoin.geometry.profiles.offset`), each with the words
+    that say which it is in a message (``""``, ``"offset by the wall 1.13, "``). None for a
+    circle: every count ``>= 3`` holds it, and its wall is checked against its radius by whoever
+    knows which radius that is.
+
+    Raises
+    ------
+    SpecError
+        Naming ``wall_field`` when the offset vanishes or splits (``wall: 5 is too thick for
+        path[0].profile: …``); ``where`` is the profile's field.
+    """
+    if section.circle:
+        return []
+    from ..geometry.profiles import ProfileError, offset
+
+    outlines = [(section.outline, "")]
+    if wall is not None:
+        try:
+            outlines.append((offset(section.outline, wall), f"offset by the wall {wall:g}, "))
+        except ProfileError as error:
+            raise SpecError(
+                wall_field, f"{fields.fmt(wall)} is too thick for {where}: {error.message}"
+            ) from None
+    return outlines
+
+
+def check_section(
+    section: Any,
+    segments: int | None,
+    where: str,
+    *,
+    wall: float | None = None,
+    wall_field: str = "wall",
+) -> None:
+    """Refuse a profile section that its ring cannot be built from, naming the field.
+
+    A ring of ``segments`` vertices must hold every pinned point
+    (:func:`~tubejoin.geometry.profiles.check_segments`) of each of the
+    :func:`section_outlines`: the profile and, with a ``wall``, its inward offset, which must
+    exist (an offset deeper than a rounded corner makes that corner sharp).
+
+    Parameters
+    ----------
+    section : TubeEnd, Port or Reduce
+        Anything with ``circle`` and ``outline``.
+    segments : int or None
+        The ring's vertex count; ``None`` when a tolerance chooses it (then only the offset is
+        checked, and the tolerance chooses no fewer than :meth:`Spec.fewest_segments`).
+    where : str
+        The profile's field, named in the message (``end.profile``, ``path[1].profile``).
+    wall, wall_field : optional
+        The wall thickness at this section and the field it was given in.
+
+    Raises
+    ------
+    SpecError
+        Naming ``where`` (``path[1].profile: segments 4 is fewer than the 5 vertices a polygon
+        with 5 sharp corners needs``), or ``wall_field`` when the offset vanishes or splits.
+    """
+    from ..geometry.profiles import ProfileError, check_segments
+
+    outlines = section_outlines(section, where, wall=wall, wall_field=wall_field)
+    if segments is None:
+        return
+    for outline, offset_by in outlines:
+        try:
+            check_segments(outline, segments)
+        except ProfileError as error:
+            raise SpecError(where, f"{offset_by}segments {error.message}") from None
+
+
 @dataclass(frozen=True)
 class TubeEnd:
     """One tube end: its ring's centre and axis, and its section.
@@ -184,13 +259,7 @@ class TubeEnd:
             else fields.integer(self.segments, "segments", minimum=3),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
         )
-        if self.profile is not None and self.segments is not None:
-            from ..geometry.profiles import ProfileError, check_segments
-
-            try:
-                check_segments(self.outline, self.segments)
-            except ProfileError as error:
-                raise SpecError("segments", error.message) from None
+        check_section(self, self.segments, "profile")
 
     @property
     def circle(self) -> bool:
@@ -361,53 +430,53 @@ class Spec:
                     f"{fields.fmt(end.radius)}), got {fields.fmt(self.wall)}",
                 )
             return
-        from ..geometry import profiles
-
         for key, tube_end in (("start", start), ("end", end)):
             wall = walls[key]
-            path = f"{key}.wall" if tube_end.wall is not None else "wall"
-            if tube_end.circle:
-                if wall >= tube_end.radius:
-                    raise SpecError(
-                        path,
-                        f"must be smaller than the {key} radius {fields.fmt(tube_end.radius)}, "
-                        f"got {fields.fmt(wall)}",
-                    )
-                continue
-            try:
-                profiles.offset(tube_end.outline, wall)
-            except profiles.ProfileError as error:
+            if tube_end.circle and wall >= tube_end.radius:
                 raise SpecError(
-                    path,
-                    f"{fields.fmt(wall)} is too thick for the {key} section: {error.message}",
-                ) from None
+                    f"{key}.wall" if tube_end.wall is not None else "wall",
+                    f"must be smaller than the {key} radius {fields.fmt(tube_end.radius)}, "
+                    f"got {fields.fmt(wall)}",
+                )
 
     def _check_segments(self) -> None:
-        from ..geometry.profiles import ProfileError, check_segments
-
-        for key in ("start", "end"):
+        free = self.tolerance is not None and not self.fixed_segments
+        known = {  # None: the tolerance chooses it, holding profile and keys (fewest_segments)
+            key: None if free and getattr(self, key).segments is None else self.segments_at(key)
+            for key in ("start", "end")
+        }
+        for key, count in known.items():
             tube_end: TubeEnd = getattr(self, key)
-            if tube_end.circle or tube_end.segments is not None:
-                continue
-            if self.tolerance is not None and not self.fixed_segments:
-                continue
-            try:
-                check_segments(tube_end.outline, self.segments)
-            except ProfileError as error:
-                raise SpecError("segments", f"{error.message} ({key}.profile)") from None
-        if self.keys and (
-            self.tolerance is None
-            or self.fixed_segments
-            or (self.start.segments and self.end.segments)
-        ):
-            counts = (self.segments_at("start"), self.segments_at("end"))
-            for index, (i, j) in enumerate(self.keys):
-                if i >= counts[0] or j >= counts[1]:
-                    raise SpecError(
-                        f"keys[{index}]",
-                        f"[{i}, {j}] is outside the rings ({counts[0]} start and {counts[1]} end "
-                        "vertices)",
-                    )
+            check_section(
+                tube_end,
+                count,
+                f"{key}.profile",
+                wall=self.wall_at(key),
+                wall_field=f"{key}.wall" if tube_end.wall is not None else "wall",
+            )
+        for index, pair in enumerate(self.keys):
+            if any(n is not None and at >= n for at, n in zip(pair, known.values(), strict=True)):
+                rings = " and ".join(f"{n} {key}" for key, n in known.items() if n is not None)
+                raise SpecError(
+                    f"keys[{index}]", f"{list(pair)} is outside the rings ({rings} vertices)"
+                )
+
+    def fewest_segments(self, key: str) -> int:
+        """The fewest vertices end ``key``'s ring can have: every pinned point of its profile
+        and, when hollow, of its bore (:func:`section_outlines`; 3 for a circle), and a vertex
+        for every index of ``keys`` on that ring. A tolerance chooses no fewer."""
+        from ..geometry.profiles import minimum_segments
+
+        tube_end = getattr(self, key)
+        outlines = section_outlines(tube_end, f"{key}.profile", wall=self.wall_at(key))
+        side = 0 if key == "start" else 1
+        return max(
+            [
+                3,
+                *(minimum_segments(outline) for outline, _ in outlines),
+                *(pair[side] + 1 for pair in self.keys),
+            ]
+        )
 
     def wall_at(self, key: str) -> float | None:
         """The wall thickness at end ``key`` (``"start"`` or ``"end"``): its own, else the
