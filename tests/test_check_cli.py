@@ -108,7 +108,9 @@ def test_volume_far_from_the_centreline_estimate_fails():
     from tubejoin.mesh.joint import check_volume
 
     vertices, faces = box([0, 0, 0], [1, 1, 1])
-    report = check(vertices, faces)
+    report = check(vertices, faces, self_check=False)  # the band stands in for the exact test
+    assert check_volume(report, 3.0, "off").passed
+    assert check_volume(check(vertices, faces), 3.0).passed  # the exact test passed it
     assert check_volume(report, 1.0).passed
     failed = check_volume(report, 3.0)
     assert failed.expected_volume == 3.0

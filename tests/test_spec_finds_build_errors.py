@@ -1,7 +1,7 @@
 """Errors a spec causes are found when it is read, naming the field, not escaping from the mesh.
 
 A ring of ``segments`` vertices holds a profile only when it can pin every sharp corner and the
-seam point (a 5-gon needs 5; a sharp rectangle 4 corners + the seam = 5). That holds for every
+seam point (a 5-gon needs 5; a sharp rectangle its 4 corners, the seam on one of them). That holds for every
 section of a run (path ports, ``reduce`` steps) and for the bore of a hollow one (a rounded
 corner shallower than the wall is sharp inside), so ``validate`` refuses them with exit 2.
 """
@@ -54,25 +54,25 @@ BORE_OF_A_RUN = {
 }
 PENTAGON_NEEDS = "segments 4 is fewer than the 5 vertices a polygon with 5 sharp corners needs"
 BORE_NEEDS = (
-    "offset by the wall 1.13, segments 4 is fewer than the 5 vertices a rectangle with 4 sharp "
+    "offset by the wall 1.13, segments 3 is fewer than the 4 vertices a rectangle with 4 sharp "
     "corners needs"
 )
 
-CASES = {
-    "path": (PATH, f"path[1].profile: {PENTAGON_NEEDS}"),
-    "steps": (STEPS, f"steps[1].reduce.profile: {PENTAGON_NEEDS}"),
-    "parts": (PARTS, f"parts[0].path[1].profile: {PENTAGON_NEEDS}"),
-    "bore": (BORE, f"start.profile: {BORE_NEEDS}"),
-    "bore-distance": ({**BORE, "pairing": "distance"}, f"start.profile: {BORE_NEEDS}"),
-    "bore-of-a-run": (BORE_OF_A_RUN, f"path[0].profile: {BORE_NEEDS}"),
+CASES = {  # the spec, the ring count too coarse for it, the refusal
+    "path": (PATH, 4, f"path[1].profile: {PENTAGON_NEEDS}"),
+    "steps": (STEPS, 4, f"steps[1].reduce.profile: {PENTAGON_NEEDS}"),
+    "parts": (PARTS, 4, f"parts[0].path[1].profile: {PENTAGON_NEEDS}"),
+    "bore": (BORE, 3, f"start.profile: {BORE_NEEDS}"),
+    "bore-distance": ({**BORE, "pairing": "distance"}, 3, f"start.profile: {BORE_NEEDS}"),
+    "bore-of-a-run": (BORE_OF_A_RUN, 3, f"path[0].profile: {BORE_NEEDS}"),
 }
 
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_a_ring_too_coarse_for_its_profile_is_refused_by_validate(tmp_path, name):
-    data, message = CASES[name]
+    data, segments, message = CASES[name]
     spec = tmp_path / f"{name}.yaml"
-    spec.write_text(json.dumps({**data, "segments": 4}))  # JSON is YAML, without aliases
+    spec.write_text(json.dumps({**data, "segments": segments}))  # JSON is YAML, without aliases
     result = CliRunner().invoke(main, ["validate", str(spec)])
     assert result.exit_code == 2, result.output
     assert result.output.startswith(f"{name} ({spec}): invalid: {message}"), result.output
@@ -104,8 +104,8 @@ AXES = ((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
 
 
 def test_staircase_does_not_call_a_coarse_ring_a_keys_error():
-    coarse, circle = sections(4)  # a sharp rectangle needs 5
-    with pytest.raises(ProfileError, match=r"^segments: 4 is fewer") as raised:
+    coarse, circle = sections(3)  # a sharp rectangle needs 4
+    with pytest.raises(ProfileError, match=r"^segments: 3 is fewer") as raised:
         staircase(coarse, circle, "distance")
     assert not isinstance(raised.value, SpecError)
 
@@ -148,14 +148,14 @@ COARSE_TOLERANCE = {
 
 def test_a_tolerance_chooses_no_fewer_vertices_than_the_bore_needs():
     # a 20 × 10 rectangle with corners of 1 pins only its seam; its offset by 2 is a sharp
-    # 16 × 6 rectangle pinning 4 corners and the seam: 5, more than a tolerance of 20 asks
+    # 16 × 6 rectangle pinning its 4 corners (the seam on one): more than a tolerance of 20 asks
     solid = parse_spec(COARSE_TOLERANCE)
     assert solid.fewest_segments("start") == 3
     hollow = parse_spec({**COARSE_TOLERANCE, "wall": 2})
-    assert hollow.fewest_segments("start") == hollow.fewest_segments("end") == 5
+    assert hollow.fewest_segments("start") == hollow.fewest_segments("end") == 4
     joint = build(hollow, check_mesh=False)
-    assert joint.layout.outer.start.count == joint.layout.inner.start.count == 5
-    assert joint.layout.outer.end.count == joint.layout.inner.end.count == 5
+    assert joint.layout.outer.start.count == joint.layout.inner.start.count == 4
+    assert joint.layout.outer.end.count == joint.layout.inner.end.count == 4
 
 
 KEYED = {
