@@ -96,10 +96,12 @@ STRAIGHT = (
 WIDEN = "widen the band"
 
 
-def build_failure(tmp_path: Path, extra: str) -> str:
+def build_failure(tmp_path: Path, extra: str, *options: str) -> str:
     spec = tmp_path / "joint.yaml"
     spec.write_text(STRAIGHT + extra)
-    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(tmp_path / "x.stl")])
+    result = CliRunner().invoke(
+        main, ["build", str(spec), "-o", str(tmp_path / "x.stl"), *options]
+    )
     assert result.exit_code == 1, result.output
     return result.output
 
@@ -107,13 +109,14 @@ def build_failure(tmp_path: Path, extra: str) -> str:
 def test_a_half_turn_twist_is_not_told_to_widen_the_band(tmp_path):
     # every slice passes through the axis: it self-intersects, which no band can pass
     output = build_failure(tmp_path, "twist: 180\n")
-    assert "self-intersection" in output and "outside the volume band" in output
+    assert "self-intersection" in output
+    assert "outside the volume band" not in output  # the exact test ran: no band
     assert WIDEN not in output
 
 
 def test_a_joint_failing_only_the_band_is_told_it_may_widen_it(tmp_path):
     # a plain straight tube, its volume exactly its estimate (ratio 1), outside the band 2–3
-    output = build_failure(tmp_path, "volume_band: [2, 3]\n")
+    output = build_failure(tmp_path, "volume_band: [2, 3]\n", "--no-self-check")
     assert "is 1.00 × its centreline estimate" in output
     assert "self-intersection" not in output
     assert f"(a folded or inside-out loft; for a joint pinched on purpose {WIDEN}" in output

@@ -751,7 +751,8 @@ def test_the_volume_band_reaches_runs_and_fittings() -> None:
     run = steps_data({"straight": 40}, {"bend": {"angle": 90, "radius": 30, "toward": [1, 0, 0]}})
     assert build(run).report.passed
     for data in (run, {"parts": [{"name": "r", **run}]}):
-        report = build(data, volume_band=(0.1, 0.5)).report  # the true ratio is about 1
+        # the true ratio is about 1; the band applies where the exact test is skipped
+        report = build(data, volume_band=(0.1, 0.5), self_check=False).report
         assert not report.passed
         assert any("outside the volume band 0.1–0.5" in failure for failure in report.failures)
 

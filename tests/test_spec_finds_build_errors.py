@@ -1,9 +1,10 @@
 """Errors a spec causes are found when it is read, naming the field, not escaping from the mesh.
 
 A ring of ``segments`` vertices holds a profile only when it can pin every sharp corner and the
-seam point (a 5-gon needs 5; a sharp rectangle its 4 corners, the seam on one of them). That holds for every
-section of a run (path ports, ``reduce`` steps) and for the bore of a hollow one (a rounded
-corner shallower than the wall is sharp inside), so ``validate`` refuses them with exit 2.
+seam point (a 5-gon needs 5; a sharp rectangle its 4 corners, the seam on one of them). That
+holds for every section of a run (path ports, ``reduce`` steps) and for the bore of a hollow
+one (a rounded corner shallower than the wall is sharp inside), so ``validate`` refuses them
+with exit 2.
 """
 
 from __future__ import annotations
