@@ -69,7 +69,7 @@ MUTATIONS = (
         "tubejoin/mesh/run.py",
         "symmetry = spec.segments if chain.outlines is None else 1",
         "symmetry = spec.segments",
-        ("test_runs.py",),
+        ("test_runs.py", "test_loops_and_parts.py"),
         "a closed loop of a non-circular profile takes the mismatch modulo 2π/N",
     ),
     Mutation(
@@ -101,7 +101,7 @@ MUTATIONS = (
         "tubejoin/checks/intersect.py",
         "keep = (p.min(axis=1) <= q.max(axis=1)).all(axis=1)",
         "keep = (p.min(axis=1) < q.max(axis=1)).all(axis=1)",
-        ("test_intersect.py", "test_exact.py", "test_structured.py"),
+        ("test_intersect.py", "test_exact.py", "test_structured.py", "test_checks_filters.py"),
         "the same, on the path for a few pairs of a large mesh (one axis bound of two)",
     ),
     Mutation(
@@ -133,7 +133,7 @@ MUTATIONS = (
         "tubejoin/spec/fields.py",
         "    if isinstance(value, bool):\n        return False\n    if isinstance(value, int",
         "    if isinstance(value, int",
-        ("test_spec.py", "test_bad_specs.py"),
+        ("test_spec.py", "test_bad_specs.py", "test_spec_numbers_refuse_booleans.py"),
         "numbers accept booleans (radius: true reads as 1)",
     ),
 )

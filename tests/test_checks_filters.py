@@ -44,6 +44,8 @@ def test_touching_boxes_reach_the_exact_test_in_a_large_mesh_too():
     vertices = np.concatenate([TOUCHING, far_vertices])
     faces = np.concatenate([[[0, 1, 2], [3, 4, 5]], far_faces + len(TOUCHING)])
     assert TriangleTests(vertices, faces).intersecting(np.array([[0, 1]])).tolist() == [[0, 1]]
+    # either face first: each of the box test's two bounds is the tight one once
+    assert len(TriangleTests(vertices, faces).intersecting(np.array([[1, 0]]))) == 1
     assert self_intersections(vertices, faces).tolist() == [[0, 1]]
 
 
