@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from tubejoin.geometry import profiles
 from tubejoin.geometry.frames import ring_points
+from tubejoin.geometry.polygon2d import first_crossing
 from tubejoin.geometry.profiles import ProfileError, make_profile, sample, sampling
 
 
@@ -562,5 +563,5 @@ def test_self_intersection_sweep_agrees_with_every_pair_exactly(points: list) ->
     distinct = all(points[k] != points[(k + 1) % len(points)] for k in range(len(points)))
     if not distinct or len(set(points)) < 3 or points[0] == points[-1]:
         return
-    found = profiles._first_crossing(np.array(points, dtype=np.float64))
+    found = first_crossing(np.array(points, dtype=np.float64))
     assert (found is not None) == crossing_by_hand(points)
