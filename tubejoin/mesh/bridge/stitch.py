@@ -1,0 +1,182 @@
+"""The last stages of bridging: each planned tube's faces stitched to the input by vertex
+index (:func:`tube_mesh`), the whole checked against the genus bridging gives
+(:func:`expected_genus`), and failures located by tube and row (:func:`locate_bridge_faces`)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ...checks import as_stored, check
+from ...errors import MeshError, SpecError
+from ...limits import MAX_VERTICES
+from ...typed import FloatArray, IntArray
+from ..boundary import euler_characteristic
+from ..joint import Joint
+from ..segment import loft_rings
+from .loops import mesh_arrays
+from .tubes import Tube
+
+
+def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArray, IntArray]:
+    """The tube's new vertices and its faces, indexing the original vertices at both ends.
+
+    The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ports' rings; its
+    ring vertices are replaced by the loops' own vertex indices.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        The original mesh's vertices (the rings' coordinates come from here).
+    tube : Tube
+    first_new : int
+        Index the tube's first new vertex will have.
+
+    Returns
+    -------
+    new_vertices : ((S - 2) K, 3) float
+        The interior rows of the tube, row-major (``K`` slices).
+    faces : (F, 3) int
+        Into the original vertices followed by the new ones; outward for a tube between outer
+        loops, inward between bores.
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    frame, start, end = tube.frame, tube.start.ring, tube.end.ring
+    lofted, faces = loft_rings(
+        vertices[start],
+        vertices[end],
+        frame.start_tangent,
+        frame.end_tangent,
+        tube.pairs,
+        samples=tube.spec.samples,
+        bias_kind=frame.bias_kind,
+        bias_params=frame.bias_params,
+    )
+    interior = len(lofted) - len(start) - len(end)
+    index = np.concatenate([start, first_new + np.arange(interior), end])
+    faces = index[faces]
+    return lofted[len(start) : len(start) + interior], faces[:, ::-1] if tube.inward else faces
+
+
+def expected_genus(faces: ArrayLike) -> int:
+    """Genus of the closed, connected result of bridging every loop of ``faces``:
+    :math:`1 - \\chi / 2` (see :func:`~tubejoin.mesh.boundary.euler_characteristic`).
+
+    Raises
+    ------
+    MeshError
+        For an odd :math:`\\chi` (not an orientable surface).
+    """
+    chi = euler_characteristic(faces)
+    if chi % 2:
+        raise MeshError(f"the mesh's Euler characteristic {chi} is odd (not orientable)")
+    return 1 - chi // 2
+
+
+def stitch(
+    vertices: ArrayLike,
+    faces: ArrayLike,
+    tubes: Sequence[Tube],
+    *,
+    check_mesh: bool = True,
+    self_check: bool = True,
+    precision: str = "float32",
+    max_vertices: int = MAX_VERTICES,
+) -> Joint:
+    """The input mesh plus planned tubes, stitched by vertex index and checked.
+
+    Parameters and result as :func:`bridge`, with the tubes from :func:`plan`.
+    """
+    started = time.perf_counter()
+    if precision not in ("float32", "float64"):
+        raise ValueError(f"precision: must be 'float32' or 'float64', got {precision!r}")
+    vertices, faces = mesh_arrays(vertices, faces)
+    genus = expected_genus(faces)
+    total = len(vertices) + sum(tube.new_vertices for tube in tubes)
+    if total > max_vertices:
+        raise SpecError(
+            "samples",
+            f"the bridged mesh would have {total:,} vertices, more than the cap of "
+            f"{max_vertices:,} (raise it with max_vertices=)",
+        )
+    parts, face_parts = [vertices], [faces]
+    for tube in tubes:
+        new, tube_faces_ = tube_mesh(vertices, tube, sum(len(p) for p in parts))
+        parts.append(new)
+        face_parts.append(tube_faces_)
+    all_vertices = np.concatenate(parts)
+    all_faces = np.concatenate(face_parts)
+    groups = np.repeat(np.arange(len(face_parts)), [len(f) for f in face_parts])
+    if not np.isfinite(all_vertices).all():
+        raise MeshError("the bridge's geometry is not finite")
+    report = None
+    if check_mesh:
+        stored = all_vertices if precision == "float64" else as_stored(all_vertices)
+        firsts = np.cumsum([len(part) for part in parts])[:-1]
+
+        def locate(which: IntArray) -> str:
+            return locate_bridge_faces(all_faces, groups, tubes, firsts, which)
+
+        report = check(
+            stored, all_faces, expected_genus=genus, self_check=self_check, locate=locate
+        )
+    return Joint(
+        tubes[0].spec,
+        tubes[0].frame,
+        all_vertices,
+        all_faces,
+        groups.astype(np.int64),
+        report,
+        time.perf_counter() - started,
+        double=precision == "float64",
+    )
+
+
+def locate_bridge_faces(
+    faces: IntArray,
+    groups: IntArray,
+    tubes: Sequence[Tube],
+    first_new: ArrayLike,
+    which: ArrayLike,
+) -> str:
+    """Where faces of a bridged mesh are: original faces by index, tube faces by row.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+    groups : (m,) int
+        0 for the original faces, ``1 + t`` for tube ``t``.
+    tubes : sequence of Tube
+    first_new : (len(tubes),) int
+        Index of each tube's first new vertex.
+    which : (k,) int
+        Face indices.
+
+    Returns
+    -------
+    str
+        e.g. ``"tube 0 (loops 0–1) rows 3–7; original faces 12, 13"``; row 0 is the start loop,
+        a face's row the lowest of its vertices' rows.
+    """
+    which = np.unique(np.asarray(which, dtype=np.int64))
+    parts = []
+    for number, tube in enumerate(tubes):
+        mine = which[groups[which] == number + 1]
+        if not len(mine):
+            continue
+        corners = faces[mine] - int(np.asarray(first_new)[number])
+        inside = (corners >= 0) & (corners < tube.new_vertices)
+        rows = np.where(inside, 1 + corners // max(tube.slices, 1), tube.spec.samples - 1)
+        rows = np.where(np.isin(faces[mine], tube.start.ring), 0, rows).min(axis=1)
+        parts.append(
+            f"tube {number} (loops {tube.start.loop}–{tube.end.loop}) rows "
+            f"{rows.min()}–{rows.max() + 1}"
+        )
+    original = which[groups[which] == 0]
+    if len(original):
+        listed = ", ".join(str(int(i)) for i in original[:5]) + (" …" if len(original) > 5 else "")
+        parts.append(f"original faces {listed}")
+    return "; ".join(parts)
