@@ -13,7 +13,7 @@ from click.testing import CliRunner
 
 import tubejoin
 from tubejoin.cli import main
-from tubejoin.errors import MeshError
+from tubejoin.errors import MeshError, SpecError
 from tubejoin.mesh.boundary import boundary_loops, euler_characteristic
 from tubejoin.mesh.bridge import find_loops, plan
 from tubejoin.spec import parse_spec
@@ -457,3 +457,57 @@ def test_four_loops_named_or_paired_as_annuli(tmp_path) -> None:
     # named in pairs they close into two separate bodies: refused, like every build
     pairs = tubejoin.bridge(*four, loops=[[0, 2], [1, 3]])
     assert pairs.report.failures == ["2 separate bodies, expected 1"]
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"bias": "wiggly"},
+        {"bias": {"kind": "constant"}},
+        {"bias": {"kind": "exponential", "powr": 2}},
+        {"bias": {"kind": "exponential", "power": -1}},
+        {"bias": {"power": 2}},
+        {"bias": 3},
+        {"samples": 1},
+        {"samples": 2.5},
+        {"units": "ft"},
+        {"name": "a b"},
+    ],
+)
+def test_bad_options_are_named_as_a_spec_file_would_be(options: dict) -> None:
+    """The tube's spec is built from value objects, and a bad option gets the message the same
+    field would get in a spec file (parse_spec)."""
+    vertices, faces = elbow_pair()
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": list(END_CENTRE), "direction": [-1, 0, 0], "radius": 10},
+        **options,
+    }
+    with pytest.raises(SpecError) as from_file:
+        parse_spec(data)
+    with pytest.raises(SpecError) as from_bridge:
+        tubejoin.bridge(vertices, faces, **options)
+    assert (from_bridge.value.field, from_bridge.value.message) == (
+        from_file.value.field,
+        from_file.value.message,
+    )
+
+
+def test_tube_spec_is_the_spec_its_ends_describe() -> None:
+    vertices, faces = elbow_pair()
+    _, (tube,) = plan(vertices, faces, bias={"kind": "constant", "length": 30}, samples=9)
+    start, end = tube.start, tube.end
+    data = {
+        "name": "bridge",
+        "start": {"center": start.centre.tolist(), "direction": start.direction.tolist()},
+        "end": {"center": end.centre.tolist(), "direction": end.direction.tolist()},
+        "segments": 16,
+        "samples": 9,
+        "seam": (vertices[start.seam] - start.centre).tolist(),
+        "bias": {"kind": "constant", "length": 30},
+    }
+    data["start"]["radius"], data["end"]["radius"] = start.radius, end.radius
+    assert tube.spec == parse_spec(data)
+    # a Bias value is taken as it is
+    _, (same,) = plan(vertices, faces, bias=tube.spec.bias, samples=9)
+    assert same.spec == tube.spec

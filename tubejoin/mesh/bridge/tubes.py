@@ -18,7 +18,8 @@ from ...geometry.pairing import RULES as PAIRING_RULES
 from ...geometry.pairing import pair
 from ...geometry.profiles import ProfileSamples
 from ...geometry.tolerance import slice_samples
-from ...spec import Spec, parse_spec
+from ...spec import Bias, Spec, TubeEnd, fields
+from ...spec.parse import _bias as read_bias
 from ...typed import FloatArray, IntArray
 from ..rings import JointFrame, joint_frame
 from .loops import Loop
@@ -137,7 +138,7 @@ def plan_tube(
     first: Loop,
     second: Loop,
     *,
-    bias: str | Mapping[str, Any] | None = None,
+    bias: str | Mapping[str, Any] | Bias | None = None,
     samples: int | None = None,
     tolerance: float | None = None,
     pairing: str = "arclength",
@@ -150,7 +151,7 @@ def plan_tube(
     ----------
     vertices : (n, 3) float
     first, second : Loop
-    bias : str or mapping, optional
+    bias : str, mapping or Bias, optional
         A bias rule name or a spec's ``bias`` mapping (default ``linear``).
     samples : int, optional
         Rows of the tube, both loops included (as a spec's ``samples``). Default: rows spaced
@@ -191,17 +192,8 @@ def plan_tube(
             f"unknown pairing rule {pairing!r}; expected one of: {', '.join(PAIRING_RULES)}",
         )
     start, end = make_port(first, at_start=True), make_port(second, at_start=False)
-    data = {
-        "name": name,
-        "units": units,
-        "start": _end_data(start),
-        "end": _end_data(end),
-        "segments": len(start.ring),
-        "samples": 2 if samples is None else samples,
-        "seam": (vertices[start.seam] - start.centre).tolist(),
-        "bias": bias,
-    }
-    spec = parse_spec(data)
+    seam = vertices[start.seam] - start.centre
+    spec = tube_spec(start, end, seam, bias=bias, samples=samples, name=name, units=units)
     frame = joint_frame(spec)
     end = replace(end, ring=_turn_to_seam(vertices, end, frame))
     pairs = ring_pairs(pairing, vertices[start.ring], vertices[end.ring], frame)
@@ -283,12 +275,59 @@ def ring_pairs(
     return pair(rule, start, end, start_points, end_points)
 
 
-def _end_data(port: Port) -> dict[str, Any]:
-    return {
-        "center": port.centre.tolist(),
-        "direction": port.direction.tolist(),
-        "radius": port.radius,
-    }
+def tube_spec(
+    start: Port,
+    end: Port,
+    seam: ArrayLike,
+    *,
+    bias: str | Mapping[str, Any] | Bias | None = None,
+    samples: int | None = None,
+    name: str | None = "bridge",
+    units: str | None = "mm",
+) -> Spec:
+    """The joint a spec would describe between two tube ends, validated as a spec's fields are.
+
+    Parameters
+    ----------
+    start, end : Port
+        Their centres, directions and radii are the spec's ``start`` and ``end``.
+    seam : (3,) float
+        From the start centre toward the start ring's vertex 0 (stored unit).
+    bias : str, mapping or Bias, optional
+        A rule name or a spec's ``bias`` mapping, read as a spec file's ``bias`` is; default
+        ``linear``.
+    samples : int, optional
+        Rows; default 2 (:func:`plan_tube` chooses them afterwards).
+    name, units : str, optional
+        ``None`` gives a spec's defaults (``joint``, ``mm``).
+
+    Returns
+    -------
+    Spec
+        ``segments`` the start ring's size; both counts marked as given.
+
+    Raises
+    ------
+    SpecError
+        Naming the field as :func:`tubejoin.spec.parse_spec` would (``bias.length: is
+        required``, ``samples: must be >= 2, got 1``).
+    """
+    ends = []
+    for key, port in (("start", start), ("end", end)):
+        with fields.within(key):
+            ends.append(TubeEnd(port.centre.tolist(), port.direction.tolist(), port.radius))
+    return Spec(
+        name="joint" if name is None else name,
+        units="mm" if units is None else units,
+        start=ends[0],
+        end=ends[1],
+        segments=len(start.ring),
+        samples=2 if samples is None else samples,
+        seam=np.asarray(seam, dtype=np.float64).tolist(),
+        bias=bias if isinstance(bias, Bias) else read_bias(bias),
+        fixed_segments=True,
+        fixed_samples=True,
+    )
 
 
 def _turn_to_seam(vertices: FloatArray, port: Port, frame: JointFrame) -> IntArray:
