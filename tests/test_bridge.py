@@ -15,7 +15,8 @@ import tubejoin
 from tubejoin.cli import main
 from tubejoin.errors import MeshError, SpecError
 from tubejoin.mesh.boundary import boundary_loops, euler_characteristic
-from tubejoin.mesh.bridge import find_loops, plan
+from tubejoin.mesh.bridge import Bridged, BridgeEnd, find_loops, plan
+from tubejoin.mesh.output import BuiltMesh
 from tubejoin.spec import parse_spec
 
 
@@ -511,3 +512,18 @@ def test_tube_spec_is_the_spec_its_ends_describe() -> None:
     # a Bias value is taken as it is
     _, (same,) = plan(vertices, faces, bias=tube.spec.bias, samples=9)
     assert same.spec == tube.spec
+
+
+def test_bridge_returns_a_bridged_mesh_with_its_tubes(tmp_path) -> None:
+    vertices, faces = elbow_pair(maker=hollow_stub)
+    _, tubes = plan(vertices, faces)
+    bridged = tubejoin.bridge(vertices, faces, name="pipes", units="cm")
+    assert isinstance(bridged, Bridged) and isinstance(bridged, BuiltMesh)
+    assert not isinstance(bridged, tubejoin.Joint)
+    assert [t.to_dict() for t in bridged.tubes] == [t.to_dict() for t in tubes]
+    assert all(isinstance(end, BridgeEnd) for t in bridged.tubes for end in (t.start, t.end))
+    assert bridged.spec is bridged.tubes[0].spec
+    assert (bridged.name, bridged.metadata) == ("pipes", {"name": "pipes", "units": "cm"})
+    assert np.array_equal(np.unique(bridged.groups), [0, 1, 2])
+    assert bridged.to_trimesh().units == "cm"
+    assert bridged.export(tmp_path / "pipes.glb").endswith("pipes.glb")

@@ -204,7 +204,7 @@ def bridge_command(
             name=name,
             units=units,
         )
-        joint = stitch(
+        bridged = stitch(
             vertices,
             faces,
             tubes,
@@ -218,7 +218,7 @@ def bridge_command(
         if error.field.startswith("bias"):
             raise click.BadParameter(error.message, param_hint=f"--bias ({error.field})") from None
         raise
-    report = joint.report
+    report = bridged.report
     assert report is not None
     result = {
         "name": name,
@@ -231,10 +231,10 @@ def bridge_command(
         "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
         "tubes": [tube.to_dict() for tube in tubes],
         "pairing": pairing,
-        "triangles_added": len(joint.faces) - len(faces),
-        "vertices_added": len(joint.vertices) - len(vertices),
-        "triangles": len(joint.faces),
-        "vertices": len(joint.vertices),
+        "triangles_added": len(bridged.faces) - len(faces),
+        "vertices_added": len(bridged.vertices) - len(vertices),
+        "triangles": len(bridged.faces),
+        "vertices": len(bridged.vertices),
         "volume": report.volume,
         "area": report.area,
         "genus": report.genus,
@@ -249,7 +249,7 @@ def bridge_command(
         as_json=as_json,
         write=lambda: write_atomic(
             output,
-            joint.encode(fmt, gltf_frame=gltf_frame or input_frame or "metres"),
+            bridged.encode(fmt, gltf_frame=gltf_frame or input_frame or "metres"),
             overwrite=overwrite,
         ),
         summary=summary,

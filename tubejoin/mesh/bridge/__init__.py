@@ -7,8 +7,8 @@ The stages, one direction of data flow, in three modules: :mod:`.loops` (1, 2), 
    from its boundary half-edges, so each loop's order and orientation come from the mesh.
 2. **Pairs.** :func:`choose_pairs` decides which loop joins which: the two loops of a mesh with
    two, outer to outer and bore to bore for two annular openings, or the pairs asked for.
-3. **Ports.** Each loop of a pair becomes a port (:func:`make_port`), the tube end a spec would
-   give:
+3. **Ends.** Each loop of a pair becomes an end of its tube (:func:`bridge_end`, a
+   :class:`BridgeEnd`), the tube end a spec would give:
 
    * centre :math:`c = \sum_e \ell_e m_e / \sum_e \ell_e`, the length-weighted mean of the edge
      midpoints :math:`m_e`;
@@ -19,9 +19,9 @@ The stages, one direction of data flow, in three modules: :mod:`.loops` (1, 2), 
      bore of a hollow stub), where the cap normal points back into the wall and the tube would
      fold. So the **mesh's own orientation decides** which way each tube leaves; like a spec's
      ``direction``, :math:`d` points out of its own tube toward the joint, and the tube arrives
-     at the end port travelling along :math:`-d`.
+     at the end travelling along :math:`-d`.
    * ring: the loop's own vertices, ordered counter-clockwise about the travel tangent (for a
-     start port :math:`d`, for an end port :math:`-d`); the start ring begins at the loop's
+     start ring :math:`d`, for an end ring :math:`-d`); the start ring begins at the loop's
      vertex 0 (its smallest vertex index), the end ring at the vertex nearest, in angle, to that
      seam carried along the centre curve by the rotation-minimizing frame (as ``build`` carries
      its end seam), so the tube is not twisted.
@@ -46,22 +46,22 @@ from typing import Any
 from numpy.typing import ArrayLike
 
 from ...limits import MAX_VERTICES
-from ..joint import Joint
 from .loops import BORE_FACING, Loop, choose_pairs, find_loops, mesh_arrays
-from .stitch import expected_genus, locate_bridge_faces, stitch, tube_mesh
-from .tubes import Port, Tube, make_port, plan_tube, ring_pairs, ring_samples
+from .stitch import Bridged, bridged_genus, locate_bridge_faces, stitch, tube_mesh
+from .tubes import BridgeEnd, Tube, bridge_end, plan_tube, ring_pairs, ring_samples
 
 __all__ = [
     "BORE_FACING",
+    "BridgeEnd",
+    "Bridged",
     "Loop",
-    "Port",
     "Tube",
     "bridge",
+    "bridge_end",
+    "bridged_genus",
     "choose_pairs",
-    "expected_genus",
     "find_loops",
     "locate_bridge_faces",
-    "make_port",
     "plan",
     "plan_tube",
     "ring_pairs",
@@ -115,8 +115,8 @@ def bridge(
     self_check: bool = True,
     precision: str = "float32",
     max_vertices: int = MAX_VERTICES,
-    **joint_options: Any,
-) -> Joint:
+    **tube_options: Any,
+) -> Bridged:
     """Join open ends of a mesh with tubes whose end rings are the loops' own vertices.
 
     Parameters
@@ -131,21 +131,20 @@ def bridge(
         As for :func:`tubejoin.build`.
     precision : {"float32", "float64"}
         The precision the result will be written at: it is checked with its vertices rounded
-        so (STL, glTF and single-precision PLY store float32). ``float64`` makes the joint's
-        PLY double-precision (:attr:`Joint.double`).
+        so (STL, glTF and single-precision PLY store float32). ``float64`` makes the result's
+        PLY double-precision (:attr:`Bridged.double`).
     max_vertices : int
         Refuse a result with more vertices than this, before building it.
-    **joint_options
-        ``bias`` (rule name or mapping, default ``linear``), ``samples`` or ``tolerance``,
-        ``pairing``
-        (default ``arclength``), ``name``, ``units``.
+    **tube_options
+        ``bias`` (rule name, mapping or :class:`~tubejoin.spec.Bias`, default ``linear``),
+        ``samples`` or ``tolerance``, ``pairing`` (default ``arclength``), ``name``, ``units``.
 
     Returns
     -------
-    Joint
+    Bridged
         ``vertices`` are the input's, unchanged and in order, followed by the tubes' new ones;
         ``faces`` the input's followed by the tubes'; ``groups`` 0 for the input's faces and
-        ``1 + t`` for tube ``t``; ``spec`` and ``frame`` those of the first tube.
+        ``1 + t`` for tube ``t``; ``tubes`` the planned tubes, ``spec`` the first one's.
 
     Raises
     ------
@@ -155,7 +154,7 @@ def bridge(
         For a bad bias rule or sample count.
     """
     vertices, faces = mesh_arrays(vertices, faces)
-    _, tubes = plan(vertices, faces, loops, **joint_options)
+    _, tubes = plan(vertices, faces, loops, **tube_options)
     return stitch(
         vertices,
         faces,

@@ -1,30 +1,70 @@
 """The last stages of bridging: each planned tube's faces stitched to the input by vertex
 index (:func:`tube_mesh`), the whole checked against the genus bridging gives
-(:func:`expected_genus`), and failures located by tube and row (:func:`locate_bridge_faces`)."""
+(:func:`bridged_genus`), and failures located by tube and row (:func:`locate_bridge_faces`).
+The result is a :class:`Bridged` mesh."""
 
 from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...checks import as_stored, check
+from ...checks import CheckReport, as_stored, check
 from ...errors import MeshError, SpecError
 from ...limits import MAX_VERTICES
+from ...spec import Spec
 from ...typed import FloatArray, IntArray
 from ..boundary import euler_characteristic
-from ..joint import Joint
+from ..output import BuiltMesh
 from ..segment import loft_rings
 from .loops import mesh_arrays
 from .tubes import Tube
 
 
+@dataclass(frozen=True)
+class Bridged(BuiltMesh):
+    """A bridged mesh: the input's vertices and faces, unchanged and first, then the tubes'.
+
+    Attributes
+    ----------
+    tubes : tuple of Tube
+        The tubes stitched in, in the order of their face groups.
+    vertices : (n, 3) float
+        The input's vertices, in order, followed by each tube's new ones.
+    faces : (m, 3) int
+        The input's faces followed by each tube's.
+    groups : (m,) int
+        0 for the input's faces, ``1 + t`` for tube ``t``'s.
+    report : CheckReport or None
+        ``None`` only when stitched with ``check_mesh=False``.
+    seconds : float
+        Time spent stitching and checking.
+    double : bool
+        Write the vertices as float64 where the format can (PLY, OBJ): a double-precision
+        input's.
+    """
+
+    tubes: tuple[Tube, ...]
+    vertices: FloatArray
+    faces: IntArray
+    groups: IntArray
+    report: CheckReport | None
+    seconds: float
+    double: bool = False
+
+    @property
+    def spec(self) -> Spec:
+        """The first tube's spec: the ``name`` and ``units`` the mesh is written with."""
+        return self.tubes[0].spec
+
+
 def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArray, IntArray]:
     """The tube's new vertices and its faces, indexing the original vertices at both ends.
 
-    The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ports' rings; its
+    The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ends' rings; its
     ring vertices are replaced by the loops' own vertex indices.
 
     Parameters
@@ -61,7 +101,7 @@ def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArr
     return lofted[len(start) : len(start) + interior], faces[:, ::-1] if tube.inward else faces
 
 
-def expected_genus(faces: ArrayLike) -> int:
+def bridged_genus(faces: ArrayLike) -> int:
     """Genus of the closed, connected result of bridging every loop of ``faces``:
     :math:`1 - \\chi / 2` (see :func:`~tubejoin.mesh.boundary.euler_characteristic`).
 
@@ -85,7 +125,7 @@ def stitch(
     self_check: bool = True,
     precision: str = "float32",
     max_vertices: int = MAX_VERTICES,
-) -> Joint:
+) -> Bridged:
     """The input mesh plus planned tubes, stitched by vertex index and checked.
 
     Parameters and result as :func:`bridge`, with the tubes from :func:`plan`.
@@ -94,7 +134,7 @@ def stitch(
     if precision not in ("float32", "float64"):
         raise ValueError(f"precision: must be 'float32' or 'float64', got {precision!r}")
     vertices, faces = mesh_arrays(vertices, faces)
-    genus = expected_genus(faces)
+    genus = bridged_genus(faces)
     total = len(vertices) + sum(tube.new_vertices for tube in tubes)
     if total > max_vertices:
         raise SpecError(
@@ -123,9 +163,8 @@ def stitch(
         report = check(
             stored, all_faces, expected_genus=genus, self_check=self_check, locate=locate
         )
-    return Joint(
-        tubes[0].spec,
-        tubes[0].frame,
+    return Bridged(
+        tuple(tubes),
         all_vertices,
         all_faces,
         groups.astype(np.int64),

@@ -1,5 +1,5 @@
 """The third and fourth stages of bridging: each loop of a pair becomes a tube end
-(:func:`make_port`), and the tube between them is planned (:func:`plan_tube`): its spec, frame,
+(:func:`bridge_end`), and the tube between them is planned (:func:`plan_tube`): its spec, frame,
 staircase (:func:`ring_pairs`) and rows."""
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from .loops import Loop
 
 
 @dataclass(frozen=True)
-class Port:
+class BridgeEnd:
     """One end of a bridging tube, from a loop.
 
     Attributes
@@ -54,8 +54,8 @@ class Port:
         return int(self.ring[0])
 
 
-def make_port(loop: Loop, *, at_start: bool) -> Port:
-    """The port of ``loop`` at the start or the end of a tube (see the module docstring).
+def bridge_end(loop: Loop, *, at_start: bool) -> BridgeEnd:
+    """The end of ``loop``'s tube at its start or its end (see the module docstring).
 
     Parameters
     ----------
@@ -65,7 +65,7 @@ def make_port(loop: Loop, *, at_start: bool) -> Port:
 
     Returns
     -------
-    Port
+    BridgeEnd
         The end ring still starts at the loop's vertex 0; :func:`plan_tube` turns it to the
         carried seam.
     """
@@ -73,7 +73,7 @@ def make_port(loop: Loop, *, at_start: bool) -> Port:
     # the loop in its own order runs counter-clockwise about -normal
     reverse = at_start != loop.bore
     ring = np.roll(loop.vertices[::-1], 1) if reverse else loop.vertices
-    return Port(loop.index, ring, loop.shape.centre, direction, loop.shape.radius)
+    return BridgeEnd(loop.index, ring, loop.shape.centre, direction, loop.shape.radius)
 
 
 @dataclass(frozen=True)
@@ -82,11 +82,11 @@ class Tube:
 
     Attributes
     ----------
-    start, end : Port
+    start, end : BridgeEnd
     inward : bool
         Wound toward its axis (between bores) rather than outward.
     spec : Spec
-        The joint a spec would describe: the ports' centres, directions and radii, the start
+        The joint a spec would describe: the ends' centres, directions and radii, the start
         seam, ``segments`` the start ring's size and ``samples`` rows.
     frame : JointFrame
     pairs : (K, 2) int
@@ -96,8 +96,8 @@ class Tube:
         The rule that chose them.
     """
 
-    start: Port
-    end: Port
+    start: BridgeEnd
+    end: BridgeEnd
     inward: bool
     spec: Spec
     frame: JointFrame
@@ -128,8 +128,8 @@ class Tube:
         }
 
 
-def _vertex_spacing(vertices: FloatArray, port: Port) -> float:
-    points = vertices[port.ring]
+def _vertex_spacing(vertices: FloatArray, end: BridgeEnd) -> float:
+    points = vertices[end.ring]
     return float(np.linalg.norm(np.roll(points, -1, axis=0) - points, axis=1).mean())
 
 
@@ -145,7 +145,7 @@ def plan_tube(
     name: str = "bridge",
     units: str = "mm",
 ) -> Tube:
-    """Ports, frame and resolution of the tube from loop ``first`` to loop ``second``.
+    """Ends, frame and resolution of the tube from loop ``first`` to loop ``second``.
 
     Parameters
     ----------
@@ -191,7 +191,7 @@ def plan_tube(
             "pairing",
             f"unknown pairing rule {pairing!r}; expected one of: {', '.join(PAIRING_RULES)}",
         )
-    start, end = make_port(first, at_start=True), make_port(second, at_start=False)
+    start, end = bridge_end(first, at_start=True), bridge_end(second, at_start=False)
     seam = vertices[start.seam] - start.centre
     spec = tube_spec(start, end, seam, bias=bias, samples=samples, name=name, units=units)
     frame = joint_frame(spec)
@@ -276,8 +276,8 @@ def ring_pairs(
 
 
 def tube_spec(
-    start: Port,
-    end: Port,
+    start: BridgeEnd,
+    end: BridgeEnd,
     seam: ArrayLike,
     *,
     bias: str | Mapping[str, Any] | Bias | None = None,
@@ -289,7 +289,7 @@ def tube_spec(
 
     Parameters
     ----------
-    start, end : Port
+    start, end : BridgeEnd
         Their centres, directions and radii are the spec's ``start`` and ``end``.
     seam : (3,) float
         From the start centre toward the start ring's vertex 0 (stored unit).
@@ -313,9 +313,9 @@ def tube_spec(
         required``, ``samples: must be >= 2, got 1``).
     """
     ends = []
-    for key, port in (("start", start), ("end", end)):
+    for key, given in (("start", start), ("end", end)):
         with fields.within(key):
-            ends.append(TubeEnd(port.centre.tolist(), port.direction.tolist(), port.radius))
+            ends.append(TubeEnd(given.centre.tolist(), given.direction.tolist(), given.radius))
     return Spec(
         name="joint" if name is None else name,
         units="mm" if units is None else units,
@@ -330,10 +330,10 @@ def tube_spec(
     )
 
 
-def _turn_to_seam(vertices: FloatArray, port: Port, frame: JointFrame) -> IntArray:
+def _turn_to_seam(vertices: FloatArray, end: BridgeEnd, frame: JointFrame) -> IntArray:
     """The end ring rolled to start at the vertex whose direction from the centre, within the
     end plane, is nearest in angle to the carried seam :math:`u_e`."""
-    offsets = vertices[port.ring] - port.centre
+    offsets = vertices[end.ring] - end.centre
     tangent = frame.end_tangent
     radial = normalize(offsets - np.outer(offsets @ tangent, tangent))
-    return np.roll(port.ring, -int(np.argmax(radial @ frame.end_seam)))
+    return np.roll(end.ring, -int(np.argmax(radial @ frame.end_seam)))
