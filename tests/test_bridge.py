@@ -15,7 +15,7 @@ import tubejoin
 from tubejoin.cli import main
 from tubejoin.errors import MeshError, SpecError
 from tubejoin.mesh.boundary import boundary_loops, euler_characteristic
-from tubejoin.mesh.bridge import Bridged, BridgeEnd, find_loops, plan
+from tubejoin.mesh.bridge import Bridged, BridgeEnd, find_loops, locate_bridge_faces, plan
 from tubejoin.mesh.output import BuiltMesh
 from tubejoin.spec import parse_spec
 
@@ -527,3 +527,32 @@ def test_bridge_returns_a_bridged_mesh_with_its_tubes(tmp_path) -> None:
     assert np.array_equal(np.unique(bridged.groups), [0, 1, 2])
     assert bridged.to_trimesh().units == "cm"
     assert bridged.export(tmp_path / "pipes.glb").endswith("pipes.glb")
+
+
+def test_failures_are_located_by_tube_rows_and_slices() -> None:
+    """A face of strip r along slice k joins rings r and r + 1 between ring vertices k and k + 1
+    (two stubs of 16: the identity staircase); the locator names exactly those."""
+    vertices, faces = elbow_pair()
+    _, (tube,) = plan(vertices, faces, samples=6)
+    assert np.array_equal(tube.pairs, np.stack([np.arange(16)] * 2, axis=1))
+    bridged = tubejoin.bridge(vertices, faces, samples=6, check_mesh=False)
+    block = np.flatnonzero(bridged.groups == 1)
+    corners = bridged.faces[block]
+    # each corner's ring (row) and its vertex around the ring (column), from the indices alone
+    interior = corners - len(vertices)
+    row = np.where(interior >= 0, 1 + interior // 16, 0)
+    column = np.where(interior >= 0, interior % 16, 0)
+    for number, ring in ((0, tube.start.ring), (5, tube.end.ring)):
+        on = np.isin(corners, ring)
+        row[on] = number
+        column[on] = np.argsort(ring)[np.searchsorted(np.sort(ring), corners[on])]
+    strip = row.min(axis=1)
+    along_5 = np.all((column == 5) | (column == 6), axis=1)
+    chosen = block[along_5 & np.isin(strip, [2, 3])]
+    assert len(chosen) == 4  # two triangles per quad, two strips
+    message = locate_bridge_faces(bridged.groups, bridged.tubes, [*chosen, 4, 3])
+    assert message == "tube 0 (loops 0–1) rows 2–4, slices 5–5; original faces 3, 4"
+    across_seam = block[np.all((column == 15) | (column == 0), axis=1) & (strip == 0)]
+    assert locate_bridge_faces(bridged.groups, bridged.tubes, across_seam) == (
+        "tube 0 (loops 0–1) rows 0–1, slices 15–15"
+    )

@@ -18,8 +18,9 @@ from ...limits import MAX_VERTICES
 from ...spec import Spec
 from ...typed import FloatArray, IntArray
 from ..boundary import euler_characteristic
+from ..loft import TubeShape, tube_faces
 from ..output import BuiltMesh
-from ..segment import loft_rings
+from ..segment import loft_rings, segment_staircases
 from .loops import mesh_arrays
 from .tubes import Tube
 
@@ -155,10 +156,9 @@ def stitch(
     report = None
     if check_mesh:
         stored = all_vertices if precision == "float64" else as_stored(all_vertices)
-        firsts = np.cumsum([len(part) for part in parts])[:-1]
 
         def locate(which: IntArray) -> str:
-            return locate_bridge_faces(all_faces, groups, tubes, firsts, which)
+            return locate_bridge_faces(groups, tubes, which)
 
         report = check(
             stored, all_faces, expected_genus=genus, self_check=self_check, locate=locate
@@ -174,31 +174,44 @@ def stitch(
     )
 
 
-def locate_bridge_faces(
-    faces: IntArray,
-    groups: IntArray,
-    tubes: Sequence[Tube],
-    first_new: ArrayLike,
-    which: ArrayLike,
-) -> str:
-    """Where faces of a bridged mesh are: original faces by index, tube faces by row.
+def tube_cells(tube: Tube) -> tuple[IntArray, IntArray]:
+    """The row and the slice of each of a tube's faces, in :func:`tube_mesh`'s order.
+
+    Returns
+    -------
+    rows : (F,) int
+        The strip of each face, by its lower row: row 0 is the start loop, row ``S - 1`` the
+        end loop.
+    slices : (F,) int
+        The slice (staircase pair) each face follows: every strip of a tube runs along its
+        ``K`` slices (:func:`~tubejoin.mesh.segment.segment_staircases`).
+    """
+    start, end, slices, samples = tube.start.ring, tube.end.ring, tube.slices, tube.spec.samples
+    staircases = segment_staircases(tube.pairs, len(start), len(end), samples)
+    shape = TubeShape.of([len(start), *[slices] * (samples - 2), len(end)], staircases)
+    _, rows, steps = tube_faces(shape)
+    return rows, steps
+
+
+def locate_bridge_faces(groups: IntArray, tubes: Sequence[Tube], which: ArrayLike) -> str:
+    """Where faces of a bridged mesh are: original faces by index, tube faces by row and slice.
 
     Parameters
     ----------
-    faces : (m, 3) int
     groups : (m,) int
-        0 for the original faces, ``1 + t`` for tube ``t``.
+        0 for the original faces, ``1 + t`` for tube ``t`` (each tube's faces one block, in
+        order, as :func:`stitch` makes them).
     tubes : sequence of Tube
-    first_new : (len(tubes),) int
-        Index of each tube's first new vertex.
     which : (k,) int
         Face indices.
 
     Returns
     -------
     str
-        e.g. ``"tube 0 (loops 0–1) rows 3–7; original faces 12, 13"``; row 0 is the start loop,
-        a face's row the lowest of its vertices' rows.
+        e.g. ``"tube 0 (loops 0–1) rows 3–7, slices 10–14; original faces 12, 13"``. Rows count
+        the tube's rings from 0 at its start loop (``rows a–b``: the strips between rings ``a``
+        and ``b``); slices are its staircase's pairs from the start loop's seam vertex, as
+        :func:`plan` gives them (``Tube.pairs``).
     """
     which = np.unique(np.asarray(which, dtype=np.int64))
     parts = []
@@ -206,13 +219,12 @@ def locate_bridge_faces(
         mine = which[groups[which] == number + 1]
         if not len(mine):
             continue
-        corners = faces[mine] - int(np.asarray(first_new)[number])
-        inside = (corners >= 0) & (corners < tube.new_vertices)
-        rows = np.where(inside, 1 + corners // max(tube.slices, 1), tube.spec.samples - 1)
-        rows = np.where(np.isin(faces[mine], tube.start.ring), 0, rows).min(axis=1)
+        rows, slices = (
+            cells[mine - np.searchsorted(groups, number + 1)] for cells in tube_cells(tube)
+        )
         parts.append(
             f"tube {number} (loops {tube.start.loop}–{tube.end.loop}) rows "
-            f"{rows.min()}–{rows.max() + 1}"
+            f"{rows.min()}–{rows.max() + 1}, slices {slices.min()}–{slices.max()}"
         )
     original = which[groups[which] == 0]
     if len(original):
