@@ -142,8 +142,8 @@ def plan_tube(
     samples: int | None = None,
     tolerance: float | None = None,
     pairing: str = "arclength",
-    name: str = "bridge",
-    units: str = "mm",
+    name: str | None = "bridge",
+    units: str | None = "mm",
 ) -> Tube:
     """Ends, frame and resolution of the tube from loop ``first`` to loop ``second``.
 
@@ -163,7 +163,8 @@ def plan_tube(
         the tube the resolution is the loops' own.
     pairing : str
         A rule of :data:`tubejoin.geometry.pairing.RULES` (see :func:`ring_pairs`).
-    name, units : str
+    name, units : str, optional
+        ``None`` gives a spec's defaults (``joint``, ``mm``).
 
     Returns
     -------
