@@ -13,9 +13,10 @@ from click.testing import CliRunner
 
 import tubejoin
 from tubejoin.cli import main
-from tubejoin.errors import MeshError
+from tubejoin.errors import MeshError, SpecError
 from tubejoin.mesh.boundary import boundary_loops, euler_characteristic
-from tubejoin.mesh.bridge import find_loops, plan
+from tubejoin.mesh.bridge import Bridged, BridgeEnd, find_loops, locate_bridge_faces, plan
+from tubejoin.mesh.output import BuiltMesh
 from tubejoin.spec import parse_spec
 
 
@@ -457,3 +458,101 @@ def test_four_loops_named_or_paired_as_annuli(tmp_path) -> None:
     # named in pairs they close into two separate bodies: refused, like every build
     pairs = tubejoin.bridge(*four, loops=[[0, 2], [1, 3]])
     assert pairs.report.failures == ["2 separate bodies, expected 1"]
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        {"bias": "wiggly"},
+        {"bias": {"kind": "constant"}},
+        {"bias": {"kind": "exponential", "powr": 2}},
+        {"bias": {"kind": "exponential", "power": -1}},
+        {"bias": {"power": 2}},
+        {"bias": 3},
+        {"samples": 1},
+        {"samples": 2.5},
+        {"units": "ft"},
+        {"name": "a b"},
+    ],
+)
+def test_bad_options_are_named_as_a_spec_file_would_be(options: dict) -> None:
+    """The tube's spec is built from value objects, and a bad option gets the message the same
+    field would get in a spec file (parse_spec)."""
+    vertices, faces = elbow_pair()
+    data = {
+        "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "end": {"center": list(END_CENTRE), "direction": [-1, 0, 0], "radius": 10},
+        **options,
+    }
+    with pytest.raises(SpecError) as from_file:
+        parse_spec(data)
+    with pytest.raises(SpecError) as from_bridge:
+        tubejoin.bridge(vertices, faces, **options)
+    assert (from_bridge.value.field, from_bridge.value.message) == (
+        from_file.value.field,
+        from_file.value.message,
+    )
+
+
+def test_tube_spec_is_the_spec_its_ends_describe() -> None:
+    vertices, faces = elbow_pair()
+    _, (tube,) = plan(vertices, faces, bias={"kind": "constant", "length": 30}, samples=9)
+    start, end = tube.start, tube.end
+    data = {
+        "name": "bridge",
+        "start": {"center": start.centre.tolist(), "direction": start.direction.tolist()},
+        "end": {"center": end.centre.tolist(), "direction": end.direction.tolist()},
+        "segments": 16,
+        "samples": 9,
+        "seam": (vertices[start.seam] - start.centre).tolist(),
+        "bias": {"kind": "constant", "length": 30},
+    }
+    data["start"]["radius"], data["end"]["radius"] = start.radius, end.radius
+    assert tube.spec == parse_spec(data)
+    # a Bias value is taken as it is
+    _, (same,) = plan(vertices, faces, bias=tube.spec.bias, samples=9)
+    assert same.spec == tube.spec
+
+
+def test_bridge_returns_a_bridged_mesh_with_its_tubes(tmp_path) -> None:
+    vertices, faces = elbow_pair(maker=hollow_stub)
+    _, tubes = plan(vertices, faces)
+    bridged = tubejoin.bridge(vertices, faces, name="pipes", units="cm")
+    assert isinstance(bridged, Bridged) and isinstance(bridged, BuiltMesh)
+    assert not isinstance(bridged, tubejoin.Joint)
+    assert [t.to_dict() for t in bridged.tubes] == [t.to_dict() for t in tubes]
+    assert all(isinstance(end, BridgeEnd) for t in bridged.tubes for end in (t.start, t.end))
+    assert bridged.spec is bridged.tubes[0].spec
+    assert (bridged.name, bridged.metadata) == ("pipes", {"name": "pipes", "units": "cm"})
+    assert np.array_equal(np.unique(bridged.groups), [0, 1, 2])
+    assert bridged.to_trimesh().units == "cm"
+    assert bridged.export(tmp_path / "pipes.glb").endswith("pipes.glb")
+
+
+def test_failures_are_located_by_tube_rows_and_slices() -> None:
+    """A face of strip r along slice k joins rings r and r + 1 between ring vertices k and k + 1
+    (two stubs of 16: the identity staircase); the locator names exactly those."""
+    vertices, faces = elbow_pair()
+    _, (tube,) = plan(vertices, faces, samples=6)
+    assert np.array_equal(tube.pairs, np.stack([np.arange(16)] * 2, axis=1))
+    bridged = tubejoin.bridge(vertices, faces, samples=6, check_mesh=False)
+    block = np.flatnonzero(bridged.groups == 1)
+    corners = bridged.faces[block]
+    # each corner's ring (row) and its vertex around the ring (column), from the indices alone
+    interior = corners - len(vertices)
+    row = np.where(interior >= 0, 1 + interior // 16, 0)
+    column = np.where(interior >= 0, interior % 16, 0)
+    for number, ring in ((0, tube.start.ring), (5, tube.end.ring)):
+        on = np.isin(corners, ring)
+        row[on] = number
+        column[on] = np.argsort(ring)[np.searchsorted(np.sort(ring), corners[on])]
+    strip = row.min(axis=1)
+    along_5 = np.all((column == 5) | (column == 6), axis=1)
+    chosen = block[along_5 & np.isin(strip, [2, 3])]
+    assert len(chosen) == 4  # two triangles per quad, two strips
+    message = locate_bridge_faces(bridged.groups, bridged.tubes, [*chosen, 4, 3])
+    assert message == "tube 0 (loops 0–1) rows 2–4, slices 5–5; original faces 3, 4"
+    across_seam = block[np.all((column == 15) | (column == 0), axis=1) & (strip == 0)]
+    assert locate_bridge_faces(bridged.groups, bridged.tubes, across_seam) == (
+        "tube 0 (loops 0–1) rows 0–1, slices 15–15"
+    )
