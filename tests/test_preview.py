@@ -321,3 +321,15 @@ def test_construction_behind_the_surface_is_found_for_dimming() -> None:
         ]
     )
     assert hidden_points(points, triangle).tolist() == [True, False, False, False]
+
+
+def test_a_bridged_mesh_draws_its_tubes_construction(tmp_path) -> None:
+    from tubejoin.exchange.load import load_mesh
+    from tubejoin.mesh.bridge import bridge
+    from tubejoin.preview import built_overlay
+
+    vertices, faces = load_mesh(SAMPLES / "stubs.ply", keep_order=True)
+    bridged = bridge(vertices, faces)
+    overlay = built_overlay(bridged)
+    assert len(overlay.loops) == 2 * len(bridged.tubes)  # each tube's two end loops
+    assert overlay.curves

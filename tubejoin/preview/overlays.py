@@ -14,7 +14,7 @@ import numpy as np
 from ..typed import FloatArray
 
 if TYPE_CHECKING:
-    from ..mesh.bridge import Tube
+    from ..mesh.bridge import Bridged, Tube
     from ..mesh.joint import Joint
     from ..mesh.parts import Assembly
     from ..mesh.rings import JointFrame
@@ -173,9 +173,10 @@ def path_overlay(run: Run) -> Overlay:
     )
 
 
-def built_overlay(built: Joint | Run | Assembly) -> Overlay:
-    """:func:`construction_overlay` of a joint, :func:`path_overlay` of a run, and
-    :func:`parts_overlay` of a fitting's parts, by the built type (:func:`_overlay_table`)."""
+def built_overlay(built: Joint | Run | Assembly | Bridged) -> Overlay:
+    """:func:`construction_overlay` of a joint, :func:`path_overlay` of a run,
+    :func:`parts_overlay` of a fitting's parts and :func:`bridge_overlay` of a bridged mesh (its
+    original vertices come first), by the built type (:func:`_overlay_table`)."""
     table = _overlay_table()
     for kind in type(built).__mro__:
         if kind in table:
@@ -186,11 +187,17 @@ def built_overlay(built: Joint | Run | Assembly) -> Overlay:
 @functools.cache
 def _overlay_table() -> dict[type, Callable[[Any], Overlay]]:
     """Built type → its overlay (imported when first drawn: the mesh builders are heavy)."""
+    from ..mesh.bridge import Bridged
     from ..mesh.joint import Joint
     from ..mesh.parts import Assembly
     from ..mesh.run import Run
 
-    return {Joint: construction_overlay, Run: path_overlay, Assembly: parts_overlay}
+    return {
+        Joint: construction_overlay,
+        Run: path_overlay,
+        Assembly: parts_overlay,
+        Bridged: lambda bridged: bridge_overlay(bridged.vertices, bridged.tubes),
+    }
 
 
 def parts_overlay(assembly: Assembly) -> Overlay:
