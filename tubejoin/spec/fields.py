@@ -26,6 +26,13 @@ from typing import Any
 
 from ..errors import SpecError
 
+
+def store(instance: object, **values: Any) -> None:
+    """Set canonical values on a frozen dataclass from its ``__post_init__``."""
+    for key, value in values.items():
+        object.__setattr__(instance, key, value)
+
+
 KEY_HINTS: dict[str, str] = {}
 """Advice for unknown keys a user is likely to try, by key. A hint is given only while its key
 is unknown at that place, so a key that becomes a real field needs no change here."""
@@ -164,6 +171,11 @@ def integer(value: Any, path: str, *, minimum: int) -> int:
     if value < minimum:
         raise SpecError(path, f"must be >= {minimum}, got {fmt(value)}")
     return int(value)
+
+
+def optional_integer(value: Any, path: str, *, minimum: int) -> int | None:
+    """``None``, or an :func:`integer`."""
+    return None if value is None else integer(value, path, minimum=minimum)
 
 
 def vector(value: Any, path: str, *, unit: bool = False) -> tuple[float, float, float]:

@@ -30,12 +30,6 @@ inside out falls outside."""
 DEFAULT_SAMPLES = 32
 
 
-def _store(instance: object, **values: Any) -> None:
-    """Set canonical values on a frozen dataclass from its ``__post_init__``."""
-    for key, value in values.items():
-        object.__setattr__(instance, key, value)
-
-
 PAIRINGS = ("arclength", "normal", "distance")
 """Pairing rules (:data:`tubejoin.geometry.pairing.RULES`), the default first."""
 
@@ -105,7 +99,7 @@ class Profile:
             make_profile(self.shape, params)
         except ProfileError as error:
             raise SpecError(error.field, error.message) from None
-        _store(self, params=params)
+        fields.store(self, params=params)
 
     @property
     def outline(self) -> Any:
@@ -247,7 +241,7 @@ class TubeEnd:
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
-        _store(
+        fields.store(
             self,
             center=fields.vector(self.center, "center"),
             direction=fields.vector(self.direction, "direction", unit=True),
@@ -316,7 +310,7 @@ class Bias:
                 exclusive_minimum=parameter.exclusive_minimum,
                 maximum=parameter.maximum,
             )
-        _store(self, params=params)
+        fields.store(self, params=params)
 
 
 @dataclass(frozen=True)
@@ -371,7 +365,7 @@ class Spec:
                 bias = Bias(bias)
         elif not isinstance(bias, Bias):
             raise SpecError("bias", f"must be a Bias or a rule name, got {fields.kind(bias)}")
-        _store(
+        fields.store(
             self,
             name=fields.name(self.name),
             units=fields.choice(self.units, "units", UNITS),

@@ -30,7 +30,6 @@ from .model import (
     Profile,
     Spec,
     TubeEnd,
-    _store,
     check_section,
     radius_or_diameter,
     section_profile,
@@ -56,11 +55,6 @@ def _run_bias(value: Any, path: str = "bias") -> Bias:
             "use linear, exponential, constant or arc",
         )
     return value
-
-
-def _samples(value: Any) -> int | None:
-    """A segment's own ``samples`` (rings along it, at least 2), or ``None`` for the run's."""
-    return None if value is None else fields.integer(value, "samples", minimum=2)
 
 
 @dataclass(frozen=True)
@@ -89,13 +83,13 @@ class Port:
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
-        _store(
+        fields.store(
             self,
             center=fields.vector(self.center, "center"),
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             tangent=fields.optional_vector(self.tangent, "tangent", unit=True),
             bias=None if self.bias is None else _run_bias(self.bias),
-            samples=_samples(self.samples),
+            samples=fields.optional_integer(self.samples, "samples", minimum=2),
             profile=profile,
         )
 
@@ -113,10 +107,10 @@ class Straight:
     samples: int | None = None
 
     def __post_init__(self) -> None:
-        _store(
+        fields.store(
             self,
             length=fields.number(self.length, "", exclusive_minimum=0.0),
-            samples=_samples(self.samples),
+            samples=fields.optional_integer(self.samples, "samples", minimum=2),
         )
 
 
@@ -154,13 +148,13 @@ class Bend:
         roll = fields.optional_number(self.roll, "roll")
         if toward is not None and roll is not None:
             raise SpecError("roll", "give toward or roll, not both")
-        _store(
+        fields.store(
             self,
             angle=angle,
             radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
             toward=toward,
             roll=roll,
-            samples=_samples(self.samples),
+            samples=fields.optional_integer(self.samples, "samples", minimum=2),
         )
 
 
@@ -176,12 +170,12 @@ class Reduce:
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
-        _store(
+        fields.store(
             self,
             length=fields.number(self.length, "length", exclusive_minimum=0.0),
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             profile=profile,
-            samples=_samples(self.samples),
+            samples=fields.optional_integer(self.samples, "samples", minimum=2),
         )
 
     circle = TubeEnd.circle
@@ -224,7 +218,7 @@ class RunSpec:
     def __post_init__(self) -> None:
         if not isinstance(self.closed, bool):
             raise SpecError("closed", f"must be true or false, got {fields.kind(self.closed)}")
-        _store(
+        fields.store(
             self,
             name=fields.name(self.name),
             units=fields.choice(self.units, "units", UNITS),
@@ -364,7 +358,7 @@ class PartsSpec:
     source: str | None = None
 
     def __post_init__(self) -> None:
-        _store(
+        fields.store(
             self,
             name=fields.name(self.name),
             units=fields.choice(self.units, "units", UNITS),
@@ -516,7 +510,7 @@ def _step(item: Any, here: str) -> Step:
     (key,) = given
     value, where = item[key], fields.join(here, key)
     with fields.within(here):
-        samples = _samples(item.get("samples"))
+        samples = fields.optional_integer(item.get("samples"), "samples", minimum=2)
     if key == "straight":
         return Straight(fields.number(value, where, exclusive_minimum=0.0), samples)
     with fields.within(where):
