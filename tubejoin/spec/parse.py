@@ -1,5 +1,10 @@
-"""From plain data (parsed YAML) to validated :class:`~tubejoin.spec.model.Spec` values, with
-errors that name the field."""
+"""From plain data (parsed YAML) to validated spec values, with errors that name the field.
+
+This module owns parsing: a joint (``start``/``end``: :class:`~.model.Spec`), a run (``path``,
+``steps`` or ``bend``: :class:`~.run.RunSpec`) and a fitting (``parts``: :class:`~.run.PartsSpec`).
+Each key table here names the keys its mapping may hold; the value objects of :mod:`.model` and
+:mod:`.run` validate the values, and import nothing from this module.
+"""
 
 from __future__ import annotations
 
@@ -8,16 +13,14 @@ import re
 import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
 from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
-
-if TYPE_CHECKING:
-    from .run import AnySpec
+from .run import STEP_KINDS, AnySpec, PartsSpec, Port, RunSpec, Step, Straight
 
 _TOP_KEYS = (
     "name",
@@ -111,8 +114,6 @@ def parse_spec(
     SpecError
         ``"<source>: <field>: <problem>"``, e.g. ``end.radius: must be > 0, got -1``.
     """
-    from .run import is_run_form, parse_run_form
-
     parser = parse_run_form if is_run_form(data) else _parse
     try:
         return parser(data, default_name or "joint", source)
@@ -193,3 +194,169 @@ def _bias(data: Any) -> Bias:
         fields.mapping(data, "bias", ("kind", *rule.parameters))
     with fields.within("bias"):
         return Bias(kind, {key: value for key, value in data.items() if key != "kind"})
+
+
+# --- runs and fittings ---------------------------------------------------------------------
+
+RUN_FORMS = ("path", "steps", "bend", "parts")
+"""Top-level keys that make a spec a run or a fitting rather than one joint."""
+
+_SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
+_PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
+_STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
+_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
+_INHERITED = ("segments", "samples", "bias", "wall")
+_PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples")
+_START_KEYS = ("center", "direction", "radius", "diameter")
+_STEP_KEYS = {
+    "bend": ("angle", "radius", "toward", "roll"),
+    "reduce": ("length", "radius", "diameter", "profile"),
+}
+_STEP_OPTIONS = ("samples",)
+"""Keys a step may hold beside its kind (``{straight: 30, samples: 2}``)."""
+_STEP_REQUIRED = {"bend": ("angle", "radius"), "reduce": ("length",)}
+
+
+def is_run_form(data: Any) -> bool:
+    """Whether plain spec data is a ``path``, ``steps``/``bend`` or ``parts`` spec."""
+    return isinstance(data, Mapping) and any(key in data for key in RUN_FORMS)
+
+
+def parse_run_form(
+    data: Mapping[str, Any], default_name: str, source: str | None = None
+) -> RunSpec | PartsSpec:
+    """Validate a ``path``, ``steps``/``bend`` or ``parts`` spec given as plain data."""
+    if "parts" in data:
+        top = fields.mapping(data, "", _PARTS_KEYS)
+        return PartsSpec(
+            name=fields.lookup(top, "name", "name", default_name),
+            units=fields.lookup(top, "units", "units", "mm"),
+            parts=_parts(top),
+            source=source,
+        )
+    return _run(data, default_name, source)
+
+
+def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunSpec:
+    is_path = "path" in data
+    top = fields.mapping(data, "", _PATH_KEYS if is_path else _STEPS_KEYS)
+    bias = _bias(top.get("bias"))
+    common = dict(
+        name=fields.lookup(top, "name", "name", default_name),
+        units=fields.lookup(top, "units", "units", "mm"),
+        segments=fields.lookup(top, "segments", "segments", DEFAULT_SEGMENTS),
+        samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
+        seam=fields.lookup(top, "seam", "seam", None),
+        bias=bias,
+        wall=fields.lookup(top, "wall", "wall", None),
+        source=source,
+    )
+    if is_path:
+        return RunSpec(
+            ports=_ports(top["path"]),
+            closed=fields.lookup(top, "closed", "closed", False),
+            **common,
+        )
+    start = fields.mapping(fields.lookup(top, "start", "start"), "start", _START_KEYS)
+    with fields.within("start"):
+        start_end = TubeEnd(
+            center=fields.lookup(start, "center", "center"),
+            direction=fields.lookup(start, "direction", "direction"),
+            radius=_required_radius(start),
+        )
+    if "steps" in top and "bend" in top:
+        raise SpecError("bend", "is the short form of steps: give one, not both")
+    if "bend" in top:
+        try:
+            return RunSpec(start=start_end, steps=(_step({"bend": top["bend"]}, ""),), **common)
+        except SpecError as error:
+            field_path = error.field.replace("steps[0].bend", "bend", 1)
+            raise SpecError(field_path, error.message) from None
+    items = fields.lookup(top, "steps", "steps")
+    if not isinstance(items, list) or not items:
+        raise SpecError("steps", f"must be a non-empty list of steps, got {fields.kind(items)}")
+    steps = tuple(_step(item, f"steps[{index}]") for index, item in enumerate(items))
+    return RunSpec(start=start_end, steps=steps, **common)
+
+
+def _ports(items: Any) -> tuple[Port, ...]:
+    if not isinstance(items, list):
+        raise SpecError("path", f"must be a list of ports, got {fields.kind(items)}")
+    ports = []
+    for index, item in enumerate(items):
+        here = f"path[{index}]"
+        port = fields.mapping(item, here, _PORT_KEYS)
+        with fields.within(here):
+            bias = port.get("bias")
+            ports.append(
+                Port(
+                    center=fields.lookup(port, "center", "center"),
+                    radius=radius_or_diameter(port, ""),
+                    profile=fields.lookup(port, "profile", "profile", None),
+                    tangent=fields.lookup(port, "tangent", "tangent", None),
+                    bias=None if bias is None else _bias(bias),
+                    samples=fields.lookup(port, "samples", "samples", None),
+                )
+            )
+    return tuple(ports)
+
+
+def _step(item: Any, here: str) -> Step:
+    """One turtle step: a mapping with one of ``straight``, ``bend`` or ``reduce``, and
+    optionally its own ``samples``."""
+    kinds = tuple(STEP_KINDS)
+    if not isinstance(item, Mapping):
+        raise SpecError(
+            here, f"must be a mapping with one of {', '.join(kinds)}, got {fields.kind(item)}"
+        )
+    fields.mapping(item, here, (*kinds, *_STEP_OPTIONS))
+    given = [key for key in item if key in STEP_KINDS]
+    if len(given) != 1:
+        raise SpecError(here, f"must hold exactly one of {', '.join(kinds)}, got {len(given)}")
+    (key,) = given
+    value, where = item[key], fields.join(here, key)
+    with fields.within(here):
+        samples = fields.optional_integer(item.get("samples"), "samples", minimum=2)
+    if key == "straight":
+        return Straight(fields.number(value, where, exclusive_minimum=0.0), samples)
+    with fields.within(where):
+        body = fields.mapping(value, "", _STEP_KEYS[key])
+        for name in _STEP_REQUIRED[key]:
+            fields.lookup(body, name, name)
+        values = {name: body.get(name) for name in _STEP_KEYS[key] if name != "diameter"}
+        if "diameter" in _STEP_KEYS[key]:
+            values["radius"] = radius_or_diameter(body, "")
+        return STEP_KINDS[key](**values, samples=samples)
+
+
+def _required_radius(data: Mapping[str, Any]) -> float:
+    """The ``radius`` (or ``diameter``) of a ring that can only be a circle."""
+    radius = radius_or_diameter(data, "")
+    if radius is None:
+        raise SpecError("radius", "is required (or give diameter)")
+    return radius
+
+
+def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
+    items = top["parts"]
+    if not isinstance(items, list) or not items:
+        raise SpecError(
+            "parts", f"must be a non-empty list of runs and joints, got {fields.kind(items)}"
+        )
+    shared = {key: top[key] for key in _INHERITED if top.get(key) is not None}
+    units = fields.lookup(top, "units", "units", "mm")
+    parts: list[Spec | RunSpec] = []
+    for index, item in enumerate(items):
+        here = f"parts[{index}]"
+        if not isinstance(item, Mapping):
+            raise SpecError(here, f"must be a mapping (a run or a joint), got {fields.kind(item)}")
+        for key in ("units", "parts"):
+            if key in item:
+                raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
+        merged = {**shared, **item, "units": units}
+        with fields.within(here):
+            if is_run_form(merged):
+                parts.append(_run(merged, f"part-{index + 1}", None))
+            else:
+                parts.append(_parse(merged, f"part-{index + 1}", None))
+    return tuple(parts)
