@@ -17,7 +17,9 @@ The turtle has a position :math:`p`, a unit travel direction :math:`t`, a unit *
     :math:`P / 2\pi`).
 
 The steps are few; the turtle walks them in order (each step starts where the previous one
-ended), vectorised within a bend.
+ended), vectorised within a bend. A step is a plain :class:`TurtleStep` record, or anything that
+gives one (:class:`Steppable`: the spec's step value objects do), so this module knows nothing of
+specs; a step it cannot take raises :class:`TurtleError`, which the spec names as a field.
 """
 
 from __future__ import annotations
@@ -25,11 +27,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import SpecError
 from ..typed import FloatArray
 from .frames import project_to_plane, rotate_about
 from .hermite import normalize
@@ -62,24 +64,85 @@ class TurtlePath:
     outlines: tuple[object, ...] = ()
 
 
+class TurtleError(ValueError):
+    """A step the turtle cannot take.
+
+    Attributes
+    ----------
+    step : int
+        Index of the step in the sequence walked.
+    kind : str
+        Its :attr:`TurtleStep.kind`.
+    field : str
+        The step's attribute at fault, e.g. ``"toward"``.
+    message : str
+        One line: what is wrong, with the value found.
+    """
+
+    def __init__(self, step: int, kind: str, field: str, message: str) -> None:
+        self.step, self.kind, self.field, self.message = step, kind, field, message
+        super().__init__(f"step {step} ({kind}) {field}: {message}")
+
+
+@dataclass(frozen=True)
+class TurtleStep:
+    r"""One step of the turtle, as plain values.
+
+    Attributes
+    ----------
+    kind : str
+        ``"straight"``, ``"bend"`` or ``"reduce"``.
+    length : float
+        Of a ``straight`` or a ``reduce``.
+    angle : float
+        Degrees a ``bend`` turns, ``0 < angle < 360``.
+    bend_radius : float
+        Of a ``bend``'s centre line.
+    toward : (3,) float or None
+        A ``bend``'s direction toward its centre of curvature; ``None`` to turn the previous
+        bend's plane by ``roll``.
+    roll : float or None
+        Degrees counter-clockwise about the travel direction (``None``: 0).
+    size : float
+        The tube radius after a ``reduce`` (a profile's :math:`P / 2\pi`).
+    outline : object
+        The profile after a ``reduce``; ``None`` for a circle of ``size``.
+    """
+
+    kind: str
+    length: float = 0.0
+    angle: float = 0.0
+    bend_radius: float = 0.0
+    toward: tuple[float, ...] | None = None
+    roll: float | None = None
+    size: float = 0.0
+    outline: object = None
+
+    def turtle_step(self) -> TurtleStep:
+        """The record itself (a record is :class:`Steppable`)."""
+        return self
+
+
+class Steppable(Protocol):
+    """Anything that gives the :class:`TurtleStep` it stands for."""
+
+    def turtle_step(self) -> TurtleStep: ...
+
+
 def walk(
     start_center: ArrayLike,
     start_direction: ArrayLike,
     start_radius: float,
-    steps: Sequence[object],
-    *,
-    where: str = "steps",
+    steps: Sequence[Steppable],
 ) -> TurtlePath:
-    """Walk the turtle through ``steps`` (:class:`~tubejoin.spec.run.Straight`, ``Bend``,
-    ``Reduce``).
+    """Walk the turtle through ``steps``.
 
     Parameters
     ----------
     start_center, start_direction : (3,) float
     start_radius : float
-    steps : sequence of step value objects
-    where : str
-        Field path of the steps, for errors.
+    steps : sequence of Steppable
+        :class:`TurtleStep` records, or values that give them.
 
     Returns
     -------
@@ -87,11 +150,9 @@ def walk(
 
     Raises
     ------
-    SpecError
-        For a ``toward`` parallel to the travel direction.
+    TurtleError
+        For a bend's ``toward`` parallel to the travel direction, or a first bend without one.
     """
-    from ..spec.run import Bend, Reduce, Straight
-
     position = np.asarray(start_center, dtype=np.float64)
     travel = normalize(start_direction)
     normal: FloatArray | None = None
@@ -101,34 +162,42 @@ def walk(
     outlines: list[object] = [None]
     kinds: list[str] = []
     origins: list[int] = []
-    for index, step in enumerate(steps):
-        if isinstance(step, Straight | Reduce):
+    for index, given in enumerate(steps):
+        step = given.turtle_step()
+        if step.kind != "bend":
             position = position + step.length * travel
-            if isinstance(step, Reduce):
-                radius, outline = step.size, None if step.circle else step.outline
+            if step.kind == "reduce":
+                radius, outline = step.size, step.outline
             centers.append(position)
             tangents.append(travel)
             radii.append(radius)
             outlines.append(outline)
-            kinds.append("straight" if isinstance(step, Straight) else "reduce")
+            kinds.append(step.kind)
             origins.append(index)
             continue
-        assert isinstance(step, Bend)
         if step.toward is not None:
             normal = project_to_plane(step.toward, travel)
             if np.linalg.norm(normal) < 1e-9:
-                raise SpecError(
-                    f"{where}[{index}].bend.toward",
+                raise TurtleError(
+                    index,
+                    step.kind,
+                    "toward",
                     f"is parallel to the travel direction {np.round(travel, 9).tolist()}; "
                     "it must point toward the bend's centre",
                 )
+        elif normal is None:
+            raise TurtleError(
+                index,
+                step.kind,
+                "toward",
+                "is required for the first bend (roll turns a previous bend's plane)",
+            )
         else:
-            assert normal is not None  # the spec refuses a first bend without toward
             normal = rotate_about(normal, travel, math.radians(step.roll or 0.0))
         theta = math.radians(step.angle)
         pieces = split_count(theta)
         angles = theta * np.arange(1, pieces + 1) / pieces
-        points, directions = bend_points(position, travel, normal, step.radius, angles)
+        points, directions = bend_points(position, travel, normal, step.bend_radius, angles)
         centers.extend(points)
         tangents.extend(directions)
         radii.extend([radius] * pieces)

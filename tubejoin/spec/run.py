@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SpecError
 from . import fields
@@ -33,6 +33,9 @@ from .model import (
     check_section,
     section_profile,
 )
+
+if TYPE_CHECKING:
+    from ..geometry.turtle import TurtleStep
 
 Vector = tuple[float, float, float]
 
@@ -112,6 +115,12 @@ class Straight:
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
         )
 
+    def turtle_step(self) -> TurtleStep:
+        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
+        from ..geometry.turtle import TurtleStep
+
+        return TurtleStep("straight", length=self.length)
+
 
 @dataclass(frozen=True)
 class Bend:
@@ -156,6 +165,18 @@ class Bend:
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
         )
 
+    def turtle_step(self) -> TurtleStep:
+        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
+        from ..geometry.turtle import TurtleStep
+
+        return TurtleStep(
+            "bend",
+            angle=self.angle,
+            bend_radius=self.radius,
+            toward=self.toward,
+            roll=self.roll,
+        )
+
 
 @dataclass(frozen=True)
 class Reduce:
@@ -175,6 +196,17 @@ class Reduce:
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             profile=profile,
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+        )
+
+    def turtle_step(self) -> TurtleStep:
+        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
+        from ..geometry.turtle import TurtleStep
+
+        return TurtleStep(
+            "reduce",
+            length=self.length,
+            size=self.size,
+            outline=None if self.circle else self.outline,
         )
 
     circle = TubeEnd.circle
@@ -286,9 +318,14 @@ class RunSpec:
                     "is required for the first bend (roll turns a previous bend's plane)",
                 )
             bent = True
-        from ..geometry.turtle import walk
+        from ..geometry.turtle import TurtleError, walk
 
-        walk(self.start.center, self.start.direction, self.start.radius, self.steps)
+        try:
+            walk(self.start.center, self.start.direction, self.start.radius, self.steps)
+        except TurtleError as error:
+            raise SpecError(
+                f"steps[{error.step}].{error.kind}.{error.field}", error.message
+            ) from None
 
     def _check_wall(self) -> None:
         if self.closed and any(port.profile != self.ports[0].profile for port in self.ports):
