@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..limits import MAX_VERTICES
-from ..spec import Spec
+from ..spec import AnySpec
 
 STATUSES = ("ok", "skipped", "invalid", "failed", "error")
 """Status of a joint in a batch report.
@@ -33,7 +33,7 @@ class BatchItem:
     index : int or None
         1-based position of the joint in a file holding several (a document, or an entry of a
         fittings file's ``joints:``); ``None`` for a single-spec file.
-    spec : Spec or None
+    spec : Spec, RunSpec, PartsSpec or None
         The validated spec; ``None`` when the joint is invalid.
     error : str or None
         Why the joint is invalid; ``None`` when it is valid.
@@ -45,7 +45,7 @@ class BatchItem:
     name: str
     source: str
     index: int | None = None
-    spec: Spec | None = None
+    spec: AnySpec | None = None
     error: str | None = None
     outputs: tuple[tuple[str, str], ...] = ()
 
@@ -84,7 +84,7 @@ class Task:
     Attributes
     ----------
     name, source : str
-    spec : Spec
+    spec : Spec, RunSpec or PartsSpec
     outputs : tuple of (str, str)
         ``(format, path)`` of every output of the joint.
     kept : tuple of str
@@ -95,7 +95,7 @@ class Task:
 
     name: str
     source: str
-    spec: Spec
+    spec: AnySpec
     outputs: tuple[tuple[str, str], ...]
     kept: tuple[str, ...] = ()
     overwrite: bool = False
