@@ -11,14 +11,14 @@ and exported to STL, glTF/GLB, OBJ or PLY.
 >>> joint.report.volume, joint.report.genus               # doctest: +SKIP
 >>> joint.export("elbow.glb")                             # doctest: +SKIP
 
+A run or a fitting spec builds the same way, to a :class:`Run` or an :class:`Assembly`.
+
 Heavy modules (numpy, trimesh, manifold3d) are imported on first use of these names, so the
 command line starts fast.
 """
 
-from __future__ import annotations
-
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from importlib import import_module as _import_module
+from typing import TYPE_CHECKING
 
 from ._version import __version__
 
@@ -35,6 +35,8 @@ if TYPE_CHECKING:
     )
     from .mesh.bridge import bridge
     from .mesh.joint import Joint, build
+    from .mesh.parts import Assembly
+    from .mesh.run import Run
     from .spec import Spec, TubeEnd, load_spec, parse_spec
 
 _LAZY = {
@@ -45,6 +47,8 @@ _LAZY = {
     "build": "mesh.joint",
     "bridge": "mesh.bridge",
     "Joint": "mesh.joint",
+    "Run": "mesh.run",
+    "Assembly": "mesh.parts",
     "check": "checks",
     "CheckReport": "checks",
     "SpecError": "errors",
@@ -57,6 +61,7 @@ _LAZY = {
 }
 
 __all__ = [
+    "Assembly",
     "CheckFailed",
     "CheckReport",
     "CheckTooLarge",
@@ -64,6 +69,7 @@ __all__ = [
     "MeshError",
     "OutputError",
     "OutputExists",
+    "Run",
     "Spec",
     "SpecError",
     "TubeEnd",
@@ -78,11 +84,12 @@ __all__ = [
 
 
 def __dir__() -> list[str]:
-    """The module's names, the lazily imported ones included (for ``dir()`` and completion)."""
-    return sorted(set(globals()) | set(_LAZY))
+    """The documented names (:data:`__all__`), the lazily imported ones included (for ``dir()``
+    and completion)."""
+    return sorted(__all__)
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     if name in _LAZY:
-        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        return getattr(_import_module(f".{_LAZY[name]}", __name__), name)
     raise AttributeError(f"module 'tubejoin' has no attribute {name!r}")

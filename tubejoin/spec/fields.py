@@ -26,6 +26,31 @@ from typing import Any
 
 from ..errors import SpecError
 
+__all__ = [
+    "KEY_HINTS",
+    "NAME_PATTERN",
+    "OFF",
+    "as_float",
+    "band",
+    "choice",
+    "fmt",
+    "integer",
+    "is_number",
+    "join",
+    "kind",
+    "lookup",
+    "mapping",
+    "name",
+    "number",
+    "optional_integer",
+    "optional_number",
+    "optional_vector",
+    "store",
+    "unknown_key",
+    "vector",
+    "within",
+]
+
 
 def store(instance: object, **values: Any) -> None:
     """Set canonical values on a frozen dataclass from its ``__post_init__``."""

@@ -18,6 +18,21 @@ from typing import Any
 from ..errors import SpecError
 from . import fields
 
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "DEFAULT_SEGMENTS",
+    "DEFAULT_VOLUME_BAND",
+    "PAIRINGS",
+    "UNITS",
+    "Bias",
+    "Profile",
+    "Spec",
+    "TubeEnd",
+    "check_section",
+    "radius_or_diameter",
+    "section_profile",
+]
+
 UNITS = ("mm", "cm", "m", "in")
 """Accepted ``units``; recorded in glTF metadata and used in summaries."""
 

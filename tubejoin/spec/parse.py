@@ -22,6 +22,15 @@ from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radiu
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
 from .run import STEP_KINDS, AnySpec, PartsSpec, Port, RunSpec, Step, Straight
 
+__all__ = [
+    "RUN_FORMS",
+    "default_name",
+    "is_run_form",
+    "load_spec",
+    "parse_run_form",
+    "parse_spec",
+]
+
 _TOP_KEYS = (
     "name",
     "units",

@@ -20,6 +20,12 @@ import yaml
 from ..errors import SpecError
 from ..limits import MAX_DEPTH, MAX_FILE_BYTES
 
+__all__ = [
+    "STDIN",
+    "STDIN_LABEL",
+    "read_yaml_documents",
+]
+
 _BOOL = "tag:yaml.org,2002:bool"
 _INT = "tag:yaml.org,2002:int"
 _FLOAT = "tag:yaml.org,2002:float"

@@ -37,6 +37,18 @@ from .model import (
 if TYPE_CHECKING:
     from ..geometry.turtle import TurtleStep
 
+__all__ = [
+    "STEP_KINDS",
+    "AnySpec",
+    "Bend",
+    "PartsSpec",
+    "Port",
+    "Reduce",
+    "RunSpec",
+    "Step",
+    "Straight",
+]
+
 Vector = tuple[float, float, float]
 
 AXIAL_ONLY = "catmull-rom"

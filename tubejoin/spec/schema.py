@@ -13,6 +13,8 @@ from ..geometry.profiles import SHAPES, ShapeParameter
 from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, DEFAULT_VOLUME_BAND, NAME_PATTERN, UNITS
 from .model import PAIRINGS
 
+__all__ = ["spec_schema"]
+
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
 _RADIUS = {"type": "number", "exclusiveMinimum": 0}

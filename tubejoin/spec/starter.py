@@ -1,5 +1,15 @@
 """The commented starter spec written by ``tubejoin init``."""
 
+__all__ = [
+    "COMMENT_COLUMN",
+    "PARTS_STARTER",
+    "PATH_STARTER",
+    "STARTERS",
+    "STARTER_SPEC",
+    "STEPS_STARTER",
+    "starter_spec",
+]
+
 COMMENT_COLUMN = 24
 """Where the starter spec's end-of-line comments start (0-based)."""
 
