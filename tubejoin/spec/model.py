@@ -18,6 +18,21 @@ from typing import Any
 from ..errors import SpecError
 from . import fields
 
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "DEFAULT_SEGMENTS",
+    "DEFAULT_VOLUME_BAND",
+    "PAIRINGS",
+    "UNITS",
+    "Bias",
+    "Profile",
+    "Spec",
+    "TubeEnd",
+    "check_section",
+    "radius_or_diameter",
+    "section_profile",
+]
+
 UNITS = ("mm", "cm", "m", "in")
 """Accepted ``units``; recorded in glTF metadata and used in summaries."""
 
@@ -28,12 +43,6 @@ DEFAULT_VOLUME_BAND = (0.5, 1.5)
 flatten at the apex) and 1.17 (``paper-exponential``); a joint folded into a bow-tie or turned
 inside out falls outside."""
 DEFAULT_SAMPLES = 32
-
-
-def _store(instance: object, **values: Any) -> None:
-    """Set canonical values on a frozen dataclass from its ``__post_init__``."""
-    for key, value in values.items():
-        object.__setattr__(instance, key, value)
 
 
 PAIRINGS = ("arclength", "normal", "distance")
@@ -105,7 +114,7 @@ class Profile:
             make_profile(self.shape, params)
         except ProfileError as error:
             raise SpecError(error.field, error.message) from None
-        _store(self, params=params)
+        fields.store(self, params=params)
 
     @property
     def outline(self) -> Any:
@@ -247,7 +256,7 @@ class TubeEnd:
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
-        _store(
+        fields.store(
             self,
             center=fields.vector(self.center, "center"),
             direction=fields.vector(self.direction, "direction", unit=True),
@@ -316,7 +325,7 @@ class Bias:
                 exclusive_minimum=parameter.exclusive_minimum,
                 maximum=parameter.maximum,
             )
-        _store(self, params=params)
+        fields.store(self, params=params)
 
 
 @dataclass(frozen=True)
@@ -371,7 +380,7 @@ class Spec:
                 bias = Bias(bias)
         elif not isinstance(bias, Bias):
             raise SpecError("bias", f"must be a Bias or a rule name, got {fields.kind(bias)}")
-        _store(
+        fields.store(
             self,
             name=fields.name(self.name),
             units=fields.choice(self.units, "units", UNITS),
