@@ -27,6 +27,7 @@ __all__ = [
     "default_name",
     "is_run_form",
     "load_spec",
+    "parse_bias",
     "parse_run_form",
     "parse_spec",
 ]
@@ -146,7 +147,7 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         samples=fields.lookup(top, "samples", "samples", DEFAULT_SAMPLES),
         seam=fields.lookup(top, "seam", "seam", None),
         twist=fields.lookup(top, "twist", "twist", 0.0),
-        bias=_bias(top.get("bias")),
+        bias=parse_bias(top.get("bias")),
         wall=fields.lookup(top, "wall", "wall", None),
         source=source,
         pairing=fields.lookup(top, "pairing", "pairing", "arclength"),
@@ -188,7 +189,7 @@ def _profile_keys(profile: Any) -> tuple[str, ...]:
     return ("shape", *entry.parameters, *aliases)
 
 
-def _bias(data: Any) -> Bias:
+def parse_bias(data: Any) -> Bias:
     from ..geometry.bias import RULES
 
     if data is None:
@@ -249,7 +250,7 @@ def parse_run_form(
 def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunSpec:
     is_path = "path" in data
     top = fields.mapping(data, "", _PATH_KEYS if is_path else _STEPS_KEYS)
-    bias = _bias(top.get("bias"))
+    bias = parse_bias(top.get("bias"))
     common = dict(
         name=fields.lookup(top, "name", "name", default_name),
         units=fields.lookup(top, "units", "units", "mm"),
@@ -303,7 +304,7 @@ def _ports(items: Any) -> tuple[Port, ...]:
                     radius=radius_or_diameter(port, ""),
                     profile=fields.lookup(port, "profile", "profile", None),
                     tangent=fields.lookup(port, "tangent", "tangent", None),
-                    bias=None if bias is None else _bias(bias),
+                    bias=None if bias is None else parse_bias(bias),
                     samples=fields.lookup(port, "samples", "samples", None),
                 )
             )

@@ -19,7 +19,7 @@ from ...geometry.pairing import pair
 from ...geometry.profiles import ProfileSamples
 from ...geometry.tolerance import slice_samples
 from ...spec import Bias, Spec, TubeEnd, fields
-from ...spec.parse import _bias as read_bias
+from ...spec.parse import parse_bias
 from ...typed import FloatArray, IntArray
 from ..rings import JointFrame, joint_frame
 from .loops import Loop
@@ -325,7 +325,7 @@ def tube_spec(
         segments=len(start.ring),
         samples=2 if samples is None else samples,
         seam=np.asarray(seam, dtype=np.float64).tolist(),
-        bias=bias if isinstance(bias, Bias) else read_bias(bias),
+        bias=bias if isinstance(bias, Bias) else parse_bias(bias),
         fixed_segments=True,
         fixed_samples=True,
     )
