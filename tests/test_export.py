@@ -18,7 +18,7 @@ from conftest import ROOT, SPEC_SAMPLES, build_data, sample_data
 import tubejoin
 from tubejoin.errors import CheckFailed, OutputExists, SpecError
 from tubejoin.exchange import write_atomic
-from tubejoin.exchange.normals import split_by_groups
+from tubejoin.exchange.texture import shade
 
 
 @pytest.fixture(scope="module")
@@ -191,7 +191,8 @@ def test_ply_carries_unit_outward_vertex_normals(tmp_path: Path) -> None:
 
 def test_shading_normals_are_smooth_on_walls_and_flat_on_caps() -> None:
     joint = build_data(sample_data("reducer"), segments=24, samples=8)
-    vertices, faces, normals = split_by_groups(joint.vertices, joint.faces, joint.groups)
+    shaded = shade(joint.vertices, joint.faces, joint.groups)
+    vertices, faces, normals = shaded.vertices, shaded.faces, shaded.normals
     cap_vertices = np.unique(faces[joint.groups == 1])
     np.testing.assert_allclose(
         normals[cap_vertices], np.tile([0, 0, -1.0], (len(cap_vertices), 1)), atol=1e-12

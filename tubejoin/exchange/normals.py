@@ -185,31 +185,3 @@ def crease_fans(
     first = np.concatenate([[True], pairs[1:, 0] != pairs[:-1, 0]])
     rank = np.arange(len(pairs)) - np.maximum.accumulate(np.where(first, np.arange(len(pairs)), 0))
     return rank[inverse.reshape(-1)].reshape(faces.shape)
-
-
-def split_by_groups(
-    vertices: ArrayLike, faces: ArrayLike, groups: ArrayLike | None
-) -> tuple[FloatArray, IntArray, FloatArray]:
-    """Split vertices between smoothing groups and give each copy its group's normal
-    (:func:`vertex_normals` of the group's faces).
-
-    Parameters
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-    groups : (m,) int or None
-        Smoothing group of each face; ``None`` puts every face in one group.
-
-    Returns
-    -------
-    vertices : (n', 3) float
-        ``n' >= n`` copies, in order of (group, original index).
-    faces : (m, 3) int
-        Same triangles, indexing the copies.
-    normals : (n', 3) float
-        Unit vertex normals.
-    """
-    from .texture import shade
-
-    shaded = shade(np.asarray(vertices), np.asarray(faces), groups)
-    return shaded.vertices, shaded.faces, shaded.normals
