@@ -1,60 +1,39 @@
 """Stage 6: file formats behind one registry, and atomic writes.
 
 Each format is a function ``(surface, metadata, options) -> bytes`` registered under the file
-extension it owns; adding a format touches only this registry and its own module.
+extension it owns; adding a format touches only this registry and its own module. The format
+modules import :class:`~tubejoin.exchange.surface.Surface` from :mod:`.surface` and this
+registry imports them when a format is asked for, so the imports run one way; atomic writes are
+in :mod:`.files`. Both are re-exported here.
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
-import tempfile
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-from ..errors import OutputError, OutputExists, SpecError
-from ..typed import FloatArray, IntArray
+from ..errors import SpecError
+from .files import missing_folder, partial_files, write_atomic
+from .surface import DOUBLE_FORMATS, Surface
 
-if TYPE_CHECKING:
-    from .texture import TextureLayout
-
-
-@dataclass(frozen=True)
-class Surface:
-    """What an exporter writes.
-
-    Attributes
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-        Outward-wound triangles sharing vertices.
-    groups : (m,) int or None
-        Smoothing group of each face, for formats that carry vertex normals.
-    texture : TextureLayout or None
-        Where each vertex lies round and along the surface, for formats that carry texture
-        coordinates (:mod:`~tubejoin.exchange.texture`); none are written without it.
-    double : bool
-        Store vertex coordinates as float64 where the format can (:data:`DOUBLE_FORMATS`); the
-        others store float32 whatever this says.
-    crease : float or None
-        For formats that carry split normals (glTF, OBJ): also split them where faces of one
-        group meet at more than this angle, in degrees
-        (:func:`~tubejoin.exchange.normals.crease_fans`); ``None``: by groups alone.
-    """
-
-    vertices: FloatArray
-    faces: IntArray
-    groups: IntArray | None = None
-    texture: TextureLayout | None = None
-    double: bool = False
-    crease: float | None = None
-
-
-DOUBLE_FORMATS = ("ply", "obj")
-"""Formats that store float64 vertex coordinates when :attr:`Surface.double` is set (PLY as
-``double`` properties, OBJ as 17 significant digits)."""
+__all__ = [
+    "DOUBLE_FORMATS",
+    "EXPORTERS",
+    "GLTF_FRAMES",
+    "TEXTURED_FORMATS",
+    "TEXT_FORMATS",
+    "ExportOptions",
+    "Exporter",
+    "Surface",
+    "encode",
+    "format_of",
+    "missing_folder",
+    "partial_files",
+    "write_atomic",
+]
 
 GLTF_FRAMES = ("metres", "raw")
 """How glTF files place the mesh: ``metres`` (default) puts a root node on it that scales the
@@ -82,17 +61,6 @@ class ExportOptions:
 
 
 Exporter = Callable[[Surface, Mapping[str, Any], ExportOptions], bytes]
-
-
-def _read_umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-_UMASK = _read_umask()
-"""The process's umask, read once at import (reading it means setting it, which is not safe
-while other threads create files); written files get the permissions ``0o666 & ~umask``."""
 
 
 def _stl(surface: Surface, metadata: Mapping[str, Any], options: ExportOptions) -> bytes:
@@ -184,83 +152,3 @@ def encode(
     options : ExportOptions, optional
     """
     return EXPORTERS[fmt](surface, metadata, options or ExportOptions())
-
-
-_PARTIAL_SUFFIX = ".part"
-"""Temporary files of :func:`write_atomic` are ``.<name>.<8 random characters>.part``."""
-
-
-def missing_folder(folder: Path) -> str:
-    """Why ``folder``, which is not a directory, cannot hold an output: ``folder out does not
-    exist``, or ``hose.stl is a file, not a folder`` when it or the first of its parents that
-    exists is a file."""
-    existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
-    if existing is not None and not existing.is_dir():
-        return f"{os.fspath(existing)} is a file, not a folder"
-    return f"folder {os.fspath(folder)} does not exist"
-
-
-def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool = False) -> None:
-    """Write ``data`` to ``path`` so that no reader ever sees a partial file.
-
-    The bytes go to a temporary file in the same folder, are flushed to disk and then renamed
-    into place. Without ``overwrite`` the final step is a hard link, which fails rather than
-    replace a file that appeared meanwhile.
-
-    Raises
-    ------
-    OutputExists
-        When ``path`` exists and ``overwrite`` is false; ``path`` is left untouched.
-    OutputError
-        When the folder of ``path`` does not exist (:func:`missing_folder`).
-    """
-    target = Path(path)
-    if not overwrite and target.exists():
-        raise OutputExists(os.fspath(path))
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise OutputError(f"{os.fspath(path)}: {missing_folder(folder)}")
-    handle, temporary = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=_PARTIAL_SUFFIX, dir=folder
-    )
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.chmod(temporary, 0o666 & ~_UMASK)
-        if overwrite:
-            os.replace(temporary, target)
-        else:
-            try:
-                os.link(temporary, target)
-            except FileExistsError:
-                raise OutputExists(os.fspath(path)) from None
-            except OSError:  # file systems without hard links
-                if target.exists():
-                    raise OutputExists(os.fspath(path)) from None
-                os.replace(temporary, target)
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temporary)
-
-
-def partial_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
-    """The temporary files that :func:`write_atomic` left beside ``paths``, sorted.
-
-    A writer killed between creating its temporary file and renaming it into place leaves
-    ``.<name>.<8 random characters>.part`` in the folder of ``<name>``; one listing per folder.
-    """
-    wanted: dict[Path, set[str]] = {}
-    for path in map(Path, paths):
-        wanted.setdefault(path.parent, set()).add(path.name)
-    found: list[Path] = []
-    for folder, names in wanted.items():
-        with contextlib.suppress(FileNotFoundError), os.scandir(folder) as entries:
-            for entry in entries:
-                stem = entry.name.removesuffix(_PARTIAL_SUFFIX)
-                name, _, random = stem[1:].rpartition(".")
-                partial = stem != entry.name and stem.startswith(".") and len(random) == 8
-                if partial and name in names:
-                    found.append(folder / entry.name)
-    return sorted(found)

@@ -35,7 +35,7 @@ from .._version import __version__
 from .texture import shade
 
 if TYPE_CHECKING:
-    from . import Surface
+    from .surface import Surface
 
 METRES_PER_UNIT = {"mm": 0.001, "cm": 0.01, "m": 1.0, "in": 0.0254}
 """Scale of the root node for each spec unit."""

@@ -20,7 +20,7 @@ import numpy as np
 from .texture import shade
 
 if TYPE_CHECKING:
-    from . import Surface
+    from .surface import Surface
 
 
 def format_lines(line: str, values: np.ndarray) -> str:

@@ -18,7 +18,7 @@ import numpy as np
 from .normals import vertex_normals
 
 if TYPE_CHECKING:
-    from . import Surface
+    from .surface import Surface
 
 
 def export_ply(surface: Surface, metadata: Mapping[str, Any]) -> bytes:

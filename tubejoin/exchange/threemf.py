@@ -32,7 +32,7 @@ from .._version import __version__
 from ..typed import FloatArray, IntArray
 
 if TYPE_CHECKING:
-    from . import Surface
+    from .surface import Surface
 
 UNIT_NAMES = {"mm": "millimeter", "cm": "centimeter", "m": "meter", "in": "inch"}
 """Spec units → 3MF ``unit`` attribute values."""
