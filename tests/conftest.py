@@ -43,6 +43,15 @@ def build_data(data: dict[str, Any], **changes: Any) -> tubejoin.Joint:
     return tubejoin.build(parse_spec(with_changes(data, **changes), default_name="test"))
 
 
+def wall_probes(joint: tubejoin.Joint) -> np.ndarray:
+    """Vertices, edge midpoints and centroids of the wall triangles (group 0): the points a
+    deviation from the smooth wall is measured at."""
+    walls = joint.faces[joint.groups == 0]
+    corners = joint.vertices[walls]
+    midpoints = ((corners + np.roll(corners, 1, axis=1)) / 2).reshape(-1, 3)
+    return np.concatenate([joint.vertices[np.unique(walls)], midpoints, corners.mean(axis=1)])
+
+
 @pytest.fixture
 def elbow_data() -> dict[str, Any]:
     return sample_data("elbow")

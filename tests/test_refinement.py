@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import wall_probes
 from reference import hermite, seam_start, tangents, transported_seam, unit
 
 import tubejoin
@@ -64,14 +65,6 @@ def distance_to_surface(surface, points: np.ndarray) -> np.ndarray:
     t = np.clip(coarse_t.ravel()[best][:, None] + d_t.ravel()[None], 0, 1)
     fine = surface(phi.ravel(), t.ravel()).reshape(len(points), -1, 3)
     return np.linalg.norm(fine - points[:, None, :], axis=2).min(axis=1)
-
-
-def wall_probes(joint: tubejoin.Joint) -> np.ndarray:
-    """Vertices, edge midpoints and centroids of the wall triangles."""
-    walls = joint.faces[joint.groups == 0]
-    corners = joint.vertices[walls]
-    midpoints = ((corners + np.roll(corners, 1, axis=1)) / 2).reshape(-1, 3)
-    return np.concatenate([joint.vertices[np.unique(walls)], midpoints, corners.mean(axis=1)])
 
 
 def test_a_tolerance_missed_by_the_first_estimate_is_refined_until_met() -> None:

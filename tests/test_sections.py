@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import wall_probes
 
 import tubejoin
 from tubejoin.mesh.loft import TubeShape, strip_faces, tube_faces
@@ -299,10 +300,7 @@ def test_tolerance_on_the_arc_elbow_is_met_measured_and_near_the_fewest_vertices
     # against the exact torus (bend radius 40, tube radius 10): within the tolerance plus the
     # arc rule's own error, 2.7e-4 × the slice's bend radius, at vertices, edge midpoints and
     # centroids of the wall
-    walls = joint.faces[joint.groups == 0]
-    corners = joint.vertices[walls]
-    midpoints = (corners + np.roll(corners, 1, axis=1)).reshape(-1, 3) / 2
-    points = np.concatenate([joint.vertices[np.unique(walls)], midpoints, corners.mean(axis=1)])
+    points = wall_probes(joint)
     axis = np.hypot(points[:, 0] - 40, points[:, 2])
     off_torus = np.abs(np.hypot(axis - 40, points[:, 1]) - 10)
     assert np.all(off_torus <= tolerance + 2.75e-4 * axis)

@@ -1,5 +1,6 @@
-"""Wang's count against measured chord errors, and the measured deviation against exact distances
-from a cylinder and a sphere."""
+"""Wang's count against measured chord errors, and the measured deviation (the product's,
+:func:`tubejoin.mesh.resolution.segment_deviation`) against exact distances from a cylinder and
+a torus."""
 
 from __future__ import annotations
 
@@ -7,21 +8,23 @@ import math
 
 import numpy as np
 import pytest
+from conftest import sample_data, wall_probes, with_changes
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import tubejoin
 from tubejoin.geometry.hermite import hermite_points
 from tubejoin.geometry.pairing import pair
 from tubejoin.geometry.profiles import make_profile, sampling, to_ring
 from tubejoin.geometry.tolerance import (
     Placement,
-    measured_deviation,
-    probe_points,
-    segment_parameters,
     slice_samples,
     staircase_surface,
+    surface_distance,
     wang_bound,
 )
+from tubejoin.mesh.resolution import segment_deviation
+from tubejoin.spec import parse_spec
 
 
 def polyline_error(a, m0, b, m1, rows: int) -> float:
@@ -67,74 +70,52 @@ def test_wang_count_meets_the_tolerance(values: list[float], tolerance: float) -
     assert polyline_error(a, m0, b, m1, rows) <= tolerance
 
 
-def cylinder_mesh(radius: float, length: float, segments: int, rows: int):
-    """A quad-split open cylinder grid, its vertex parameters, and the exact surface."""
-    phi = 2 * math.pi * np.arange(segments) / segments
-    z = np.linspace(0, length, rows)
-    vertices = np.stack(
-        np.broadcast_arrays(
-            radius * np.cos(phi)[None, :], radius * np.sin(phi)[None, :], z[:, None]
-        ),
-        axis=-1,
-    ).reshape(-1, 3)
-    r, k = np.meshgrid(np.arange(rows - 1), np.arange(segments), indexing="ij")
-    a, b = r * segments + k, r * segments + (k + 1) % segments
-    c, d = b + segments, a + segments
-    faces = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)]).reshape(-1, 3)
-    sigma, t = np.meshgrid(np.arange(segments) / segments, z / length)
-    parameters = np.stack([sigma.ravel(), t.ravel()], axis=1)
-
-    def surface(p: np.ndarray) -> np.ndarray:
-        angle = 2 * math.pi * p[:, 0]
-        return np.stack([radius * np.cos(angle), radius * np.sin(angle), length * p[:, 1]], 1)
-
-    return vertices, faces, parameters, surface
+def built_segment(data: dict):
+    """The outer segment of the joint ``data`` describes: what the product measures."""
+    return tubejoin.build(parse_spec(data), check_mesh=False).layout.outer
 
 
-def test_measured_deviation_of_a_cylinder_is_the_exact_one() -> None:
-    vertices, faces, parameters, surface = cylinder_mesh(10.0, 30.0, 24, 4)
-    deviation = measured_deviation(vertices, faces, parameters, surface)
-    # exact distance from the cylinder: r - sqrt(x² + y²), for each probe point
-    points, _, kind = probe_points(vertices, faces, parameters)
-    exact = 10.0 - np.hypot(points[:, 0], points[:, 1])
-    assert deviation.vertices == pytest.approx(0.0, abs=1e-12)
-    assert deviation.edges == pytest.approx(exact[kind == 1].max(), rel=1e-9)
-    assert deviation.faces == pytest.approx(exact[kind == 2].max(), rel=1e-9)
-    assert deviation.edges == pytest.approx(10 * (1 - math.cos(math.pi / 24)), rel=1e-9)
-    assert deviation.maximum == max(deviation.edges, deviation.faces)
+STRAIGHT = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+    "end": {"center": [0, 0, 30], "direction": [0, 0, -1], "radius": 10},
+    "segments": 24,
+    "samples": 4,
+}
 
 
-def test_measured_deviation_projects_onto_a_curved_surface() -> None:
-    # a hemisphere-like patch: σ around, t from the pole; exact distance |‖p‖ - R|
-    radius = 5.0
-
-    def sphere(p: np.ndarray) -> np.ndarray:
-        angle, polar = 2 * math.pi * p[:, 0], 0.2 + 1.2 * p[:, 1]
-        return radius * np.stack(
-            [np.sin(polar) * np.cos(angle), np.sin(polar) * np.sin(angle), np.cos(polar)], 1
-        )
-
-    sigma, t = np.meshgrid(np.arange(16) / 16, np.linspace(0, 1, 7))
-    parameters = np.stack([sigma.ravel(), t.ravel()], axis=1)
-    vertices = sphere(parameters)
-    r, k = np.meshgrid(np.arange(6), np.arange(16), indexing="ij")
-    a, b = r * 16 + k, r * 16 + (k + 1) % 16
-    faces = np.concatenate([np.stack([a, b, b + 16], -1), np.stack([a, b + 16, a + 16], -1)])
-    faces = faces.reshape(-1, 3)
-    deviation = measured_deviation(vertices, faces, parameters, sphere)
-    points, _, _ = probe_points(vertices, faces, parameters)
-    exact = np.abs(np.linalg.norm(points, axis=1) - radius)
-    assert deviation.maximum == pytest.approx(exact.max(), rel=1e-6)
+def test_measured_deviation_of_a_straight_tube_is_the_exact_one() -> None:
+    # a cylinder: straight slices between equal circles; the chord midpoints of the rings are
+    # the farthest points, r (1 − cos(π/n)) inside, and the midpoints along the slices lie on it
+    deviation = segment_deviation(built_segment(STRAIGHT))
+    sagitta = 10 * (1 - math.cos(math.pi / 24))
+    assert deviation.maximum == pytest.approx(sagitta, rel=1e-9)
+    assert deviation.start_ring == deviation.end_ring == pytest.approx(sagitta, rel=1e-9)
+    assert deviation.along == pytest.approx(0.0, abs=1e-9)
 
 
-def test_edges_across_the_seam_average_the_short_way() -> None:
-    vertices = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
-    parameters = np.array([[0.95, 0.0], [0.05, 0.0], [0.95, 1.0]])
-    _, guesses, kind = probe_points(vertices, np.array([[0, 1, 2]]), parameters)
-    edge_sigmas = guesses[kind == 1][:, 0]
-    seam_distance = np.sort(np.minimum(edge_sigmas, 1 - edge_sigmas))
-    np.testing.assert_allclose(seam_distance, [0, 0, 0.05], atol=1e-12)
-    assert guesses[kind == 2][0, 0] == pytest.approx(2.95 / 3)
+def test_quads_across_the_seam_take_their_parameters_the_short_way() -> None:
+    # without steps the distance is to the surface point of each probe's own parameters: a quad
+    # across the seam averaged the long way round (σ near 0.5) would be a diameter off
+    upper = segment_deviation(built_segment(STRAIGHT), iterations=0)
+    assert upper.maximum == pytest.approx(10 * (1 - math.cos(math.pi / 24)), rel=1e-9)
+
+
+@pytest.mark.parametrize(("segments", "samples"), [(16, 6), (24, 8)])
+def test_measured_deviation_projects_onto_a_curved_surface(segments: int, samples: int) -> None:
+    # the arc elbow is a torus section (bend radius 40, tube radius 10) up to the arc rule's own
+    # error, 2.7e-4 × the slice's bend radius (at most 50): the measured deviation is the
+    # largest distance of the wall's vertices, edge midpoints and centroids from the torus
+    data = with_changes(sample_data("arc-elbow"), segments=segments, samples=samples)
+    joint = tubejoin.build(parse_spec(data), check_mesh=False)
+    points = wall_probes(joint)
+    axis = np.hypot(points[:, 0] - 40, points[:, 2])
+    off_torus = np.abs(np.hypot(axis - 40, points[:, 1]) - 10)
+    deviation = segment_deviation(joint.layout.outer)
+    assert deviation.maximum == pytest.approx(off_torus.max(), abs=2.75e-4 * 50)
+    assert deviation.start_ring == pytest.approx(10 * (1 - math.cos(math.pi / segments)))
+    # the Gauss–Newton steps move each probe to its nearest surface point: below the distance
+    # to the surface point of its own parameters
+    assert deviation.maximum < segment_deviation(joint.layout.outer, iterations=0).maximum
 
 
 def test_staircase_surface_passes_through_the_slices_and_lies_on_both_profiles() -> None:
@@ -149,11 +130,12 @@ def test_staircase_surface_passes_through_the_slices_and_lies_on_both_profiles()
     surface = staircase_surface(
         start, end, here, there, pairs, s0.fractions, s1.fractions, "linear", {"scale": 1.0}
     )
-    params = segment_parameters(pairs, 16, 24, 5)
-    assert params.shape == (16 + 3 * len(pairs) + 24, 2)
-    on = surface(params)
-    np.testing.assert_allclose(on[:16], a, atol=1e-12)  # row 0 is the start ring
-    np.testing.assert_allclose(on[-24:], b, atol=1e-12)  # the last row is the end ring
+    # slice k sits at σ = k/K: from start vertex i_k (t = 0) to end vertex j_k (t = 1)
+    at_slices = np.arange(len(pairs)) / len(pairs)
+    first = surface(np.stack([at_slices, np.zeros_like(at_slices)], 1))
+    last = surface(np.stack([at_slices, np.ones_like(at_slices)], 1))
+    np.testing.assert_allclose(first, a[pairs[:, 0]], atol=1e-12)
+    np.testing.assert_allclose(last, b[pairs[:, 1]], atol=1e-12)
     # between slices, the surface's ends run along the exact circle and ellipse
     sigma = np.linspace(0, 1, 301, endpoint=False)
     low = surface(np.stack([sigma, np.zeros_like(sigma)], 1))
@@ -171,9 +153,14 @@ def test_tolerance_functions_do_not_mutate_their_inputs() -> None:
         array.flags.writeable = False
         return array
 
-    vertices, faces, parameters, surface = cylinder_mesh(2.0, 3.0, 8, 3)
-    vertices, faces, parameters = frozen(vertices), frozen(faces), frozen(parameters)
-    measured_deviation(vertices, faces, parameters, surface)
+    def cylinder(p: np.ndarray) -> np.ndarray:
+        angle = 2 * math.pi * p[:, 0]
+        return np.stack([2 * np.cos(angle), 2 * np.sin(angle), 3 * p[:, 1]], 1)
+
+    points, guesses = (
+        frozen([[1.9, 0.1, 1.0], [0.0, 1.8, 2.0]]),
+        frozen([[0.01, 0.3], [0.26, 0.7]]),
+    )
+    surface_distance(points, guesses, cylinder)
     a, m = frozen([[0.0, 0, 0]]), frozen([[0.0, 1, 1]])
     wang_bound(a, m, frozen([[1.0, 0, 0]]), m)
-    segment_parameters(frozen([[0, 0], [1, 1], [1, 2]]), 2, 3, 4)

@@ -15,11 +15,12 @@ curve when (Wang's formula for degree 3, :math:`\tfrac{d(d-1)}{8} = \tfrac34`)
 
 the largest over all slices; the rows are :math:`n + 1` (the end row included).
 
-**Measured** (:func:`measured_deviation`). The contract is the measured distance of the mesh from
-the smooth surface: every vertex, edge midpoint and face centroid, each carried onto the surface
-from its own surface parameters (the mean of its vertices' :math:`(\sigma, t)`) by Gauss–Newton
-steps to the nearest surface point. Start each direction at ``tol / 2`` (the two errors add at
-a quad's centre) and raise the count of a direction while the measurement is over.
+**Measured.** The contract is the measured distance of the mesh from the smooth surface it
+approximates (:func:`staircase_surface`): mesh points are carried onto the surface from their own
+surface parameters :math:`(\sigma, t)` by Gauss–Newton steps to the nearest surface point
+(:func:`surface_distance`). Which mesh points are measured, and how the counts are raised while
+the measurement is over, is :mod:`tubejoin.mesh.resolution`'s
+(:func:`~tubejoin.mesh.resolution.segment_deviation`), the one measuring path.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..typed import FloatArray, IntArray
+from ..typed import FloatArray
 from .bias import slice_tangents
 from .hermite import hermite_basis
 from .profiles import Profile, points_at, to_ring
@@ -165,104 +166,7 @@ def staircase_surface(
     return surface
 
 
-def segment_parameters(
-    pairs: ArrayLike, start_count: int, end_count: int, samples: int
-) -> FloatArray:
-    r"""Surface parameters :math:`(\sigma, t)` of a segment's mesh vertices, row after row.
-
-    The layout of :mod:`tubejoin.mesh.segment`: row 0 the ``start_count`` start-ring vertices,
-    rows :math:`1 \dots S-2` one vertex per slice, row :math:`S - 1` the ``end_count`` end-ring
-    vertices. Slice :math:`k` has :math:`\sigma = k/K`, row :math:`r` has :math:`t = r/(S-1)`; a
-    ring vertex takes the :math:`\sigma` of the first slice that starts (ends) there.
-
-    Returns
-    -------
-    (start_count + (S - 2) K + end_count, 2) float
-    """
-    pairs = np.asarray(pairs, dtype=np.int64)
-    count = len(pairs)
-    sigma = np.arange(count) / count
-    rows = [
-        np.column_stack([_first_sigma(pairs[:, 0], start_count, sigma), np.zeros(start_count)])
-    ]
-    for r in range(1, samples - 1):  # rows, not vertices
-        rows.append(np.column_stack([sigma, np.full(count, r / (samples - 1))]))
-    rows.append(np.column_stack([_first_sigma(pairs[:, 1], end_count, sigma), np.ones(end_count)]))
-    return np.concatenate(rows)
-
-
-def _first_sigma(indices: IntArray, size: int, sigma: FloatArray) -> FloatArray:
-    """For each ring vertex, the σ of the first slice using it."""
-    first = np.full(size, np.inf)
-    np.minimum.at(first, indices, sigma)
-    return first
-
-
 # --- measuring -----------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Deviation:
-    """How far a mesh is from its smooth surface.
-
-    Attributes
-    ----------
-    maximum : float
-        The largest distance found.
-    vertices, edges, faces : float
-        The largest distance of the vertices, of the edge midpoints, of the face centroids.
-    worst : (3,) float
-        The mesh point where ``maximum`` occurs.
-    """
-
-    maximum: float
-    vertices: float
-    edges: float
-    faces: float
-    worst: FloatArray
-
-
-def probe_points(
-    vertices: ArrayLike, faces: ArrayLike, parameters: ArrayLike, *, periodic: bool = True
-) -> tuple[FloatArray, FloatArray, IntArray]:
-    r"""The mesh points that are measured, with surface parameters for each.
-
-    Parameters
-    ----------
-    vertices : (V, 3) float
-    faces : (F, 3) int
-    parameters : (V, 2) float
-        :math:`(\sigma, t)` of each vertex on the surface; with ``periodic`` :math:`\sigma` is
-        taken modulo 1 and averaged the short way round (an edge across the seam has
-        :math:`\sigma` near 0 or 1, not 0.5).
-
-    Returns
-    -------
-    points : (V + E + F, 3) float
-        The vertices, the midpoints of the ``E`` distinct edges, the face centroids.
-    guesses : (V + E + F, 2) float
-        Their parameters.
-    kind : (V + E + F,) int
-        0 vertex, 1 edge midpoint, 2 face centroid.
-    """
-    vertices = np.asarray(vertices, dtype=np.float64)
-    faces = np.asarray(faces, dtype=np.int64)
-    parameters = np.asarray(parameters, dtype=np.float64)
-    edges = np.unique(np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
-
-    def mean_parameters(groups: IntArray) -> FloatArray:
-        p = parameters[groups]  # (k, m, 2)
-        sigma = p[..., 0]
-        if periodic:  # unwrap each group about its first member before averaging
-            sigma = sigma - np.round(sigma - sigma[:, :1])
-        return np.stack([sigma.mean(axis=1), p[..., 1].mean(axis=1)], axis=1)
-
-    points = np.concatenate([vertices, vertices[edges].mean(axis=1), vertices[faces].mean(axis=1)])
-    guesses = np.concatenate([parameters, mean_parameters(edges), mean_parameters(faces)])
-    if periodic:
-        guesses[:, 0] = np.mod(guesses[:, 0], 1.0)
-    kind = np.repeat(np.arange(3), [len(vertices), len(edges), len(faces)])
-    return points, guesses, kind
 
 
 def surface_distance(
@@ -342,47 +246,3 @@ def surface_distance(
         if active.size == 0:
             break
     return distance
-
-
-def measured_deviation(
-    vertices: ArrayLike,
-    faces: ArrayLike,
-    parameters: ArrayLike,
-    surface: Surface,
-    *,
-    periodic: bool = True,
-) -> Deviation:
-    r"""The largest distance of the mesh's vertices, edge midpoints and face centroids from the
-    smooth ``surface`` (see :func:`probe_points` and :func:`surface_distance`).
-
-    Parameters
-    ----------
-    vertices : (V, 3) float
-    faces : (F, 3) int
-        The part of the mesh that approximates ``surface`` (not caps or stubs).
-    parameters : (V, 2) float
-        :math:`(\sigma, t)` of each vertex; vertices not on ``faces`` are measured too, so pass
-        only the lofted part.
-    surface : callable
-        ``(k, 2)`` parameters → ``(k, 3)`` points.
-    periodic : bool
-        :math:`\sigma` wraps around (a closed tube).
-
-    Returns
-    -------
-    Deviation
-    """
-    points, guesses, kind = probe_points(vertices, faces, parameters, periodic=periodic)
-    distance = surface_distance(points, guesses, surface, periodic=periodic)
-    worst = int(np.argmax(distance))
-
-    def largest(k: int) -> float:
-        return float(distance[kind == k].max(initial=0.0))
-
-    return Deviation(
-        maximum=float(distance[worst]),
-        vertices=largest(0),
-        edges=largest(1),
-        faces=largest(2),
-        worst=points[worst],
-    )
