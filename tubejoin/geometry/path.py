@@ -153,9 +153,3 @@ def split_count(theta: float) -> int:
     r""":math:`\lceil \theta / 90° \rceil` pieces for an ``arc`` segment turning :math:`\theta`
     radians (at least 1; a hair over 90° from rounding is not split)."""
     return max(1, math.ceil(theta / QUARTER_TURN - 1e-9))
-
-
-def piece_samples(samples: int, pieces: int) -> int:
-    r"""Rings of each of ``pieces`` parts of a segment of ``samples`` rings, so the whole keeps
-    about the same resolution: :math:`\max(2, \lceil (S - 1)/k \rceil + 1)`."""
-    return max(2, -(-(samples - 1) // pieces) + 1)
