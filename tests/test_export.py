@@ -17,7 +17,8 @@ from conftest import ROOT, SPEC_SAMPLES, build_data, sample_data
 
 import tubejoin
 from tubejoin.errors import CheckFailed, OutputExists, SpecError
-from tubejoin.exchange import write_atomic
+from tubejoin.exchange import EXPORTERS, write_atomic
+from tubejoin.exchange.load import LOADERS, MESH_SUFFIXES
 from tubejoin.exchange.texture import shade
 
 
@@ -187,6 +188,11 @@ def test_ply_carries_unit_outward_vertex_normals(tmp_path: Path) -> None:
     xy = normals[middle, :2] / np.linalg.norm(normals[middle, :2], axis=1)[:, None]
     np.testing.assert_allclose(xy, radial, atol=1e-5)
     assert np.all(normals[middle, 2] > 0)  # the reducer narrows along +z: normals tilt up
+
+
+def test_every_format_written_has_a_reader_in_the_one_table_of_loaders() -> None:
+    assert list(LOADERS) == list(EXPORTERS)
+    assert tuple(f".{name}" for name in EXPORTERS) == MESH_SUFFIXES
 
 
 def test_shading_normals_are_smooth_on_walls_and_flat_on_caps() -> None:

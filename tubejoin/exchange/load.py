@@ -1,7 +1,10 @@
-"""Reading mesh files back, for ``tubejoin check`` and ``tubejoin preview``.
+"""Reading mesh files back, for ``tubejoin check``, ``preview`` and ``bridge``.
 
-STL, glTF/GLB, OBJ and PLY are read by trimesh (glTF with its scene graph applied, so in metres
-and +Y up like any viewer shows them), 3MF by lib3mf (build items' transforms applied).
+Each format is a function ``path -> (vertices, faces)`` registered in :data:`LOADERS` under the
+file extension it owns, as :data:`tubejoin.exchange.EXPORTERS` registers the writers; the
+extensions :func:`load_mesh` reads (:data:`MESH_SUFFIXES`) are that table's keys. STL, glTF/GLB,
+OBJ and PLY are read by trimesh (glTF with its scene graph applied, so in metres and +Y up like
+any viewer shows them), 3MF by lib3mf (build items' transforms applied).
 :func:`declared_units` says what unit a file's coordinates are in, when the file says so.
 """
 
@@ -10,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import struct
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -17,14 +21,88 @@ import numpy as np
 from ..errors import TubejoinError
 from ..typed import FloatArray, IntArray
 
-MESH_SUFFIXES = (".stl", ".glb", ".gltf", ".obj", ".ply", ".3mf")
-"""The extensions :func:`load_mesh` reads."""
-
 
 class MeshLoadError(TubejoinError):
     """A file could not be read as a triangle mesh."""
 
     exit_code = 1
+
+
+Loader = Callable[[str], tuple[FloatArray, IntArray]]
+"""``path -> (vertices (n, 3) float, faces (m, 3) int)`` as the file stores them, duplicates not
+merged; raises :class:`MeshLoadError` for a file the format cannot read."""
+
+
+def _trimesh_mesh(source: str) -> tuple[FloatArray, IntArray]:
+    import trimesh
+
+    mesh = trimesh.load(source, force="mesh", process=False)
+    vertices = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64)
+    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64)
+    return vertices.reshape(-1, 3), faces
+
+
+def _load_obj(source: str) -> tuple[FloatArray, IntArray]:
+    """Vertices and faces of every object of an OBJ file, through trimesh's parser alone.
+
+    ``trimesh.load`` would wrap an OBJ with ``vt`` lines in texture visuals, whose copy needs
+    Pillow; only the geometry is wanted here, so the parsed arrays are stacked directly.
+    """
+    from trimesh.exchange.obj import load_obj
+
+    with open(source, "rb") as stream:
+        parsed = load_obj(stream, skip_materials=True)
+    parts = list(parsed.get("geometry", {}).values()) or [parsed]
+    vertices = [np.asarray(part["vertices"], dtype=np.float64).reshape(-1, 3) for part in parts]
+    offsets = np.cumsum([0] + [len(v) for v in vertices[:-1]])
+    faces = [
+        np.asarray(part["faces"], dtype=np.int64).reshape(-1, 3) + offset
+        for part, offset in zip(parts, offsets, strict=True)
+    ]
+    return np.concatenate(vertices), np.concatenate(faces)
+
+
+def _reading(name: str, read: Callable[[str], tuple[FloatArray, IntArray]]) -> Loader:
+    """A loader of format ``name`` that reports any failure of ``read`` as ``not a mesh file:
+    cannot read it as NAME (why)``."""
+
+    def load(source: str) -> tuple[FloatArray, IntArray]:
+        try:
+            return read(source)
+        except Exception as error:
+            # an ImportError is trimesh reaching for an optional decoder, not the file's fault
+            detail = "" if isinstance(error, ImportError) else f" ({error})"
+            raise MeshLoadError(f"not a mesh file: cannot read it as {name}{detail}") from None
+
+    return load
+
+
+def _3mf(source: str) -> tuple[FloatArray, IntArray]:
+    from .threemf import load_3mf
+
+    try:
+        vertices, faces, _ = load_3mf(source)
+    except Exception as error:
+        raise MeshLoadError(f"cannot read as 3MF: {error}") from None
+    return vertices, faces
+
+
+LOADERS: dict[str, Loader] = {
+    "stl": _reading("STL", _trimesh_mesh),
+    "glb": _reading("GLB", _trimesh_mesh),
+    "gltf": _reading("GLTF", _trimesh_mesh),
+    "obj": _reading("OBJ", _load_obj),
+    "ply": _reading("PLY", _trimesh_mesh),
+    "3mf": _3mf,
+}
+"""Format name (the file extension, lower case) → loader; the same names as
+:data:`tubejoin.exchange.EXPORTERS`, so every file tubejoin writes it reads back."""
+
+MESH_SUFFIXES = tuple(f".{name}" for name in LOADERS)
+"""The extensions :func:`load_mesh` reads."""
+
+GLTF_SUFFIXES = (".glb", ".gltf")
+"""The extensions of glTF files, whose coordinates are metres and +Y up (glTF 2.0 §3.4)."""
 
 
 def merge_vertices(
@@ -70,8 +148,6 @@ def load_mesh(
     MeshLoadError
         For a missing, unreadable or non-mesh file.
     """
-    import trimesh
-
     source = os.fspath(path)
     suffix = Path(source).suffix.lower()
     if os.path.isdir(source):
@@ -85,56 +161,10 @@ def load_mesh(
             f"not a mesh file: unknown extension {suffix or '(none)'}; expected one of "
             + ", ".join(MESH_SUFFIXES)
         )
-    if suffix == ".3mf":
-        from .threemf import load_3mf
-
-        try:
-            vertices, faces, _ = load_3mf(source)
-        except Exception as error:
-            raise MeshLoadError(f"cannot read as 3MF: {error}") from None
-        if not len(faces):
-            raise MeshLoadError("holds no triangles")
-        return merge_vertices(vertices, faces, keep_order=keep_order)
-    try:
-        if suffix == ".obj":
-            vertices, faces = _load_obj(source)
-            if not len(faces):
-                raise MeshLoadError("holds no triangles")
-            return merge_vertices(vertices, faces, keep_order=keep_order)
-        mesh = trimesh.load(source, force="mesh", process=False)
-    except MeshLoadError:
-        raise
-    except Exception as error:
-        # an ImportError is trimesh reaching for an optional decoder, not the file's fault
-        detail = "" if isinstance(error, ImportError) else f" ({error})"
-        raise MeshLoadError(
-            f"not a mesh file: cannot read it as {suffix[1:].upper()}{detail}"
-        ) from None
-    vertices = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64)
-    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64)
+    vertices, faces = LOADERS[suffix[1:]](source)
     if faces.ndim != 2 or faces.shape[1] != 3 or not len(faces):
         raise MeshLoadError("holds no triangles")
-    return merge_vertices(vertices.reshape(-1, 3), faces, keep_order=keep_order)
-
-
-def _load_obj(source: str) -> tuple[FloatArray, IntArray]:
-    """Vertices and faces of every object of an OBJ file, through trimesh's parser alone.
-
-    ``trimesh.load`` would wrap an OBJ with ``vt`` lines in texture visuals, whose copy needs
-    Pillow; only the geometry is wanted here, so the parsed arrays are stacked directly.
-    """
-    from trimesh.exchange.obj import load_obj
-
-    with open(source, "rb") as stream:
-        parsed = load_obj(stream, skip_materials=True)
-    parts = list(parsed.get("geometry", {}).values()) or [parsed]
-    vertices = [np.asarray(part["vertices"], dtype=np.float64).reshape(-1, 3) for part in parts]
-    offsets = np.cumsum([0] + [len(v) for v in vertices[:-1]])
-    faces = [
-        np.asarray(part["faces"], dtype=np.int64).reshape(-1, 3) + offset
-        for part, offset in zip(parts, offsets, strict=True)
-    ]
-    return np.concatenate(vertices), np.concatenate(faces)
+    return merge_vertices(vertices, faces, keep_order=keep_order)
 
 
 def stores_double(path: str | os.PathLike[str]) -> bool:
@@ -193,7 +223,7 @@ def declared_units(path: str | os.PathLike[str]) -> str | None:
             from .threemf import READ_UNITS, model_unit
 
             return READ_UNITS.get(model_unit(source))
-        if suffix in (".glb", ".gltf"):
+        if suffix in GLTF_SUFFIXES:
             extras = _gltf_extras(source)
             if extras.get("frame") == "raw":
                 units = extras.get("units")
@@ -223,7 +253,7 @@ def z_up(path: str | os.PathLike[str], vertices: FloatArray) -> FloatArray:
     -------
     (n, 3) float
     """
-    if Path(path).suffix.lower() not in (".glb", ".gltf"):
+    if Path(path).suffix.lower() not in GLTF_SUFFIXES:
         return vertices
     if _gltf_extras(Path(path)).get("frame") == "raw":
         return vertices
@@ -304,7 +334,7 @@ def load_placed(
         As :func:`load_mesh`.
     """
     source = os.fspath(path)
-    gltf = Path(source).suffix.lower() in (".glb", ".gltf")
+    gltf = Path(source).suffix.lower() in GLTF_SUFFIXES
     local = _gltf_local(source) if gltf and os.path.isfile(source) else None
     if local is not None:
         vertices, faces, unit = local
