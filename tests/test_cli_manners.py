@@ -46,6 +46,20 @@ def test_check_says_what_is_wrong_with_a_file(tmp_path: Path) -> None:
     ]
 
 
+def test_an_unreadable_mesh_is_the_same_message_in_check_preview_and_bridge(
+    tmp_path: Path,
+) -> None:
+    noise = tmp_path / "noise.stl"
+    noise.write_bytes(bytes(range(256)) * 12)
+    why = "not a mesh file: cannot read it as STL"
+    check = CliRunner().invoke(main, ["check", str(noise)])
+    assert (check.exit_code, check.output) == (1, f"{noise}: FAILED: {why}\n")
+    for command, output in (("preview", "out.png"), ("bridge", "out.stl")):
+        result = CliRunner().invoke(main, [command, str(noise), "-o", str(tmp_path / output)])
+        assert (result.exit_code, result.output) == (2, f"tubejoin: error: {noise}: {why}\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["noise.stl"]
+
+
 def test_check_help_and_json_list(tmp_path: Path) -> None:
     help_text = CliRunner().invoke(main, ["check", "--help"]).output
     assert "written" not in help_text

@@ -22,6 +22,7 @@ from .options import (
     overwrite_option,
     reports_errors,
     units_flag,
+    unusable_mesh,
 )
 
 PAIRINGS = ("arclength", "normal", "distance")
@@ -164,7 +165,7 @@ def bridge_command(
         vertices, faces, declared, input_frame = load_placed(mesh, keep_order=True)
         loops = find_loops(vertices, faces)
     except (MeshLoadError, MeshError) as error:
-        raise MeshError(f"{source}: {error}") from None
+        raise unusable_mesh(source, error) from None
     if list_loops:
         if as_json:
             echo_json([loop.to_dict() for loop in loops])
@@ -213,7 +214,7 @@ def bridge_command(
             max_vertices=max_vertices,
         )
     except MeshError as error:
-        raise MeshError(f"{source}: {error}") from None
+        raise unusable_mesh(source, error) from None
     except SpecError as error:
         if error.field.startswith("bias"):
             raise click.BadParameter(error.message, param_hint=f"--bias ({error.field})") from None

@@ -9,7 +9,14 @@ from typing import Any
 import click
 
 from ..text import quantity
-from .options import debug_option, echo_json, no_self_check_flag, reports_errors, units_flag
+from .options import (
+    debug_option,
+    echo_json,
+    no_self_check_flag,
+    reports_errors,
+    units_flag,
+    unusable_mesh,
+)
 
 CHECK_UNITS = ("mm", "cm", "m", "in", "um", "ft")
 """Units ``--units`` accepts: the spec's, and the other units a 3MF file may declare."""
@@ -131,13 +138,11 @@ def check_command(
     Exit 0 when every file passes; 1 when any fails or cannot be read as a mesh; 2 (before
     checking any) when a file does not exist.
     """
-    from ..errors import MeshError
-
     if any_bodies and bodies is not None:
         raise click.UsageError("--bodies and --any-bodies exclude each other")
     for mesh in meshes:
         if not os.path.lexists(mesh):
-            raise MeshError(f"{mesh}: no such file")
+            raise unusable_mesh(mesh, "no such file")
     expected_bodies = None if any_bodies else (bodies or 1)
     results = [
         check_file(

@@ -9,11 +9,14 @@ import signal
 import sys
 import threading
 from collections.abc import Callable, Iterator
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
 from ..limits import MAX_VERTICES
+
+if TYPE_CHECKING:
+    from ..errors import MeshError
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -162,6 +165,21 @@ def load_joint_spec(source: str | os.PathLike[str], joint_name: str | None) -> A
     raise SpecError(
         "", f"holds no joint named {joint_name!r}; it holds: {names}", os.fspath(source)
     )
+
+
+def unusable_mesh(source: str | os.PathLike[str], why: Exception | str) -> MeshError:
+    """The command line's error for an input mesh file that cannot be read
+    (:class:`~tubejoin.exchange.load.MeshLoadError`) or used as asked
+    (:class:`~tubejoin.errors.MeshError`): ``<source>: <why>``, exit code 2, as for a bad spec
+    (the input has to change).
+
+    ``preview`` and ``bridge`` raise it; ``check`` raises it for a file that does not exist,
+    before checking any, and reports a file that exists but cannot be read on its own line,
+    ``<source>: FAILED: <why>``, going on with the others.
+    """
+    from ..errors import MeshError
+
+    return MeshError(f"{os.fspath(source)}: {why}")
 
 
 class TubejoinClickError(click.ClickException):

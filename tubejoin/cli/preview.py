@@ -16,6 +16,7 @@ from .options import (
     max_vertices_option,
     overwrite_option,
     reports_errors,
+    unusable_mesh,
 )
 
 SPEC_SUFFIXES = (".yaml", ".yml")
@@ -122,13 +123,13 @@ def preview_command(
         target = output if output is not None else Path(f"{source.stem}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
-        from ..errors import MeshError, SpecError
+        from ..errors import MeshError
         from ..exchange.load import MeshLoadError, load_mesh, z_up
 
         try:
             vertices, faces = load_mesh(source, keep_order=True)
         except MeshLoadError as error:
-            raise SpecError("", str(error), os.fspath(source)) from None
+            raise unusable_mesh(source, error) from None
         vertices = z_up(source, vertices)
         overlay = None
         if show_splines:
@@ -138,7 +139,7 @@ def preview_command(
             try:
                 _, tubes = plan(vertices, faces, loop_indices)
             except MeshError as error:
-                raise MeshError(f"{source}: {error}") from None
+                raise unusable_mesh(source, error) from None
             overlay = bridge_overlay(vertices, tubes)
         image = render(vertices, faces, size=size, view=view, overlay=overlay)
         triangles = len(faces)
