@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from test_properties import bias, direction, specs, vector
 
 from tubejoin.errors import SpecError, TubejoinError
-from tubejoin.mesh.joint import build
+from tubejoin.mesh.build import build
 from tubejoin.spec import parse_spec
 
 size = st.floats(4, 12)

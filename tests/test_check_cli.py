@@ -11,7 +11,7 @@ from click.testing import CliRunner
 from conftest import box
 
 from tubejoin.cli import main
-from tubejoin.mesh.joint import build
+from tubejoin.mesh.build import build
 from tubejoin.spec import load_spec
 
 
@@ -105,14 +105,15 @@ def test_looping_joint_fails_build_and_writes_nothing(tmp_path):
 
 def test_volume_far_from_the_centreline_estimate_fails():
     from tubejoin.checks import check
-    from tubejoin.mesh.joint import check_volume
+    from tubejoin.checks.volume import check_volume
+    from tubejoin.spec import DEFAULT_VOLUME_BAND as BAND
 
     vertices, faces = box([0, 0, 0], [1, 1, 1])
     report = check(vertices, faces, self_check=False)  # the band stands in for the exact test
-    assert check_volume(report, 3.0, "off").passed
-    assert check_volume(check(vertices, faces), 3.0).passed  # the exact test passed it
-    assert check_volume(report, 1.0).passed
-    failed = check_volume(report, 3.0)
+    assert check_volume(report, 3.0, None).passed  # a band turned off
+    assert check_volume(check(vertices, faces), 3.0, BAND).passed  # the exact test passed it
+    assert check_volume(report, 1.0, BAND).passed
+    failed = check_volume(report, 3.0, BAND)
     assert failed.expected_volume == 3.0
     assert "0.33 × its centreline estimate" in failed.failures[0]
 

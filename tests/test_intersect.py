@@ -10,7 +10,7 @@ from tubejoin.checks.intersect import (
     self_intersections,
     triangle_pairs_intersect,
 )
-from tubejoin.mesh.joint import build, locate_faces
+from tubejoin.mesh.build import build
 from tubejoin.spec import parse_spec
 
 ELBOW = {
@@ -73,7 +73,8 @@ def test_a_looping_joint_matches_brute_force():
 def test_location_names_surface_slices_and_samples():
     spec = parse_spec({**ELBOW, "wall": 2}, default_name="joint")
     wall = 2 * (spec.samples - 1) * spec.segments
-    text = locate_faces(spec, np.array([2 * (3 * 24 + 5), wall + 2 * (7 * 24 + 9)]))
+    built = build(spec, check_mesh=False)
+    text = built.layout.locate(np.array([2 * (3 * 24 + 5), wall + 2 * (7 * 24 + 9)]), built.groups)
     assert text == "outer wall slices 5–5, samples 3–4; inner wall slices 9–9, samples 7–8"
 
 

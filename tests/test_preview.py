@@ -14,6 +14,7 @@ from click.testing import CliRunner
 import tubejoin
 from tubejoin.cli import main
 from tubejoin.geometry.bias import chord_lengths, slice_tangents
+from tubejoin.geometry.frames import ring_points
 from tubejoin.preview import (
     MAX_SPLINES,
     VIEWS,
@@ -129,6 +130,14 @@ def coloured(image: np.ndarray) -> int:
     return int(np.count_nonzero((g > b + 12) | (r > b + 12)))
 
 
+def end_rings(frame, radius: float, segments: int) -> tuple[np.ndarray, np.ndarray]:
+    """A joint's start and end circle rings of ``radius``, placed on its frame."""
+    return (
+        ring_points(frame.start_center, frame.start_tangent, frame.start_seam, radius, segments),
+        ring_points(frame.end_center, frame.end_tangent, frame.end_seam, radius, segments),
+    )
+
+
 def test_show_splines_adds_coloured_pixels(elbow: tubejoin.Joint, picture: np.ndarray) -> None:
     assert coloured(picture) == 0
     overlaid = render_joint(elbow, size=SIZE, show_splines=True)
@@ -140,7 +149,7 @@ def test_overlay_follows_the_bias_rule(elbow: tubejoin.Joint) -> None:
     overlay = construction_overlay(elbow)
     assert 2 <= len(overlay.curves) <= MAX_SPLINES
     assert len(overlay.loops) == 2 and len(overlay.dashed) == 1
-    start, end = elbow.frame.rings(10.0, 10.0, elbow.spec.segments)
+    start, end = end_rings(elbow.frame, 10.0, elbow.spec.segments)
     step = elbow.spec.segments // len(overlay.curves)
     # linear: every slice's bias is its own length, and its spline runs from A_k to B_k
     chords = chord_lengths(start[::step], end[::step])
@@ -153,7 +162,7 @@ def test_overlay_arrows_are_the_tangents() -> None:
     joint = tubejoin.build(tubejoin.load_spec(SAMPLES / "paper-exponential.yaml"))
     frame = joint.frame
     overlay = construction_overlay(joint)
-    start, end = frame.rings(10.0, 10.0, 16)
+    start, end = end_rings(frame, 10.0, 16)
     m0, m1 = slice_tangents(
         "exponential", start, end, frame.start_tangent, frame.end_tangent, frame.bias_params
     )
@@ -271,7 +280,7 @@ def test_cli_without_matplotlib(tmp_path: Path, monkeypatch) -> None:
 
 
 def test_batch_preview_writes_a_picture_beside_each_output(tmp_path: Path) -> None:
-    from tubejoin.mesh.joint import build
+    from tubejoin.mesh.build import build
     from tubejoin.preview import preview_png
     from tubejoin.spec import load_spec
 

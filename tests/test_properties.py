@@ -14,7 +14,7 @@ from tubejoin.checks import check
 from tubejoin.cli import main
 from tubejoin.errors import CheckFailed, SpecError
 from tubejoin.exchange.load import load_mesh
-from tubejoin.mesh.joint import build
+from tubejoin.mesh.build import build
 from tubejoin.spec import parse_spec
 
 coordinate = st.floats(-50, 50, allow_nan=False)

@@ -95,7 +95,7 @@ def test_a_tolerance_missed_by_the_first_estimate_is_refined_until_met() -> None
     surface = reference_surface(PAPER)
     distance = distance_to_surface(surface, wall_probes(joint))
     assert distance.max() <= tolerance
-    assert distance.max() == pytest.approx(layout.deviation.maximum, abs=0.02)
+    assert distance.max() == pytest.approx(joint.deviation.maximum, abs=0.02)
     # and the first estimate was not (so a resolver that skipped the measurement would fail)
     first = tubejoin.build(parse_spec({**PAPER, "segments": 15, "samples": 9}), check_mesh=False)
     assert distance_to_surface(surface, wall_probes(first)).max() > tolerance
@@ -182,4 +182,4 @@ def test_a_round_that_rises_before_the_tolerance_is_met_does_not_stop_it() -> No
         patch.setattr(resolution, "deviation", counted)
         joint = tubejoin.build(parse_spec(data), check_mesh=False)
     assert len(rounds) == 3 and rounds[1] > rounds[0] > 5.0 >= rounds[2]
-    assert joint.layout.deviation.maximum == rounds[2]
+    assert joint.deviation.maximum == rounds[2]

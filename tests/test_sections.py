@@ -284,7 +284,7 @@ def arc_elbow(**changes) -> dict:
 
 
 def test_tolerance_on_the_arc_elbow_is_met_measured_and_near_the_fewest_vertices() -> None:
-    from tubejoin.mesh.joint import joint_layout
+    from tubejoin.mesh.layout import joint_layout
     from tubejoin.mesh.resolution import deviation
     from tubejoin.mesh.rings import joint_frame
 
@@ -295,7 +295,7 @@ def test_tolerance_on_the_arc_elbow_is_met_measured_and_near_the_fewest_vertices
     layout = joint.layout
     n, samples = layout.start_segments, layout.samples
     assert layout.end_segments == n
-    assert layout.deviation.maximum <= tolerance
+    assert joint.deviation.maximum <= tolerance
     # against the exact torus (bend radius 40, tube radius 10): within the tolerance plus the
     # arc rule's own error, 2.7e-4 × the slice's bend radius, at vertices, edge midpoints and
     # centroids of the wall

@@ -256,12 +256,12 @@ def test_an_ignored_signal_stays_ignored() -> None:
 def test_ctrl_c_in_a_command_is_one_line_and_exit_130(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import tubejoin.mesh.joint
+    import tubejoin.mesh.build
 
     def interrupted(*args: Any, **kwargs: Any) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(tubejoin.mesh.joint, "build", interrupted)
+    monkeypatch.setattr(tubejoin.mesh.build, "build", interrupted)
     spec = specs(tmp_path / "specs", 1, "12x6") / "j00.yaml"
     result = CliRunner().invoke(main, ["build", str(spec), "-o", str(tmp_path / "x.stl")])
     assert result.exit_code == 130

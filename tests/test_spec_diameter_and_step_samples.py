@@ -15,7 +15,7 @@ import jsonschema
 import pytest
 
 from tubejoin.errors import SpecError
-from tubejoin.mesh.joint import build
+from tubejoin.mesh.build import build
 from tubejoin.spec import parse_spec
 from tubejoin.spec.schema import spec_schema
 

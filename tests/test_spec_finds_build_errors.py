@@ -19,7 +19,8 @@ from click.testing import CliRunner
 from tubejoin.cli import main
 from tubejoin.errors import SpecError
 from tubejoin.geometry.profiles import ProfileError, make_profile
-from tubejoin.mesh.joint import build, staircase
+from tubejoin.mesh.build import build
+from tubejoin.mesh.pairing import pair_sections
 from tubejoin.mesh.sections import place_section
 from tubejoin.spec import parse_spec
 
@@ -107,16 +108,16 @@ AXES = ((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0))
 def test_staircase_does_not_call_a_coarse_ring_a_keys_error():
     coarse, circle = sections(3)  # a sharp rectangle needs 4
     with pytest.raises(ProfileError, match=r"^segments: 3 is fewer") as raised:
-        staircase(coarse, circle, "distance")
+        pair_sections(coarse, circle, "distance")
     assert not isinstance(raised.value, SpecError)
 
 
 def test_staircase_names_the_key_that_is_outside_the_rings():
     coarse, circle = sections(8)
     with pytest.raises(SpecError, match=r"^keys\[0\]: \[9, 0\] is outside the rings") as raised:
-        staircase(coarse, circle, "distance", keys=[(9, 0)])
+        pair_sections(coarse, circle, "distance", keys=[(9, 0)])
     assert raised.value.field == "keys[0]"
-    pairs = staircase(coarse, circle, "distance", keys=[(2, 1)])
+    pairs = pair_sections(coarse, circle, "distance", keys=[(2, 1)])
     assert any(np.array_equal(pair, (2, 1)) for pair in pairs)
 
 

@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 from tubejoin.checks.intersect import self_intersections
 from tubejoin.checks.structured import Grid, MeshStructure, certify, verify
 from tubejoin.errors import SpecError
-from tubejoin.mesh.joint import build, layout_structure
+from tubejoin.mesh.build import build
+from tubejoin.mesh.joint import layout_structure
 from tubejoin.spec import parse_spec
 
 coordinate = st.floats(-40, 40, allow_nan=False)

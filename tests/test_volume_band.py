@@ -9,10 +9,11 @@ import pytest
 from click.testing import CliRunner
 
 import tubejoin
+from tubejoin.checks.volume import check_volume
 from tubejoin.cli import main
 from tubejoin.errors import SpecError
-from tubejoin.mesh.joint import VOLUME_BAND, check_volume
-from tubejoin.spec import parse_spec
+from tubejoin.mesh.volume import accepted_band
+from tubejoin.spec import DEFAULT_VOLUME_BAND, parse_spec
 
 ELBOW = {
     "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
@@ -31,7 +32,7 @@ def clean_report() -> tubejoin.CheckReport:
 
 
 def test_the_default_band_is_half_to_one_and_a_half() -> None:
-    assert VOLUME_BAND == (0.5, 1.5)
+    assert DEFAULT_VOLUME_BAND == (0.5, 1.5)
 
 
 @pytest.mark.parametrize(
@@ -50,7 +51,7 @@ def test_the_band_is_pinned(
     clean_report: tubejoin.CheckReport, ratio: float, passes: bool
 ) -> None:
     # the same clean mesh against an estimate that puts its volume at `ratio` of it
-    report = check_volume(clean_report, clean_report.volume / ratio)
+    report = check_volume(clean_report, clean_report.volume / ratio, DEFAULT_VOLUME_BAND)
     assert report.passed is passes
     if not passes:
         (message,) = report.failures
@@ -71,7 +72,8 @@ def test_the_band_is_pinned(
 def test_a_wider_band_or_none(
     clean_report: tubejoin.CheckReport, band: object, ratio: float, passes: bool
 ) -> None:
-    assert check_volume(clean_report, clean_report.volume / ratio, band).passed is passes
+    expected = clean_report.volume / ratio
+    assert check_volume(clean_report, expected, accepted_band(band)).passed is passes
 
 
 def test_spec_library_and_command_line_options(tmp_path: Path) -> None:

@@ -34,7 +34,8 @@ if TYPE_CHECKING:
         TubejoinError,
     )
     from .mesh.bridge import bridge
-    from .mesh.joint import Joint, build
+    from .mesh.build import build
+    from .mesh.joint import Joint
     from .spec import Spec, TubeEnd, load_spec, parse_spec
 
 _LAZY = {
@@ -42,7 +43,7 @@ _LAZY = {
     "parse_spec": "spec",
     "Spec": "spec",
     "TubeEnd": "spec",
-    "build": "mesh.joint",
+    "build": "mesh.build",
     "bridge": "mesh.bridge",
     "Joint": "mesh.joint",
     "check": "checks",

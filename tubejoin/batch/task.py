@@ -53,7 +53,7 @@ def prepare_task(task: Task) -> Prepared | dict[str, Any]:
         The encoded outputs (every format encoded before any is written), or the joint's final
         report entry when it is ``invalid``, ``failed`` or an ``error``.
     """
-    from ..mesh.joint import build
+    from ..mesh.build import build
 
     started = time.perf_counter()
     values: dict[str, Any] = {}
@@ -142,4 +142,4 @@ def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:
 def _warm_up() -> None:
     """Import the heavy modules (numpy, manifold3d, the exporters) once per worker process."""
     from ..exchange import gltf, stl  # noqa: F401
-    from ..mesh import joint  # noqa: F401  (imports the geometry stages and the checker)
+    from ..mesh import build  # noqa: F401  (imports the geometry stages and the checker)

@@ -42,7 +42,7 @@ def resolution(built: Any) -> dict[str, Any]:
             "start_segments": layout.start_segments,
             "end_segments": layout.end_segments,
             "samples": layout.samples,
-            "deviation": None if layout.deviation is None else layout.deviation.maximum,
+            "deviation": None if built.deviation is None else built.deviation.maximum,
         }
     specs = getattr(built.spec, "parts", None) or (built.spec,)
     segments = max(spec.segments for spec in specs)
@@ -173,7 +173,7 @@ def build_command(
 
     from ..errors import OutputExists
     from ..exchange import write_atomic
-    from ..mesh.joint import build
+    from ..mesh.build import build
 
     started = time.perf_counter()
     joint_spec = load_joint_spec(spec, joint_name)

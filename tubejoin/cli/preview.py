@@ -106,7 +106,7 @@ def preview_command(
     if loop_indices is not None and not (show_splines and not is_spec):
         raise click.UsageError("--loops goes with --show-splines on a mesh file")
     if is_spec:
-        from ..mesh.joint import build
+        from ..mesh.build import build
 
         spec = load_joint_spec(source, joint_name)
         target = output if output is not None else Path(f"{spec.name}.png")

@@ -36,6 +36,7 @@ from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
 from ..geometry.profiles import Circle
 from ..typed import FloatArray
+from .pairing import pair_sections
 from .rings import JointFrame, segment_frame
 from .sections import Section, place_section
 from .segment import Segment
@@ -310,14 +311,12 @@ def chain_segments(
 ) -> list[Segment]:
     """One :class:`~.segment.Segment` per segment of the chain, between consecutive
     ``sections`` (:func:`chain_sections`), paired by arc length (the identity between equal
-    sections, :func:`~.joint.staircase`)."""
-    from .joint import staircase
-
+    sections, :func:`~.pairing.pair_sections`)."""
     return [
         Segment(
             sections[index],
             sections[index + 1],
-            staircase(sections[index], sections[index + 1]),
+            pair_sections(sections[index], sections[index + 1]),
             frame.bias_kind,
             frame.bias_params,
             chain.samples[index],

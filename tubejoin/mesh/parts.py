@@ -33,8 +33,8 @@ from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
-from .joint import Joint, build, joint_layout
-from .layout import cap_of
+from .joint import Joint, build_joint
+from .layout import cap_of, joint_layout
 from .loft import loft_solid
 from .output import BuiltMesh
 from .run import Run, build_run, run_tube
@@ -122,7 +122,7 @@ def part_solid(
     }
     if isinstance(spec, Spec):
         start, end = (replace(tube, wall=None) for tube in (spec.start, spec.end))
-        return build(replace(spec, wall=None, start=start, end=end), **options)
+        return build_joint(replace(spec, wall=None, start=start, end=end), **options)
     return build_run(replace(spec, wall=None), **options)
 
 

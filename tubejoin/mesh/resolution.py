@@ -53,11 +53,11 @@ from ..errors import SpecError
 from ..geometry.profiles import segments_for_tolerance
 from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
 from ..typed import FloatArray
+from .layout import JointLayout, joint_layout
 from .segment import Segment
 
 if TYPE_CHECKING:
     from ..spec import Spec
-    from .layout import JointLayout
     from .rings import JointFrame
 
 MAX_ROUNDS = 12
@@ -158,7 +158,6 @@ def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
 def resolve(
     spec: Spec,
     frame: JointFrame,
-    make_layout: Callable[..., JointLayout],
     *,
     max_vertices: int,
 ) -> tuple[JointLayout, Deviation | None]:
@@ -169,9 +168,6 @@ def resolve(
     ----------
     spec : Spec
     frame : JointFrame
-    make_layout : callable
-        ``make_layout(spec, frame, start_segments=, end_segments=, samples=)``
-        (:func:`tubejoin.mesh.joint.joint_layout`).
     max_vertices : int
         No layout over this many vertices is built.
 
@@ -189,7 +185,7 @@ def resolve(
     }
     if tolerance is None:
         check_counts(spec, counts, max_vertices)
-        return make_layout(spec, frame, **counts), None
+        return joint_layout(spec, frame, **counts), None
     free = {
         "start_segments": spec.start.segments is None and not spec.fixed_segments,
         "end_segments": spec.end.segments is None and not spec.fixed_segments,
@@ -202,7 +198,7 @@ def resolve(
                 segments_for_tolerance(outline, tolerance / 2.0), spec.fewest_segments(end)
             )
     if free["samples"]:
-        rings = make_layout(spec, frame, **{**counts, "samples": 2})
+        rings = joint_layout(spec, frame, **{**counts, "samples": 2})
         segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
         counts["samples"] = max(
             slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
@@ -211,7 +207,7 @@ def resolve(
     best: tuple[dict[str, int], Deviation] | None = None
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
-        layout = make_layout(spec, frame, **counts)
+        layout = joint_layout(spec, frame, **counts)
         measured = deviation(layout)
         if measured.maximum <= tolerance or not any(free.values()):
             return layout, measured

@@ -22,7 +22,6 @@ from ..geometry.frames import (
     default_seam,
     minimal_rotation,
     project_to_plane,
-    ring_points,
     rotate_about,
     rotation_minimizing_frames,
 )
@@ -81,17 +80,6 @@ class JointFrame:
         t = np.linspace(0.0, 1.0, samples)
         ends = (self.start_center, m0, self.end_center, m1)
         return hermite_points(*ends, t), hermite_derivatives(*ends, t)
-
-    def rings(
-        self, start_radius: float, end_radius: float, segments: int
-    ) -> tuple[FloatArray, FloatArray]:
-        """Start and end ring vertices, ``(segments, 3)`` each (see :func:`ring_points`)."""
-        return (
-            ring_points(
-                self.start_center, self.start_tangent, self.start_seam, start_radius, segments
-            ),
-            ring_points(self.end_center, self.end_tangent, self.end_seam, end_radius, segments),
-        )
 
 
 def transported_seam(

@@ -25,12 +25,13 @@ from typing import Any
 import numpy as np
 
 from ..checks import CheckReport, as_stored, check
+from ..checks.volume import check_volume, require_finite
 from ..errors import SpecError
 from ..geometry.frames import default_seam, project_to_plane
 from ..geometry.path import centripetal_tangents
 from ..geometry.turtle import walk
 from ..limits import MAX_VERTICES
-from ..spec.model import Bias
+from ..spec.model import DEFAULT_VOLUME_BAND, Bias
 from ..spec.run import RunSpec
 from ..typed import FloatArray, IntArray
 from .chain import (
@@ -42,7 +43,6 @@ from .chain import (
     loop_faces,
     resolved_chain,
 )
-from .joint import VOLUME_BAND, check_volume, require_finite, rim_staircase, swept_volume
 from .layout import cap_of
 from .loft import (
     TubeShape,
@@ -54,7 +54,9 @@ from .loft import (
     tube_faces,
 )
 from .output import BuiltMesh
+from .pairing import rim_staircase
 from .segment import Segment, tube_rows
+from .volume import accepted_band, run_volume
 
 STEP_BIAS = {"straight": Bias("linear"), "bend": Bias("arc")}
 """The bias rule of a turtle step's segment; ``reduce`` takes the run's."""
@@ -215,15 +217,11 @@ def run_mesh(
     )
 
 
-def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
-    """The run's centreline estimate: :func:`~.joint.swept_volume` of every segment."""
+def run_centreline_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
+    """The run's centreline estimate (:func:`~.volume.run_volume` of its surfaces)."""
     outer = run_tube(spec, chain, frames)[0]
     inner = run_tube(spec, chain, frames, inset=spec.wall)[0] if spec.wall else None
-    total = 0.0
-    for index, frame in enumerate(frames.segments):
-        surfaces = [(outer[index], 1.0)] + ([(inner[index], -1.0)] if inner else [])
-        total += swept_volume(surfaces, frame)
-    return total
+    return run_volume(outer, inner, frames.segments)
 
 
 def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
@@ -294,6 +292,6 @@ def build_run(
             self_check=self_check,
             structure=run_structure(spec, chain, frames),
         )
-        band = VOLUME_BAND if volume_band is None else volume_band
-        report = check_volume(report, run_volume(spec, chain, frames), band)
+        band = accepted_band(DEFAULT_VOLUME_BAND if volume_band is None else volume_band)
+        report = check_volume(report, run_centreline_volume(spec, chain, frames), band)
     return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)

@@ -27,28 +27,6 @@ if TYPE_CHECKING:
     from ..geometry.profiles import ProfileSamples
 
 
-def place_profile(
-    points: ArrayLike, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
-) -> FloatArray:
-    r"""Profile points in the ring frame → 3D ring vertices :math:`c + x\,u + y\,v`
-    (:func:`tubejoin.geometry.profiles.to_ring`).
-
-    Parameters
-    ----------
-    points : (n, 2) float
-    center : (3,) float
-    tangent : (3,) float, unit
-    seam : (3,) float, unit, perpendicular to ``tangent``
-
-    Returns
-    -------
-    (n, 3) float
-    """
-    from ..geometry.profiles import to_ring
-
-    return to_ring(points, center, tangent, seam)
-
-
 @dataclass(frozen=True, eq=False)
 class Section:
     r"""A closed profile sampled into a ring and placed in 3D.
@@ -114,7 +92,9 @@ class Section:
         """``(n, 3)`` ring vertices (see the module docstring)."""
         if self.radius is not None:
             return ring_points(self.center, self.tangent, self.seam, self.radius, self.count)
-        return place_profile(self.points, self.center, self.tangent, self.seam)
+        from ..geometry.profiles import to_ring
+
+        return to_ring(self.points, self.center, self.tangent, self.seam)
 
 
 def polygon_area(points: ArrayLike) -> float:
