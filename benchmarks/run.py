@@ -180,7 +180,6 @@ def case_self_check(workdir: Path, segments: int, samples: int, hollow: int) -> 
 
     import tubejoin
     from tubejoin.checks.intersect import self_intersections
-    from tubejoin.mesh.joint import layout_structure
     from tubejoin.spec import parse_spec
 
     data = elbow(segments, samples)
@@ -188,7 +187,7 @@ def case_self_check(workdir: Path, segments: int, samples: int, hollow: int) -> 
         data["wall"] = 2.0
     joint = tubejoin.build(parse_spec(data, default_name="bench"), check_mesh=False)
     vertices = joint.vertices.astype(np.float32).astype(np.float64)
-    structure = layout_structure(joint.layout)
+    structure = joint.layout.tube.structure()
     repeat = 3 if len(joint.faces) > 100_000 else 30
     started = time.perf_counter()
     found = self_intersections(vertices, joint.faces, structure=structure)

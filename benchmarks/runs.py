@@ -21,7 +21,7 @@ from bridge import best_of, print_table
 import tubejoin
 from tubejoin.checks import check, to_manifold
 from tubejoin.mesh.parts import part_bore, part_solid, union_mesh
-from tubejoin.mesh.run import run_chain, run_frames, run_mesh
+from tubejoin.mesh.run import run_chain, run_frames, run_layout
 from tubejoin.spec import parse_spec
 
 SAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "samples")
@@ -41,7 +41,7 @@ def main() -> int:
     run = sample("pipe-run", segments=segments, samples=samples)
     chain = run_chain(run)
     frames = run_frames(run, chain)
-    vertices, faces, _ = run_mesh(run, chain, frames)
+    vertices, faces, _ = run_layout(run, chain, frames).mesh()
     tee = sample("tee", segments=segments)
     parts = [
         part_solid(part, check_mesh=True, max_vertices=10**8, self_check=True)
@@ -62,7 +62,7 @@ def main() -> int:
     rows = [
         (f"pipe-run {segments} × {samples}: chain", best_of(3, lambda: run_chain(run))),
         ("pipe-run: frame across the run", best_of(3, lambda: run_frames(run, chain))),
-        ("pipe-run: mesh", best_of(3, lambda: run_mesh(run, chain, frames))),
+        ("pipe-run: mesh", best_of(3, lambda: run_layout(run, chain, frames).mesh())),
         (
             "pipe-run: check without self-test",
             best_of(3, lambda: check(vertices, faces, self_check=False)),

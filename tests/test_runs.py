@@ -760,11 +760,10 @@ def test_the_volume_band_reaches_runs_and_fittings() -> None:
 @pytest.mark.parametrize("radius", [10.0, 30.0])  # clear of itself, and crossing at the hub
 def test_a_closed_loop_declares_its_grids_with_the_same_answer(radius: float) -> None:
     from tubejoin.checks.intersect import self_intersections
-    from tubejoin.mesh.run import run_structure
 
     ports = [{**port, "radius": radius} for port in circle_ports(4, radius=25.0)]
     run = build({"path": ports, "closed": True, "bias": "arc", "segments": 24, "samples": 12})
-    structure = run_structure(run.spec, run.chain, run.frames)
+    structure = run.tube.structure()
     assert structure is not None and len(structure.grids) >= 1
     vertices = run.vertices.astype(np.float32).astype(np.float64)
     fast = self_intersections(vertices, run.faces, structure=structure)

@@ -13,7 +13,6 @@ from tubejoin.checks.intersect import self_intersections
 from tubejoin.checks.structured import Grid, MeshStructure, certify, verify
 from tubejoin.errors import SpecError
 from tubejoin.mesh.build import build
-from tubejoin.mesh.joint import layout_structure
 from tubejoin.spec import parse_spec
 
 coordinate = st.floats(-40, 40, allow_nan=False)
@@ -53,7 +52,7 @@ def _pairs_both_ways(data):
     except SpecError:
         return None
     vertices = joint.vertices.astype(np.float32).astype(np.float64)
-    structure = layout_structure(joint.layout)
+    structure = joint.layout.tube.structure()
     fast = self_intersections(vertices, joint.faces, structure=structure)
     plain = self_intersections(vertices, joint.faces)
     return fast, plain
@@ -84,7 +83,7 @@ def _elbow(**changes):
 def test_a_valid_joint_is_certified_without_testing_pairs(wall):
     joint = _elbow(**({} if wall is None else {"wall": wall}))
     vertices = joint.vertices.astype(np.float32).astype(np.float64)
-    structure = layout_structure(joint.layout)
+    structure = joint.layout.tube.structure()
     certificate = certify(vertices, joint.faces, structure)
     assert not certificate.uncleared.any()
     # every face is declared: an undeclared one would be marked uncleared
@@ -95,14 +94,14 @@ def test_a_valid_joint_is_certified_without_testing_pairs(wall):
 def test_intersecting_joint_same_pairs_and_message():
     joint = _elbow(bias={"kind": "constant", "length": 400})
     vertices = joint.vertices.astype(np.float32).astype(np.float64)
-    fast = self_intersections(vertices, joint.faces, structure=layout_structure(joint.layout))
+    fast = self_intersections(vertices, joint.faces, structure=joint.layout.tube.structure())
     plain = self_intersections(vertices, joint.faces)
     assert len(fast) > 0 and fast.tolist() == plain.tolist()
 
 
 def test_a_wrong_declaration_warns_and_costs_only_time():
     joint = _elbow()
-    grid = layout_structure(joint.layout).grids[0]
+    grid = joint.layout.tube.structure().grids[0]
     # shift the face ids by one row: the declaration no longer matches the faces
     wrong = Grid(grid.vertices, np.roll(grid.faces, 1, axis=0), grid.periodic_rows)
     with pytest.warns(RuntimeWarning, match="does not match its faces"):
@@ -117,7 +116,7 @@ def test_a_wrong_declaration_warns_and_costs_only_time():
 def test_undeclared_faces_are_tested_in_general():
     # declare only the wall: the caps' faces stay uncleared
     joint = _elbow()
-    grid = layout_structure(joint.layout).grids[0]
+    grid = joint.layout.tube.structure().grids[0]
     wall = Grid(grid.vertices[1:-1], grid.faces[1:-1])
     vertices = joint.vertices.astype(np.float32).astype(np.float64)
     certificate = certify(vertices, joint.faces, MeshStructure((wall,)))

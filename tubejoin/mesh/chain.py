@@ -63,6 +63,9 @@ class Chain:
         Each ring's profile (:mod:`tubejoin.geometry.profiles`) where a port gives one, else
         ``None`` (the circle of that radius); ``None`` altogether for circles only. ``radii``
         then holds each profile's size :math:`P / 2\pi`.
+    origins : tuple of int or None
+        Per segment, the index of the segment it was split from (:func:`split_arcs`), or of
+        the step that made it (a run's ``steps``); ``None``: each segment its own.
     """
 
     centers: FloatArray
@@ -73,6 +76,7 @@ class Chain:
     samples: tuple[int, ...]
     closed: bool = False
     outlines: tuple[Any, ...] | None = None
+    origins: tuple[int, ...] | None = None
 
     @property
     def segment_count(self) -> int:
@@ -108,6 +112,7 @@ def split_arcs(chain: Chain) -> Chain:
     kinds: list[str] = []
     params: list[Mapping[str, float | None]] = []
     samples: list[int] = []
+    origins: list[int] = []
     for index in range(len(chain.centers)):
         centers.append(chain.centers[index])
         tangents.append(chain.tangents[index])
@@ -124,6 +129,7 @@ def split_arcs(chain: Chain) -> Chain:
         kinds.extend([chain.kinds[index]] * pieces)
         params.extend([chain.params[index]] * pieces)
         samples.extend(share_samples(chain.samples[index], pieces))
+        origins.extend([index if chain.origins is None else chain.origins[index]] * pieces)
     if len(kinds) == chain.segment_count:
         return chain
     return Chain(
@@ -135,6 +141,7 @@ def split_arcs(chain: Chain) -> Chain:
         tuple(samples),
         chain.closed,
         None if chain.outlines is None else tuple(outlines),
+        tuple(origins),
     )
 
 
@@ -354,9 +361,11 @@ def resolved_chain(
     *,
     closed: bool = False,
     outlines: Sequence[Any] | None = None,
+    origins: Sequence[int] | None = None,
 ) -> Chain:
     """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
-    radius of each segment's two rings), arcs past 90° split."""
+    radius of each segment's two rings), arcs past 90° split (``origins``: see
+    :attr:`Chain.origins`)."""
     from ..geometry.bias import resolve_parameters
 
     count = len(centers)
@@ -373,6 +382,7 @@ def resolved_chain(
         tuple(samples),
         closed,
         None if outlines is None else tuple(outlines),
+        None if origins is None else tuple(origins),
     )
     return split_arcs(chain)
 

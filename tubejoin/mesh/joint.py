@@ -3,7 +3,7 @@ r"""Building a joint: spec → frames → layout → loft → check.
 :func:`build_joint` runs the geometric stages and the check and returns a :class:`Joint`;
 writing is left to :meth:`Joint.export`, so a library user decides where bytes go. Besides
 :func:`tubejoin.checks.check`, the joint's volume is compared with its centreline estimate
-(:func:`~.volume.centreline_volume`, :func:`tubejoin.checks.volume.check_volume`).
+(:meth:`~.layout.JointLayout.volume`, :func:`tubejoin.checks.volume.check_volume`).
 :func:`tubejoin.build` (:mod:`.build`) dispatches a joint's spec here.
 """
 
@@ -23,11 +23,10 @@ from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .hints import failure_hints
 from .layout import JointLayout, joint_layout
-from .loft import hollow_structure, solid_structure
 from .output import BuiltMesh
 from .resolution import Deviation, resolve
 from .rings import JointFrame, joint_frame
-from .volume import accepted_band, centreline_volume
+from .volume import accepted_band
 
 __all__ = [
     "Joint",
@@ -35,7 +34,6 @@ __all__ = [
     "build_mesh",
     "direction_hints",
     "joint_layout",
-    "layout_structure",
 ]
 
 
@@ -84,9 +82,7 @@ class Joint(BuiltMesh):
         """Where each vertex lies round its ring and along the centre curve, for texture
         coordinates (a :class:`~tubejoin.exchange.texture.TextureLayout`, computed on first
         use; ``None`` without a layout)."""
-        from .texturing import joint_texture
-
-        return None if self.layout is None else joint_texture(self.layout)
+        return None if self.layout is None else self.layout.tube.texture()
 
 
 def build_mesh(
@@ -141,28 +137,15 @@ def build_joint(
             expected_genus=1 if spec.hollow else 0,
             self_check=self_check,
             locate=lambda which: layout.locate(which, groups),
-            structure=layout_structure(layout),
+            structure=layout.tube.structure(),
         )
         band = accepted_band(spec.volume_band if volume_band is None else volume_band)
-        report = check_volume(report, centreline_volume(layout, frame), band)
+        report = check_volume(report, layout.volume(frame), band)
         if not report.passed:
             hints = [*failure_hints(spec, frame), *direction_hints(spec)]
             report = replace(report, failures=[*report.failures, *hints])
     seconds = time.perf_counter() - started
     return Joint(spec, frame, vertices, faces, groups, report, seconds, layout, deviation=measured)
-
-
-def layout_structure(layout: JointLayout) -> Any:
-    """The quad grids the loft made (:mod:`tubejoin.checks.structured`): they only speed up the
-    self-intersection test, which verifies them against the faces."""
-    shape = layout.outer_tube[1]
-    if layout.inner_tube is None:
-        return solid_structure(shape, layout.outer.start.circle, layout.outer.end.circle)
-    rims = (
-        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
-        for rim in (layout.start_rim, layout.end_rim)
-    )
-    return hollow_structure(shape, layout.inner_tube[1], *rims)
 
 
 def direction_hints(spec: Spec) -> list[str]:

@@ -5,11 +5,9 @@ optional sleeves, and two flat caps. A hollow joint adds the inner segment betwe
 inner sections (each end's profile offset inward by that end's wall, same vertex count) and two
 planar rims joining each outer ring to the inner ring of its end. :func:`joint_layout` places
 and pairs these pieces (:func:`end_section`, :mod:`.pairing`) and :class:`JointLayout` keeps
-them, so that later stages — the check's locator, the deviation measure, exporters' texture
-coordinates — can ask which face is where.
-
-Face blocks, in order: solid — wall, start cap, end cap; hollow — outer wall, inner wall,
-start rim, end rim (the smoothing groups ``0, 1, 2 [, 3]``).
+them, for the deviation measure and the volume estimate; the mesh, its structure, texture
+coordinates, the check's locator and a fitting's bore come from the one tube layout every form
+is lofted as (:attr:`JointLayout.tube`, :mod:`.tube`).
 """
 
 from __future__ import annotations
@@ -24,21 +22,18 @@ from ..geometry.profiles import ProfileError, make_profile, offset
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .chain import split_joint_segments
-from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .pairing import pair_sections, rim_staircase
 from .rings import JointFrame
 from .sections import Section, place_section
-from .segment import Segment, tube_rows
-
-
-def cap_of(section: Section) -> Cap:
-    """A centre fan for a circle, the profile's triangulation otherwise."""
-    return FAN if section.circle else Cap(section.points)
+from .segment import Segment
+from .tube import TubeLayout
+from .volume import swept_volume
 
 
 @dataclass(frozen=True, eq=False)
 class JointLayout:
-    """The pieces of one joint's mesh.
+    """The pieces of one joint's mesh: its description, and the :class:`~.tube.TubeLayout`
+    it is lofted as (:attr:`tube`).
 
     Attributes
     ----------
@@ -85,73 +80,66 @@ class JointLayout:
         return self.start_extend > 0, self.end_extend > 0
 
     @cached_property
-    def outer_tube(self) -> tuple[list[FloatArray], TubeShape]:
-        pieces = list(self.outer_pieces) or [self.outer]
-        return tube_rows(pieces, start_extend=self.start_extend, end_extend=self.end_extend)
+    def tube(self) -> TubeLayout:
+        """The tube the joint is lofted as: its pieces (or its one segment per surface), the
+        sleeves and the rims; it gives the mesh, structure, texture, locator and bore."""
+        inner = None
+        if self.inner is not None:
+            inner = self.inner_pieces or (self.inner,)
+        return TubeLayout(
+            self.outer_pieces or (self.outer,),
+            inner,
+            start_extend=self.start_extend,
+            end_extend=self.end_extend,
+            start_rim=self.start_rim,
+            end_rim=self.end_rim,
+        )
 
-    @cached_property
-    def inner_tube(self) -> tuple[list[FloatArray], TubeShape] | None:
-        if self.inner is None:
-            return None
-        pieces = list(self.inner_pieces) or [self.inner]
-        return tube_rows(pieces, start_extend=self.start_extend, end_extend=self.end_extend)
+    def volume(self, frame: JointFrame, samples: int | None = None) -> float:
+        r"""The volume the joint should have: its cross-section swept along the centre curve.
 
-    def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
-        """Vertices ``(n, 3)``, faces ``(m, 3)`` and smoothing groups ``(m,)``."""
-        rows, shape = self.outer_tube
-        if self.inner_tube is None:
-            return loft_solid(rows, shape, cap_of(self.outer.start), cap_of(self.outer.end))
-        inner_rows, inner_shape = self.inner_tube
-        return loft_hollow(rows, shape, inner_rows, inner_shape, self.start_rim, self.end_rim)
+        .. math::
 
-    def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:
-        """Each wall's name, strip and step per face (see :func:`~.loft.tube_faces`)."""
-        walls = [("outer wall" if self.hollow else "wall", self.outer_tube[1])]
-        if self.inner_tube is not None:
-            walls.append(("inner wall", self.inner_tube[1]))
-        return [(name, *tube_faces(shape)[1:]) for name, shape in walls]
+            V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,c'(t) \cdot n(t)\,dt
+                  + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
 
-    def locate(self, which: np.ndarray, groups: IntArray) -> str:
-        """Where faces are, by surface, slice and sample.
+        with :math:`c` the centre curve (:meth:`~.rings.JointFrame.centre_curve`), :math:`n(t)`
+        the unit normal of the rings at :math:`t` (:func:`~.volume.swept_volume`),
+        :math:`\mathcal A(a, b)` the area of the paired ring polygons blended by the hermite
+        weights of the slices' end points (:meth:`~.segment.Segment.blend_areas`; for two
+        circles the regular polygon of radius :math:`h_{00} r_s + h_{01} r_e`),
+        :math:`\mathcal A_s, \mathcal A_e` the end ring polygons' areas and :math:`e_s, e_e`
+        the sleeve lengths; for a hollow joint the inner surface's areas are subtracted. The
+        integral is taken over the unsplit segment on the mesh's rows, or on ``samples`` rows.
 
         Parameters
         ----------
-        which : (k,) int
-            Face indices.
-        groups : (m,) int
-            The mesh's smoothing groups (from :meth:`mesh`), which tell caps and rims apart.
+        frame : JointFrame
+        samples : int, optional
 
         Returns
         -------
-        str
-            e.g. ``"outer wall slices 10–14, samples 20–25; start cap"``. Samples count the
-            rings of the joint from 0 at the start ring; sleeve rows are called sleeves.
+        float
         """
-        which = np.unique(np.asarray(which, dtype=np.int64))
-        first = int(self.start_extend > 0)
-        samples = self.samples
-        parts = []
-        offset = 0
-        for name, strips, steps in self.wall_faces():
-            inside = which[(which >= offset) & (which < offset + len(strips))] - offset
-            offset += len(strips)
-            if not len(inside):
-                continue
-            sample, column = strips[inside] - first, steps[inside]
-            text = f"{name} slices {column.min()}–{column.max()}"
-            joint = sample[(sample >= 0) & (sample < samples - 1)]
-            if len(joint):
-                text += f", samples {joint.min()}–{joint.max() + 1}"
-            if (sample < 0).any():
-                text += ", start sleeve"
-            if (sample >= samples - 1).any():
-                text += ", end sleeve"
-            parts.append(text)
-        ends = ("start rim", "end rim") if self.hollow else ("start cap", "end cap")
-        present = set(np.unique(groups[which[which >= offset]]).tolist())
-        first_end = len(self.wall_faces())
-        parts.extend(name for number, name in enumerate(ends) if first_end + number in present)
-        return "; ".join(parts)
+        ends = np.array([[1.0, 0.0], [0.0, 1.0]])
+        surfaces = [(self.outer, 1.0)]
+        if self.inner is not None:
+            surfaces.append((self.inner, -1.0))
+        end_areas = sum(sign * segment.blend_areas(ends) for segment, sign in surfaces)
+        body = swept_volume(surfaces, frame, samples)
+        return (
+            body + float(end_areas[0]) * self.start_extend + float(end_areas[1]) * self.end_extend
+        )
+
+    def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
+        """Vertices ``(n, 3)``, faces ``(m, 3)`` and smoothing groups ``(m,)``
+        (:meth:`~.tube.TubeLayout.mesh`)."""
+        return self.tube.mesh()
+
+    def locate(self, which: np.ndarray, groups: IntArray) -> str:
+        """Where faces are, by surface, slice and sample (:meth:`~.tube.TubeLayout.locate`):
+        e.g. ``"outer wall slices 10–14, samples 20–25; start cap"``."""
+        return self.tube.locate(which, groups)
 
 
 def end_section(spec: Spec, frame: JointFrame, key: str, segments: int, *, inner: bool) -> Section:

@@ -34,11 +34,9 @@ from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
 from .joint import Joint, build_joint
-from .layout import cap_of, joint_layout
-from .loft import loft_solid
+from .layout import joint_layout
 from .output import BuiltMesh
-from .run import Run, build_run, run_tube
-from .segment import tube_rows
+from .run import Run, build_run, run_layout
 
 BORE_MARGIN = 0.5
 """How far a bore reaches past an open end, in wall thicknesses."""
@@ -129,13 +127,12 @@ def part_solid(
 def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntArray] | None:
     """The bore of a part with a wall: the inner surface of the same counts and pieces as the
     part's solid (an ``arc`` past 90° split alike), lengthened past both ends, capped as its
-    sections are."""
+    sections are (:meth:`~.tube.TubeLayout.bore`)."""
     if not spec.hollow:
         return None
     if isinstance(part, Joint):
         assert isinstance(spec, Spec) and part.layout is not None
         walls = [wall for wall in (spec.wall_at("start"), spec.wall_at("end")) if wall]
-        margin = BORE_MARGIN * min(walls)
         solid = part.layout
         layout = joint_layout(
             spec,
@@ -144,19 +141,9 @@ def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntA
             end_segments=solid.end_segments,
             samples=solid.samples,
         )
-        assert layout.inner is not None
-        segments = list(layout.inner_pieces) or [layout.inner]
-        start_extend, end_extend = spec.start.extend + margin, spec.end.extend + margin
-    else:
-        assert isinstance(spec, RunSpec) and spec.wall is not None
-        margin = BORE_MARGIN * spec.wall
-        segments, _, _ = run_tube(spec, part.chain, part.frames, inset=spec.wall)
-        start_extend = end_extend = margin
-    rows, shape = tube_rows(segments, start_extend=start_extend, end_extend=end_extend)
-    vertices, faces, _ = loft_solid(
-        rows, shape, cap_of(segments[0].start), cap_of(segments[-1].end)
-    )
-    return vertices, faces
+        return layout.tube.bore(BORE_MARGIN * min(walls))
+    assert isinstance(spec, RunSpec) and spec.wall is not None
+    return run_layout(spec, part.chain, part.frames).bore(BORE_MARGIN * spec.wall)
 
 
 def part_ends(part: Joint | Run) -> FloatArray:

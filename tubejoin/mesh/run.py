@@ -12,7 +12,9 @@ loop spreads the seam mismatch over its arc length modulo the ring's symmetry, s
 twist and is genus 1.
 
 Faces: the open run is lofted like a joint (:func:`~.loft.loft_solid`, :func:`~.loft.loft_hollow`);
-a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`).
+a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`). Both come from
+the run's one :class:`~.tube.TubeLayout` (:func:`run_layout`), which also gives the structure
+declared to the check, the texture, the volume estimate and the failure locator.
 """
 
 from __future__ import annotations
@@ -40,23 +42,13 @@ from .chain import (
     chain_frames,
     chain_sections,
     chain_segments,
-    loop_faces,
     resolved_chain,
-)
-from .layout import cap_of
-from .loft import (
-    TubeShape,
-    hollow_structure,
-    loft_hollow,
-    loft_solid,
-    loop_structure,
-    solid_structure,
-    tube_faces,
 )
 from .output import BuiltMesh
 from .pairing import rim_staircase
-from .segment import Segment, tube_rows
-from .volume import accepted_band, run_volume
+from .segment import Segment
+from .tube import TubeLayout
+from .volume import accepted_band
 
 STEP_BIAS = {"straight": Bias("linear"), "bend": Bias("arc")}
 """The bias rule of a turtle step's segment; ``reduce`` takes the run's."""
@@ -78,6 +70,8 @@ class Run(BuiltMesh):
         Smoothing groups: walls, caps, rims (as :mod:`~.loft`).
     report : CheckReport or None
     seconds : float
+    tube : TubeLayout
+        The segments, rims and loop shift the mesh was lofted from (:func:`run_layout`).
     """
 
     spec: RunSpec
@@ -88,6 +82,7 @@ class Run(BuiltMesh):
     groups: IntArray
     report: CheckReport | None
     seconds: float
+    tube: TubeLayout
 
     @property
     def port_count(self) -> int:
@@ -101,17 +96,9 @@ class Run(BuiltMesh):
 
     @functools.cached_property
     def texture(self) -> Any:
-        """Texture layout of an open run (:func:`~.texturing.surface_texture` of its segments);
-        ``None`` for a closed loop, whose last ring is its first turned by the frame shift."""
-        if self.chain.closed:
-            return None
-        from .texturing import surface_texture
-
-        outer = run_tube(self.spec, self.chain, self.frames)[0]
-        inner = None
-        if self.spec.wall is not None:
-            inner = run_tube(self.spec, self.chain, self.frames, inset=self.spec.wall)[0]
-        return surface_texture(outer, inner)
+        """Texture layout of the run (:meth:`~.tube.TubeLayout.texture`); ``None`` for a
+        closed loop."""
+        return self.tube.texture()
 
 
 def run_chain(spec: RunSpec) -> Chain:
@@ -144,6 +131,7 @@ def run_chain(spec: RunSpec) -> Chain:
         samples,
         closed=spec.closed,
         outlines=outlines,
+        origins=None if spec.start is None else path.steps,
     )
 
 
@@ -168,11 +156,10 @@ def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
     return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)
 
 
-def run_tube(
+def run_surface(
     spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float = 0.0
-) -> tuple[list[Segment], list[FloatArray], TubeShape]:
-    """The segments, rows and tube shape of one surface of a run (sections offset inward by
-    ``inset``).
+) -> tuple[Segment, ...]:
+    """The segments of one surface of a run (sections offset inward by ``inset``).
 
     Raises
     ------
@@ -185,57 +172,40 @@ def run_tube(
         sections = chain_sections(chain, frames, spec.segments, inset=inset)
     except ProfileError as error:
         raise SpecError("wall", error.message, spec.source) from None
-    segments = chain_segments(chain, frames, sections)
-    return (segments, *tube_rows(segments))
+    return tuple(chain_segments(chain, frames, sections))
 
 
-def run_mesh(
-    spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float | None = None
-) -> tuple[FloatArray, IntArray, IntArray]:
-    """Vertices, faces and smoothing groups of a run, unchecked.
-
-    Parameters
-    ----------
-    inset : float, optional
-        Build only the solid of radii :math:`r - ` ``inset`` (a bore); default: the run itself
-        (solid, or hollow with ``spec.wall``).
-    """
-    segments, rows, shape = run_tube(spec, chain, frames, inset=inset or 0.0)
-    if chain.closed:
-        faces = loop_faces(tube_faces(shape)[0], len(rows), spec.segments, frames.shift)
-        return np.concatenate(rows[:-1]), faces, np.zeros(len(faces), dtype=np.int64)
-    if inset is not None or spec.wall is None:
-        return loft_solid(rows, shape, cap_of(segments[0].start), cap_of(segments[-1].end))
-    inner, inner_rows, inner_shape = run_tube(spec, chain, frames, inset=spec.wall)
-    return loft_hollow(
-        rows,
-        shape,
-        inner_rows,
-        inner_shape,
-        rim_staircase(segments[0].start, inner[0].start),
-        rim_staircase(segments[-1].end, inner[-1].end),
+def segment_names(spec: RunSpec, chain: Chain) -> tuple[str, ...]:
+    """What a failure message calls each segment of the run: ``"segment 2 between ports 2
+    and 3"`` for a ``path`` (a closed loop's last between its last port and port 0), ``"segment
+    2 (steps[1])"`` for turtle ``steps``; counted as :attr:`Run.segment_count` counts, arcs past
+    90° once per piece."""
+    origins = chain.origins or tuple(range(chain.segment_count))
+    if spec.start is not None:
+        return tuple(f"segment {k} (steps[{step}])" for k, step in enumerate(origins))
+    count = len(spec.ports)
+    return tuple(
+        f"segment {k} between ports {i} and {(i + 1) % count}" for k, i in enumerate(origins)
     )
 
 
-def run_centreline_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
-    """The run's centreline estimate (:func:`~.volume.run_volume` of its surfaces)."""
-    outer = run_tube(spec, chain, frames)[0]
-    inner = run_tube(spec, chain, frames, inset=spec.wall)[0] if spec.wall else None
-    return run_volume(outer, inner, frames.segments)
-
-
-def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
-    """The quad grids of a run's loft (:func:`~.loft.solid_structure`,
-    :func:`~.loft.hollow_structure`, :func:`~.loft.loop_structure` for a closed loop), which
-    speed up the self-intersection test; ``None`` for profile sections (tested in general)."""
-    if chain.outlines is not None:
-        return None
-    shape = run_tube(spec, chain, frames)[2]
+def run_layout(spec: RunSpec, chain: Chain, frames: ChainFrames) -> TubeLayout:
+    """The run's :class:`~.tube.TubeLayout`, built once: its outer segments, for a wall the
+    inner ones and the rims joining them at the open ends, and a closed loop's frame shift."""
+    outer = run_surface(spec, chain, frames)
+    names = segment_names(spec, chain)
     if chain.closed:
-        return loop_structure(shape)
+        return TubeLayout(outer, closed_shift=frames.shift, names=names)
     if spec.wall is None:
-        return solid_structure(shape, True, True)
-    return hollow_structure(shape, run_tube(spec, chain, frames, inset=spec.wall)[2])
+        return TubeLayout(outer, names=names)
+    inner = run_surface(spec, chain, frames, inset=spec.wall)
+    return TubeLayout(
+        outer,
+        inner,
+        start_rim=rim_staircase(outer[0].start, inner[0].start),
+        end_rim=rim_staircase(outer[-1].end, inner[-1].end),
+        names=names,
+    )
 
 
 def run_genus(spec: RunSpec) -> int:
@@ -281,7 +251,8 @@ def build_run(
     check_run_size(spec, chain, max_vertices)
     with np.errstate(over="ignore", invalid="ignore"):
         frames = run_frames(spec, chain)
-        vertices, faces, groups = run_mesh(spec, chain, frames)
+        tube = run_layout(spec, chain, frames)
+        vertices, faces, groups = tube.mesh()
     require_finite(vertices, "run", spec.source)
     report = None
     if check_mesh:
@@ -290,8 +261,9 @@ def build_run(
             faces,
             expected_genus=run_genus(spec),
             self_check=self_check,
-            structure=run_structure(spec, chain, frames),
+            structure=tube.structure(),
         )
         band = accepted_band(DEFAULT_VOLUME_BAND if volume_band is None else volume_band)
-        report = check_volume(report, run_centreline_volume(spec, chain, frames), band)
-    return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)
+        report = check_volume(report, tube.volume(frames.segments), band)
+    seconds = time.perf_counter() - started
+    return Run(spec, chain, frames, vertices, faces, groups, report, seconds, tube)

@@ -1,9 +1,10 @@
-r"""A joint's texture layout: where each vertex lies round its ring and along the centre curve.
+r"""A tube's texture layout: where each vertex lies round its ring and along the centre curve.
 
 This is the mesh stage's half of texture coordinates (the exporters' half is
-:mod:`tubejoin.exchange.texture`, which states what a layout must provide). It reads the
-:class:`~tubejoin.mesh.layout.JointLayout`, row by row in the order :func:`~.segment.tube_rows`
-lays the rows out, so any profile, vertex counts and staircases work:
+:mod:`tubejoin.exchange.texture`, which states what a layout must provide). It reads a tube's
+segments (:meth:`tubejoin.mesh.tube.TubeLayout.texture`), row by row in the order
+:func:`~.segment.tube_rows` lays the rows out, so any profile, vertex counts and staircases
+work:
 
 * ``around`` of a ring vertex is its section's arc-length fraction from the seam (``k / N`` on a
   circle); a slice :math:`k` paired :math:`(i_k, j_k)` has at :math:`t_r` the blend
@@ -26,7 +27,6 @@ from ..exchange.texture import TextureLayout
 from ..geometry.bias import slice_tangents
 from ..geometry.hermite import hermite_basis, hermite_derivatives
 from ..typed import FloatArray
-from .layout import JointLayout
 from .sections import Section
 from .segment import Segment, is_identity
 
@@ -161,16 +161,4 @@ def surface_texture(
         along=np.concatenate([along, inner_along]),
         tile=np.array([outer_tile, mean_perimeter(inner), outer_tile, outer_tile]),
         planes={2: start_plane, 3: end_plane},
-    )
-
-
-def joint_texture(layout: JointLayout) -> TextureLayout:
-    """The texture layout of the mesh :meth:`JointLayout.mesh` makes (:func:`surface_texture`
-    of the segments it lofts: its pieces, when an ``arc`` past 90° is split)."""
-    outer = list(layout.outer_pieces) or [layout.outer]
-    inner = None
-    if layout.inner is not None:
-        inner = list(layout.inner_pieces) or [layout.inner]
-    return surface_texture(
-        outer, inner, start_extend=layout.start_extend, end_extend=layout.end_extend
     )

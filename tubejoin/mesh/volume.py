@@ -1,14 +1,16 @@
 r"""Volume estimates: a built mesh's cross-sections swept along its centre curves.
 
-:func:`centreline_volume` is what a joint should enclose, :func:`run_volume` what a run should;
-both are sums of :func:`swept_volume` over segments. :mod:`tubejoin.checks.volume` compares the
-mesh's volume with them, in the band :func:`accepted_band` validates.
+What a joint should enclose is :meth:`tubejoin.mesh.layout.JointLayout.volume`, what a run
+should is :meth:`tubejoin.mesh.tube.TubeLayout.volume`: sums of :func:`swept_volume` over
+segments.
+:func:`tubejoin.checks.volume.check_volume` compares the mesh's volume with them, in the band
+:func:`accepted_band` validates.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -16,9 +18,6 @@ from ..geometry.hermite import hermite_basis
 from ..spec.fields import band
 from .rings import JointFrame
 from .segment import Segment
-
-if TYPE_CHECKING:
-    from .layout import JointLayout
 
 
 def accepted_band(value: Any) -> tuple[float, float] | None:
@@ -39,7 +38,7 @@ def swept_volume(
 ) -> float:
     r"""The volume of one segment's blended cross-sections swept along its centre curve,
     :math:`\int_0^1 \sum_s \sigma_s \mathcal A_s(h_{00}(t), h_{01}(t))\,c'(t) \cdot n(t)\,dt`
-    (see :func:`centreline_volume`): each section's area times the centre curve's advance
+    (see :meth:`~.layout.JointLayout.volume`): each section's area times the centre curve's advance
     along the section's normal :math:`n(t)` (:meth:`~.segment.Segment.ring_normals` of the
     first surface). A section carried sideways sweeps no volume: an S-offset of two circles is
     exactly the ring polygon's area times the offset along its normal.
@@ -75,53 +74,3 @@ def swept_volume(
     normals = np.where(degenerate[:, None], np.concatenate([along, along[-1:]]), normals)
     vectors = area[:, None] * normals
     return float(np.sum((vectors[1:] + vectors[:-1]) / 2.0 * chords))
-
-
-def centreline_volume(layout: JointLayout, frame: JointFrame, samples: int | None = None) -> float:
-    r"""The volume a joint should have: its cross-section swept along the centre curve.
-
-    .. math::
-
-        V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,c'(t) \cdot n(t)\,dt
-              + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
-
-    with :math:`c` the centre curve (:meth:`JointFrame.centre_curve`), :math:`n(t)` the unit
-    normal of the rings at :math:`t` (:func:`swept_volume`), :math:`\mathcal A(a,
-    b)` the area of the paired ring polygons blended by the hermite weights of the slices' end
-    points (:meth:`~.segment.Segment.blend_areas`; for two circles the regular polygon of
-    radius :math:`h_{00} r_s + h_{01} r_e`), :math:`\mathcal A_s, \mathcal A_e` the end ring
-    polygons' areas and :math:`e_s, e_e` the sleeve lengths; for a hollow joint the inner
-    surface's areas are subtracted. The integral is taken on the mesh's rows
-    (:func:`swept_volume`), or on ``samples`` rows.
-
-    Parameters
-    ----------
-    layout : JointLayout
-    frame : JointFrame
-    samples : int, optional
-
-    Returns
-    -------
-    float
-    """
-    ends = np.array([[1.0, 0.0], [0.0, 1.0]])
-    surfaces = [(layout.outer, 1.0)]
-    if layout.inner is not None:
-        surfaces.append((layout.inner, -1.0))
-    end_areas = sum(sign * segment.blend_areas(ends) for segment, sign in surfaces)
-    body = swept_volume(surfaces, frame, samples)
-    return (
-        body + float(end_areas[0]) * layout.start_extend + float(end_areas[1]) * layout.end_extend
-    )
-
-
-def run_volume(
-    outer: Sequence[Segment], inner: Sequence[Segment] | None, frames: Sequence[JointFrame]
-) -> float:
-    """A run's centreline estimate: :func:`swept_volume` of every segment, ``frames`` one per
-    segment, less the inner surface's for a hollow run."""
-    total = 0.0
-    for index, frame in enumerate(frames):
-        surfaces = [(outer[index], 1.0)] + ([(inner[index], -1.0)] if inner else [])
-        total += swept_volume(surfaces, frame)
-    return total
