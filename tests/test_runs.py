@@ -7,6 +7,7 @@ their unions.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from typing import Any
@@ -771,3 +772,74 @@ def test_a_closed_loop_declares_its_grids_with_the_same_answer(radius: float) ->
     np.testing.assert_array_equal(fast, plain)
     assert (len(plain) == 0) == (radius < 25.0)
     assert run.report.passed == (radius < 25.0)
+
+
+# --- one layout: however a circle is spelled -----------------------------------------------
+
+CIRCLE_SPELLINGS = [
+    {"radius": 10},
+    {"diameter": 20},
+    {"profile": {"shape": "circle", "diameter": 20}},
+    {"profile": {"shape": "circle", "radius": 10}},
+]
+
+
+def two_ports(section: dict[str, Any]) -> dict[str, Any]:
+    ports = [
+        {"center": [0, 0, 0], "tangent": [0, 0, 1], **section},
+        {"center": [40, 0, 40], "tangent": [1, 0, 0], **section},
+    ]
+    return {"path": ports, "segments": 24, "samples": 12}
+
+
+@pytest.mark.parametrize("section", CIRCLE_SPELLINGS, ids=lambda s: json.dumps(s))
+def test_a_circle_port_declares_its_grids_however_it_is_spelled(section: dict[str, Any]) -> None:
+    run = build(two_ports(section))
+    reference = build(two_ports({"radius": 10}))
+    assert run.report.passed, run.report.failures
+    structure = run.tube.structure()
+    assert structure is not None and len(structure.grids) >= 1
+    assert run.encode("stl") == reference.encode("stl")
+    assert run.encode("glb") == reference.encode("glb")
+
+
+def test_a_run_failure_says_where_in_the_runs_own_terms() -> None:
+    ports = [{**port, "radius": 30.0} for port in circle_ports(4, radius=25.0)]
+    run = build({"path": ports, "closed": True, "bias": "arc", "segments": 24, "samples": 12})
+    assert not run.report.passed
+    (failure,) = [f for f in run.report.failures if f.startswith("self-intersection")]
+    where = re.findall(
+        r"wall segment (\d+) between ports (\d+) and (\d+), slices (\d+)–(\d+), "
+        r"rows (\d+)–(\d+)",
+        failure,
+    )
+    assert where, failure
+    for k, i, j, first_slice, last_slice, first_row, last_row in where:
+        assert int(k) == int(i) and int(j) == (int(i) + 1) % 4  # no arc is split here
+        assert 0 <= int(first_slice) <= int(last_slice) < 24
+        assert 0 <= int(first_row) < int(last_row) <= 11
+    assert "faces 0, 1" not in failure  # located, not listed
+
+
+def test_a_hollow_steps_run_names_its_walls_and_steps() -> None:
+    tube = build(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+            "steps": [
+                {"straight": 20},
+                {"bend": {"angle": 90, "radius": 30, "toward": [1, 0, 0]}},
+                {"straight": 20},
+            ],
+            "wall": 2,
+            "segments": 16,
+            "samples": 8,
+        },
+        check_mesh=False,
+    ).tube
+    walls = len(tube.wall_faces()[0][1])
+    faces = np.array([0, walls + 1])
+    text = tube.locate(faces, np.zeros(2 * walls, dtype=np.int64))
+    assert text == (
+        "outer wall segment 0 (steps[0]), slices 0–0, rows 0–1; "
+        "inner wall segment 0 (steps[0]), slices 0–0, rows 0–1"
+    )

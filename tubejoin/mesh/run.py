@@ -261,6 +261,7 @@ def build_run(
             faces,
             expected_genus=run_genus(spec),
             self_check=self_check,
+            locate=lambda which: tube.locate(which, groups),
             structure=tube.structure(),
         )
         band = accepted_band(DEFAULT_VOLUME_BAND if volume_band is None else volume_band)
