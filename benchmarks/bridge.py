@@ -81,14 +81,15 @@ def main() -> int:
     return 0
 
 
-def print_table(summary: str, rows: list[tuple[str, float]]) -> None:
-    """The machine's description, ``summary`` and a Markdown table of ``(stage, seconds)``."""
+def print_table(summary: str, rows: list[tuple[str, float]], *, repeat: int = 3) -> None:
+    """The machine's description, ``summary`` and a Markdown table of ``(stage, seconds)``, each
+    the best of ``repeat`` runs."""
     print(
         f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python "
         f"{platform.python_version()}; numpy {np.__version__}\n"
     )
     print(f"{summary}\n")
-    print("| stage | best of 3 |\n|---|---|")
+    print(f"| stage | best of {repeat} |\n|---|---|")
     for name, seconds in rows:
         print(f"| {name} | {seconds:.3f} s |")
 
