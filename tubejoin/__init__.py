@@ -34,7 +34,8 @@ if TYPE_CHECKING:
         TubejoinError,
     )
     from .mesh.bridge import bridge
-    from .mesh.joint import Joint, build
+    from .mesh.build import build
+    from .mesh.joint import Joint
     from .mesh.parts import Assembly
     from .mesh.run import Run
     from .spec import Spec, TubeEnd, load_spec, parse_spec
@@ -44,7 +45,7 @@ _LAZY = {
     "parse_spec": "spec",
     "Spec": "spec",
     "TubeEnd": "spec",
-    "build": "mesh.joint",
+    "build": "mesh.build",
     "bridge": "mesh.bridge",
     "Joint": "mesh.joint",
     "Run": "mesh.run",

@@ -12,7 +12,9 @@ loop spreads the seam mismatch over its arc length modulo the ring's symmetry, s
 twist and is genus 1.
 
 Faces: the open run is lofted like a joint (:func:`~.loft.loft_solid`, :func:`~.loft.loft_hollow`);
-a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`).
+a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`). Both come from
+the run's one :class:`~.tube.TubeLayout` (:func:`run_layout`), which also gives the structure
+declared to the check, the texture, the volume estimate and the failure locator.
 """
 
 from __future__ import annotations
@@ -25,12 +27,13 @@ from typing import Any
 import numpy as np
 
 from ..checks import CheckReport, as_stored, check
+from ..checks.volume import check_volume, require_finite
 from ..errors import SpecError
 from ..geometry.frames import default_seam, project_to_plane
 from ..geometry.path import centripetal_tangents
 from ..geometry.turtle import walk
 from ..limits import MAX_VERTICES
-from ..spec.model import Bias
+from ..spec.model import DEFAULT_VOLUME_BAND, Bias
 from ..spec.run import RunSpec
 from ..typed import FloatArray, IntArray
 from .chain import (
@@ -39,22 +42,13 @@ from .chain import (
     chain_frames,
     chain_sections,
     chain_segments,
-    loop_faces,
     resolved_chain,
 )
-from .joint import VOLUME_BAND, check_volume, require_finite, rim_staircase, swept_volume
-from .layout import cap_of
-from .loft import (
-    TubeShape,
-    hollow_structure,
-    loft_hollow,
-    loft_solid,
-    loop_structure,
-    solid_structure,
-    tube_faces,
-)
 from .output import BuiltMesh
-from .segment import Segment, tube_rows
+from .pairing import rim_staircase
+from .segment import Segment
+from .tube import TubeLayout
+from .volume import accepted_band
 
 STEP_BIAS = {"straight": Bias("linear"), "bend": Bias("arc")}
 """The bias rule of a turtle step's segment; ``reduce`` takes the run's."""
@@ -76,6 +70,8 @@ class Run(BuiltMesh):
         Smoothing groups: walls, caps, rims (as :mod:`~.loft`).
     report : CheckReport or None
     seconds : float
+    tube : TubeLayout
+        The segments, rims and loop shift the mesh was lofted from (:func:`run_layout`).
     """
 
     spec: RunSpec
@@ -86,6 +82,7 @@ class Run(BuiltMesh):
     groups: IntArray
     report: CheckReport | None
     seconds: float
+    tube: TubeLayout
 
     @property
     def port_count(self) -> int:
@@ -99,17 +96,9 @@ class Run(BuiltMesh):
 
     @functools.cached_property
     def texture(self) -> Any:
-        """Texture layout of an open run (:func:`~.texturing.surface_texture` of its segments);
-        ``None`` for a closed loop, whose last ring is its first turned by the frame shift."""
-        if self.chain.closed:
-            return None
-        from .texturing import surface_texture
-
-        outer = run_tube(self.spec, self.chain, self.frames)[0]
-        inner = None
-        if self.spec.wall is not None:
-            inner = run_tube(self.spec, self.chain, self.frames, inset=self.spec.wall)[0]
-        return surface_texture(outer, inner)
+        """Texture layout of the run (:meth:`~.tube.TubeLayout.texture`); ``None`` for a
+        closed loop."""
+        return self.tube.texture()
 
 
 def run_chain(spec: RunSpec) -> Chain:
@@ -142,6 +131,7 @@ def run_chain(spec: RunSpec) -> Chain:
         samples,
         closed=spec.closed,
         outlines=outlines,
+        origins=None if spec.start is None else path.steps,
     )
 
 
@@ -166,11 +156,10 @@ def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
     return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)
 
 
-def run_tube(
+def run_surface(
     spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float = 0.0
-) -> tuple[list[Segment], list[FloatArray], TubeShape]:
-    """The segments, rows and tube shape of one surface of a run (sections offset inward by
-    ``inset``).
+) -> tuple[Segment, ...]:
+    """The segments of one surface of a run (sections offset inward by ``inset``).
 
     Raises
     ------
@@ -183,61 +172,40 @@ def run_tube(
         sections = chain_sections(chain, frames, spec.segments, inset=inset)
     except ProfileError as error:
         raise SpecError("wall", error.message, spec.source) from None
-    segments = chain_segments(chain, frames, sections)
-    return (segments, *tube_rows(segments))
+    return tuple(chain_segments(chain, frames, sections))
 
 
-def run_mesh(
-    spec: RunSpec, chain: Chain, frames: ChainFrames, *, inset: float | None = None
-) -> tuple[FloatArray, IntArray, IntArray]:
-    """Vertices, faces and smoothing groups of a run, unchecked.
-
-    Parameters
-    ----------
-    inset : float, optional
-        Build only the solid of radii :math:`r - ` ``inset`` (a bore); default: the run itself
-        (solid, or hollow with ``spec.wall``).
-    """
-    segments, rows, shape = run_tube(spec, chain, frames, inset=inset or 0.0)
-    if chain.closed:
-        faces = loop_faces(tube_faces(shape)[0], len(rows), spec.segments, frames.shift)
-        return np.concatenate(rows[:-1]), faces, np.zeros(len(faces), dtype=np.int64)
-    if inset is not None or spec.wall is None:
-        return loft_solid(rows, shape, cap_of(segments[0].start), cap_of(segments[-1].end))
-    inner, inner_rows, inner_shape = run_tube(spec, chain, frames, inset=spec.wall)
-    return loft_hollow(
-        rows,
-        shape,
-        inner_rows,
-        inner_shape,
-        rim_staircase(segments[0].start, inner[0].start),
-        rim_staircase(segments[-1].end, inner[-1].end),
+def segment_names(spec: RunSpec, chain: Chain) -> tuple[str, ...]:
+    """What a failure message calls each segment of the run: ``"segment 2 between ports 2
+    and 3"`` for a ``path`` (a closed loop's last between its last port and port 0), ``"segment
+    2 (steps[1])"`` for turtle ``steps``; counted as :attr:`Run.segment_count` counts, arcs past
+    90° once per piece."""
+    origins = chain.origins or tuple(range(chain.segment_count))
+    if spec.start is not None:
+        return tuple(f"segment {k} (steps[{step}])" for k, step in enumerate(origins))
+    count = len(spec.ports)
+    return tuple(
+        f"segment {k} between ports {i} and {(i + 1) % count}" for k, i in enumerate(origins)
     )
 
 
-def run_volume(spec: RunSpec, chain: Chain, frames: ChainFrames) -> float:
-    """The run's centreline estimate: :func:`~.joint.swept_volume` of every segment."""
-    outer = run_tube(spec, chain, frames)[0]
-    inner = run_tube(spec, chain, frames, inset=spec.wall)[0] if spec.wall else None
-    total = 0.0
-    for index, frame in enumerate(frames.segments):
-        surfaces = [(outer[index], 1.0)] + ([(inner[index], -1.0)] if inner else [])
-        total += swept_volume(surfaces, frame)
-    return total
-
-
-def run_structure(spec: RunSpec, chain: Chain, frames: ChainFrames) -> Any:
-    """The quad grids of a run's loft (:func:`~.loft.solid_structure`,
-    :func:`~.loft.hollow_structure`, :func:`~.loft.loop_structure` for a closed loop), which
-    speed up the self-intersection test; ``None`` for profile sections (tested in general)."""
-    if chain.outlines is not None:
-        return None
-    shape = run_tube(spec, chain, frames)[2]
+def run_layout(spec: RunSpec, chain: Chain, frames: ChainFrames) -> TubeLayout:
+    """The run's :class:`~.tube.TubeLayout`, built once: its outer segments, for a wall the
+    inner ones and the rims joining them at the open ends, and a closed loop's frame shift."""
+    outer = run_surface(spec, chain, frames)
+    names = segment_names(spec, chain)
     if chain.closed:
-        return loop_structure(shape)
+        return TubeLayout(outer, closed_shift=frames.shift, names=names)
     if spec.wall is None:
-        return solid_structure(shape, True, True)
-    return hollow_structure(shape, run_tube(spec, chain, frames, inset=spec.wall)[2])
+        return TubeLayout(outer, names=names)
+    inner = run_surface(spec, chain, frames, inset=spec.wall)
+    return TubeLayout(
+        outer,
+        inner,
+        start_rim=rim_staircase(outer[0].start, inner[0].start),
+        end_rim=rim_staircase(outer[-1].end, inner[-1].end),
+        names=names,
+    )
 
 
 def run_genus(spec: RunSpec) -> int:
@@ -283,7 +251,8 @@ def build_run(
     check_run_size(spec, chain, max_vertices)
     with np.errstate(over="ignore", invalid="ignore"):
         frames = run_frames(spec, chain)
-        vertices, faces, groups = run_mesh(spec, chain, frames)
+        tube = run_layout(spec, chain, frames)
+        vertices, faces, groups = tube.mesh()
     require_finite(vertices, "run", spec.source)
     report = None
     if check_mesh:
@@ -292,8 +261,10 @@ def build_run(
             faces,
             expected_genus=run_genus(spec),
             self_check=self_check,
-            structure=run_structure(spec, chain, frames),
+            locate=lambda which: tube.locate(which, groups),
+            structure=tube.structure(),
         )
-        band = VOLUME_BAND if volume_band is None else volume_band
-        report = check_volume(report, run_volume(spec, chain, frames), band)
-    return Run(spec, chain, frames, vertices, faces, groups, report, time.perf_counter() - started)
+        band = accepted_band(DEFAULT_VOLUME_BAND if volume_band is None else volume_band)
+        report = check_volume(report, tube.volume(frames.segments), band)
+    seconds = time.perf_counter() - started
+    return Run(spec, chain, frames, vertices, faces, groups, report, seconds, tube)
