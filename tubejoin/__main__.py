@@ -1,5 +1,15 @@
-"""``python -m tubejoin``: the same command line as ``tubejoin``."""
+"""``python -m tubejoin``: the same command line as ``tubejoin``.
 
-from .cli import main
+A Ctrl-C while the command line is still being imported (before its own handlers are in place)
+ends it as an interrupt does later, with exit 130 and no traceback: nothing has started yet.
+"""
+
+import sys
+
+try:
+    from .cli import main
+except KeyboardInterrupt:
+    sys.stderr.write("tubejoin: interrupted\n")
+    sys.exit(130)
 
 main(prog_name="tubejoin")
