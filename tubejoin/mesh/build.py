@@ -42,9 +42,10 @@ def build(
         :class:`~.parts.Assembly`, all with the same ``vertices``, ``faces``, ``report``,
         ``encode`` and ``export``.
     check_mesh : bool
-        Run the check (default): manifold3d status, volume sign, bodies, genus, the volume
-        against its centreline estimate and, unless ``self_check`` is false, self-intersection,
-        all on the vertices rounded to float32 as STL, glTF and PLY store them.
+        Run the check (default): manifold3d status, volume sign, bodies, genus and, unless
+        ``self_check`` is false, self-intersection (without it, the volume against its
+        centreline estimate stands in), all on the vertices rounded to float32 as STL, glTF and
+        PLY store them.
         The report is on ``report``; a mesh that failed it can be inspected but not exported.
     max_vertices : int
         Refuse (:class:`SpecError`) a mesh with more vertices than this.
@@ -52,7 +53,8 @@ def build(
         Look for intersecting faces. Skipping it is faster but unsafe: a mesh that passes
         through itself is then written.
     volume_band : (low, high) or "off", optional
-        Accepted range of the volume over its centreline estimate, instead of the spec's
+        Accepted range of the volume over its centreline estimate where the self-intersection
+        test is skipped, instead of the spec's
         ``volume_band`` (default :data:`tubejoin.spec.DEFAULT_VOLUME_BAND`); ``"off"`` skips
         that check, for a joint pinched on purpose.
 
