@@ -31,20 +31,11 @@ import numpy as np
 
 from ..typed import FloatArray, IntArray
 from .chain import loop_faces
-from .loft import (
-    FAN,
-    Cap,
-    TubeShape,
-    hollow_structure,
-    loft_hollow,
-    loft_solid,
-    loop_structure,
-    solid_structure,
-    tube_faces,
-)
+from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
 from .sections import Section
 from .segment import Segment, tube_rows
+from .structure import hollow_structure, loop_structure, solid_structure
 from .texturing import surface_texture
 from .volume import swept_volume
 
@@ -126,8 +117,7 @@ class TubeLayout:
         return loft_hollow(rows, shape, inner_rows, inner_shape, self.start_rim, self.end_rim)
 
     def structure(self) -> Any:
-        """The quad grids the loft made (:func:`~.loft.solid_structure`,
-        :func:`~.loft.hollow_structure`, :func:`~.loft.loop_structure`): they only speed up the
+        """The quad grids the loft made (:mod:`.structure`): they only speed up the
         self-intersection test, which verifies them against the faces."""
         shape = self.outer_tube[1]
         if self.closed_shift is not None:
