@@ -226,6 +226,19 @@ VALIDATOR = _validator()
 NODE = shutil.which("node")
 
 
+def assert_validator_clean(output: Path) -> None:
+    """The Khronos validator reports no issue of any severity on a glTF or GLB file."""
+    result = subprocess.run(
+        [NODE, str(ROOT / "tests/gltf_validate.mjs"), str(VALIDATOR), str(output)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    issues = json.loads(result.stdout)
+    assert (issues["numErrors"], issues["numWarnings"]) == (0, 0), issues["messages"]
+    assert (issues["numInfos"], issues["numHints"]) == (0, 0), issues["messages"]
+
+
 @pytest.mark.skipif(
     NODE is None or VALIDATOR is None,
     reason="glTF validator not found: needs node and "
@@ -238,15 +251,7 @@ def test_khronos_validator_reports_no_errors_and_no_warnings(tmp_path: Path, pat
     outputs = [tmp_path / f"{joint.name}.glb", tmp_path / f"{joint.name}.gltf"]
     for output in outputs:
         joint.export(output)
-        result = subprocess.run(
-            [NODE, str(ROOT / "tests/gltf_validate.mjs"), str(VALIDATOR), str(output)],
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        issues = json.loads(result.stdout)
-        assert (issues["numErrors"], issues["numWarnings"]) == (0, 0), issues["messages"]
-        assert (issues["numInfos"], issues["numHints"]) == (0, 0), issues["messages"]
+        assert_validator_clean(output)
     assert (
         "NORMAL" in _glb_tree(outputs[0].read_bytes())["meshes"][0]["primitives"][0]["attributes"]
     )

@@ -16,6 +16,13 @@ coordinates differ:
   group's plane (origin :math:`o`, axes :math:`\hat a, \hat b` with :math:`\hat a \times \hat b`
   the outward normal, so the texture is not mirrored), at the same texel density as the walls.
 
+A closed surface (a loop, whose last ring is its first) also repeats along: its layout gives the
+``period`` :math:`L` of ``along`` and, for each vertex of the first ring, the ``around`` it takes
+as a corner of the closing ring. A wall face whose corners' ``along`` span more than :math:`L/2`
+crosses the closing ring; its corners with ``along`` :math:`< L/2` take :math:`s + L` and their
+closing ``around`` (then the seam rule above), so the closing ring is duplicated at
+:math:`v = L / \ell_g` and no face stretches back across the loop.
+
 The coordinates follow the OpenGL convention (:math:`v` up, as OBJ's ``vt``); glTF stores
 :math:`1 - v` (its origin is the image's top left).
 
@@ -55,12 +62,20 @@ class TextureLayout:
     planes : mapping of int to (3, 3) float
         For each flat group, the rows origin :math:`o`, axis :math:`\\hat a` and axis
         :math:`\\hat b` (unit, orthogonal, :math:`\\hat a \\times \\hat b` outward).
+    period : float
+        For a closed surface, the ``along`` after which its walls repeat (a loop's length); 0
+        for an open one.
+    closing : (n,) float or None
+        With ``period``: the ``around`` each vertex takes as a corner of the closing ring (used
+        for the first ring's vertices only).
     """
 
     around: FloatArray
     along: FloatArray
     tile: FloatArray
     planes: Mapping[int, FloatArray] = field(default_factory=dict)
+    period: float = 0.0
+    closing: FloatArray | None = None
 
 
 @dataclass(frozen=True)
@@ -88,13 +103,32 @@ class ShadedMesh:
     source: IntArray
 
 
-def seam_corners(around: FloatArray, faces: IntArray, wall: np.ndarray) -> np.ndarray:
+def seam_corners(corner_around: FloatArray, wall: np.ndarray) -> np.ndarray:
     """Corners that take :math:`u = a + 1`: those with :math:`a < 1/2` of wall faces crossing the
     seam.
 
     Parameters
     ----------
-    around : (n,) float
+    corner_around : (m, 3) float
+        ``around`` of each face's corners.
+    wall : (m,) bool
+        Faces of wall groups.
+
+    Returns
+    -------
+    (m, 3) bool
+    """
+    crossing = wall & (np.ptp(corner_around, axis=1) > 0.5)
+    return crossing[:, None] & (corner_around < 0.5)
+
+
+def closing_corners(layout: TextureLayout, faces: IntArray, wall: np.ndarray) -> np.ndarray:
+    """Corners that take :math:`s + L` and their closing ``around``: those with ``along``
+    :math:`< L/2` of wall faces crossing a closed surface's closing ring (none when open).
+
+    Parameters
+    ----------
+    layout : TextureLayout
     faces : (m, 3) int
     wall : (m,) bool
         Faces of wall groups.
@@ -103,9 +137,19 @@ def seam_corners(around: FloatArray, faces: IntArray, wall: np.ndarray) -> np.nd
     -------
     (m, 3) bool
     """
-    corner_around = np.asarray(around, dtype=np.float64)[faces]
-    crossing = wall & (np.ptp(corner_around, axis=1) > 0.5)
-    return crossing[:, None] & (corner_around < 0.5)
+    if layout.period <= 0:
+        return np.zeros(faces.shape, dtype=bool)
+    corner_along = np.asarray(layout.along, dtype=np.float64)[faces]
+    crossing = wall & (np.ptp(corner_along, axis=1) > layout.period / 2.0)
+    return crossing[:, None] & (corner_along < layout.period / 2.0)
+
+
+def corner_around(layout: TextureLayout, faces: IntArray, closing: np.ndarray) -> FloatArray:
+    """``around`` of each face's corners ``(m, 3)``: the closing ring's where ``closing``."""
+    around = np.asarray(layout.around, dtype=np.float64)[faces]
+    if layout.closing is None:
+        return around
+    return np.where(closing, np.asarray(layout.closing, dtype=np.float64)[faces], around)
 
 
 def shade(
@@ -119,7 +163,8 @@ def shade(
     copy its normal and texture coordinate.
 
     Normals are :func:`~tubejoin.exchange.normals.vertex_normals` of each group's faces, so a
-    wall is smooth and a cap flat; the two copies of a seam vertex share one normal. With
+    wall is smooth and a cap flat; the copies of a seam vertex (round and, on a loop, along)
+    share one normal. With
     ``crease``, a group's vertex is split further into its smooth fans
     (:func:`~tubejoin.exchange.normals.crease_fans`), each with the normal of its own faces; a
     mesh without creases sharper than that is split as without it.
@@ -154,26 +199,30 @@ def shade(
         fans = int(fan.max(initial=0)) + 1
         group_vertex = group_vertex * fans + fan
     if layout is None:
-        wrapped = np.zeros(faces.shape, dtype=bool)
+        closing = wrapped = np.zeros(faces.shape, dtype=bool)
     else:
         if len(layout.around) != count or len(layout.along) != count:
             raise ValueError(
                 f"texture layout of {len(layout.around)} vertices for a mesh of {count}"
             )
-        planar = np.isin(face_groups, np.fromiter(layout.planes, dtype=np.int64))
-        wrapped = seam_corners(layout.around, faces, ~planar)
-    keys, inverse = np.unique(group_vertex * 2 + wrapped, return_inverse=True)
+        wall = ~np.isin(face_groups, np.fromiter(layout.planes, dtype=np.int64))
+        closing = closing_corners(layout, faces, wall)
+        wrapped = seam_corners(corner_around(layout, faces, closing), wall)
+    sides = closing * 2 + wrapped  # (m, 3): which side of the closing ring and of the seam
+    keys, inverse = np.unique(group_vertex * 4 + sides, return_inverse=True)
     split_faces = inverse.reshape(faces.shape)
-    halves = keys // 2  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
-    first = np.concatenate([[True], halves[1:] != halves[:-1]])
-    pairs, pair_of_copy = halves[first], np.cumsum(first) - 1
+    owned = keys // 4  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
+    first = np.concatenate([[True], owned[1:] != owned[:-1]])
+    pairs, pair_of_copy = owned[first], np.cumsum(first) - 1
     owners = pairs // fans  # (group, vertex) of each pair
     source = owners[pair_of_copy] % count
     normals = vertex_normals(vertices[owners % count], pair_of_copy[split_faces])[pair_of_copy]
     uv = (
         None
         if layout is None
-        else texture_coordinates(vertices, layout, source, owners[pair_of_copy] // count, keys % 2)
+        else texture_coordinates(
+            vertices, layout, source, owners[pair_of_copy] // count, keys % 2, keys // 2 % 2
+        )
     )
     return ShadedMesh(vertices[source], split_faces, normals, uv, source)
 
@@ -184,6 +233,7 @@ def texture_coordinates(
     source: IntArray,
     group: IntArray,
     wrapped: IntArray,
+    closing: IntArray | None = None,
 ) -> FloatArray:
     """Texture coordinates of vertex copies (formulas in the module docstring).
 
@@ -194,16 +244,21 @@ def texture_coordinates(
     layout : TextureLayout
     source, group, wrapped : (n',) int
         Each copy's original vertex, smoothing group and seam side (1 for :math:`u = a + 1`).
+    closing : (n',) int, optional
+        Each copy's side of a closed surface's closing ring (1 for :math:`s + L`).
 
     Returns
     -------
     (n', 2) float
     """
     tile = np.asarray(layout.tile, dtype=np.float64)[group]
-    uv = np.stack(
-        [np.asarray(layout.around)[source] + wrapped, np.asarray(layout.along)[source] / tile],
-        axis=1,
-    )
+    around = np.asarray(layout.around)[source]
+    along = np.asarray(layout.along)[source]
+    if layout.closing is not None and closing is not None:
+        far = closing.astype(bool)
+        around = np.where(far, np.asarray(layout.closing)[source], around)
+        along = np.where(far, along + layout.period, along)
+    uv = np.stack([around + wrapped, along / tile], axis=1)
     for number, plane in layout.planes.items():
         which = group == number
         origin, axes = np.asarray(plane[0]), np.asarray(plane[1:])

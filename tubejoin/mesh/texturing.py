@@ -17,6 +17,18 @@ work:
   :math:`e_s + s(1) + e_e`;
 * each wall's tile length is its mean perimeter (:math:`2\pi \bar r` for circles); caps and rims
   use the outer wall's, projected onto their plane with the section's seam as the first axis.
+
+A closed loop (:func:`loop_texture`) has no caps; its last ring is its first turned by the frame
+shift :math:`j` (last-ring vertex :math:`k` is first-ring vertex :math:`k - j \bmod N`), so:
+
+* its length :math:`L` (the last row's ``along``) is the layout's period and the tile length is
+  :math:`L / n`, :math:`n = \max(1, \operatorname{round}(L / \bar p))` for the mean perimeter
+  :math:`\bar p`: :math:`v` runs from 0 to the whole number :math:`n` by arc length, the texels
+  as near square as a whole number of tiles allows;
+* ``around`` turns by :math:`\tau s / L` along the loop (mod 1), :math:`\tau \in [-\tfrac12,
+  \tfrac12)` the turn from each last-ring vertex's fraction to its first-ring vertex's
+  (:math:`-j / N` on a circle): at the closing ring :math:`u` is the first ring's again, and a
+  texture that tiles shows no seam across the loop's closing ring.
 """
 
 from __future__ import annotations
@@ -161,4 +173,35 @@ def surface_texture(
         along=np.concatenate([along, inner_along]),
         tile=np.array([outer_tile, mean_perimeter(inner), outer_tile, outer_tile]),
         planes={2: start_plane, 3: end_plane},
+    )
+
+
+def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
+    """The :class:`~tubejoin.exchange.texture.TextureLayout` of a closed loop's wall (see the
+    module docstring): its rows short of the last (:meth:`~.tube.TubeLayout.mesh`), one group.
+
+    Parameters
+    ----------
+    segments : list of Segment
+        The loop's segments, the last one's end section the first one's start turned.
+    shift : int
+        The frame shift :math:`j` (:func:`~.chain.loop_faces`).
+    """
+    around, along = tube_coordinates(segments, 0.0, 0.0)
+    count = segments[0].start.count
+    length = float(along[-1])
+    last = around[-count:]
+    coincident = (np.arange(count) - shift) % count  # first-ring vertex of each last-ring one
+    turns = (around[coincident] - last + 0.5) % 1.0 - 0.5
+    twist = float(np.angle(np.exp(2j * np.pi * turns).mean()) / (2.0 * np.pi))
+    closing = np.empty(count)
+    closing[coincident] = (last + twist) % 1.0
+    rows = slice(0, len(around) - count)
+    tiles = max(1, round(length / mean_perimeter(segments)))
+    return TextureLayout(
+        around=(around[rows] + twist * along[rows] / length) % 1.0,
+        along=along[rows],
+        tile=np.array([length / tiles]),
+        period=length,
+        closing=np.concatenate([closing, np.zeros(len(around) - 2 * count)]),
     )

@@ -45,7 +45,7 @@ from .loft import (
 from .rings import JointFrame
 from .sections import Section
 from .segment import Segment, tube_rows
-from .texturing import surface_texture
+from .texturing import loop_texture, surface_texture
 from .volume import swept_volume
 
 
@@ -142,11 +142,10 @@ class TubeLayout:
 
     def texture(self) -> Any:
         """The :class:`~tubejoin.exchange.texture.TextureLayout` of :meth:`mesh`
-        (:func:`~.texturing.surface_texture`); ``None`` for a closed loop, whose last ring is
-        its first turned by the frame shift (a seam along the tube that the texture layout
-        cannot state yet)."""
+        (:func:`~.texturing.surface_texture`; a closed loop's, whose last ring is its first
+        turned by the frame shift, :func:`~.texturing.loop_texture`)."""
         if self.closed_shift is not None:
-            return None
+            return loop_texture(list(self.outer), self.closed_shift)
         return surface_texture(
             list(self.outer),
             None if self.inner is None else list(self.inner),
