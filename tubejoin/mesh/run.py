@@ -96,8 +96,7 @@ class Run(BuiltMesh):
 
     @functools.cached_property
     def texture(self) -> Any:
-        """Texture layout of the run (:meth:`~.tube.TubeLayout.texture`); ``None`` for a
-        closed loop."""
+        """Texture layout of the run (:meth:`~.tube.TubeLayout.texture`)."""
         return self.tube.texture()
 
 
