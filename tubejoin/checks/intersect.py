@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 
 from ..typed import BoolArray, FloatArray, IntArray
 from .broad import CHUNK_PAIRS, box_pairs
-from .neighbours import corners_in, share_edge_fold, share_vertex_meet
+from .neighbours import beside_plane, corners_in, share_edge_fold, share_vertex_meet
 from .predicates import normals_and_minors, plane_sides
 from .triangles import meet, one_side, triangle_pairs_intersect
 
@@ -140,6 +140,11 @@ def _sorted_unique(found: list[IntArray], count: int) -> IntArray:
     return np.stack([key // count, key % count], axis=1)
 
 
+BLOCK_PAIRS = 1 << 17
+"""Pairs :meth:`TriangleTests.intersecting` tests at a time: their temporaries (a few MB each)
+stay in cache and are reused, where a million pairs' would be fresh pages every time."""
+
+
 class TriangleTests:
     """The exact test on pairs of one mesh's faces, with per-face data computed once.
 
@@ -174,11 +179,26 @@ class TriangleTests:
 
     def intersecting(self, pairs: IntArray) -> IntArray:
         """The pairs ``(k, 2)`` among ``pairs`` whose faces meet beyond the vertices they share."""
+        if len(pairs) <= BLOCK_PAIRS:
+            return self._block(pairs)
+        found = [
+            self._block(pairs[at : at + BLOCK_PAIRS]) for at in range(0, len(pairs), BLOCK_PAIRS)
+        ]
+        return np.concatenate(found)
+
+    def _block(self, pairs: IntArray) -> IntArray:
         a, b = pairs[:, 0], pairs[:, 1]
         distinct = a != b
         if not distinct.all():
             a, b = a[distinct], b[distinct]
         fa, fb = self.faces[a], self.faces[b]
+        if not self._few(len(a)):
+            # most pairs, neighbours or not, are cleared by one plane (see beside_plane)
+            normal, minors = self.normals
+            t = self.triangles
+            for _ in range(2):
+                keep = ~beside_plane(normal[a], minors[a], t[a, 0], t[b], corners_in(fb, fa))
+                a, b, fa, fb = b[keep], a[keep], fb[keep], fa[keep]  # then the other way
         common = corners_in(fa, fb)
         shared = common.sum(axis=1)
         found = []
@@ -221,9 +241,13 @@ class TriangleTests:
             )
         return np.stack([a[hit], b[hit]], axis=1)
 
+    def _few(self, count: int) -> bool:
+        """Whether ``count`` pairs are few for this mesh: gather their triangles, not all."""
+        return 4 * count < len(self.faces) and "triangles" not in self.__dict__
+
     def _apart(self, a: IntArray, b: IntArray) -> IntArray:
         """The pairs sharing no vertex that meet."""
-        if 4 * len(a) < len(self.faces) and "triangles" not in self.__dict__:
+        if self._few(len(a)):
             # a few pairs of a large mesh: gather just their triangles
             p, q = self.vertices[self.faces[a]], self.vertices[self.faces[b]]
             keep = (p.min(axis=1) <= q.max(axis=1)).all(axis=1)

@@ -5,7 +5,8 @@ to float32 can pass through the face beside it): two sharing one vertex :math:`w
 iff the edge of one opposite :math:`w` meets the other (:func:`share_vertex_meet`), after exact
 proofs that most are apart (boxes; their angles at :math:`w` disjoint in a coordinate
 projection); two sharing an edge only by a coplanar fold (:func:`share_edge_fold`); two with the
-same three vertices always.
+same three vertices always. Before any of these, :func:`beside_plane` clears most pairs at once,
+neighbours or not, by proven float signs alone.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..typed import BoolArray, FloatArray, IntArray
-from .predicates import normals_and_minors, orient2d, orient3d
+from .predicates import normals_and_minors, orient2d, orient3d, plane_sides_proven
 from .triangles import triangle_pairs_intersect
 
 _OPPOSITE = np.array([1, 2, 2])
@@ -23,6 +24,41 @@ _OPPOSITE = np.array([1, 2, 2])
 def corners_in(faces: IntArray, others: IntArray) -> BoolArray:
     """``(k, 3)``: which corners of ``faces`` are corners of ``others``."""
     return (faces == others[:, :1]) | (faces == others[:, 1:2]) | (faces == others[:, 2:])
+
+
+def beside_plane(
+    normal: FloatArray, minors: FloatArray, corner: FloatArray, points: FloatArray, own: BoolArray
+) -> BoolArray:
+    r"""A proof that a face :math:`Q` meets a face :math:`P` in nothing but shared vertices.
+
+    If every corner of :math:`Q` that is not a corner of :math:`P` lies strictly on one side of
+    :math:`P`'s plane (and at least one is not), every point of :math:`Q` but its shared
+    corners is a convex combination giving one of those a positive weight, so lies strictly on
+    that side too: :math:`P \cap Q` is the shared corners. Sharing none, they are apart; one
+    vertex :math:`w`, they meet only at :math:`w`; an edge, they are not coplanar, so no fold.
+    The signs are :func:`~.predicates.plane_sides_proven` (a float filter with its error
+    bound; rows it cannot prove are simply not cleared and go on to the exact tests).
+
+    Parameters
+    ----------
+    normal, minors : (k, 3) float
+        :math:`P`'s plane (:func:`~.predicates.normals_and_minors`).
+    corner : (k, 3) float
+        :math:`P`'s first corner.
+    points : (k, 3, 3) float
+        :math:`Q`'s corners.
+    own : (k, 3) bool
+        Which corners of :math:`Q` are corners of :math:`P` (left out).
+
+    Returns
+    -------
+    (k,) bool
+        True where proven; False proves nothing.
+    """
+    sides = plane_sides_proven(normal, minors, corner, points)
+    above = ((sides > 0) | own).all(axis=1)
+    below = ((sides < 0) | own).all(axis=1)
+    return (above | below) & ~own.all(axis=1)
 
 
 def edge_box_meets(edge: FloatArray, lower: FloatArray, upper: FloatArray) -> BoolArray:

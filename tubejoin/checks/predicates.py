@@ -193,6 +193,38 @@ def plane_sides(
     return signs
 
 
+def plane_sides_proven(
+    normal: FloatArray, minors: FloatArray, a: FloatArray, points: FloatArray
+) -> Signs:
+    r"""The signs of :func:`plane_sides` that the float filter alone proves; 0 for the rest.
+
+    The same evaluation as :func:`plane_sides` (:math:`n \cdot (p - a)` and its permanent
+    :math:`m \cdot |p - a|`). A row's sign is returned where :math:`|\tilde D| >`
+    :data:`ORIENT3D_BOUND` :math:`\cdot \tilde P` and :math:`\tilde P >` :data:`TINY`: a
+    subset of the rows whose float sign :func:`plane_sides` trusts (it also trusts some exact
+    zeros), so each nonzero sign here is the exact one. A 0 means *not proven*, never an exact
+    zero; no row falls back to integers, so this is cheap enough to clear many pairs at once.
+
+    Parameters
+    ----------
+    normal, minors : (k, 3) float
+        From :func:`normals_and_minors` of the plane's triangle.
+    a : (k, 3) float
+        The triangle's first corner.
+    points : (k, j, 3) float
+
+    Returns
+    -------
+    (k, j) int8
+        +1 or -1 where proven, 0 where not.
+    """
+    w = points - a[:, None, :]
+    value = np.einsum("ki,kji->kj", normal, w)
+    permanent = np.einsum("ki,kji->kj", minors, np.abs(w))
+    proven = (np.abs(value) > ORIENT3D_BOUND * permanent) & (permanent > TINY)
+    return _sign_of(np.where(proven, value, 0.0))
+
+
 def normals_and_minors(triangles: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Float normals :math:`(b - a) \\times (c - a)` and absolute minors of each triangle.
 
