@@ -56,9 +56,11 @@ def beside_plane(
         True where proven; False proves nothing.
     """
     sides = plane_sides_proven(normal, minors, corner, points)
-    above = ((sides > 0) | own).all(axis=1)
-    below = ((sides < 0) | own).all(axis=1)
-    return (above | below) & ~own.all(axis=1)
+    above, below = (sides > 0) | own, (sides < 0) | own
+    # column by column: numpy's reductions over a length-3 axis are slow
+    above = above[:, 0] & above[:, 1] & above[:, 2]
+    below = below[:, 0] & below[:, 1] & below[:, 2]
+    return (above | below) & ~(own[:, 0] & own[:, 1] & own[:, 2])
 
 
 def edge_box_meets(edge: FloatArray, lower: FloatArray, upper: FloatArray) -> BoolArray:
