@@ -15,7 +15,10 @@ the answer — the pairs, their count — is the full exact test's.
 **Exact test**: every decision is the sign of an orientation determinant
 (:mod:`~tubejoin.checks.triangles`), so the answer is the one for the coordinates exactly as
 given. **Neighbours**: faces that share vertex ids are tested too
-(:mod:`~tubejoin.checks.neighbours`).
+(:mod:`~tubejoin.checks.neighbours`). **First**, every pair whose unshared corners of one face
+lie strictly on one side of the other's plane, by float signs the error bound proves
+(:func:`~tubejoin.checks.neighbours.beside_plane`), is cleared at once: most neighbours of a
+smooth surface, and most separated pairs. Pairs it cannot prove go on to the exact tests.
 """
 
 from __future__ import annotations
