@@ -11,6 +11,7 @@ small result per joint.
 chunks run), ``report`` (entries and the JSON report).
 """
 
+from ..results import PROBLEMS, STATUSES
 from .execute import build_chunk, chunks, default_jobs, execute, run
 from .executors import (
     CHUNK_TASKS,
@@ -20,7 +21,7 @@ from .executors import (
     local_workers,
     process_pool,
 )
-from .items import PROBLEMS, STATUSES, BatchItem, BuildOptions, Summary, Task
+from .items import BatchItem, BuildOptions, Summary, Task
 from .plan import (
     SPEC_SUFFIXES,
     deep_merge,

@@ -15,11 +15,11 @@ import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future
 from contextlib import AbstractContextManager
-from typing import Any
 
 from ..errors import Interrupted
+from ..results import BuildResult, Status
 from .executors import Workers, local_workers
-from .items import PROBLEMS, BatchItem, BuildOptions, Summary, Task
+from .items import BatchItem, BuildOptions, Summary, Task
 from .report import result
 from .stopping import StopRequest
 from .task import prepare_task, triage, write_prepared
@@ -50,10 +50,10 @@ def run(
     overwrite: bool = False,
     fail_fast: bool = False,
     options: BuildOptions | None = None,
-    on_result: Callable[[dict[str, Any]], None] | None = None,
+    on_result: Callable[[BuildResult], None] | None = None,
     workers: Workers | WorkersOpener | None = None,
     stop: StopRequest | None = None,
-) -> tuple[list[dict[str, Any]], Summary]:
+) -> tuple[list[BuildResult], Summary]:
     """Build every item that needs it and report on all of them.
 
     Parameters
@@ -86,7 +86,7 @@ def run(
 
     Returns
     -------
-    results : list of dict
+    results : list of BuildResult
         One entry per joint that was looked at (see :func:`result`), sorted by name.
     summary : Summary
 
@@ -101,7 +101,7 @@ def run(
     """
     started, started_ns = time.perf_counter(), time.time_ns()
     notify = on_result or (lambda _: None)
-    results: list[dict[str, Any]] = []
+    results: list[BuildResult] = []
     tasks: list[Task] = []
     for item in items:
         triaged = triage(item, overwrite=overwrite, options=options)
@@ -110,7 +110,7 @@ def run(
         else:
             results.append(triaged)
             notify(triaged)
-    halted = fail_fast and any(entry["status"] in PROBLEMS for entry in results)
+    halted = fail_fast and any(entry.status.is_problem for entry in results)
     pending = [] if halted or (stop is not None and stop.is_set()) else tasks
     chosen: Workers | None = None
     try:
@@ -130,7 +130,7 @@ def run(
         if chosen is not None:
             chosen.abort()  # interrupted while closing the workers
         _remove_partial_files(pending)
-        reported = {entry["name"] for entry in results}
+        reported = {entry.name for entry in results}
         for task in pending:
             if task.name not in reported and (entry := _written(task, started_ns)) is not None:
                 results.append(entry)
@@ -143,24 +143,24 @@ def run(
 
 def _summary(
     items: Sequence[BatchItem],
-    results: list[dict[str, Any]],
+    results: list[BuildResult],
     started: float,
     interrupted: str | None,
 ) -> Summary:
     """Sort ``results`` by name and count them; the items without a result are ``not_run``."""
-    results.sort(key=lambda entry: entry["name"])
+    results.sort(key=lambda entry: entry.name)
     summary = Summary(
         joints=len(items), not_run=len(items) - len(results), interrupted=interrupted
     )
     for entry in results:
-        summary.counts[entry["status"]] += 1
-        if entry["status"] == "ok":
-            summary.triangles += entry["triangles"] or 0
+        summary.counts[entry.status] += 1
+        if entry.status is Status.OK:
+            summary.triangles += entry.counts["triangles"] or 0
     summary.seconds = time.perf_counter() - started
     return summary
 
 
-def _written(task: Task, since_ns: int) -> dict[str, Any] | None:
+def _written(task: Task, since_ns: int) -> BuildResult | None:
     """The ``ok`` entry of a task whose every output is on disk, written by this run (after
     ``since_ns``, a :func:`time.time_ns` value), although its chunk's report was lost.
 
@@ -188,7 +188,9 @@ def _written(task: Task, since_ns: int) -> dict[str, Any] | None:
         triangles = len(load_mesh(meshes[0])[1])
     names = ", ".join(os.path.basename(path) for path in paths)
     message = f"wrote {names} before the batch was interrupted (its report was lost)"
-    return result(task, "ok", message, outputs=[p for _, p in task.outputs], triangles=triangles)
+    return result(
+        task, Status.OK, message, outputs=[p for _, p in task.outputs], triangles=triangles
+    )
 
 
 def _opened(
@@ -207,7 +209,7 @@ def execute(
     fail_fast: bool = False,
     *,
     stop: StopRequest | None = None,
-) -> Iterator[dict[str, Any]]:
+) -> Iterator[BuildResult]:
     """Report entries of ``tasks``, built in chunks on ``workers``, as the chunks finish.
 
     Chunks are submitted in order, at most ``workers.in_flight`` (or ``workers.capacity()``) at
@@ -226,7 +228,7 @@ def execute(
     from concurrent.futures import FIRST_COMPLETED, wait
 
     queue = chunks(tasks, workers.parallel, workers.chunk_cap)
-    running: dict[Future[list[dict[str, Any]]], Sequence[Task]] = {}
+    running: dict[Future[list[BuildResult]], Sequence[Task]] = {}
     submitted: list[Sequence[Task]] = []
     stopping = lost = False
     poll = None if stop is None else POLL_SECONDS
@@ -243,7 +245,9 @@ def execute(
                     submitted.append(chunk)
                 except Exception as error:
                     message, stopping = _loss(workers, error)
-                    yield from (result(task, "error", f"not run: {message}") for task in chunk)
+                    yield from (
+                        result(task, Status.ERROR, f"not run: {message}") for task in chunk
+                    )
             if not running:
                 break
             done, _ = wait(running, timeout=poll, return_when=FIRST_COMPLETED)
@@ -253,10 +257,10 @@ def execute(
                     entries = future.result()
                 except Exception as error:
                     message, broken = _loss(workers, error)
-                    entries = [result(task, "error", message) for task in chunk]
+                    entries = [result(task, Status.ERROR, message) for task in chunk]
                     stopping, lost = stopping or broken, True
                 for entry in entries:
-                    stopping = stopping or (fail_fast and entry["status"] in PROBLEMS)
+                    stopping = stopping or (fail_fast and entry.status.is_problem)
                     yield entry
     except GeneratorExit:
         raise
@@ -287,7 +291,7 @@ def _loss(workers: Workers, error: Exception) -> tuple[str, bool]:
     return loss
 
 
-def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[dict[str, Any]]:
+def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[BuildResult]:
     """:func:`~.task.build_task` for each of ``tasks`` in turn, in one call.
 
     A writer thread writes (and flushes to disk) each joint's files while the next joint is
@@ -302,7 +306,7 @@ def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[dict[str
         for task in tasks:
             prepared = prepare_task(task)
             pending.append(writer.submit(write_prepared, prepared))
-            if fail_fast and isinstance(prepared, dict) and prepared["status"] in PROBLEMS:
+            if fail_fast and isinstance(prepared, BuildResult) and prepared.status.is_problem:
                 break
         return [future.result() for future in pending]
 

@@ -6,18 +6,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..limits import MAX_VERTICES
+from ..results import PROBLEMS, STATUSES, Status
 from ..spec import AnySpec
-
-STATUSES = ("ok", "skipped", "invalid", "failed", "error")
-"""Status of a joint in a batch report.
-
-``ok`` built and written; ``skipped`` every output existed already; ``invalid`` the spec is
-wrong (nothing built); ``failed`` the mesh failed its check (nothing written); ``error`` anything
-else went wrong (nothing written by that step).
-"""
-
-PROBLEMS = ("invalid", "failed", "error")
-"""Statuses that make a batch exit with code 1."""
 
 
 @dataclass(frozen=True)
@@ -107,7 +97,7 @@ class Summary:
     """Counts and totals of a batch run."""
 
     joints: int = 0
-    counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(STATUSES, 0))
+    counts: dict[Status, int] = field(default_factory=lambda: dict.fromkeys(STATUSES, 0))
     not_run: int = 0
     triangles: int = 0
     seconds: float = 0.0
@@ -123,7 +113,7 @@ class Summary:
     def line(self) -> str:
         """One line, e.g. ``batch: 12 joints: 9 built, 2 skipped, 1 failed; 48,000 triangles;
         3.2 s``."""
-        parts = [f"{self.counts['ok']} built", f"{self.counts['skipped']} skipped"]
+        parts = [f"{self.counts[Status.OK]} built", f"{self.counts[Status.SKIPPED]} skipped"]
         parts += [f"{self.counts[status]} {status}" for status in PROBLEMS if self.counts[status]]
         parts += [f"{self.not_run} not run"] if self.not_run else []
         parts += [f"interrupted by {self.interrupted}"] if self.interrupted else []
@@ -136,7 +126,7 @@ class Summary:
         """The summary as JSON-ready data."""
         return {
             "joints": self.joints,
-            **self.counts,
+            **{status.value: count for status, count in self.counts.items()},
             "not_run": self.not_run,
             "triangles": self.triangles,
             "seconds": self.seconds,

@@ -5,26 +5,25 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from ..results import BuildResult, Status
 from .items import BatchItem, Summary, Task
 
 
 def result(
-    item: BatchItem | Task, status: str, message: str = "", **values: Any
-) -> dict[str, Any]:
+    item: BatchItem | Task, status: Status, message: str = "", **values: Any
+) -> BuildResult:
     """A report entry: ``name, source, status, message, outputs, triangles, volume, genus,
     seconds``."""
     source = item.where if isinstance(item, BatchItem) else item.source
-    return {
-        "name": item.name,
-        "source": source,
-        "status": status,
-        "message": message,
-        "outputs": values.get("outputs", []),
-        "triangles": values.get("triangles"),
-        "volume": values.get("volume"),
-        "genus": values.get("genus"),
-        "seconds": values.get("seconds", 0.0),
-    }
+    return BuildResult(
+        name=item.name,
+        source=source,
+        status=status,
+        message=message,
+        outputs=values.get("outputs", []),
+        counts={key: values.get(key) for key in ("triangles", "volume", "genus")},
+        seconds=values.get("seconds", 0.0),
+    )
 
 
 def problem_line(entry: Mapping[str, Any]) -> str:
@@ -38,4 +37,7 @@ def problem_line(entry: Mapping[str, Any]) -> str:
 def report(results: Sequence[Mapping[str, Any]], summary: Summary, **extra: Any) -> dict[str, Any]:
     """The JSON report: ``{"joints": [...], "summary": {...}}``; ``extra`` goes into the
     summary (e.g. ``shard``, ``formats``, ``jobs``)."""
-    return {"joints": list(results), "summary": {**summary.to_dict(), **extra}}
+    return {
+        "joints": [dict(entry) for entry in results],
+        "summary": {**summary.to_dict(), **extra},
+    }

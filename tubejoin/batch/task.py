@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import CheckFailed, OutputExists, SpecError
+from ..results import BuildResult, Status
 from .items import BatchItem, BuildOptions, Task
 from .plan import _message
 from .report import result
@@ -15,14 +16,14 @@ from .report import result
 
 def triage(
     item: BatchItem, *, overwrite: bool = False, options: BuildOptions | None = None
-) -> Task | dict[str, Any]:
+) -> Task | BuildResult:
     """A :class:`Task` for an item that needs building, or its final result when it does not
     (``invalid``, or ``skipped`` because every output exists and ``overwrite`` is false)."""
     if item.spec is None:
-        return result(item, "invalid", item.error or "invalid spec")
+        return result(item, Status.INVALID, item.error or "invalid spec")
     existing = () if overwrite else tuple(p for _, p in item.outputs if os.path.exists(p))
     if len(existing) == len(item.outputs):
-        return result(item, "skipped", "outputs exist", outputs=list(existing))
+        return result(item, Status.SKIPPED, "outputs exist", outputs=list(existing))
     return Task(
         item.name,
         item.where,
@@ -44,12 +45,12 @@ class Prepared:
     started: float
 
 
-def prepare_task(task: Task) -> Prepared | dict[str, Any]:
+def prepare_task(task: Task) -> Prepared | BuildResult:
     """Build, check and encode one joint; never raises.
 
     Returns
     -------
-    Prepared or dict
+    Prepared or BuildResult
         The encoded outputs (every format encoded before any is written), or the joint's final
         report entry when it is ``invalid``, ``failed`` or an ``error``.
     """
@@ -76,35 +77,35 @@ def prepare_task(task: Task) -> Prepared | dict[str, Any]:
         ]
         return Prepared(task, encoded, values, started)
     except SpecError as error:
-        status, message = "invalid", _message(error)
+        status, message = Status.INVALID, _message(error)
     except CheckFailed as error:
-        status, message = "failed", str(error)
+        status, message = Status.FAILED, str(error)
     except Exception as error:
-        status, message = "error", f"unexpected {type(error).__name__}: {error}"
+        status, message = Status.ERROR, f"unexpected {type(error).__name__}: {error}"
     seconds = time.perf_counter() - started
     return result(task, status, message, seconds=seconds, **values)
 
 
-def write_prepared(prepared: Prepared | dict[str, Any]) -> dict[str, Any]:
+def write_prepared(prepared: Prepared | BuildResult) -> BuildResult:
     """Write a prepared joint's files atomically and return its report entry; never raises."""
-    if isinstance(prepared, dict):
+    if isinstance(prepared, BuildResult):
         return prepared
     task = prepared.task
     try:
-        status, message = "ok", _write_outputs(task, prepared.encoded)
+        status, message = Status.OK, _write_outputs(task, prepared.encoded)
     except Exception as error:
-        status, message = "error", f"unexpected {type(error).__name__}: {error}"
-    outputs = [path for _, path in task.outputs] if status == "ok" else []
+        status, message = Status.ERROR, f"unexpected {type(error).__name__}: {error}"
+    outputs = [path for _, path in task.outputs] if status is Status.OK else []
     seconds = time.perf_counter() - prepared.started
     return result(task, status, message, outputs=outputs, seconds=seconds, **prepared.values)
 
 
-def build_task(task: Task) -> dict[str, Any]:
+def build_task(task: Task) -> BuildResult:
     """Build, check, encode and atomically write one joint; never raises.
 
     Returns
     -------
-    dict
+    BuildResult
         The joint's report entry (see :func:`result`).
     """
     return write_prepared(prepare_task(task))

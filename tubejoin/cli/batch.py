@@ -6,7 +6,7 @@ import contextlib
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -21,6 +21,9 @@ from .options import (
     reports_errors,
     volume_band_option,
 )
+
+if TYPE_CHECKING:
+    from ..results import BuildResult
 
 
 class ShardType(click.ParamType):
@@ -219,7 +222,7 @@ def batch_command(
 
 
 def _finish(
-    results: list[dict[str, Any]],
+    results: list[BuildResult],
     summary: Any,
     extra: dict[str, Any],
     report_path: Path | None,
@@ -228,15 +231,16 @@ def _finish(
     """Print each problem on stderr, write the report (``extra`` in its summary), print the
     summary line (or the report with ``--json``)."""
     import json
+    from dataclasses import replace
 
-    from ..batch import PROBLEMS, report
+    from ..batch import report
     from ..batch.report import problem_line
     from ..errors import for_command_line
     from ..exchange import write_atomic
 
-    results = [{**entry, "message": for_command_line(entry["message"])} for entry in results]
+    results = [replace(entry, message=for_command_line(entry.message)) for entry in results]
     for entry in results:
-        if entry["status"] in PROBLEMS:
+        if entry.status.is_problem:
             click.echo(problem_line(entry), err=True)
     data = report(results, summary, **extra)
     if report_path is not None:

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
 from .options import debug_option, echo_json, reports_errors
+
+if TYPE_CHECKING:
+    from ..results import BuildResult
 
 
 @click.command("validate")
@@ -28,14 +31,15 @@ def validate_command(inputs: tuple[str, ...], as_json: bool, debug: bool) -> Non
     """
     from ..batch import plan, result
     from ..batch.report import problem_line
+    from ..results import Status
 
     items = plan(inputs, ".", ())
-    entries: list[dict[str, Any]] = []
+    entries: list[BuildResult] = []
     for item in items:
         if item.spec is None:
-            entries.append(result(item, "invalid", item.error or "invalid spec"))
+            entries.append(result(item, Status.INVALID, item.error or "invalid spec"))
         else:
-            entries.append(result(item, "ok", "valid"))
+            entries.append(result(item, Status.OK, "valid"))
     if as_json:
         echo_json(
             [
@@ -46,5 +50,5 @@ def validate_command(inputs: tuple[str, ...], as_json: bool, debug: bool) -> Non
     else:
         for entry in entries:
             click.echo(problem_line(entry).removesuffix(": valid"))
-    if any(entry["status"] != "ok" for entry in entries):
+    if any(entry.status is not Status.OK for entry in entries):
         raise click.exceptions.Exit(2)
