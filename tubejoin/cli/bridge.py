@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import click
 
+from ..results import BuildResult, Status
 from ..text import quantity
 from .options import (
     SPEC_UNITS,
@@ -44,7 +46,7 @@ def bias_mapping(text: str) -> dict[str, Any]:
     return mapping
 
 
-def summary(result: dict[str, Any]) -> str:
+def summary(result: Mapping[str, Any]) -> str:
     """The one-line summary of a bridged mesh."""
     tubes = ", ".join(
         f"{a}–{b} ({tube['slices']} slices × {tube['samples']} samples)"
@@ -221,28 +223,30 @@ def bridge_command(
         raise
     report = bridged.report
     assert report is not None
-    result = {
-        "name": name,
-        "source": source,
-        "output": os.fspath(output),
-        "format": fmt,
-        "precision": "float64" if double else "float32",
-        "units": units,
-        "status": "ok" if report.passed else "failed",
-        "loops": [loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)],
-        "tubes": [tube.to_dict() for tube in tubes],
-        "pairing": pairing,
-        "triangles_added": len(bridged.faces) - len(faces),
-        "vertices_added": len(bridged.vertices) - len(vertices),
-        "triangles": len(bridged.faces),
-        "vertices": len(bridged.vertices),
-        "volume": report.volume,
-        "area": report.area,
-        "genus": report.genus,
-        "bodies": report.bodies,
-        "check": report.to_dict(),
-        "seconds": 0.0,
-    }
+    result = BuildResult(
+        name=name,
+        source=source,
+        status=Status.OK if report.passed else Status.FAILED,
+        output=os.fspath(output),
+        format=fmt,
+        encoding={"precision": "float64" if double else "float32", "units": units},
+        counts={
+            "loops": [
+                loops[i].to_dict() for tube in tubes for i in (tube.start.loop, tube.end.loop)
+            ],
+            "tubes": [tube.to_dict() for tube in tubes],
+            "pairing": pairing,
+            "triangles_added": len(bridged.faces) - len(faces),
+            "vertices_added": len(bridged.vertices) - len(vertices),
+            "triangles": len(bridged.faces),
+            "vertices": len(bridged.vertices),
+            "volume": report.volume,
+            "area": report.area,
+            "genus": report.genus,
+            "bodies": report.bodies,
+        },
+        report=report,
+    )
     finish_build(
         result,
         report,

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
 import click
 
+from ..results import BuildResult, Resolution, Status
 from ..text import quantity
 from .options import (
     debug_option,
@@ -33,29 +35,23 @@ def standard_output() -> BinaryIO:
     return sys.stdout.buffer
 
 
-def resolution(built: Any) -> dict[str, Any]:
-    """``start_segments``, ``end_segments``, ``samples`` and ``deviation`` of a built mesh: a
-    joint's from its layout; a run's (or a fitting's largest) from its spec, no deviation."""
+def resolution(built: Any) -> Resolution:
+    """The segments, samples and deviation of a built mesh: a joint's from its layout; a
+    run's (or a fitting's largest) from its spec, no deviation."""
     layout = getattr(built, "layout", None)
     if layout is not None:
-        return {
-            "start_segments": layout.start_segments,
-            "end_segments": layout.end_segments,
-            "samples": layout.samples,
-            "deviation": None if built.deviation is None else built.deviation.maximum,
-        }
+        return Resolution(
+            layout.start_segments,
+            layout.end_segments,
+            layout.samples,
+            None if built.deviation is None else built.deviation.maximum,
+        )
     specs = getattr(built.spec, "parts", None) or (built.spec,)
     segments = max(spec.segments for spec in specs)
-    samples = max(spec.samples for spec in specs)
-    return {
-        "start_segments": segments,
-        "end_segments": segments,
-        "samples": samples,
-        "deviation": None,
-    }
+    return Resolution(segments, segments, max(spec.samples for spec in specs))
 
 
-def summary(result: dict[str, Any]) -> str:
+def summary(result: Mapping[str, Any]) -> str:
     """The one-line summary of a built joint."""
     units = result["units"]
     start, end = result["start_segments"], result["end_segments"]
@@ -188,24 +184,25 @@ def build_command(
     )
     report = joint.report
     assert report is not None
-    result = {
-        "name": joint.name,
-        "source": joint_spec.source or spec,
-        "output": STDOUT if target is None else os.fspath(target),
-        "format": fmt,
-        "status": "ok" if report.passed else "failed",
-        "triangles": len(joint.faces),
-        "vertices": len(joint.vertices),
-        "volume": report.volume,
-        "area": report.area,
-        "units": joint_spec.units,
-        "genus": report.genus,
-        "bodies": report.bodies,
-        **joint.counts,
-        "check": report.to_dict(),
-        **resolution(joint),
-        "seconds": 0.0,
-    }
+    result = BuildResult(
+        name=joint.name,
+        source=joint_spec.source or spec,
+        status=Status.OK if report.passed else Status.FAILED,
+        output=STDOUT if target is None else os.fspath(target),
+        format=fmt,
+        counts={
+            "triangles": len(joint.faces),
+            "vertices": len(joint.vertices),
+            "volume": report.volume,
+            "area": report.area,
+            "units": joint_spec.units,
+            "genus": report.genus,
+            "bodies": report.bodies,
+            **joint.counts,
+        },
+        report=report,
+        resolution=resolution(joint),
+    )
 
     def write() -> None:
         data = joint.encode(fmt, gltf_frame=gltf_frame)
@@ -223,6 +220,6 @@ def build_command(
         as_json=as_json,
         write=write,
         summary=summary,
-        name=f"{result['source']}: {joint.name}",
+        name=f"{result.source}: {joint.name}",
         err=target is None,
     )

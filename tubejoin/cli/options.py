@@ -17,6 +17,7 @@ from ..limits import MAX_VERTICES
 
 if TYPE_CHECKING:
     from ..errors import MeshError
+    from ..results import BuildResult
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -298,13 +299,13 @@ def echo_json(data: Any, *, err: bool = False) -> None:
 
 
 def finish_build(
-    result: dict[str, Any],
+    result: BuildResult,
     report: Any,
     started: float,
     *,
     as_json: bool,
     write: Callable[[], Any],
-    summary: Callable[[dict[str, Any]], str],
+    summary: Callable[[BuildResult], str],
     name: str,
     err: bool = False,
 ) -> None:
@@ -323,13 +324,13 @@ def finish_build(
 
     if not report.passed:
         if as_json:
-            result["output"] = None
-            result["seconds"] = time.perf_counter() - started
-            echo_json(result, err=err)
+            result.output = None
+            result.seconds = time.perf_counter() - started
+            echo_json(result.to_dict(), err=err)
         raise CheckFailed(report, name)
     write()
-    result["seconds"] = time.perf_counter() - started
+    result.seconds = time.perf_counter() - started
     if as_json:
-        echo_json(result, err=err)
+        echo_json(result.to_dict(), err=err)
     else:
         click.echo(summary(result), err=err)
