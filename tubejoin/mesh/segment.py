@@ -189,13 +189,17 @@ class Segment:
         -------
         (S, 3) float
         """
-        grid = slice_grid(
-            *self.ends,
-            self.start.tangent,
-            self.end.tangent,
-            self.bias_kind,
-            self.bias_params,
-            samples,
+        grid = (
+            self.grid  # the mesh's own rows, already sampled
+            if samples == self.samples
+            else slice_grid(
+                *self.ends,
+                self.start.tangent,
+                self.end.tangent,
+                self.bias_kind,
+                self.bias_params,
+                samples,
+            )
         )
         grid = grid - grid.mean(axis=1, keepdims=True)
         area = 0.5 * np.cross(grid, np.roll(grid, -1, axis=1)).sum(axis=1)
