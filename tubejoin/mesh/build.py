@@ -7,21 +7,39 @@ from here. Adding a form touches only :data:`BUILDERS`.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..spec.run import PartsSpec, RunSpec
-from .joint import build_joint
 from .output import BuiltMesh
-from .parts import build_parts
-from .run import build_run
+
+
+def _joint(spec: Spec, **options: Any) -> BuiltMesh:
+    from .joint import build_joint
+
+    return build_joint(spec, **options)
+
+
+def _run(spec: RunSpec, **options: Any) -> BuiltMesh:
+    from .run import build_run
+
+    return build_run(spec, **options)
+
+
+def _fitting(spec: PartsSpec, **options: Any) -> BuiltMesh:
+    from .parts import build_parts
+
+    return build_parts(spec, **options)
+
 
 BUILDERS: dict[type, Callable[..., BuiltMesh]] = {
-    Spec: build_joint,
-    RunSpec: build_run,
-    PartsSpec: build_parts,
+    Spec: _joint,
+    RunSpec: _run,
+    PartsSpec: _fitting,
 }
-"""The builder of each spec type: a joint, a run, a fitting."""
+"""The builder of each spec type: a joint, a run, a fitting (each imported when first used,
+so a joint's build loads no run or fitting code)."""
 
 
 def build(

@@ -10,12 +10,15 @@ solid tube adds its caps (a fan's centre corners coincide), a hollow one its inn
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..checks.structured import Grid, MeshStructure
 from ..typed import IntArray
 from .loft import TubeShape, identity_pairs, read_only, strip_faces, tube_faces
+
+if TYPE_CHECKING:
+    from ..checks.structured import MeshStructure
 
 
 def _strip_offsets(shape: TubeShape) -> IntArray:
@@ -65,6 +68,8 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
     or the last: ``bands`` start patch rows there). Strips with staircases and triangulated
     caps are not declared (the check tests them in general).
     """
+    from ..checks.structured import Grid, MeshStructure
+
     count, walls = shape.vertex_count, len(tube_faces(shape)[0])
     start_cap = walls
     end_cap = walls + (shape.sizes[0] if start_fan else shape.sizes[0] - 2)
@@ -100,6 +105,8 @@ def loop_structure(shape: TubeShape) -> MeshStructure:
     The closing strip (last row → first) is not declared, so the check tests it in general; the
     face numbering is :func:`tube_faces`', which the loop keeps.
     """
+    from ..checks.structured import Grid, MeshStructure
+
     last_row = len(shape.sizes) - 1
     grids = []
     for first, last in _grid_runs(shape):
@@ -122,6 +129,8 @@ def hollow_structure(
     to inner last. Otherwise each identity run (the inner one in reverse row order, so that its
     faces wind like the outer ones) and each identity rim is a grid of its own.
     """
+    from ..checks.structured import Grid, MeshStructure
+
     offset = outer.vertex_count
     outer_walls, inner_walls = len(tube_faces(outer)[0]), len(tube_faces(inner)[0])
     rims = outer_walls + inner_walls
