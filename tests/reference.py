@@ -341,3 +341,48 @@ def bend_between(start, tangent, toward, bend_radius: float, degrees: float, rad
     # revolve's start point (R, 0, 0) must land on `start`, its start direction +y on `tangent`
     x, y = -toward, tangent
     return solid.transform(np.column_stack([x, y, np.cross(x, y), centre]))
+
+
+# --- distances to the exact torus (issue 18) ------------------------------------------------
+
+
+def torus_distance(points, centre, axis, toward, bend_radius: float, radius: float, degrees):
+    """Distance of each point from the torus section a tube of ``radius`` sweeps along a
+    circular bend of ``bend_radius`` about ``centre`` (``axis`` its unit normal), from the
+    direction ``toward`` (unit, centre → centre line at the start) turning ``degrees`` about
+    ``axis`` by the right-hand rule, its two flat end discs included.
+
+    Closed form: in cylindrical coordinates about the axis, a point at height ``h``, distance
+    ``ρ`` from the axis and angle ``φ`` is ``|√((ρ − R)² + h²) − r|`` from the tube when ``φ``
+    lies within the bend; otherwise the nearest end disc's distance (the disc at angle 0 or
+    ``degrees``), computed in that disc's plane.
+    """
+    p = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
+    z, x = unit(np.asarray(axis, float)), unit(np.asarray(toward, float))
+    y = np.cross(z, x)
+    px, py, h = p @ x, p @ y, p @ z
+    rho, phi = np.hypot(px, py), np.mod(np.arctan2(py, px), 2.0 * np.pi)
+    span = math.radians(degrees)
+    tube = np.abs(np.hypot(rho - bend_radius, h) - radius)
+
+    def disc(angle: float) -> np.ndarray:
+        e = np.array([math.cos(angle), math.sin(angle)])
+        normal = np.array([-math.sin(angle), math.cos(angle)])
+        along = px * e[0] + py * e[1]  # in the disc's plane, from the axis
+        off = px * normal[0] + py * normal[1]  # out of the plane
+        radial = np.hypot(along - bend_radius, h)
+        inside = np.maximum(radial - radius, 0.0)
+        return np.hypot(off, inside)
+
+    within = phi <= span + 1e-12
+    ends = np.minimum(disc(0.0), disc(span))
+    return np.where(within, np.minimum(tube, ends), ends)
+
+
+def mesh_sample_points(vertices, faces) -> np.ndarray:
+    """Every vertex, every edge midpoint and every face centroid of a triangle mesh."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    edges = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    edges = np.unique(np.sort(edges, axis=1), axis=0)
+    return np.concatenate([v, v[edges].mean(axis=1), v[f].mean(axis=1)])

@@ -78,6 +78,10 @@ class BiasRule:
     summary: str
     tangents: TangentRule
     parameters: Mapping[str, Parameter] = field(default_factory=dict)
+    circular: bool = False
+    """Whether the slices stand for circular arcs: where a slice's ends and tangents lie on
+    one circle, the intended surface is that circle (:mod:`tubejoin.geometry.arcs`), the cubic
+    its approximation, and a bend may be split into exact pieces for a tolerance."""
 
 
 def chord_lengths(start_points: ArrayLike, end_points: ArrayLike) -> FloatArray:
@@ -211,6 +215,7 @@ RULES: dict[str, BiasRule] = {
         "β = d·2·tan(θ/4)/sin(θ/2): near-circular slices, constant bend radius",
         _axial(lambda d, theta, p: arc_bias(d, theta)),
         {"scale": _SCALE},
+        circular=True,
     ),
 }
 """The bias rules by name. Adding a rule touches only this table."""

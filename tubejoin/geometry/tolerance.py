@@ -15,13 +15,13 @@ curve when (Wang's formula for degree 3, :math:`\tfrac{d(d-1)}{8} = \tfrac34`)
 
 the largest over all slices; the rows are :math:`n + 1` (the end row included).
 
-**Measured.** The contract is the measured distance of the mesh from the smooth surface it
-approximates (:func:`staircase_surface`): mesh points are carried onto the surface from their own
-surface parameters :math:`(\sigma, t)` by Gauss–Newton steps to the nearest surface point
-(:func:`surface_distance`). Which mesh points are measured, and how the counts are raised while
-the measurement is over, is :mod:`tubejoin.mesh.resolution`'s
-(:func:`~tubejoin.mesh.resolution.segment_deviation`), the one measuring path.
-"""
+**Measured.** The contract is the measured distance of the mesh from the smooth surface the spec
+means (:func:`staircase_surface`; for ``arc`` slices on one circle, that circle, so a bend between
+equal circles is measured against the exact torus): mesh points are carried onto the surface from
+their own surface parameters :math:`(\sigma, t)` by Gauss–Newton steps to the nearest surface point
+(:func:`surface_distance`). Which mesh points are measured, and how the counts are raised while the
+measurement is over, is :mod:`tubejoin.mesh.resolution`'s
+(:func:`~tubejoin.mesh.resolution.segment_deviation`), the one measuring path. """
 
 from __future__ import annotations
 
@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..typed import FloatArray
+from .arcs import exact_slices, stands_for_circles
 from .bias import slice_tangents
 from .hermite import hermite_basis
 from .profiles import Profile, points_at, to_ring
@@ -120,6 +121,11 @@ def staircase_surface(
     (it stays put where the staircase does not advance :math:`i`), likewise the end end, and the
     slice is the biased hermite between those two points with the bias rule's tangents for its
     own chord, evaluated at :math:`t`. At :math:`\sigma = k/K` this is slice :math:`k` exactly.
+    Under a rule whose slices stand for circles (``arc``,
+    :func:`~tubejoin.geometry.arcs.stands_for_circles`), a slice whose ends and tangents lie on
+    one circle is that circle instead (:func:`~tubejoin.geometry.arcs.exact_slices`): for a bend
+    between equal circles the surface is the exact torus, and the mesh's cubic slices are
+    measured against it.
 
     Parameters
     ----------
@@ -140,6 +146,7 @@ def staircase_surface(
     """
     pairs = np.asarray(pairs, dtype=np.int64)
     count = len(pairs)
+    circles = stands_for_circles(bias_kind, bias_params)
     ends = []
     for column, fractions in ((0, start_fractions), (1, end_fractions)):
         s = np.asarray(fractions, dtype=np.float64)[pairs[:, column]]
@@ -161,7 +168,10 @@ def staircase_surface(
         m0, m1 = slice_tangents(bias_kind, placed[0], placed[1], t_s, t_e, bias_params)
         basis = hermite_basis(parameters[:, 1])  # (k, 4)
         controls = np.stack([placed[0], m0, placed[1], m1], axis=1)  # (k, 4, 3)
-        return np.einsum("kj,kjc->kc", basis, controls)
+        cubic = np.einsum("kj,kjc->kc", basis, controls)
+        if not circles:
+            return cubic
+        return exact_slices(placed[0], placed[1], t_s, t_e, parameters[:, 1], cubic)
 
     return surface
 

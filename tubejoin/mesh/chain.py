@@ -10,7 +10,12 @@ resolved parameters and the number of rings. Its stages:
    (:func:`~tubejoin.geometry.path.circular_bend`), otherwise at the centre curve's points
    :math:`c(j/k)` with its unit tangents there. An inserted ring's radius is
    :math:`h_{00}(j/k)\,r_0 + h_{01}(j/k)\,r_1`, the radius the unsplit joint has there; the
-   segment's rings are shared out so the total stays the same.
+   segment's rings are shared out so the total stays the same. With a ``tolerance``, an ``arc``
+   segment on a planar circular bend is split into as many pieces as the cubic's error needs,
+   :func:`~tubejoin.geometry.arcs.bend_pieces` on its outermost slice for
+   :data:`~tubejoin.geometry.arcs.CUBIC_SHARE` of the tolerance (the smallest count up to twice
+   that dividing the rows, so the pieces step equally;
+   :func:`~tubejoin.geometry.arcs.tolerance_pieces`).
 2. :func:`chain_frames` — one rotation-minimizing frame is carried across the whole chain: each
    segment's end seam (:func:`~.rings.segment_frame`) starts the next. When the last ring's seam is
    prescribed (the start seam of a closed loop, a joint's end frame), the mismatch angle
@@ -30,6 +35,13 @@ from typing import Any
 
 import numpy as np
 
+from ..geometry.arcs import (
+    CUBIC_SHARE,
+    bend_pieces,
+    profile_reach,
+    stands_for_circles,
+    tolerance_pieces,
+)
 from ..geometry.bias import tangent_angle
 from ..geometry.frames import rotate_about
 from ..geometry.hermite import hermite_basis, normalize
@@ -100,8 +112,9 @@ def share_samples(samples: int, pieces: int) -> list[int]:
     return [base + 1 + (1 if j < extra else 0) for j in range(pieces)]
 
 
-def split_arcs(chain: Chain) -> Chain:
-    """Split every ``arc`` segment turning more than 90° (see the module docstring).
+def split_arcs(chain: Chain, tolerance: float | None = None) -> Chain:
+    """Split every ``arc`` segment turning more than 90°, and with a ``tolerance`` every
+    circular one into as many pieces as it needs (see the module docstring).
 
     Returns
     -------
@@ -120,7 +133,7 @@ def split_arcs(chain: Chain) -> Chain:
         outlines.append(None if chain.outlines is None else chain.outlines[index])
         if index >= chain.segment_count:
             continue
-        pieces = _pieces(chain, index)
+        pieces = _pieces(chain, index, tolerance)
         points, directions, piece_radii = _inserted_rings(chain, index, pieces)
         centers.extend(points)
         tangents.extend(directions)
@@ -145,15 +158,29 @@ def split_arcs(chain: Chain) -> Chain:
     )
 
 
-def _pieces(chain: Chain, index: int) -> int:
-    """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections."""
+def _pieces(chain: Chain, index: int, tolerance: float | None = None) -> int:
+    """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections, or
+    with a ``tolerance`` a circular bend
+    (:func:`~tubejoin.geometry.arcs.tolerance_pieces`)."""
     if chain.kinds[index] != "arc":
         return 1
     first, last = chain.ends(index)
     if chain.outlines is not None and chain.outlines[first] != chain.outlines[last]:
         return 1
     theta = tangent_angle(chain.tangents[first], chain.tangents[last])
-    return min(split_count(theta), chain.samples[index] - 1)
+    quarters = min(split_count(theta), chain.samples[index] - 1)
+    if tolerance is None or not stands_for_circles(chain.kinds[index], chain.params[index]):
+        return quarters
+    bend = circular_bend(
+        chain.centers[first], chain.tangents[first], chain.centers[last], chain.tangents[last]
+    )
+    if bend is None:
+        return quarters
+    outline = None if chain.outlines is None else chain.outlines[first]
+    reach = float(chain.radii[first]) if outline is None else profile_reach(outline)
+    return tolerance_pieces(
+        bend_pieces(bend[0], bend[1] + reach, tolerance * CUBIC_SHARE), chain.samples[index] - 1
+    )
 
 
 def _inserted_rings(
@@ -362,10 +389,11 @@ def resolved_chain(
     closed: bool = False,
     outlines: Sequence[Any] | None = None,
     origins: Sequence[int] | None = None,
+    tolerance: float | None = None,
 ) -> Chain:
     """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
-    radius of each segment's two rings), arcs past 90° split (``origins``: see
-    :attr:`Chain.origins`)."""
+    radius of each segment's two rings), arcs past 90° split, and with a ``tolerance`` circular
+    bends into the pieces it needs (``origins``: see :attr:`Chain.origins`)."""
     from ..geometry.bias import resolve_parameters
 
     count = len(centers)
@@ -384,18 +412,19 @@ def resolved_chain(
         None if outlines is None else tuple(outlines),
         None if origins is None else tuple(origins),
     )
-    return split_arcs(chain)
+    return split_arcs(chain, tolerance)
 
 
 def split_joint_segments(
-    frame: JointFrame, start: Section, end: Section, samples: int
+    frame: JointFrame, start: Section, end: Section, samples: int, tolerance: float | None = None
 ) -> list[Segment] | None:
     """The pieces of one ``arc`` joint turning more than 90° between two circle sections.
 
     The joint's own end sections are kept exactly; between them the frame is carried across the
     pieces and the mismatch with the joint's end seam (its ``twist``, and for a non-planar joint
     the difference between the split and the unsplit centre curve) is spread over arc length.
-    The pieces share the joint's ``samples`` rings.
+    The pieces share the joint's ``samples`` rings. With a ``tolerance``, a circular bend is
+    split into as many pieces as it needs (:func:`split_arcs`).
 
     Returns
     -------
@@ -413,7 +442,8 @@ def split_joint_segments(
             (frame.bias_kind,),
             (frame.bias_params,),
             (samples,),
-        )
+        ),
+        tolerance,
     )
     if chain.segment_count == 1:
         return None

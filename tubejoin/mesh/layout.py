@@ -199,7 +199,7 @@ def joint_layout(
     def pieces(whole: Segment) -> tuple[Segment, ...]:
         if whole.start.count != whole.end.count:
             return ()
-        split = split_joint_segments(frame, whole.start, whole.end, samples)
+        split = split_joint_segments(frame, whole.start, whole.end, samples, spec.tolerance)
         return () if split is None else tuple(split)
 
     outer = segment(inner=False)

@@ -1,19 +1,21 @@
 r"""Resolution by tolerance: vertex counts from a distance bound, checked by measurement.
 
-The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices
-the slice's two ends move along the exact start and end profiles, and at every
-:math:`\sigma` the surface is the biased hermite between them under the joint's bias rule
-(:func:`tubejoin.geometry.tolerance.staircase_surface`). Mesh vertices lie on it by
-construction. The **deviation** (:func:`deviation`) is the largest distance from it over every
-wall quad's edge midpoints (along the ring, along the slice and across) and both triangles'
-centroids: from each point, Gauss–Newton steps
+The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices the
+slice's two ends move along the exact start and end profiles, and at every :math:`\sigma` the
+surface is the biased hermite between them under the joint's bias rule
+(:func:`tubejoin.geometry.tolerance.staircase_surface`); for ``arc`` slices lying on one circle the
+slice is that circle, so a bend between equal circles is measured against the exact torus. Mesh
+vertices lie on it by construction (an ``arc`` cubic's within its error,
+:mod:`tubejoin.geometry.arcs`). A joint lofted from pieces is measured piece by piece
+(:func:`tube_deviation`). The **deviation** (:func:`deviation`) is the largest distance from it
+over every wall quad's edge midpoints (along the ring, along the slice and across) and both
+triangles' centroids: from each point, Gauss–Newton steps
 (:func:`~tubejoin.geometry.tolerance.surface_distance`) start at the surface point of the same
 parameters (the corners' parameters combined as the point combines the corners) and move to the
-nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles
-lie along the surface away from their parameters' point: on ``samples/square-to-round.yaml``
-with ``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656.
-Caps, rims and sleeves are flat or straight: their deviation is the ring's, measured on the ring
-rows.
+nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles lie
+along the surface away from their parameters' point: on ``samples/square-to-round.yaml`` with
+``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656. Caps, rims
+and sleeves are flat or straight: their deviation is the ring's, measured on the ring rows.
 
 Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
 each direction getting half the tolerance (the errors add at a quad's centre):
@@ -22,8 +24,9 @@ each direction getting half the tolerance (the errors add at a quad's centre):
   stretch's curvature radius :math:`\rho` and turning :math:`\theta`,
   :math:`\lceil \theta / (2 \arccos(1 - \varepsilon/2\rho)) \rceil`; a circle
   :math:`\lceil \pi / \arccos(1 - \varepsilon / 2r) \rceil`);
-- along the slices, Wang's bound on a cubic's chord error,
-  :func:`tubejoin.geometry.tolerance.slice_samples`:
+- along circular slices (``arc``), equal-angle steps on the largest
+  (:func:`~tubejoin.geometry.arcs.arc_intervals`); along other slices, Wang's bound on a
+  cubic's chord error, :func:`tubejoin.geometry.tolerance.slice_samples`:
   :math:`\lceil \sqrt{0.75\,M / (\varepsilon/2)} \rceil` intervals plus the end row, with
   :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 + 2m_1)/3
   \rVert)`, the largest over all slices of both surfaces.
@@ -43,18 +46,20 @@ triangles at any ``samples``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import SpecError
+from ..geometry.arcs import arc_intervals, circular_slices, stands_for_circles
 from ..geometry.profiles import segments_for_tolerance
 from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
 from ..typed import FloatArray
 from .layout import JointLayout, joint_layout
 from .segment import Segment
+from .tube import TubeLayout
 
 if TYPE_CHECKING:
     from ..spec import Spec
@@ -146,13 +151,32 @@ def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
     )
 
 
-def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
-    """The largest :class:`Deviation` over a joint's outer and inner surfaces
-    (:func:`segment_deviation`)."""
-    parts = [segment_deviation(layout.outer, iterations=iterations)]
-    if layout.inner is not None:
-        parts.append(segment_deviation(layout.inner, iterations=iterations))
+def surface_deviation(segments: Sequence[Segment], *, iterations: int = 8) -> Deviation:
+    """:class:`Deviation` of one surface lofted from consecutive ``segments`` (a split bend's
+    pieces, a run's segments): the first one's start ring, the last one's end ring, the
+    largest of the rest (:func:`segment_deviation`)."""
+    parts = [segment_deviation(segment, iterations=iterations) for segment in segments]
+    return Deviation(
+        maximum=max(p.maximum for p in parts),
+        start_ring=parts[0].start_ring,
+        end_ring=parts[-1].end_ring,
+        along=max(p.along for p in parts),
+    )
+
+
+def tube_deviation(tube: TubeLayout, *, iterations: int = 8) -> Deviation:
+    """The largest :class:`Deviation` over a tube's outer and inner surfaces, each measured
+    on the segments it is lofted from (:func:`surface_deviation`)."""
+    parts = [surface_deviation(tube.outer, iterations=iterations)]
+    if tube.inner is not None:
+        parts.append(surface_deviation(tube.inner, iterations=iterations))
     return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
+
+
+def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
+    """The largest :class:`Deviation` over a joint's outer and inner surfaces, on the segments
+    the mesh is lofted from (a split ``arc`` joint's pieces; :func:`tube_deviation`)."""
+    return tube_deviation(layout.tube, iterations=iterations)
 
 
 def resolve(
@@ -200,10 +224,7 @@ def resolve(
     if free["samples"]:
         rings = joint_layout(spec, frame, **{**counts, "samples": 2})
         segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
-        counts["samples"] = max(
-            slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
-            for s in segments
-        )
+        counts["samples"] = max(estimated_samples(s, tolerance / 2.0) for s in segments)
     best: tuple[dict[str, int], Deviation] | None = None
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
@@ -231,6 +252,21 @@ def resolve(
         f"{measured.maximum:.4g}); give larger counts or a larger tolerance",
         spec.source,
     )
+
+
+def estimated_samples(segment: Segment, tolerance: float) -> int:
+    """Rows along a segment's slices for a chord error within ``tolerance``: for slices that
+    stand for circles and lie on them, equal-angle steps on the largest one
+    (:func:`~tubejoin.geometry.arcs.arc_intervals`, the cubic being near-uniform in angle),
+    else Wang's bound (:func:`~tubejoin.geometry.tolerance.slice_samples`); the end row
+    included."""
+    a, b = segment.ends
+    if stands_for_circles(segment.bias_kind, segment.bias_params):
+        start, end = segment.start.tangent, segment.end.tangent
+        circular, theta, radius, _ = circular_slices(a, b, start, end)
+        if circular.all():
+            return arc_intervals(theta, radius, tolerance) + 1
+    return slice_samples(a, segment.tangents[0], b, segment.tangents[1], tolerance)
 
 
 STALL_GROWTH = 2.0
