@@ -346,7 +346,9 @@ def bend_between(start, tangent, toward, bend_radius: float, degrees: float, rad
 # --- distances to the exact torus (issue 18) ------------------------------------------------
 
 
-def torus_distance(points, centre, axis, toward, bend_radius: float, radius: float, degrees):
+def torus_distance(
+    points, centre, axis, toward, bend_radius: float, radius: float, degrees, *, ends=True
+):
     """Distance of each point from the torus section a tube of ``radius`` sweeps along a
     circular bend of ``bend_radius`` about ``centre`` (``axis`` its unit normal), from the
     direction ``toward`` (unit, centre → centre line at the start) turning ``degrees`` about
@@ -355,7 +357,8 @@ def torus_distance(points, centre, axis, toward, bend_radius: float, radius: flo
     Closed form: in cylindrical coordinates about the axis, a point at height ``h``, distance
     ``ρ`` from the axis and angle ``φ`` is ``|√((ρ − R)² + h²) − r|`` from the tube when ``φ``
     lies within the bend; otherwise the nearest end disc's distance (the disc at angle 0 or
-    ``degrees``), computed in that disc's plane.
+    ``degrees``), computed in that disc's plane. ``ends=False``: the wall alone (outside the
+    bend, the distance to the nearest end circle), for a bend between other pieces of a run.
     """
     p = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
     z, x = unit(np.asarray(axis, float)), unit(np.asarray(toward, float))
@@ -371,12 +374,33 @@ def torus_distance(points, centre, axis, toward, bend_radius: float, radius: flo
         along = px * e[0] + py * e[1]  # in the disc's plane, from the axis
         off = px * normal[0] + py * normal[1]  # out of the plane
         radial = np.hypot(along - bend_radius, h)
-        inside = np.maximum(radial - radius, 0.0)
+        inside = np.maximum(radial - radius, 0.0) if ends else np.abs(radial - radius)
         return np.hypot(off, inside)
 
     within = phi <= span + 1e-12
-    ends = np.minimum(disc(0.0), disc(span))
-    return np.where(within, np.minimum(tube, ends), ends)
+    nearest_end = np.minimum(disc(0.0), disc(span))
+    return np.where(within, np.minimum(tube, nearest_end) if ends else tube, nearest_end)
+
+
+def cylinder_distance(points, start, end, radius: float, *, ends=True) -> np.ndarray:
+    """Distance of each point from the cylinder of ``radius`` from ``start`` to ``end``: its
+    wall (beyond either end, the distance to that end's circle) and with ``ends`` its two
+    flat discs."""
+    p = np.asarray(points, dtype=float) - np.asarray(start, dtype=float)
+    axis = np.asarray(end, dtype=float) - np.asarray(start, dtype=float)
+    length = float(np.linalg.norm(axis))
+    axis = axis / length
+    s = p @ axis
+    rho = np.linalg.norm(p - s[:, None] * axis, axis=1)
+    excess = np.maximum(np.maximum(-s, s - length), 0.0)
+    wall = np.hypot(excess, rho - radius)
+    if not ends:
+        return wall
+    discs = np.minimum(
+        np.hypot(s, np.maximum(rho - radius, 0.0)),
+        np.hypot(s - length, np.maximum(rho - radius, 0.0)),
+    )
+    return np.minimum(wall, discs)
 
 
 def mesh_sample_points(vertices, faces) -> np.ndarray:

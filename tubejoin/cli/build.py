@@ -36,19 +36,46 @@ def standard_output() -> BinaryIO:
 
 
 def resolution(built: Any) -> Resolution:
-    """The segments, samples and deviation of a built mesh: a joint's from its layout; a
-    run's (or a fitting's largest) from its spec, no deviation."""
+    """The segments, samples and deviation of a built mesh: a joint's from its layout, a run's
+    from its spec and chain, a fitting's largest over its parts. The deviation is the one the
+    tolerance's resolution measured, else measured now (:func:`measured_deviation`)."""
     layout = getattr(built, "layout", None)
     if layout is not None:
         return Resolution(
             layout.start_segments,
             layout.end_segments,
             layout.samples,
-            None if built.deviation is None else built.deviation.maximum,
+            measured_deviation(built),
         )
-    specs = getattr(built.spec, "parts", None) or (built.spec,)
-    segments = max(spec.segments for spec in specs)
-    return Resolution(segments, segments, max(spec.samples for spec in specs))
+    if getattr(built, "chain", None) is not None:  # a run
+        segments = built.spec.segments
+        return Resolution(segments, segments, max(built.chain.samples), measured_deviation(built))
+    parts = getattr(built, "parts", None)
+    if not parts:
+        return Resolution(built.spec.segments, built.spec.segments, built.spec.samples)
+    resolutions = [resolution(part) for part in parts]
+    deviations = [r.deviation for r in resolutions if r.deviation is not None]
+    return Resolution(
+        max(r.start_segments for r in resolutions),
+        max(r.end_segments for r in resolutions),
+        max(r.samples for r in resolutions),
+        max(deviations) if deviations else None,
+    )
+
+
+def measured_deviation(built: Any) -> float | None:
+    """The largest distance of a joint's or run's mesh from its intended surface: measured by
+    the tolerance's resolution, else now on its tube layout
+    (:func:`~tubejoin.mesh.resolution.tube_deviation`); ``None`` without one."""
+    if built.deviation is not None:
+        return float(built.deviation.maximum)
+    layout = getattr(built, "layout", None)
+    tube = layout.tube if layout is not None else getattr(built, "tube", None)
+    if tube is None:
+        return None
+    from ..mesh.resolution import tube_deviation
+
+    return float(tube_deviation(tube).maximum)
 
 
 def summary(result: Mapping[str, Any]) -> str:

@@ -112,9 +112,10 @@ def share_samples(samples: int, pieces: int) -> list[int]:
     return [base + 1 + (1 if j < extra else 0) for j in range(pieces)]
 
 
-def split_arcs(chain: Chain, tolerance: float | None = None) -> Chain:
+def split_arcs(chain: Chain, tolerance: float | Sequence[float | None] | None = None) -> Chain:
     """Split every ``arc`` segment turning more than 90°, and with a ``tolerance`` every
-    circular one into as many pieces as it needs (see the module docstring).
+    circular one into as many pieces as it needs (see the module docstring); ``tolerance`` one
+    for the chain or one per segment.
 
     Returns
     -------
@@ -133,7 +134,8 @@ def split_arcs(chain: Chain, tolerance: float | None = None) -> Chain:
         outlines.append(None if chain.outlines is None else chain.outlines[index])
         if index >= chain.segment_count:
             continue
-        pieces = _pieces(chain, index, tolerance)
+        given = tolerance if tolerance is None or np.isscalar(tolerance) else tolerance[index]
+        pieces = _pieces(chain, index, given)
         points, directions, piece_radii = _inserted_rings(chain, index, pieces)
         centers.extend(points)
         tangents.extend(directions)
@@ -389,7 +391,7 @@ def resolved_chain(
     closed: bool = False,
     outlines: Sequence[Any] | None = None,
     origins: Sequence[int] | None = None,
-    tolerance: float | None = None,
+    tolerance: float | Sequence[float | None] | None = None,
 ) -> Chain:
     """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
     radius of each segment's two rings), arcs past 90° split, and with a ``tolerance`` circular

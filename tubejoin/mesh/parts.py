@@ -143,7 +143,8 @@ def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntA
         )
         return layout.tube.bore(BORE_MARGIN * min(walls))
     assert isinstance(spec, RunSpec) and spec.wall is not None
-    return run_layout(spec, part.chain, part.frames).bore(BORE_MARGIN * spec.wall)
+    resolved = replace(spec, segments=part.spec.segments)  # a tolerance may have chosen it
+    return run_layout(resolved, part.chain, part.frames).bore(BORE_MARGIN * spec.wall)
 
 
 def part_ends(part: Joint | Run) -> FloatArray:

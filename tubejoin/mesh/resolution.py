@@ -107,6 +107,7 @@ class Deviation:
 
 
 _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
+    ("vertex", ((0, 0),)),
     ("ring", ((0, 0), (1, 0))),
     ("along", ((0, 0), (0, 1))),
     ("diagonal", ((0, 0), (1, 1))),
@@ -114,7 +115,8 @@ _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
     ("centroid", ((0, 0), (1, 1), (0, 1))),
 )
 """Measured points of each quad ``(k, r)``: corners as (slice step, row step), equal weights —
-edge midpoints along the ring, along the slice and across, and both triangles' centroids."""
+its first corner (the vertices: an ``arc`` slice's lie on its cubic, off the circle), edge
+midpoints along the ring, along the slice and across, and both triangles' centroids."""
 
 
 def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
@@ -128,7 +130,7 @@ def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
     wrapped = np.concatenate([grid, grid[:, :1]], axis=1)  # (S, K + 1, 3)
     t_rows = np.linspace(0.0, 1.0, rows)
     k, r = np.meshgrid(np.arange(slices), np.arange(rows), indexing="xy")
-    found: dict[str, list[FloatArray]] = {"ring": [], "along": [], "diagonal": [], "centroid": []}
+    found: dict[str, list[FloatArray]] = {name: [] for name, _ in _STENCILS}
     ring_rows: dict[str, FloatArray] = {}
     for name, corners in _STENCILS:
         last_row = rows - (1 if any(dr for _, dr in corners) else 0)

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,6 +47,8 @@ from .chain import (
 )
 from .output import BuiltMesh
 from .pairing import rim_staircase
+from .resolution import Deviation
+from .run_resolution import resolve_run
 from .segment import Segment
 from .tube import TubeLayout
 from .volume import accepted_band
@@ -72,6 +75,9 @@ class Run(BuiltMesh):
     seconds : float
     tube : TubeLayout
         The segments, rims and loop shift the mesh was lofted from (:func:`run_layout`).
+    deviation : Deviation or None
+        The measured distance to the intended surface, when a tolerance chose the counts
+        (:func:`~.run_resolution.resolve_run`; ``spec`` then holds the chosen ``segments``).
     """
 
     spec: RunSpec
@@ -83,6 +89,7 @@ class Run(BuiltMesh):
     report: CheckReport | None
     seconds: float
     tube: TubeLayout
+    deviation: Deviation | None = None
 
     @property
     def port_count(self) -> int:
@@ -100,8 +107,17 @@ class Run(BuiltMesh):
         return self.tube.texture()
 
 
-def run_chain(spec: RunSpec) -> Chain:
-    """The placed rings of a run (see the module docstring)."""
+def run_chain(
+    spec: RunSpec,
+    samples_by_origin: Sequence[int] | None = None,
+    *,
+    tolerances: Sequence[float | None] | None = None,
+) -> Chain:
+    """The placed rings of a run (see the module docstring).
+
+    ``samples_by_origin`` replaces the rings of the segment leaving each port (a ``path``) or
+    of each step (``steps``: each piece of a bend), and ``tolerances``, by the same index,
+    splits circular bends into the exact pieces they need (:mod:`.run_resolution`)."""
     outlines = None
     if spec.start is None:
         centers = np.array([port.center for port in spec.ports], dtype=np.float64)
@@ -112,6 +128,7 @@ def run_chain(spec: RunSpec) -> Chain:
         radii = np.array([port.size for port in spec.ports])
         count = len(spec.ports) if spec.closed else len(spec.ports) - 1
         biases = [spec.ports[i].bias or spec.bias for i in range(count)]
+        origins = list(range(count))
         samples = [spec.ports[i].samples or spec.samples for i in range(count)]
         if not all(port.circle for port in spec.ports):
             outlines = [None if port.circle else port.outline for port in spec.ports]
@@ -119,9 +136,12 @@ def run_chain(spec: RunSpec) -> Chain:
         path = walk(spec.start.center, spec.start.direction, spec.start.radius, spec.steps)
         centers, tangents, radii = path.centers, path.tangents, path.radii
         biases = [STEP_BIAS.get(kind, spec.bias) for kind in path.kinds]
+        origins = list(path.steps)
         samples = [spec.steps[step].samples or spec.samples for step in path.steps]
         if any(outline is not None for outline in path.outlines):
             outlines = list(path.outlines)
+    if samples_by_origin is not None:
+        samples = [samples_by_origin[origin] for origin in origins]
     return resolved_chain(
         centers,
         tangents,
@@ -131,6 +151,7 @@ def run_chain(spec: RunSpec) -> Chain:
         closed=spec.closed,
         outlines=outlines,
         origins=None if spec.start is None else path.steps,
+        tolerance=None if tolerances is None else [tolerances[origin] for origin in origins],
     )
 
 
@@ -224,6 +245,22 @@ def check_run_size(spec: RunSpec, chain: Chain, max_vertices: int) -> None:
         )
 
 
+def place_run(
+    spec: RunSpec,
+    samples_by_origin: Sequence[int] | None = None,
+    tolerances: Sequence[float | None] | None = None,
+    *,
+    max_vertices: int | None = None,
+) -> tuple[Chain, ChainFrames, TubeLayout]:
+    """The run's chain (:func:`run_chain`, its size checked against ``max_vertices`` when
+    given), frames and tube layout."""
+    chain = run_chain(spec, samples_by_origin, tolerances=tolerances)
+    if max_vertices is not None:
+        check_run_size(spec, chain, max_vertices)
+    frames = run_frames(spec, chain)
+    return chain, frames, run_layout(spec, chain, frames)
+
+
 def build_run(
     spec: RunSpec,
     *,
@@ -242,16 +279,15 @@ def build_run(
     """
     started = time.perf_counter()
     try:
-        chain = run_chain(spec)
+        with np.errstate(over="ignore", invalid="ignore"):
+            spec, chain, frames, tube, measured = resolve_run(
+                spec, place_run, max_vertices=max_vertices
+            )
+            vertices, faces, groups = tube.mesh()
     except SpecError as error:
         if spec.source and not error.source:
             raise error.with_source(spec.source) from None
         raise
-    check_run_size(spec, chain, max_vertices)
-    with np.errstate(over="ignore", invalid="ignore"):
-        frames = run_frames(spec, chain)
-        tube = run_layout(spec, chain, frames)
-        vertices, faces, groups = tube.mesh()
     require_finite(vertices, "run", spec.source)
     report = None
     if check_mesh:
@@ -266,4 +302,4 @@ def build_run(
         band = accepted_band(DEFAULT_VOLUME_BAND if volume_band is None else volume_band)
         report = check_volume(report, tube.volume(frames.segments), band)
     seconds = time.perf_counter() - started
-    return Run(spec, chain, frames, vertices, faces, groups, report, seconds, tube)
+    return Run(spec, chain, frames, vertices, faces, groups, report, seconds, tube, measured)

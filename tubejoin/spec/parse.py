@@ -211,18 +211,18 @@ def parse_bias(data: Any) -> Bias:
 RUN_FORMS = ("path", "steps", "bend", "parts")
 """Top-level keys that make a spec a run or a fitting rather than one joint."""
 
-_SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
+_SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall", "tolerance")
 _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
-_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
-_INHERITED = ("segments", "samples", "bias", "wall")
-_PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples")
+_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall", "tolerance")
+_INHERITED = ("segments", "samples", "bias", "wall", "tolerance")
+_PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples", "tolerance")
 _START_KEYS = ("center", "direction", "radius", "diameter")
 _STEP_KEYS = {
     "bend": ("angle", "radius", "toward", "roll"),
     "reduce": ("length", "radius", "diameter", "profile"),
 }
-_STEP_OPTIONS = ("samples",)
+_STEP_OPTIONS = ("samples", "tolerance")
 """Keys a step may hold beside its kind (``{straight: 30, samples: 2}``)."""
 _STEP_REQUIRED = {"bend": ("angle", "radius"), "reduce": ("length",)}
 
@@ -259,6 +259,9 @@ def _run(data: Mapping[str, Any], default_name: str, source: str | None) -> RunS
         seam=fields.lookup(top, "seam", "seam", None),
         bias=bias,
         wall=fields.lookup(top, "wall", "wall", None),
+        tolerance=fields.lookup(top, "tolerance", "tolerance", None),
+        fixed_segments=top.get("segments") is not None,
+        fixed_samples=top.get("samples") is not None,
         source=source,
     )
     if is_path:
@@ -306,6 +309,7 @@ def _ports(items: Any) -> tuple[Port, ...]:
                     tangent=fields.lookup(port, "tangent", "tangent", None),
                     bias=None if bias is None else parse_bias(bias),
                     samples=fields.lookup(port, "samples", "samples", None),
+                    tolerance=fields.lookup(port, "tolerance", "tolerance", None),
                 )
             )
     return tuple(ports)
@@ -327,8 +331,11 @@ def _step(item: Any, here: str) -> Step:
     value, where = item[key], fields.join(here, key)
     with fields.within(here):
         samples = fields.optional_integer(item.get("samples"), "samples", minimum=2)
+        tolerance = fields.optional_number(
+            item.get("tolerance"), "tolerance", exclusive_minimum=0.0
+        )
     if key == "straight":
-        return Straight(fields.number(value, where, exclusive_minimum=0.0), samples)
+        return Straight(fields.number(value, where, exclusive_minimum=0.0), samples, tolerance)
     with fields.within(where):
         body = fields.mapping(value, "", _STEP_KEYS[key])
         for name in _STEP_REQUIRED[key]:
@@ -336,7 +343,7 @@ def _step(item: Any, here: str) -> Step:
         values = {name: body.get(name) for name in _STEP_KEYS[key] if name != "diameter"}
         if "diameter" in _STEP_KEYS[key]:
             values["radius"] = radius_or_diameter(body, "")
-        return STEP_KINDS[key](**values, samples=samples)
+        return STEP_KINDS[key](**values, samples=samples, tolerance=tolerance)
 
 
 def _required_radius(data: Mapping[str, Any]) -> float:

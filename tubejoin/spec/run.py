@@ -83,7 +83,7 @@ class Port:
     tangent : (3,) float, unit, or None
         Direction of travel through the ring; ``None`` for the centripetal Catmull–Rom direction
         (interior ports) or the chord to the neighbour (end ports).
-    bias, samples : optional
+    bias, samples, tolerance : optional
         Of the segment leaving this port; ``None`` for the run's.
     profile : Profile or None
     """
@@ -94,6 +94,7 @@ class Port:
     bias: Bias | None = None
     samples: int | None = None
     profile: Profile | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
@@ -105,6 +106,7 @@ class Port:
             bias=None if self.bias is None else _run_bias(self.bias),
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
             profile=profile,
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     circle = TubeEnd.circle
@@ -115,16 +117,18 @@ class Port:
 @dataclass(frozen=True)
 class Straight:
     """A straight sleeve of ``length`` along the travel direction; ``samples`` rings along it
-    (``None``: the run's)."""
+    and its ``tolerance`` (``None``: the run's)."""
 
     length: float
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         fields.store(
             self,
             length=fields.number(self.length, "", exclusive_minimum=0.0),
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
@@ -152,6 +156,8 @@ class Bend:
         the travel direction (0 when neither is given: the previous plane).
     samples : int or None
         Rings along each piece of the bend (one piece per 90° or less); ``None``: the run's.
+    tolerance : float or None
+        The bend's own tolerance (its samples and exact pieces); ``None``: the run's.
     """
 
     angle: float
@@ -159,6 +165,7 @@ class Bend:
     toward: Vector | None = None
     roll: float | None = None
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
@@ -175,6 +182,7 @@ class Bend:
             toward=toward,
             roll=roll,
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
@@ -193,12 +201,14 @@ class Bend:
 @dataclass(frozen=True)
 class Reduce:
     """A straight joint of ``length`` to a new section: a circle of ``radius`` or a ``profile``
-    (the run's bias rule), with ``samples`` rings along it (``None``: the run's)."""
+    (the run's bias rule), with ``samples`` rings along it and its ``tolerance`` (``None``: the
+    run's)."""
 
     length: float
     radius: float | None = None
     profile: Profile | None = None
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
@@ -208,6 +218,7 @@ class Reduce:
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             profile=profile,
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
@@ -234,10 +245,13 @@ STEP_KINDS = {"straight": Straight, "bend": Bend, "reduce": Reduce}
 class RunSpec:
     """A validated run: a ``path`` of ports, or a ``start`` ring and turtle ``steps``.
 
-    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel
-    direction. Checked on construction: at least two ports (three for a closed loop),
-    consecutive centres distinct, every bend radius larger than the tube radius there, a first
-    bend with ``toward``, a wall thinner than every tube and no wall on a closed loop.
+    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel direction.
+    With a ``tolerance`` (here or on a port or step) the counts not given (``fixed_segments``,
+    ``fixed_samples``, a port's or step's ``samples``) are chosen to meet it
+    (:mod:`tubejoin.mesh.run_resolution`). Checked on construction: at least two ports (three for a
+    closed loop), consecutive centres distinct, every bend radius larger than the tube radius
+    there, a first bend with ``toward``, a wall thinner than every tube and no wall on a closed
+    loop.
 
     Raises
     ------
@@ -257,6 +271,9 @@ class RunSpec:
     bias: Bias = field(default_factory=Bias)
     wall: float | None = None
     source: str | None = None
+    tolerance: float | None = None
+    fixed_segments: bool = False
+    fixed_samples: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.closed, bool):
@@ -270,6 +287,9 @@ class RunSpec:
             seam=fields.optional_vector(self.seam, "seam", unit=True),
             bias=_run_bias(self.bias),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
+            fixed_segments=bool(self.fixed_segments),
+            fixed_samples=bool(self.fixed_samples),
             ports=tuple(self.ports),
             steps=tuple(self.steps),
         )
@@ -360,6 +380,14 @@ class RunSpec:
     @property
     def hollow(self) -> bool:
         return self.wall is not None
+
+    def tolerances(self) -> tuple[float | None, ...]:
+        """The tolerance of each port's leaving segment (a ``path``) or of each step: its own,
+        else the run's; ``None`` where neither is given."""
+        given = self.ports if self.start is None else self.steps
+        return tuple(
+            self.tolerance if item.tolerance is None else item.tolerance for item in given
+        )
 
     @property
     def sections(self) -> tuple[tuple[Port | TubeEnd | Reduce, str], ...]:

@@ -22,6 +22,9 @@ _DIAMETER = {**_RADIUS, "description": "Twice the radius, instead of it."}
 _SAMPLES = {"type": "integer", "minimum": 2}
 
 
+_TOLERANCE = {"type": "number", "exclusiveMinimum": 0}
+
+
 def _section(*, profile: str | None) -> dict[str, Any]:
     """A ring's section: a circle of ``radius`` or ``diameter`` or, with ``profile`` (its
     description), a closed profile; exactly one."""
@@ -208,8 +211,7 @@ def _joint_form() -> dict[str, Any]:
                 "description": "Pairs [i, j] the staircase must pass through (monotone).",
             },
             "tolerance": {
-                "type": "number",
-                "exclusiveMinimum": 0,
+                **_TOLERANCE,
                 "description": "Largest distance of the mesh from the smooth surface; chooses "
                 "the counts not given.",
             },
@@ -232,9 +234,11 @@ def _joint_form() -> dict[str, Any]:
 
 
 def _shared_properties() -> dict[str, Any]:
-    """Fields a run takes as a joint does: name, units, resolution, seam, bias, wall."""
+    """Fields a run takes as a joint does: name, units, resolution, seam, bias, tolerance,
+    wall."""
     joint = _joint_form()["properties"]
-    shared = {key: joint[key] for key in ("name", "units", "segments", "samples", "seam", "bias")}
+    keys = ("name", "units", "segments", "samples", "seam", "bias", "tolerance")
+    shared = {key: joint[key] for key in keys}
     wall = {**joint["wall"], "description": "Wall thickness; smaller than every radius."}
     return {**shared, "wall": wall}
 
@@ -270,6 +274,10 @@ def _path_form() -> dict[str, Any]:
             },
             "bias": _bias_schema("Bias of the segment leaving this port."),
             "samples": {**_SAMPLES, "description": "Rings along the segment leaving this port."},
+            "tolerance": {
+                **_TOLERANCE,
+                "description": "Tolerance of the segment leaving this port (its samples).",
+            },
         },
     }
     return _form(
@@ -320,6 +328,7 @@ def _steps_form() -> dict[str, Any]:
         },
     }
     samples = {**_SAMPLES, "description": "Rings along this step (each piece of a bend)."}
+    tolerance = {**_TOLERANCE, "description": "Tolerance of this step (its samples, its pieces)."}
     kinds = {"straight": {"type": "number", "exclusiveMinimum": 0}, "bend": bend, "reduce": reduce}
     step = {
         "oneOf": [
@@ -327,7 +336,7 @@ def _steps_form() -> dict[str, Any]:
                 "type": "object",
                 "additionalProperties": False,
                 "required": [kind],
-                "properties": {kind: body, "samples": samples},
+                "properties": {kind: body, "samples": samples, "tolerance": tolerance},
             }
             for kind, body in kinds.items()
         ]
