@@ -243,14 +243,83 @@ def generated_specs(seed: int = 23) -> dict[str, dict[str, Any]]:
     return {f"{form}-{k:03d}": make(rng) for form, make, count in FORMS for k in range(count)}
 
 
+_ELBOW = {
+    "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 10},
+    "end": {"center": [40, 0, 40], "direction": [-1, 0, 0], "radius": 10},
+    "bias": {"kind": "arc"},
+}
+_BEND = {"start": {"center": [0, 0, 0], "direction": [0, 0, 1], "radius": 5}}
+WRITTEN: dict[str, dict[str, Any]] = {
+    # issue 18: tolerance against the exact torus, in joints, runs and fittings
+    "tolerance:arc-elbow": {"name": "arc-elbow", **_ELBOW, "tolerance": 0.01},
+    "tolerance:hollow-u-turn": {
+        "name": "u-turn",
+        **_ELBOW,
+        "end": {"center": [60, 0, 0], "direction": [0, 0, 1], "radius": 10},
+        "wall": 2,
+        "tolerance": 0.05,
+    },
+    "tolerance:bend-350": {
+        "name": "bend",
+        **_BEND,
+        "bend": {"angle": 350, "radius": 15, "toward": [1, 0, 0]},
+        "tolerance": 0.05,
+    },
+    "tolerance:steps": {
+        "name": "steps",
+        **_BEND,
+        "steps": [
+            {"straight": 20},
+            {"bend": {"angle": 120, "radius": 15, "toward": [1, 0, 0]}, "tolerance": 0.05},
+            {"reduce": {"length": 10, "radius": 4}},
+            {"bend": {"angle": 60, "radius": 12, "roll": 90}},
+        ],
+        "wall": 1,
+        "tolerance": 0.1,
+    },
+    "tolerance:path": {
+        "name": "path",
+        "path": [
+            {"center": [0, 0, 0], "radius": 5, "tangent": [0, 0, 1]},
+            {"center": [20, 0, 20], "radius": 5, "tolerance": 0.02},
+            {"center": [40, 10, 20], "radius": 5},
+        ],
+        "tolerance": 0.1,
+    },
+    "tolerance:fitting": {
+        "name": "tee",
+        "tolerance": 0.05,
+        "wall": 1.5,
+        "parts": [
+            {
+                "name": "main",
+                "start": {"center": [-30, 0, 0], "direction": [1, 0, 0], "radius": 8},
+                "steps": [{"straight": 60}],
+            },
+            {
+                "name": "branch",
+                "start": {"center": [0, 0, 0], "direction": [0, 1, 0], "radius": 8},
+                "steps": [
+                    {"straight": 10},
+                    {"bend": {"angle": 90, "radius": 16, "toward": [0, 0, 1]}},
+                ],
+            },
+        ],
+    },
+}
+"""Cases written by hand (kept apart from the generated ones, which ``generate`` remakes)."""
+
+
 def cases() -> dict[str, dict[str, Any] | str]:
-    """Every case by name: the samples' files (``sample:<name>``, as paths) and the corpus."""
+    """Every case by name: the samples' files (``sample:<name>``, as paths), the corpus and
+    the cases written by hand (:data:`WRITTEN`)."""
     listed: dict[str, dict[str, Any] | str] = {
         f"sample:{path.stem}": str(path)
         for path in sorted(SAMPLES.glob("*.yaml"))
         if path.stem != "batch"
     }
     listed.update(json.loads(CORPUS.read_text()))
+    listed.update(WRITTEN)
     return listed
 
 
