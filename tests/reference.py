@@ -410,3 +410,13 @@ def mesh_sample_points(vertices, faces) -> np.ndarray:
     edges = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
     edges = np.unique(np.sort(edges, axis=1), axis=0)
     return np.concatenate([v, v[edges].mean(axis=1), v[f].mean(axis=1)])
+
+
+def disc_distance(points, centre, normal, radius: float) -> np.ndarray:
+    """Distance of each point from the flat disc of ``radius`` about ``centre`` (unit
+    ``normal``): an open end's cap."""
+    p = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
+    n = unit(np.asarray(normal, dtype=float))
+    off = p @ n
+    rho = np.linalg.norm(p - off[:, None] * n, axis=1)
+    return np.hypot(off, np.maximum(rho - radius, 0.0))

@@ -28,13 +28,6 @@ def sample_points(built) -> np.ndarray:
     return reference.mesh_sample_points(built.vertices, built.faces)
 
 
-def disc_distance(points, centre, normal, radius: float) -> np.ndarray:
-    p = np.asarray(points) - np.asarray(centre, dtype=float)
-    off = p @ np.asarray(normal, dtype=float)
-    rho = np.linalg.norm(p - off[:, None] * np.asarray(normal, dtype=float), axis=1)
-    return np.hypot(off, np.maximum(rho - radius, 0.0))
-
-
 @pytest.mark.parametrize("degrees", [10, 120, 200, 350])
 @pytest.mark.parametrize("tolerance", [0.1, 0.01, 0.001])
 def test_a_bend_step_is_within_its_tolerance_of_the_exact_torus(degrees, tolerance) -> None:
@@ -82,8 +75,8 @@ def pipe_distances(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         reference.cylinder_distance(points, [30, 0, 50], [50, 0, 50], 10, ends=False),
         second,
         reference.cylinder_distance(points, [80, 30, 50], [80, 50, 50], 10, ends=False),
-        disc_distance(points, [0, 0, 0], [0, 0, 1], 10),
-        disc_distance(points, [80, 50, 50], [0, 1, 0], 10),
+        reference.disc_distance(points, [0, 0, 0], [0, 0, 1], 10),
+        reference.disc_distance(points, [80, 50, 50], [0, 1, 0], 10),
     ]
     return np.min(pieces, axis=0), second
 

@@ -26,6 +26,11 @@ from .options import (
     volume_band_option,
 )
 
+REPORT_ITERATIONS = 2
+"""Gauss–Newton steps of the deviation reported without a tolerance: on the samples
+``arc-elbow``, ``elbow``, ``square-to-round`` and ``pipe-run`` two steps give the converged
+distance to 6 digits in 60–90% of the time of eight."""
+
 STDOUT = "-"
 """``-o -``: write the mesh to standard output."""
 
@@ -66,7 +71,8 @@ def resolution(built: Any) -> Resolution:
 def measured_deviation(built: Any) -> float | None:
     """The largest distance of a joint's or run's mesh from its intended surface: measured by
     the tolerance's resolution, else now on its tube layout
-    (:func:`~tubejoin.mesh.resolution.tube_deviation`); ``None`` without one."""
+    (:func:`~tubejoin.mesh.resolution.tube_deviation`, :data:`REPORT_ITERATIONS` steps);
+    ``None`` without one."""
     if built.deviation is not None:
         return float(built.deviation.maximum)
     layout = getattr(built, "layout", None)
@@ -75,7 +81,7 @@ def measured_deviation(built: Any) -> float | None:
         return None
     from ..mesh.resolution import tube_deviation
 
-    return float(tube_deviation(tube).maximum)
+    return float(tube_deviation(tube, iterations=REPORT_ITERATIONS).maximum)
 
 
 def summary(result: Mapping[str, Any]) -> str:

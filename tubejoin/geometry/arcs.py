@@ -189,7 +189,8 @@ def circular_slices(
     ----------
     start_points, end_points : (k, 3) float
         :math:`A` and :math:`B`.
-    t_s, t_e : (3,) or (k, 3) float, unit
+    t_s, t_e : (3,) float, unit
+        The tangents every slice shares (a segment's two travel directions).
     tolerance : float
         On the coplanarity determinant and the two cosines (see the module docstring).
 
@@ -202,27 +203,28 @@ def circular_slices(
     """
     a = np.asarray(start_points, dtype=np.float64)
     gap = np.asarray(end_points, dtype=np.float64) - a
-    t_s = np.broadcast_to(np.asarray(t_s, dtype=np.float64), a.shape)
-    t_e = np.broadcast_to(np.asarray(t_e, dtype=np.float64), a.shape)
-    chord = np.linalg.norm(gap, axis=1)
+    t_s = np.asarray(t_s, dtype=np.float64)
+    t_e = np.asarray(t_e, dtype=np.float64)
+    normal = np.cross(t_s, t_e)
+    theta = float(np.arctan2(np.linalg.norm(normal), np.dot(t_s, t_e)))
+    chord = np.sqrt(np.einsum("ki,ki->k", gap, gap))
     q = gap / np.where(chord > 0, chord, 1.0)[:, None]
-    theta = np.arctan2(np.linalg.norm(np.cross(t_s, t_e), axis=1), np.einsum("ki,ki->k", t_s, t_e))
     half = np.cos(theta / 2.0)
-    cos_s, cos_e = np.einsum("ki,ki->k", t_s, q), np.einsum("ki,ki->k", t_e, q)
-    planar = np.abs(np.einsum("ki,ki->k", np.cross(t_s, t_e), q)) <= tolerance
+    cos_s, cos_e = q @ t_s, q @ t_e
     toward = q - cos_s[:, None] * t_s
-    length = np.linalg.norm(toward, axis=1)
+    length = np.sqrt(np.einsum("ki,ki->k", toward, toward))
     circular = (
-        planar
+        (np.abs(q @ normal) <= tolerance)
         & (np.abs(cos_s - half) <= tolerance)
         & (np.abs(cos_e - half) <= tolerance)
-        & (theta > tolerance)
         & (length > tolerance)
         & (chord > 0)
     )
+    if theta <= tolerance:
+        circular[:] = False
     toward = toward / np.where(length > 0, length, 1.0)[:, None]
-    sine = np.sin(theta / 2.0)
-    radius = chord / (2.0 * np.where(sine > 0, sine, 1.0))
+    radius = chord / (2.0 * max(np.sin(theta / 2.0), 1e-300))
+    theta = np.full(len(a), theta)
     return circular, theta, radius, toward
 
 

@@ -155,9 +155,13 @@ def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
 
 def surface_deviation(segments: Sequence[Segment], *, iterations: int = 8) -> Deviation:
     """:class:`Deviation` of one surface lofted from consecutive ``segments`` (a split bend's
-    pieces, a run's segments): the first one's start ring, the last one's end ring, the
-    largest of the rest (:func:`segment_deviation`)."""
-    parts = [segment_deviation(segment, iterations=iterations) for segment in segments]
+    pieces, a run's segments; :func:`joined`)."""
+    return joined([segment_deviation(segment, iterations=iterations) for segment in segments])
+
+
+def joined(parts: Sequence[Deviation]) -> Deviation:
+    """The :class:`Deviation` of consecutive segments' own: the first one's start ring, the
+    last one's end ring, the largest of the rest."""
     return Deviation(
         maximum=max(p.maximum for p in parts),
         start_ring=parts[0].start_ring,
@@ -166,13 +170,16 @@ def surface_deviation(segments: Sequence[Segment], *, iterations: int = 8) -> De
     )
 
 
+def widest(parts: Sequence[Deviation]) -> Deviation:
+    """Each field's largest over ``parts`` (a tube's outer and inner surfaces)."""
+    return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
+
+
 def tube_deviation(tube: TubeLayout, *, iterations: int = 8) -> Deviation:
     """The largest :class:`Deviation` over a tube's outer and inner surfaces, each measured
     on the segments it is lofted from (:func:`surface_deviation`)."""
-    parts = [surface_deviation(tube.outer, iterations=iterations)]
-    if tube.inner is not None:
-        parts.append(surface_deviation(tube.inner, iterations=iterations))
-    return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
+    surfaces = [tube.outer] + ([tube.inner] if tube.inner is not None else [])
+    return widest([surface_deviation(surface, iterations=iterations) for surface in surfaces])
 
 
 def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:

@@ -34,7 +34,14 @@ from ..errors import SpecError
 from ..geometry.profiles import Circle, segments_for_tolerance
 from ..spec.run import RunSpec
 from .chain import Chain, ChainFrames
-from .resolution import MAX_ROUNDS, Deviation, estimated_samples, segment_deviation, tube_deviation
+from .resolution import (
+    MAX_ROUNDS,
+    Deviation,
+    estimated_samples,
+    joined,
+    segment_deviation,
+    widest,
+)
 from .tube import TubeLayout
 
 
@@ -85,8 +92,7 @@ def resolve_run(
     samples = estimated_run_samples(spec, chain, tube, tolerances, free)
     for _ in range(MAX_ROUNDS):
         chain, frames, tube = place(spec, samples, tolerances, max_vertices=max_vertices)
-        measured = tube_deviation(tube)
-        by_origin = origin_errors(tube, chain, len(given))
+        measured, by_origin = origin_errors(tube, chain, len(given))
         ring = max(max(d.start_ring, d.end_ring) for found in by_origin for d in found)
         raised, ring_factor = list(samples), 1.0
         for origin, found in enumerate(by_origin):
@@ -161,13 +167,19 @@ def estimated_run_samples(
     ]
 
 
-def origin_errors(tube: TubeLayout, chain: Chain, origins: int) -> list[list[Deviation]]:
-    """The measured :class:`~.resolution.Deviation` of every segment (both surfaces), grouped by
-    the port or step that made it."""
+def origin_errors(
+    tube: TubeLayout, chain: Chain, origins: int
+) -> tuple[Deviation, list[list[Deviation]]]:
+    """The tube's measured :class:`~.resolution.Deviation` (as
+    :func:`~.resolution.tube_deviation`), and every segment's (both surfaces) grouped by the
+    port or step that made it, each segment measured once."""
     found: list[list[Deviation]] = [[] for _ in range(origins)]
     index = chain.origins or tuple(range(chain.segment_count))
     surfaces = [tube.outer] + ([tube.inner] if tube.inner is not None else [])
+    whole = []
     for surface in surfaces:
-        for origin, segment in zip(index, surface, strict=True):
-            found[origin].append(segment_deviation(segment))
-    return found
+        parts = [segment_deviation(segment) for segment in surface]
+        for origin, part in zip(index, parts, strict=True):
+            found[origin].append(part)
+        whole.append(joined(parts))
+    return widest(whole), found
