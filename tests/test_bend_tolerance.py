@@ -84,3 +84,23 @@ def test_without_a_tolerance_a_bend_keeps_todays_pieces_and_its_floor() -> None:
     assert built.layout.outer_pieces == ()  # one cubic per slice up to 90°, as before
     error = torus_error(built, 90, 40.0, 10.0)
     assert error == pytest.approx(50 * cubic_arc_error(math.pi / 2)[0], rel=0.02)
+
+
+def test_a_hollow_u_turn_is_within_its_tolerance_of_both_tori_and_its_rims() -> None:
+    spec = elbow(180, 30.0, 10.0, wall=2, tolerance=0.02)
+    built = tubejoin.build(parse_spec(spec))
+    assert built.report.passed
+    points = reference.mesh_sample_points(built.vertices, built.faces)
+    walls = [
+        reference.torus_distance(points, [30, 0, 0], [0, 1, 0], [-1, 0, 0], 30.0, r, 180)
+        for r in (10.0, 8.0)
+    ]
+    rims = []
+    for centre in ([0, 0, 0], [60, 0, 0]):  # annuli 8 ≤ ρ ≤ 10 in the plane z = 0
+        q = points - np.array(centre, dtype=float)
+        rho = np.hypot(q[:, 0], q[:, 1])
+        rims.append(np.hypot(q[:, 2], np.maximum(np.maximum(rho - 10, 8 - rho), 0)))
+    distance = np.min([*walls, *rims], axis=0)
+    assert 0.01 < distance.max() <= 0.02
+    assert built.deviation.maximum == pytest.approx(distance.max(), rel=1e-3)
+    assert len(built.layout.inner_pieces) == len(built.layout.outer_pieces) > 2

@@ -167,3 +167,23 @@ def test_a_bend_reports_its_deviation_from_the_torus_without_a_tolerance(tmp_pat
     )
     assert reported == pytest.approx(exact.max(), rel=1e-3)
     assert reported > 0.013  # the cubic's floor, 2.7e-4 of the outer slice's radius 50
+
+
+def test_a_closed_arc_loop_is_within_its_tolerance_of_the_torus() -> None:
+    angles = np.arange(4) * np.pi / 2
+    ports = [
+        {
+            "center": [40 * np.cos(a), 40 * np.sin(a), 0],
+            "radius": 5,
+            "tangent": [-np.sin(a), np.cos(a), 0],
+        }
+        for a in angles
+    ]
+    loop = {"name": "ring", "closed": True, "tolerance": 0.05, "bias": "arc", "path": ports}
+    built = tubejoin.build(parse_spec(loop))
+    assert built.report.passed
+    distance = reference.torus_distance(
+        sample_points(built), [0, 0, 0], [0, 0, 1], [1, 0, 0], 40, 5, 360 - 1e-9
+    )
+    assert 0.025 < distance.max() <= 0.05
+    assert built.deviation.maximum == pytest.approx(distance.max(), rel=1e-3)

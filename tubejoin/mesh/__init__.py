@@ -27,7 +27,8 @@ layout
     structure declared to the checker, the texture coordinates, the volume estimate, the
     failure locator and the bore.
 joint
-    A start ring and an end ring joined by one segment (or an ``arc`` past 90° split in two):
+    A start ring and an end ring joined by one segment (or an ``arc`` split into exact pieces,
+    past 90° or as many as a tolerance needs):
     :mod:`.joint`.
 run
     One tube through many rings, from a ``path`` of ports or turtle ``steps``; a closed run is a
