@@ -19,9 +19,10 @@ import yaml
 from bridge import best_of, print_table
 
 import tubejoin
-from tubejoin.checks import check, to_manifold
-from tubejoin.mesh.parts import part_bore, part_solid, union_mesh
+from tubejoin.checks import check
+from tubejoin.mesh.parts import part_bore, part_solid
 from tubejoin.mesh.run import run_chain, run_frames, run_layout
+from tubejoin.mesh.union import textured_solid, union_mesh
 from tubejoin.spec import parse_spec
 
 SAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "samples")
@@ -47,9 +48,13 @@ def main() -> int:
         part_solid(part, check_mesh=True, max_vertices=10**8, self_check=True)
         for part in tee.parts
     ]
-    solids = [to_manifold(part.vertices, part.faces) for part in parts]
+    solids = [
+        textured_solid(part.vertices, part.faces, part.groups, part.texture) for part in parts
+    ]
     bores = [
-        to_manifold(*part_bore(spec, part)) for spec, part in zip(tee.parts, parts, strict=True)
+        textured_solid(*bore.mesh(), bore.texture())
+        for spec, part in zip(tee.parts, parts, strict=True)
+        if (bore := part_bore(spec, part)) is not None
     ]
     union = union_mesh(solids, bores)
 
@@ -77,12 +82,12 @@ def main() -> int:
             "hollow tee: union − bores (batch_boolean)",
             best_of(3, lambda: union_mesh(solids, bores)),
         ),
-        ("hollow tee: check of the union", best_of(3, lambda: check(union[0], union[1]))),
+        ("hollow tee: check of the union", best_of(3, lambda: check(union.vertices, union.faces))),
         ("hollow tee: tubejoin.build", best_of(3, lambda: tubejoin.build(tee))),
     ]
     print_table(
         f"pipe-run: {len(faces):,} triangles, {chain.segment_count} segments; hollow tee: "
-        f"{len(union[1]):,} triangles",
+        f"{len(union.faces):,} triangles",
         rows,
     )
     return 0

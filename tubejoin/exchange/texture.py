@@ -78,6 +78,23 @@ class TextureLayout:
     closing: FloatArray | None = None
 
 
+@dataclass(frozen=True, eq=False)
+class CornerTexture:
+    """Texture coordinates given per face corner, used as they are: a fitting's union, whose
+    faces carry their parts' coordinates through the boolean (:mod:`tubejoin.mesh.union`).
+
+    :func:`shade` splits a vertex wherever the corners meeting there differ in :math:`(u, v)`
+    (a part's seam, a cap's edge), as well as by group and crease.
+
+    Attributes
+    ----------
+    uv : (m, 3, 2) float
+        Each face's corners' :math:`(u, v)` (OpenGL convention).
+    """
+
+    uv: FloatArray
+
+
 @dataclass(frozen=True)
 class ShadedMesh:
     """A mesh with one normal and one texture coordinate per vertex copy.
@@ -156,7 +173,7 @@ def shade(
     vertices: FloatArray,
     faces: IntArray,
     groups: IntArray | None,
-    layout: TextureLayout | None = None,
+    layout: TextureLayout | CornerTexture | None = None,
     crease: float | None = None,
 ) -> ShadedMesh:
     """Split vertices between smoothing groups (and across the seam, and creases) and give each
@@ -175,7 +192,7 @@ def shade(
     faces : (m, 3) int
     groups : (m,) int or None
         Smoothing group of each face; ``None`` puts every face in group 0.
-    layout : TextureLayout, optional
+    layout : TextureLayout or CornerTexture, optional
         Without it no texture coordinates are made and only groups split vertices.
     crease : float, optional
         Crease angle in degrees; ``None`` splits by groups alone.
@@ -198,6 +215,8 @@ def shade(
         fan = crease_fans(vertices, faces, face_groups, crease)
         fans = int(fan.max(initial=0)) + 1
         group_vertex = group_vertex * fans + fan
+    if isinstance(layout, CornerTexture):
+        return _shade_corners(vertices, faces, group_vertex, fans, layout)
     if layout is None:
         closing = wrapped = np.zeros(faces.shape, dtype=bool)
     else:
@@ -209,22 +228,81 @@ def shade(
         closing = closing_corners(layout, faces, wall)
         wrapped = seam_corners(corner_around(layout, faces, closing), wall)
     sides = closing * 2 + wrapped  # (m, 3): which side of the closing ring and of the seam
-    keys, inverse = np.unique(group_vertex * 4 + sides, return_inverse=True)
+    split = split_copies(vertices, faces, group_vertex, sides, 4, fans)
+    uv = (
+        None
+        if layout is None
+        else texture_coordinates(
+            vertices, layout, split.source, split.group, split.side % 2, split.side // 2 % 2
+        )
+    )
+    return ShadedMesh(vertices[split.source], split.faces, split.normals, uv, split.source)
+
+
+@dataclass(frozen=True, eq=False)
+class VertexCopies:
+    faces: IntArray
+    source: IntArray
+    group: IntArray
+    side: IntArray
+    normals: FloatArray
+
+
+def split_copies(
+    vertices: FloatArray,
+    faces: IntArray,
+    group_vertex: IntArray,
+    side: IntArray,
+    sides: int,
+    fans: int,
+) -> VertexCopies:
+    """One vertex copy per (group, vertex, fan, side) in use, its normal shared by every side.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    group_vertex : (m, 3) int
+        Each corner's key :math:`(g n + v) f + \text{fan}` (``fans`` = :math:`f`).
+    side : (m, 3) int
+        Each corner's side, in ``[0, sides)``.
+    sides, fans : int
+
+    Returns
+    -------
+    VertexCopies
+        ``faces`` into the copies; each copy's ``source`` vertex, ``group``, ``side`` and
+        ``normals``.
+    """
+    count = len(vertices)
+    keys, inverse = np.unique(group_vertex * sides + side, return_inverse=True)
     split_faces = inverse.reshape(faces.shape)
-    owned = keys // 4  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
+    owned = keys // sides  # sorted, as ``keys`` is: copies of one (group, vertex) are adjacent
     first = np.concatenate([[True], owned[1:] != owned[:-1]])
     pairs, pair_of_copy = owned[first], np.cumsum(first) - 1
     owners = pairs // fans  # (group, vertex) of each pair
     source = owners[pair_of_copy] % count
     normals = vertex_normals(vertices[owners % count], pair_of_copy[split_faces])[pair_of_copy]
-    uv = (
-        None
-        if layout is None
-        else texture_coordinates(
-            vertices, layout, source, owners[pair_of_copy] // count, keys % 2, keys // 2 % 2
-        )
-    )
-    return ShadedMesh(vertices[source], split_faces, normals, uv, source)
+    return VertexCopies(split_faces, source, owners[pair_of_copy] // count, keys % sides, normals)
+
+
+def _shade_corners(
+    vertices: FloatArray,
+    faces: IntArray,
+    group_vertex: IntArray,
+    fans: int,
+    layout: CornerTexture,
+) -> ShadedMesh:
+    """:func:`shade` of a mesh with per-corner texture coordinates: one copy per
+    (group, vertex, fan, :math:`(u, v)`)."""
+    uv = np.asarray(layout.uv, dtype=np.float64).reshape(-1, 2)
+    if len(uv) != faces.size:
+        raise ValueError(f"texture of {len(uv) // 3} faces for a mesh of {len(faces)}")
+    corner_uv, uv_of_corner = np.unique(uv, axis=0, return_inverse=True)
+    side = uv_of_corner.reshape(faces.shape)
+    split = split_copies(vertices, faces, group_vertex, side, len(corner_uv), fans)
+    uv_of_copy = corner_uv[split.side]
+    return ShadedMesh(vertices[split.source], split.faces, split.normals, uv_of_copy, split.source)
 
 
 def texture_coordinates(

@@ -66,7 +66,7 @@ class BuiltMesh:
     @property
     def texture(self) -> Any:
         """Texture layout of the mesh's vertices (:attr:`tubejoin.Joint.texture`); ``None``
-        where there is none (runs and fittings)."""
+        where there is none."""
         return None
 
     def encode(self, fmt: str = "stl", *, gltf_frame: str = "metres") -> bytes:

@@ -20,13 +20,12 @@ when rounding makes its slivers cross their neighbours, they are collapsed
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from ..checks import CheckReport, as_stored, check, to_manifold
+from ..checks import CheckReport, as_stored, check
 from ..errors import SpecError
 from ..geometry.winding import winding_numbers
 from ..limits import MAX_VERTICES
@@ -37,6 +36,8 @@ from .joint import Joint, build_joint
 from .layout import joint_layout
 from .output import BuiltMesh
 from .run import Run, build_run, run_layout
+from .tube import TubeLayout
+from .union import sliver_repairs, textured_solid, union_mesh
 
 BORE_MARGIN = 0.5
 """How far a bore reaches past an open end, in wall thicknesses."""
@@ -62,6 +63,9 @@ class Assembly(BuiltMesh):
     seconds : float
     ports : int
         Open ends not inside another part (:attr:`port_count`).
+    uv : (m, 3, 2) float or None
+        Texture coordinates of each face's corners: the parts' own, carried through the union
+        and interpolated on the faces it cuts (:mod:`.union`); ``None`` for a failed fitting.
     """
 
     spec: PartsSpec
@@ -72,6 +76,7 @@ class Assembly(BuiltMesh):
     report: CheckReport | None
     seconds: float
     ports: int
+    uv: FloatArray | None = None
 
     @property
     def part_count(self) -> int:
@@ -85,6 +90,14 @@ class Assembly(BuiltMesh):
     def segment_count(self) -> int:
         """Segments (joints) of every part."""
         return sum(part.segment_count for part in self.parts)
+
+    @property
+    def texture(self) -> Any:
+        """The union's per-corner texture coordinates
+        (:class:`~tubejoin.exchange.texture.CornerTexture`), ``None`` without a mesh."""
+        from ..exchange.texture import CornerTexture
+
+        return None if self.uv is None else CornerTexture(self.uv)
 
     @property
     def crease(self) -> float:
@@ -124,7 +137,7 @@ def part_solid(
     return build_run(replace(spec, wall=None), **options)
 
 
-def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> tuple[FloatArray, IntArray] | None:
+def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> TubeLayout | None:
     """The bore of a part with a wall: the inner surface of the same counts and pieces as the
     part's solid (an ``arc`` past 90° split alike), lengthened past both ends, capped as its
     sections are (:meth:`~.tube.TubeLayout.bore`)."""
@@ -172,66 +185,6 @@ def exposed_ends(parts: tuple[Joint | Run, ...]) -> list[np.ndarray]:
                 inside |= winding_numbers(points, part.vertices, part.faces) > 0.5
         exposed.append(~inside)
     return exposed
-
-
-def union_mesh(solids: list[Any], bores: list[Any]) -> tuple[FloatArray, IntArray, IntArray]:
-    """``∪ solids − ∪ bores`` as vertices, faces and the face ids carried through."""
-    import manifold3d
-
-    union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
-    if bores:
-        union = union - manifold3d.Manifold.batch_boolean(bores, manifold3d.OpType.Add)
-    mesh = union.to_mesh64()
-    vertices = np.array(mesh.vert_properties, dtype=np.float64)[:, :3]
-    faces = np.array(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
-    ids = np.array(mesh.face_id, dtype=np.int64) if mesh.face_id is not None else None
-    if ids is None or len(ids) != len(faces):
-        ids = np.zeros(len(faces), dtype=np.int64)
-    return vertices, faces, ids
-
-
-SLIVER_TOLERANCES = (0.125, 1.0, 8.0, 64.0)
-"""Tolerances tried by :func:`sliver_repairs`, in float32 spacings at the mesh's largest
-coordinate: the least change that makes the stored mesh pass its check is kept."""
-
-
-def sliver_repairs(
-    vertices: FloatArray, faces: IntArray, ids: IntArray
-) -> Iterator[tuple[FloatArray, IntArray, IntArray]]:
-    """The union as stored (float32), its slivers collapsed ever more boldly: candidates to check.
-
-    A boolean's sliver triangles can meet their neighbours only at a shared vertex in float64
-    and pass through them once rounded to float32 (the stored precision). The rounded mesh is
-    simplified by manifold3d (edge collapses that keep it a closed manifold, each moving the
-    surface by at most the tolerance), for each tolerance of :data:`SLIVER_TOLERANCES` in turn;
-    the caller checks each candidate and keeps the first that passes.
-
-    Parameters
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-    ids : (m,) int
-        Face ids, carried through.
-
-    Yields
-    ------
-    tuple of (n', 3) float, (m', 3) int, (m',) int
-        A simplified mesh (float32 values), its faces and their ids.
-    """
-    import manifold3d
-
-    stored = as_stored(vertices)
-    spacing = float(np.spacing(np.float32(np.abs(stored).max())))
-    solid = to_manifold(stored, faces, ids)
-    if solid.status() != manifold3d.Error.NoError:
-        return
-    for tolerance in SLIVER_TOLERANCES:
-        mesh = solid.simplify(tolerance * spacing).to_mesh64()
-        repaired = as_stored(np.array(mesh.vert_properties, dtype=np.float64)[:, :3])
-        tri = np.array(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
-        face_ids = np.array(mesh.face_id, dtype=np.int64)
-        if len(tri) and len(face_ids) == len(tri):
-            yield repaired, tri, face_ids
 
 
 def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
@@ -297,9 +250,11 @@ def build_parts(
     exposed = exposed_ends(built)
     ports = int(sum(ends.sum() for ends in exposed))
 
-    def finish(vertices: Any, faces: Any, groups: Any, report: CheckReport | None) -> Assembly:
+    def finish(
+        vertices: Any, faces: Any, groups: Any, report: CheckReport | None, uv: Any = None
+    ) -> Assembly:
         seconds = time.perf_counter() - started
-        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports)
+        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports, uv)
 
     for part in built:
         if part.report is not None and not part.report.passed:
@@ -311,35 +266,45 @@ def build_parts(
                 _part_failure(part.name, part.report),
             )
     solids = [
-        to_manifold(part.vertices, part.faces, part.groups + GROUP_STRIDE * index)
+        textured_solid(
+            part.vertices,
+            part.faces,
+            part.groups,
+            part.texture,
+            face_ids=part.groups + GROUP_STRIDE * index,
+        )
         for index, part in enumerate(built)
     ]
-    bores = [
-        to_manifold(*bore)
-        for part_spec, part in zip(spec.parts, built, strict=True)
-        if (bore := part_bore(part_spec, part)) is not None
-    ]
-    vertices, faces, ids = union_mesh(solids, bores)
-    if len(vertices) > max_vertices:
+    bores = []
+    for part_spec, part in zip(spec.parts, built, strict=True):
+        if (bore := part_bore(part_spec, part)) is not None:
+            vertices, faces, groups = bore.mesh()
+            bores.append(textured_solid(vertices, faces, groups, bore.texture()))
+    union = union_mesh(solids, bores)
+    if len(union.vertices) > max_vertices:
         raise SpecError(
             "parts",
-            f"the union has {len(vertices):,} vertices, more than the cap of {max_vertices:,} "
-            "(raise it with --max-vertices)",
+            f"the union has {len(union.vertices):,} vertices, more than the cap of "
+            f"{max_vertices:,} (raise it with --max-vertices)",
             spec.source,
         )
     report = None
     if check_mesh:
         genus = expected_genus(spec.parts, exposed)
-        report = check(as_stored(vertices), faces, expected_genus=genus, self_check=self_check)
+        report = check(
+            as_stored(union.vertices), union.faces, expected_genus=genus, self_check=self_check
+        )
         if report.intersections:
-            for repaired in sliver_repairs(vertices, faces, ids):
-                again = check(*repaired[:2], expected_genus=genus, self_check=self_check)
+            for repaired in sliver_repairs(union):
+                again = check(
+                    repaired.vertices, repaired.faces, expected_genus=genus, self_check=self_check
+                )
                 if again.intersections == 0:
-                    (vertices, faces, ids), report = repaired, again
+                    union, report = repaired, again
                     break
         if report.status == "NoError":
             volumes = [part.report.volume for part in built if part.report is not None]
             extra = _volume_failures(report.volume, volumes, bool(bores))
             report = replace(report, failures=[*report.failures, *extra])
-    groups = np.unique(ids, return_inverse=True)[1].astype(np.int64)
-    return finish(vertices, faces, groups, report)
+    groups = np.unique(union.ids, return_inverse=True)[1].astype(np.int64)
+    return finish(union.vertices, union.faces, groups, report, union.uv)

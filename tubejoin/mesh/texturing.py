@@ -33,6 +33,8 @@ shift :math:`j` (last-ring vertex :math:`k` is first-ring vertex :math:`k - j \b
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..exchange.texture import TextureLayout
@@ -205,3 +207,12 @@ def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
         period=length,
         closing=np.concatenate([closing, np.zeros(len(around) - 2 * count)]),
     )
+
+
+def bore_texture(solid: TextureLayout, margin: float) -> TextureLayout:
+    r"""The texture of a fitting's bore — a solid tube whose wall becomes the fitting's inner wall
+    once subtracted — from its own solid layout: ``around`` mirrored, :math:`a \mapsto -a \bmod
+    1`, so the coordinates are not mirrored seen from inside the fitting (as a hollow tube's
+    inner wall, :func:`surface_texture`), and ``along`` shifted back by the ``margin`` its
+    sleeves reach past the part's, so :math:`v` runs with the part's outer wall."""
+    return replace(solid, around=(-solid.around) % 1.0, along=solid.along - margin)

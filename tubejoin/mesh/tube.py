@@ -36,7 +36,7 @@ from .rings import JointFrame
 from .sections import Section
 from .segment import Segment, tube_rows
 from .structure import hollow_structure, loop_structure, solid_structure
-from .texturing import loop_texture, surface_texture
+from .texturing import bore_texture, loop_texture, surface_texture
 from .volume import swept_volume
 
 
@@ -69,6 +69,9 @@ class TubeLayout:
     names : tuple of str or None
         What :meth:`locate` calls each segment (a run's ``"segment 2 between ports 2 and 3"``);
         ``None`` describes the tube as one joint, its rows as ``samples`` from the start ring.
+    bore_margin : float
+        For a bore (:meth:`bore`), how far its sleeves reach past the tube's: its
+        :meth:`texture` is the inner wall's, seen from inside the fitting.
     """
 
     outer: tuple[Segment, ...]
@@ -79,6 +82,7 @@ class TubeLayout:
     end_rim: IntArray | None = None
     closed_shift: int | None = None
     names: tuple[str, ...] | None = None
+    bore_margin: float = 0.0
 
     @property
     def hollow(self) -> bool:
@@ -136,6 +140,13 @@ class TubeLayout:
         turned by the frame shift, :func:`~.texturing.loop_texture`)."""
         if self.closed_shift is not None:
             return loop_texture(list(self.outer), self.closed_shift)
+        if self.bore_margin:
+            return bore_texture(
+                surface_texture(
+                    list(self.outer), start_extend=self.start_extend, end_extend=self.end_extend
+                ),
+                self.bore_margin,
+            )
         return surface_texture(
             list(self.outer),
             None if self.inner is None else list(self.inner),
@@ -155,18 +166,17 @@ class TubeLayout:
             total += swept_volume(surfaces, frame)
         return total
 
-    def bore(self, margin: float) -> tuple[FloatArray, IntArray]:
-        """The inner surface as a capped solid, its sleeves lengthened by ``margin`` past both
-        ends (a fitting's bore): vertices ``(n, 3)`` and faces ``(m, 3)``."""
+    def bore(self, margin: float) -> TubeLayout:
+        """The inner surface as a capped solid tube, its sleeves lengthened by ``margin`` past
+        both ends (a fitting's bore): its :meth:`mesh` is the solid, its :meth:`texture` the
+        coordinates of the fitting's inner wall."""
         assert self.inner is not None, "a solid tube has no bore"
-        rows, shape = tube_rows(
+        return TubeLayout(
             self.inner,
             start_extend=self.start_extend + margin,
             end_extend=self.end_extend + margin,
+            bore_margin=margin,
         )
-        start, end = cap_of(self.inner[0].start), cap_of(self.inner[-1].end)
-        vertices, faces, _ = loft_solid(rows, shape, start, end)
-        return vertices, faces
 
     def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:
         """Each wall's name, strip and step per face (see :func:`~.loft.tube_faces`)."""
