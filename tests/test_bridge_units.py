@@ -94,7 +94,7 @@ def test_a_y_up_metre_glb_bridges_in_place(tmp_path: Path) -> None:
     trimesh.Trimesh(STUBS_MM, FACES, process=False).export(stl)
     in_mm = bridge(stl, "-o", tmp_path / "mm.stl")["volume"]
     closed = trimesh.load(out, force="mesh", process=False)
-    closed.merge_vertices()
+    closed.merge_vertices(merge_tex=True, merge_norm=True)  # the tubes carry texture seams
     assert closed.is_watertight
     assert closed.volume == pytest.approx(in_mm * 1e-9, rel=1e-5)
 

@@ -10,7 +10,7 @@ solid tube adds its caps (a fan's centre corners coincide), a hollow one its inn
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -194,3 +194,28 @@ def hollow_structure(
         faces = first + 2 * ring[None, :, None] + np.arange(2)
         grids.append(Grid(read_only(vertices), read_only(faces)))
     return MeshStructure(tuple(grids))
+
+
+def shape_grids(
+    shape: TubeShape, vertex_index: IntArray, face_offset: int, *, reverse: bool = False
+) -> list[Any]:
+    """The identity runs of a tube laid out as ``shape`` (faces in :func:`tube_faces`' order
+    from ``face_offset``) whose vertices are ``vertex_index[i]`` for the loft's vertex ``i``: one
+    :class:`~tubejoin.checks.structured.Grid` each, periodic round the rows (``reverse``: a tube
+    wound inward, its faces each reversed).
+
+    Parameters
+    ----------
+    shape : TubeShape
+    vertex_index : (n,) int
+        The mesh's vertex for each of the loft's.
+    face_offset : int
+    reverse : bool
+    """
+    from ..checks.structured import Grid
+
+    grids = []
+    for run in _grid_runs(shape):
+        vertices, faces = _run_grid(shape, run, face_offset, reverse=reverse)
+        grids.append(Grid(read_only(vertex_index[vertices]), read_only(faces)))
+    return grids

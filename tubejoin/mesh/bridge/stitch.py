@@ -14,14 +14,16 @@ from numpy.typing import ArrayLike
 
 from ...checks import CheckReport, as_stored, check
 from ...errors import MeshError, SpecError
+from ...exchange.texture import CornerTexture
 from ...limits import MAX_VERTICES
 from ...spec import Spec
 from ...typed import FloatArray, IntArray
 from ..boundary import euler_characteristic
-from ..loft import TubeShape, tube_faces
+from ..loft import tube_faces
 from ..output import BuiltMesh
-from ..segment import loft_rings, segment_staircases
+from ..segment import loft_rings
 from .loops import mesh_arrays
+from .texture import bridged_grids, bridged_texture, tube_shape
 from .tubes import Tube
 
 
@@ -46,6 +48,8 @@ class Bridged(BuiltMesh):
     double : bool
         Write the vertices as float64 where the format can (PLY, OBJ): a double-precision
         input's.
+    indices : tuple of (n_t,) int
+        Each tube's vertices in its own order: start ring, interior rows, end ring.
     """
 
     tubes: tuple[Tube, ...]
@@ -55,6 +59,13 @@ class Bridged(BuiltMesh):
     report: CheckReport | None
     seconds: float
     double: bool = False
+    indices: tuple[IntArray, ...] = ()
+
+    @property
+    def texture(self) -> CornerTexture:
+        """Per-corner texture coordinates: each tube's wall as a joint's, the input's faces
+        projected (:func:`~.texture.bridged_texture`)."""
+        return bridged_texture(self.vertices, self.faces, self.groups, self.tubes, self.indices)
 
     @property
     def spec(self) -> Spec:
@@ -62,7 +73,9 @@ class Bridged(BuiltMesh):
         return self.tubes[0].spec
 
 
-def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArray, IntArray]:
+def tube_mesh(
+    vertices: ArrayLike, tube: Tube, first_new: int
+) -> tuple[FloatArray, IntArray, IntArray]:
     """The tube's new vertices and its faces, indexing the original vertices at both ends.
 
     The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ends' rings; its
@@ -83,6 +96,8 @@ def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArr
     faces : (F, 3) int
         Into the original vertices followed by the new ones; outward for a tube between outer
         loops, inward between bores.
+    index : (n0 + (S - 2) K + n1,) int
+        The mesh's vertex for each of the tube's own (start ring, interior rows, end ring).
     """
     vertices = np.asarray(vertices, dtype=np.float64)
     frame, start, end = tube.frame, tube.start.ring, tube.end.ring
@@ -99,7 +114,8 @@ def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArr
     interior = len(lofted) - len(start) - len(end)
     index = np.concatenate([start, first_new + np.arange(interior), end])
     faces = index[faces]
-    return lofted[len(start) : len(start) + interior], faces[:, ::-1] if tube.inward else faces
+    new = lofted[len(start) : len(start) + interior]
+    return new, faces[:, ::-1] if tube.inward else faces, index
 
 
 def bridged_genus(faces: ArrayLike) -> int:
@@ -143,11 +159,12 @@ def stitch(
             f"the bridged mesh would have {total:,} vertices, more than the cap of "
             f"{max_vertices:,} (raise it with max_vertices=)",
         )
-    parts, face_parts = [vertices], [faces]
+    parts, face_parts, indices = [vertices], [faces], []
     for tube in tubes:
-        new, tube_faces_ = tube_mesh(vertices, tube, sum(len(p) for p in parts))
+        new, tube_faces_, index = tube_mesh(vertices, tube, sum(len(p) for p in parts))
         parts.append(new)
         face_parts.append(tube_faces_)
+        indices.append(index)
     all_vertices = np.concatenate(parts)
     all_faces = np.concatenate(face_parts)
     groups = np.repeat(np.arange(len(face_parts)), [len(f) for f in face_parts])
@@ -160,8 +177,14 @@ def stitch(
         def locate(which: IntArray) -> str:
             return locate_bridge_faces(groups, tubes, which)
 
+        offsets = np.cumsum([len(f) for f in face_parts])[:-1]
         report = check(
-            stored, all_faces, expected_genus=genus, self_check=self_check, locate=locate
+            stored,
+            all_faces,
+            expected_genus=genus,
+            self_check=self_check,
+            locate=locate,
+            structure=bridged_grids(tubes, indices, offsets.tolist()),
         )
     return Bridged(
         tuple(tubes),
@@ -171,6 +194,7 @@ def stitch(
         report,
         time.perf_counter() - started,
         double=precision == "float64",
+        indices=tuple(indices),
     )
 
 
@@ -186,10 +210,7 @@ def tube_cells(tube: Tube) -> tuple[IntArray, IntArray]:
         The slice (staircase pair) each face follows: every strip of a tube runs along its
         ``K`` slices (:func:`~tubejoin.mesh.segment.segment_staircases`).
     """
-    start, end, slices, samples = tube.start.ring, tube.end.ring, tube.slices, tube.spec.samples
-    staircases = segment_staircases(tube.pairs, len(start), len(end), samples)
-    shape = TubeShape.of([len(start), *[slices] * (samples - 2), len(end)], staircases)
-    _, rows, steps = tube_faces(shape)
+    _, rows, steps = tube_faces(tube_shape(tube))
     return rows, steps
 
 
