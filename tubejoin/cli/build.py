@@ -51,6 +51,35 @@ def resolution(built: Any) -> Resolution:
     return Resolution(segments, segments, max(spec.samples for spec in specs))
 
 
+def printability_of(
+    built: Any, spec: Any, report: Any, given: float | None, *, strict: bool
+) -> tuple[dict[str, Any], Any]:
+    """``{"printability": …}`` for the result's counts (empty when not reported:
+    :func:`~tubejoin.mesh.printing.min_wall`) and the report, failed with ``strict`` when the
+    thinnest wall is under ``min_wall`` (else that is a warning on standard error)."""
+    from dataclasses import replace
+
+    from ..mesh.printing import measure
+    from ..mesh.printing import min_wall as accepted_wall
+
+    floor = accepted_wall(spec, given)
+    if floor is None or not report.passed:
+        return {}, report
+    measured = measure(built)
+    data = {"printability": {**measured.to_dict(), "min_wall": floor}}
+    wall = measured.thinnest_wall
+    if wall is not None and wall < floor:
+        where = ", ".join(f"{x:.4g}" for x in measured.wall_at)
+        message = (
+            f"thinnest wall {wall:.3g} {spec.units} at [{where}] is under min_wall "
+            f"{floor:g} {spec.units}"
+        )
+        if strict:
+            return data, replace(report, failures=[*report.failures, message])
+        click.echo(f"warning: {spec.name}: {message}", err=True)
+    return data, report
+
+
 def summary(result: Mapping[str, Any]) -> str:
     """The one-line summary of a built joint."""
     units = result["units"]
@@ -59,6 +88,11 @@ def summary(result: Mapping[str, Any]) -> str:
     counts += f", samples {result['samples']}"
     if result["deviation"] is not None:
         counts += f", deviation {result['deviation']:.3g} {units}"
+    printable = result.get("printability")
+    if printable is not None:
+        wall = printable["thinnest_wall"]
+        counts += ", thinnest wall " + ("none" if wall is None else f"{wall:.3g} {units}")
+        counts += f", overhang {printable['overhang']:.0f}°"
     return (
         f"{result['output']}: {result['triangles']:,} triangles, {result['vertices']:,} vertices, "
         f"volume {quantity(result['volume'])} {units}³, genus {result['genus']}, {counts}, "
@@ -143,6 +177,17 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
 @max_vertices_option
 @no_self_check_option
 @volume_band_option
+@click.option(
+    "--min-wall",
+    "min_wall",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    metavar="LENGTH",
+    help="Thinnest printable wall in spec units; a thinner wall is a warning (an error with "
+    "--strict). Reports printability (thinnest wall, steepest overhang standing on the start "
+    "face), as does a spec with a fit or a min_wall. Default: the spec's min_wall, else 0.8 mm.",
+)
+@click.option("--strict", is_flag=True, help="A wall thinner than --min-wall is an error.")
 @debug_option
 @reports_errors
 def build_command(
@@ -156,6 +201,8 @@ def build_command(
     max_vertices: int,
     no_self_check: bool,
     volume_band: tuple[float, float] | str | None,
+    min_wall: float | None,
+    strict: bool,
     debug: bool,
 ) -> None:
     """Build the joint described by SPEC (- reads it from standard input), check it with
@@ -184,6 +231,7 @@ def build_command(
     )
     report = joint.report
     assert report is not None
+    printable, report = printability_of(joint, joint_spec, report, min_wall, strict=strict)
     result = BuildResult(
         name=joint.name,
         source=joint_spec.source or spec,
@@ -199,6 +247,7 @@ def build_command(
             "genus": report.genus,
             "bodies": report.bodies,
             **joint.counts,
+            **printable,
         },
         report=report,
         resolution=resolution(joint),

@@ -22,6 +22,7 @@ from ..geometry.profiles import ProfileError, make_profile, offset
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .chain import split_joint_segments
+from .fitted import Sleeves, fitted_sleeves
 from .pairing import pair_sections, rim_staircase
 from .rings import JointFrame
 from .sections import Section, place_section
@@ -44,6 +45,8 @@ class JointLayout:
         Sleeve lengths (0: none).
     start_rim, end_rim : (K, 2) int or None
         Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    fitted : Sleeves or None
+        Fitted sleeves (:mod:`.fitted`), when an end has a ``fit``.
     outer_pieces, inner_pieces : tuple of Segment
         When not empty, the consecutive segments the surface is actually lofted from (an
         ``arc`` joint past 90° split, :func:`~.chain.split_joint_segments`), sharing ``outer``'s
@@ -58,6 +61,7 @@ class JointLayout:
     end_rim: IntArray | None = None
     outer_pieces: tuple[Segment, ...] = ()
     inner_pieces: tuple[Segment, ...] = ()
+    fitted: Sleeves | None = None
 
     @property
     def hollow(self) -> bool:
@@ -93,6 +97,7 @@ class JointLayout:
             end_extend=self.end_extend,
             start_rim=self.start_rim,
             end_rim=self.end_rim,
+            fitted=self.fitted,
         )
 
     def volume(self, frame: JointFrame, samples: int | None = None) -> float:
@@ -109,7 +114,8 @@ class JointLayout:
         weights of the slices' end points (:meth:`~.segment.Segment.blend_areas`; for two
         circles the regular polygon of radius :math:`h_{00} r_s + h_{01} r_e`),
         :math:`\mathcal A_s, \mathcal A_e` the end ring polygons' areas and :math:`e_s, e_e`
-        the sleeve lengths; for a hollow joint the inner surface's areas are subtracted. The
+        the sleeve lengths; for a hollow joint the inner surface's areas are subtracted. Fitted
+        sleeves add their exact volume (:meth:`~.fitted.Sleeves.volume`). The
         integral is taken over the unsplit segment on the mesh's rows, or on ``samples`` rows.
 
         Parameters
@@ -127,6 +133,9 @@ class JointLayout:
             surfaces.append((self.inner, -1.0))
         end_areas = sum(sign * segment.blend_areas(ends) for segment, sign in surfaces)
         body = swept_volume(surfaces, frame, samples)
+        if self.fitted is not None:
+            sides = (self.start_segments, self.end_segments)
+            body += self.fitted.volume(sides, self.hollow)
         return (
             body + float(end_areas[0]) * self.start_extend + float(end_areas[1]) * self.end_extend
         )
@@ -203,12 +212,14 @@ def joint_layout(
         return () if split is None else tuple(split)
 
     outer = segment(inner=False)
+    sleeves = fitted_sleeves(spec)
     if not spec.hollow:
         return JointLayout(
             outer,
             start_extend=spec.start.extend,
             end_extend=spec.end.extend,
             outer_pieces=pieces(outer),
+            fitted=sleeves,
         )
     inner = segment(inner=True)
     return JointLayout(
@@ -220,4 +231,5 @@ def joint_layout(
         end_rim=rim_staircase(outer.end, inner.end),
         outer_pieces=pieces(outer),
         inner_pieces=pieces(inner),
+        fitted=sleeves,
     )

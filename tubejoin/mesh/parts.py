@@ -31,6 +31,7 @@ from ..errors import SpecError
 from ..geometry.winding import winding_numbers
 from ..limits import MAX_VERTICES
 from ..spec import Spec
+from ..spec.fit import sleeve_length
 from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
 from .joint import Joint, build_joint
@@ -152,8 +153,8 @@ def part_ends(part: Joint | Run) -> FloatArray:
         spec, frame = part.spec, part.frame
         return np.stack(
             [
-                frame.start_center - frame.start_tangent * spec.start.extend,
-                frame.end_center + frame.end_tangent * spec.end.extend,
+                frame.start_center - frame.start_tangent * sleeve_length(spec.start),
+                frame.end_center + frame.end_tangent * sleeve_length(spec.end),
             ]
         )
     if part.chain.closed:

@@ -33,6 +33,8 @@ shift :math:`j` (last-ring vertex :math:`k` is first-ring vertex :math:`k - j \b
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..exchange.texture import TextureLayout
@@ -99,13 +101,19 @@ def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
 
 
 def tube_coordinates(
-    segments: list[Segment], start_extend: float, end_extend: float
+    segments: list[Segment],
+    start_extend: float,
+    end_extend: float,
+    fitted: tuple[FloatArray | None, FloatArray | None] = (None, None),
 ) -> tuple[FloatArray, FloatArray]:
     """``around`` and ``along`` of every vertex of a tube's rows (:func:`~.segment.tube_rows`'s
-    order: a shared ring is one row; sleeves repeat the end rings)."""
+    order: a shared ring is one row; sleeves repeat the end rings). ``fitted``: the fitted
+    sleeves' ``(m, 2)`` polylines :math:`(s, r)` at each end (:mod:`.fitted`), whose rows lie at
+    ``along`` :math:`L - s` before the start ring and :math:`s` past the end ring."""
     arounds: list[FloatArray] = []
     alongs: list[FloatArray] = []
-    offset = start_extend
+    start_fit, end_fit = fitted
+    offset = start_extend if start_fit is None else float(start_fit[0, 0])
     for number, segment in enumerate(segments):
         around, along = segment_rows(segment)
         for row in range(0 if number == 0 else 1, len(around)):  # a shared ring is one row
@@ -118,6 +126,14 @@ def tube_coordinates(
     if end_extend > 0:
         arounds.append(arounds[-1])
         alongs.append(np.full(len(arounds[-1]), offset + end_extend))
+    if start_fit is not None:
+        depth, first = float(start_fit[0, 0]), arounds[0]
+        arounds[:0] = [first] * (len(start_fit) - 1)
+        alongs[:0] = [np.full(len(first), depth - s) for s in start_fit[:-1, 0]]
+    if end_fit is not None:
+        last = arounds[-1]
+        arounds.extend([last] * (len(end_fit) - 1))
+        alongs.extend(np.full(len(last), offset + s) for s in end_fit[-2::-1, 0])
     return np.concatenate(arounds), np.concatenate(alongs)
 
 
@@ -144,6 +160,7 @@ def surface_texture(
     *,
     start_extend: float = 0.0,
     end_extend: float = 0.0,
+    sleeves: Any = None,
 ) -> TextureLayout:
     """The :class:`~tubejoin.exchange.texture.TextureLayout` of a capped tube (solid) or of two
     tubes joined by rims (hollow), lofted by :func:`~.loft.loft_solid` or
@@ -167,7 +184,8 @@ def surface_texture(
             tile=np.full(3, outer_tile),
             planes={1: start_plane, 2: end_plane},
         )
-    inner_around, inner_along = tube_coordinates(inner, *extend)
+    inner_fitted = (None, None) if sleeves is None else sleeves.profiles("inner")
+    inner_around, inner_along = tube_coordinates(inner, *extend, inner_fitted)
     return TextureLayout(
         around=np.concatenate([around, (-inner_around) % 1.0]),
         along=np.concatenate([along, inner_along]),

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..typed import FloatArray, IntArray
 from .chain import loop_faces
+from .fitted import Sleeves, fitted_tube_rows
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
 from .sections import Section
@@ -66,6 +67,8 @@ class TubeLayout:
     closed_shift : int or None
         For a closed loop, the frame shift :math:`j` (arrival vertex :math:`k` is start vertex
         :math:`k - j \\bmod N`); ``None`` for an open tube.
+    fitted : Sleeves or None
+        Fitted sleeves at the ends (:mod:`.fitted`), instead of ``extend``'s.
     names : tuple of str or None
         What :meth:`locate` calls each segment (a run's ``"segment 2 between ports 2 and 3"``);
         ``None`` describes the tube as one joint, its rows as ``samples`` from the start ring.
@@ -79,6 +82,7 @@ class TubeLayout:
     end_rim: IntArray | None = None
     closed_shift: int | None = None
     names: tuple[str, ...] | None = None
+    fitted: Sleeves | None = None
 
     @property
     def hollow(self) -> bool:
@@ -91,6 +95,8 @@ class TubeLayout:
     @cached_property
     def outer_tube(self) -> tuple[list[FloatArray], TubeShape]:
         """Rows and shape of the outer surface (:func:`~.segment.tube_rows`)."""
+        if self.fitted is not None:
+            return fitted_tube_rows(self.outer, *self.fitted.profiles("outer"))
         return tube_rows(self.outer, start_extend=self.start_extend, end_extend=self.end_extend)
 
     @cached_property
@@ -98,6 +104,8 @@ class TubeLayout:
         """Rows and shape of the inner surface, ``None`` for a solid tube."""
         if self.inner is None:
             return None
+        if self.fitted is not None:
+            return fitted_tube_rows(self.inner, *self.fitted.profiles("inner"))
         return tube_rows(self.inner, start_extend=self.start_extend, end_extend=self.end_extend)
 
     def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
@@ -141,6 +149,7 @@ class TubeLayout:
             None if self.inner is None else list(self.inner),
             start_extend=self.start_extend,
             end_extend=self.end_extend,
+            sleeves=self.fitted,
         )
 
     def volume(self, frames: Sequence[JointFrame]) -> float:
@@ -159,11 +168,15 @@ class TubeLayout:
         """The inner surface as a capped solid, its sleeves lengthened by ``margin`` past both
         ends (a fitting's bore): vertices ``(n, 3)`` and faces ``(m, 3)``."""
         assert self.inner is not None, "a solid tube has no bore"
-        rows, shape = tube_rows(
-            self.inner,
-            start_extend=self.start_extend + margin,
-            end_extend=self.end_extend + margin,
-        )
+        if self.fitted is not None:
+            profiles = self.fitted.profiles("inner")
+            rows, shape = fitted_tube_rows(self.inner, *profiles, margin=margin)
+        else:
+            rows, shape = tube_rows(
+                self.inner,
+                start_extend=self.start_extend + margin,
+                end_extend=self.end_extend + margin,
+            )
         start, end = cap_of(self.inner[0].start), cap_of(self.inner[-1].end)
         vertices, faces, _ = loft_solid(rows, shape, start, end)
         return vertices, faces
@@ -174,6 +187,12 @@ class TubeLayout:
         if self.inner_tube is not None:
             walls.append(("inner wall", self.inner_tube[1]))
         return [(name, *tube_faces(shape)[1:]) for name, shape in walls]
+
+    def _first_rows(self, name: str) -> int:
+        """Rows of ``name``'s wall before the start ring (its start sleeve)."""
+        if self.fitted is None:
+            return int(self.start_extend > 0)
+        return self.fitted.rows("inner" if name == "inner wall" else "outer")[0]
 
     def _rows_text(self, name: str, row: np.ndarray, column: np.ndarray) -> list[str]:
         """``row`` (strips from the first ring, sleeves negative or past the end) and
@@ -221,13 +240,13 @@ class TubeLayout:
             that segment from 0 at its first ring).
         """
         which = np.unique(np.asarray(which, dtype=np.int64))
-        first = int(self.start_extend > 0)
         parts = []
         offset = 0
         for name, strips, steps in self.wall_faces():
             inside = which[(which >= offset) & (which < offset + len(strips))] - offset
             offset += len(strips)
             if len(inside):
+                first = self._first_rows(name)
                 parts.extend(self._rows_text(name, strips[inside] - first, steps[inside]))
         if self.closed:
             return "; ".join(parts)

@@ -17,6 +17,7 @@ from typing import Any
 
 from ..errors import SpecError
 from . import fields
+from .fit import fitted_end, resolve_spec_ends, sleeve_rows
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -238,7 +239,8 @@ class TubeEnd:
     ``direction`` points *out of its own tube toward the joint*; any non-zero length is accepted
     and stored normalised. The section is a circle of ``radius`` (the historical ring) or a
     ``profile``, exactly one of the two. ``segments`` (vertices around this end's ring) and
-    ``wall`` (this end's wall thickness) override the spec's top-level values when given.
+    ``wall`` (this end's wall thickness) override the spec's top-level values when given. A
+    ``fit`` (:mod:`.fit`) describes the pipe the end fits instead of its section.
 
     Raises
     ------
@@ -253,9 +255,12 @@ class TubeEnd:
     profile: Profile | None = None
     segments: int | None = None
     wall: float | None = None
+    fit: Any = None
 
     def __post_init__(self) -> None:
-        profile = section_profile(self.radius, self.profile)
+        fit = fitted_end(self)
+        unresolved = fit is not None and self.radius is None  # its Spec resolves it (.fit)
+        profile = None if unresolved else section_profile(self.radius, self.profile)
         fields.store(
             self,
             center=fields.vector(self.center, "center"),
@@ -267,8 +272,10 @@ class TubeEnd:
             if self.segments is None
             else fields.integer(self.segments, "segments", minimum=3),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            fit=fit,
         )
-        check_section(self, self.segments, "profile")
+        if not unresolved:
+            check_section(self, self.segments, "profile")
 
     @property
     def circle(self) -> bool:
@@ -335,6 +342,9 @@ class Spec:
     Every field obeys the rules of the README's spec reference, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
+    ``min_wall`` is the thinnest printable wall (:mod:`tubejoin.checks.printability`; ``None``:
+    0.8 mm in the spec's units).
+
     ``volume_band`` is the accepted range of the joint's volume over its centreline estimate
     (``(low, high)``, or ``"off"`` to skip that check; ``None`` means the default).
 
@@ -368,6 +378,7 @@ class Spec:
     fixed_segments: bool = False
     fixed_samples: bool = False
     volume_band: tuple[float, float] | str = DEFAULT_VOLUME_BAND
+    min_wall: float | None = None
 
     def __post_init__(self) -> None:
         for key in ("start", "end"):
@@ -400,7 +411,9 @@ class Spec:
                 if self.volume_band is None
                 else fields.band(self.volume_band, "volume_band")
             ),
+            min_wall=fields.optional_number(self.min_wall, "min_wall", exclusive_minimum=0.0),
         )
+        fields.store(self, **resolve_spec_ends(self))
         self._check_together()
 
     def _check_together(self) -> None:
@@ -530,11 +543,13 @@ class Spec:
         fans = 0 if self.hollow else 2
         n0, n1 = start_segments, end_segments
         sleeves = (self.start.extend > 0, self.end.extend > 0)
+        hollow = self.hollow
+        fitted = n0 * sleeve_rows(self.start, hollow) + n1 * sleeve_rows(self.end, hollow)
         if self.identity_pairing(n0, n1):
-            return surfaces * (samples + sum(sleeves)) * n0 + fans
+            return surfaces * (samples + sum(sleeves)) * n0 + fans + fitted
         interior = max(samples - 2, 0) * (n0 + n1)
         rings = n0 * (1 + sleeves[0]) + n1 * (1 + sleeves[1])
-        return surfaces * (interior + rings) + fans
+        return surfaces * (interior + rings) + fans + fitted
 
 
 def _keys(value: Any) -> tuple[tuple[int, int], ...]:

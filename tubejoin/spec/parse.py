@@ -47,8 +47,19 @@ _TOP_KEYS = (
     "keys",
     "tolerance",
     "volume_band",
+    "min_wall",
 )
-_END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
+_END_KEYS = (
+    "center",
+    "direction",
+    "radius",
+    "diameter",
+    "profile",
+    "segments",
+    "extend",
+    "wall",
+    "fit",
+)
 
 
 def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> AnySpec:
@@ -156,6 +167,7 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         fixed_segments=top.get("segments") is not None,
         fixed_samples=top.get("samples") is not None,
         volume_band=fields.lookup(top, "volume_band", "volume_band", None),
+        min_wall=fields.lookup(top, "min_wall", "min_wall", None),
     )
 
 
@@ -173,6 +185,7 @@ def _tube_end(data: Mapping[str, Any], key: str) -> TubeEnd:
             profile=profile,
             segments=fields.lookup(end, "segments", "segments", None),
             wall=fields.lookup(end, "wall", "wall", None),
+            fit=fields.lookup(end, "fit", "fit", None),
         )
 
 
@@ -214,7 +227,7 @@ RUN_FORMS = ("path", "steps", "bend", "parts")
 _SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
 _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
-_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
+_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall", "min_wall")
 _INHERITED = ("segments", "samples", "bias", "wall")
 _PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples")
 _START_KEYS = ("center", "direction", "radius", "diameter")
@@ -364,6 +377,8 @@ def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
             if key in item:
                 raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
         merged = {**shared, **item, "units": units}
+        if not is_run_form(merged) and top.get("min_wall") is not None:
+            merged.setdefault("min_wall", top["min_wall"])  # a joint part's printability
         with fields.within(here):
             if is_run_form(merged):
                 parts.append(_run(merged, f"part-{index + 1}", None))

@@ -11,9 +11,17 @@ from typing import Any
 from ..geometry.bias import RULES, Parameter
 from ..geometry.profiles import SHAPES, ShapeParameter
 from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, DEFAULT_VOLUME_BAND, NAME_PATTERN, UNITS
+from .fit import fit_schema
 from .model import PAIRINGS
 
 __all__ = ["spec_schema"]
+
+MIN_WALL = {
+    "type": "number",
+    "exclusiveMinimum": 0,
+    "description": "Thinnest printable wall: a thinner one is a warning (an error with "
+    "--strict); default 0.8 mm.",
+}
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
@@ -101,6 +109,8 @@ def _profile_variant(name: str) -> dict[str, Any]:
 
 def _tube_end(which: str) -> dict[str, Any]:
     section = _section(profile="A closed profile in the ring frame (u = seam, v = t × u).")
+    section["oneOf"] = [*section["oneOf"], {"required": ["fit"]}]
+    section["properties"]["fit"] = fit_schema()
     return {
         "type": "object",
         "description": f"The {which} tube's end: its ring and its section (a circle of radius "
@@ -227,6 +237,7 @@ def _joint_form() -> dict[str, Any]:
                     },
                 ],
             },
+            "min_wall": MIN_WALL,
         },
     }
 
@@ -367,6 +378,7 @@ def _parts_form() -> dict[str, Any]:
         "required": ["parts"],
         "properties": {
             **properties,
+            "min_wall": MIN_WALL,
             "parts": {
                 "type": "array",
                 "minItems": 1,

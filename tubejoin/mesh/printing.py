@@ -1,0 +1,64 @@
+"""Printability of a built mesh (:mod:`tubejoin.checks.printability`) in its spec's terms: which
+way it stands, which builds report it and the thinnest wall they accept.
+
+A mesh stands on its start face: a joint's (or a fitting's first joint's) start ring with
+``direction`` upward, a run's first port with its tangent upward. Builds report printability
+when their spec has a ``fit`` or a ``min_wall``, or when asked for a ``min_wall``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..checks import as_stored
+from ..checks.printability import Printability, printability
+from ..spec import Spec
+from ..spec.fit import MM_PER_UNIT
+
+MIN_WALL_MM = 0.8
+"""Default thinnest printable wall, in millimetres: two lines of a 0.4 mm nozzle."""
+
+
+def _joints(spec: Any) -> list[Spec]:
+    parts = getattr(spec, "parts", None)
+    if parts is None:
+        return [spec] if isinstance(spec, Spec) else []
+    return [part for part in parts if isinstance(part, Spec)]
+
+
+def standing_up(spec: Any) -> np.ndarray:
+    """``(3,)`` the upward direction of a mesh standing on its start face."""
+    parts = getattr(spec, "parts", None)
+    first = spec if parts is None else parts[0]
+    if isinstance(first, Spec):
+        return np.asarray(first.start.direction, dtype=np.float64)
+    start = getattr(first, "start", None)
+    if start is not None:
+        return np.asarray(start.direction, dtype=np.float64)
+    return np.asarray(first.path[0].tangent, dtype=np.float64)
+
+
+def fitted(spec: Any) -> bool:
+    """Whether any end of the spec's joints has a ``fit``."""
+    return any(end.fit is not None for joint in _joints(spec) for end in (joint.start, joint.end))
+
+
+def min_wall(spec: Any, given: float | None = None) -> float | None:
+    """The thinnest wall accepted: ``given`` (``--min-wall``), else the spec's ``min_wall`` (a
+    fitting's largest), else :data:`MIN_WALL_MM` in the spec's units when the spec is fitted;
+    ``None``: printability is not reported."""
+    if given is not None:
+        return given
+    walls = [joint.min_wall for joint in _joints(spec) if joint.min_wall is not None]
+    if walls:
+        return max(walls)
+    if fitted(spec):
+        return MIN_WALL_MM / MM_PER_UNIT[spec.units]
+    return None
+
+
+def measure(built: Any) -> Printability:
+    """The printability of a built mesh as stored (float32), standing on its start face."""
+    return printability(as_stored(built.vertices), built.faces, standing_up(built.spec))
