@@ -55,6 +55,16 @@ RUNS = {
 """Runs and fittings (issue 10), drawn as a 3 × 2 sheet: sample name → title."""
 RUN_PANEL = (400, 300)
 
+ADAPTERS = {
+    "vacuum-35-to-32": "vacuum-35-to-32: socket, stop → tapered spigot",
+    "hose-barb-19": "hose-barb-19: pipe socket → 3 barbs",
+    "pvc-socket-reducer": "pvc-socket-reducer: two sockets, stops",
+    "aquarium-6mm-tee": "aquarium-6mm-tee: three barbed spigots",
+}
+"""Printed adapters (issue 19), cut away through their axis (``preview --section``): the front
+view shows the wall profile of the sockets, stops, chamfers, barbs and tapers."""
+ADAPTER_PANEL = (400, 420)
+
 
 def joint(name: str) -> tubejoin.Joint:
     """The joint of ``samples/<name>.yaml``."""
@@ -98,7 +108,21 @@ def main() -> int:
         save(name, image)
     save("bridge", bridge_before_after())
     save("runs", runs_sheet())
+    save("adapters", adapters_sheet())
     return 0
+
+
+def adapters_sheet() -> np.ndarray:
+    """The adapters of :data:`ADAPTERS` cut away (the tee from the top), four in a row."""
+    from tubejoin.preview import render
+    from tubejoin.preview.section import cut_built
+
+    panels = []
+    for name, title in ADAPTERS.items():
+        view = "top" if name == "aquarium-6mm-tee" else "front"
+        cut = cut_built(joint(name), view)
+        panels.append(render(*cut, size=ADAPTER_PANEL, view=view, title=title))
+    return np.concatenate(panels, axis=1)
 
 
 def runs_sheet() -> np.ndarray:

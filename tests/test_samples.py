@@ -41,6 +41,7 @@ EXPECTED_SAMPLES = {
         "lowpoly-16-24",
         "adapter-32-25",
     ),
+    *("vacuum-35-to-32", "hose-barb-19", "pvc-socket-reducer"),
 }
 
 
@@ -84,11 +85,20 @@ SECTION_SAMPLES = {
 polygons (a 96-gon has 0.07% less area than its circle) and the staircase's discrete pairing;
 the lowpoly rings are their own polygons, paired vertex to vertex rather than at equal
 fractions."""
-CIRCLE_SAMPLES = [p for p in JOINT_SAMPLES if p.stem not in SECTION_SAMPLES]
+FITTED_SAMPLES = {
+    p.stem
+    for p in JOINT_SAMPLES
+    if {"fit"} & {*sample_data(p.stem)["start"], *sample_data(p.stem)["end"]}
+}
+"""Adapters with fitted ends, whose volume test_adapters.py measures (transition + sleeves)."""
+CIRCLE_SAMPLES = [
+    p for p in JOINT_SAMPLES if p.stem not in SECTION_SAMPLES and p.stem not in FITTED_SAMPLES
+]
 ROUND_ENDED_SAMPLES = [
     p
     for p in JOINT_SAMPLES
-    if not {"profile", "segments"} & {*sample_data(p.stem)["start"], *sample_data(p.stem)["end"]}
+    if not {"profile", "segments", "fit"}
+    & {*sample_data(p.stem)["start"], *sample_data(p.stem)["end"]}
 ]
 """Joint samples with a circle at both ends: their mesh is the reference's own polyhedron."""
 
@@ -103,6 +113,8 @@ OTHER_SAMPLES = {
     "cross.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
     "wye-45.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
     "batch.yaml": BATCH + "sample_fittings_file",
+    "aquarium-6mm-tee.yaml": "test_adapters.py::"
+    "test_aquarium_tee_sample_matches_a_manifold3d_union_of_revolved_profiles",
     "stubs.ply": "test_samples.py::"
     "test_stubs_sample_bridges_to_two_prisms_and_the_reference_elbow",
 }
@@ -113,6 +125,9 @@ def test_the_sample_set_is_complete() -> None:
 
 
 def test_every_sample_file_has_a_test_of_its_volume_and_genus() -> None:
+    from test_adapters import FITTED_SAMPLES as MEASURED
+
+    assert set(MEASURED) == FITTED_SAMPLES
     joints = {p.name for p in JOINT_SAMPLES}
     assert {p.name for p in SAMPLES.iterdir()} - joints == set(OTHER_SAMPLES)
     assert not joints & set(OTHER_SAMPLES)

@@ -68,6 +68,12 @@ class SizeType(click.ParamType):
     "tangents, coloured by bias length. For a mesh with open ends: the bridge `tubejoin bridge` "
     "would build, over the original mesh.",
 )
+@click.option(
+    "--section",
+    is_flag=True,
+    help="Cut away the half nearer the viewer through the part's standing axis (a spec's start "
+    "direction, a mesh's z), showing the wall profile.",
+)
 @loops_option
 @joint_option
 @overwrite_option
@@ -80,6 +86,7 @@ def preview_command(
     size: tuple[int, int],
     view: str,
     show_splines: bool,
+    section: bool,
     loop_indices: tuple[int, ...] | None,
     joint_name: str | None,
     overwrite: bool,
@@ -101,6 +108,8 @@ def preview_command(
 
     started = time.perf_counter()
     require_matplotlib()
+    if section and show_splines:
+        raise click.UsageError("--section and --show-splines draw different pictures: pick one")
     if output is not None and output.suffix.lower() != ".png":
         raise click.BadParameter(f"{output}: pictures are written as .png", param_hint="-o")
     is_spec = source.suffix.lower() in SPEC_SUFFIXES
@@ -117,7 +126,12 @@ def preview_command(
         if joint.report is not None and not joint.report.passed:
             failures = "; ".join(joint.report.failures)
             click.echo(f"warning: this joint fails its check: {failures}", err=True)
-        image = render_joint(joint, size=size, view=view, show_splines=show_splines)
+        if section:
+            from ..preview.section import cut_built
+
+            image = render(*cut_built(joint, view), size=size, view=view)
+        else:
+            image = render_joint(joint, size=size, view=view, show_splines=show_splines)
         triangles = len(joint.faces)
     else:
         target = output if output is not None else Path(f"{source.stem}.png")
@@ -141,6 +155,10 @@ def preview_command(
             except MeshError as error:
                 raise unusable_mesh(source, error) from None
             overlay = bridge_overlay(vertices, tubes)
+        if section:
+            from ..preview.section import cut_mesh
+
+            vertices, faces = cut_mesh(vertices, faces, view)
         image = render(vertices, faces, size=size, view=view, overlay=overlay)
         triangles = len(faces)
     write_atomic(target, encode_png(image), overwrite=overwrite)

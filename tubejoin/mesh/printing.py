@@ -28,16 +28,21 @@ def _joints(spec: Any) -> list[Spec]:
     return [part for part in parts if isinstance(part, Spec)]
 
 
-def standing_up(spec: Any) -> np.ndarray:
-    """``(3,)`` the upward direction of a mesh standing on its start face."""
+def standing(spec: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``(3,)`` the centre of the start face's ring and ``(3,)`` the upward direction of a mesh
+    standing on its start face."""
     parts = getattr(spec, "parts", None)
     first = spec if parts is None else parts[0]
-    if isinstance(first, Spec):
-        return np.asarray(first.start.direction, dtype=np.float64)
     start = getattr(first, "start", None)
     if start is not None:
-        return np.asarray(start.direction, dtype=np.float64)
-    return np.asarray(first.path[0].tangent, dtype=np.float64)
+        return np.asarray(start.center, float), np.asarray(start.direction, float)
+    port = first.path[0]
+    return np.asarray(port.center, float), np.asarray(port.tangent, float)
+
+
+def standing_up(spec: Any) -> np.ndarray:
+    """``(3,)`` the upward direction of a mesh standing on its start face."""
+    return standing(spec)[1]
 
 
 def fitted(spec: Any) -> bool:

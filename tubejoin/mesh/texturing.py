@@ -168,13 +168,16 @@ def surface_texture(
 
     Vertex order: the outer tube's rows, then the fan centres of circle caps (solid) or the
     inner tube's rows (hollow); groups: wall, start cap, end cap — or outer wall, inner wall,
-    start rim, end rim.
+    start rim, end rim. ``sleeves``: the fitted sleeves (:class:`~.fitted.Sleeves`), if any,
+    whose caps or rims lie at their mouths.
     """
     extend = (start_extend, end_extend)
-    around, along = tube_coordinates(outer, *extend)
+    fitted = (None, None) if sleeves is None else sleeves.profiles("outer")
+    around, along = tube_coordinates(outer, *extend, fitted)
     first, last = outer[0].start, outer[-1].end
     outer_tile = mean_perimeter(outer)
-    start_plane, end_plane = end_planes(first, last, *extend)
+    depths = [e if f is None else float(f[0, 0]) for e, f in zip(extend, fitted, strict=True)]
+    start_plane, end_plane = end_planes(first, last, *depths)
     if inner is None:
         fans = int(first.circle) + int(last.circle)
         ends = [0.0] * int(first.circle) + [along[-1]] * int(last.circle)

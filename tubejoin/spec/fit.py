@@ -165,19 +165,20 @@ class Fit:
 
 
 def parse_fit(value: Any) -> Fit:
-    """A :class:`Fit`, or its mapping ``{socket: D, …}``, validated (fields relative to
-    ``fit``)."""
+    """A :class:`Fit`, or its mapping ``{socket: D, …}``, validated (fields named
+    ``fit.…``)."""
     if isinstance(value, Fit):
         return value
-    data = fields.mapping(value, "", FIT_KEYS)
+    data = fields.mapping(value, "fit", FIT_KEYS)
     kinds = [kind for kind in KINDS if data.get(kind) is not None]
     if len(kinds) != 1:
-        raise SpecError("", "needs exactly one of socket: D (a pipe goes in) or spigot: D")
+        raise SpecError("fit", "needs exactly one of socket: D (a pipe goes in) or spigot: D")
     kind = kinds[0]
     values = {key: data.get(key) for key in FIT_KEYS if key not in KINDS}
     defaults = {"stop": 0.0, "chamfer": 0.0, "taper": 0.0}
     values = {key: defaults.get(key) if v is None else v for key, v in values.items()}
-    return Fit(kind, data[kind], **values)
+    with fields.within("fit"):
+        return Fit(kind, data[kind], **values)
 
 
 def resolve_fit(
@@ -239,8 +240,7 @@ def fitted_end(tube_end: Any) -> Fit | None:
     """
     if tube_end.fit is None:
         return None
-    with fields.within("fit"):
-        fit = parse_fit(tube_end.fit)
+    fit = parse_fit(tube_end.fit)
     if fit.wall is not None and tube_end.radius is not None:
         return fit  # resolved already (a copy of a resolved end)
     if tube_end.radius is not None or tube_end.profile is not None:
