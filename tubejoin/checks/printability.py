@@ -11,7 +11,8 @@ air, it is not a wall. The thinnest wall is the least of these over all vertices
 
 The search is exact: faces are hashed into cubic cells of side :math:`h` by their bounding
 boxes, and each vertex is measured against the faces of the 27 cells around its own, which hold
-every face within :math:`h` of it. A least distance :math:`\le h` is therefore the true one;
+every face within :math:`h` of it (measured nearest-bound first, until the bounds pass the least
+distance found). A least distance :math:`\le h` is therefore the true one;
 otherwise the search repeats with :math:`h` the least distance found (an upper bound of the
 thinnest wall), or fourfold where none was found (at worst over all faces).
 
@@ -35,7 +36,9 @@ BACK = -0.5
 BED = 1e-7
 """Faces within this fraction of the mesh's size of its lowest height lie on the bed."""
 PAIR_CHUNK = 1 << 21
-"""Vertex–face pairs measured at once."""
+"""Vertex–face candidate pairs gathered at once."""
+BATCH = 1 << 14
+"""Candidate pairs measured exactly at once, in order of their lower bounds."""
 
 
 @dataclass(frozen=True)
@@ -157,16 +160,24 @@ def _keys(cells: IntArray) -> IntArray:
     return (cells[:, 0] << 42) | (cells[:, 1] << 21) | cells[:, 2]
 
 
-def _walls(
+def _thinnest(
     vertices: FloatArray,
     faces: IntArray,
     normals: FloatArray,
     at: FloatArray,
     size: float,
-) -> FloatArray:
-    """Each vertex's wall (``inf`` where no looking-back face lies within ``size`` cells)."""
+) -> tuple[float, int]:
+    r"""The least wall over the vertices, measured against the looking-back faces of the 27
+    cells of side ``size`` around each, and its vertex (``inf, -1`` when there are none).
+
+    Candidate pairs are measured in order of their lower bound :math:`\lVert p - c_f \rVert -
+    \rho_f` (:math:`c_f` a face's centroid, :math:`\rho_f` its farthest corner from it), until
+    the next bound reaches the least distance found: branch and bound, in batches.
+    """
     origin = vertices.min(axis=0)
     corners = vertices[faces]
+    centres = corners.mean(axis=1)
+    reach = np.linalg.norm(corners - centres[:, None], axis=2).max(axis=1)
     low = np.floor((corners.min(axis=1) - origin) / size).astype(np.int64) + 1
     high = np.floor((corners.max(axis=1) - origin) / size).astype(np.int64) + 1
     box, cells = _cells(low, high)
@@ -175,8 +186,8 @@ def _walls(
     keys, box = keys[order], box[order]
     home = np.floor((vertices - origin) / size).astype(np.int64) + 1
     around = np.stack(np.meshgrid(*[np.arange(-1, 2)] * 3, indexing="ij"), -1).reshape(-1, 3)
-    wall = np.full(len(vertices), np.inf)
-    step = max(1, PAIR_CHUNK // max(1, 27 * 8))
+    owners, candidates, bounds = [], [], []
+    step = max(1, PAIR_CHUNK // (27 * 8))
     for first in range(0, len(vertices), step):
         mine = np.arange(first, min(first + step, len(vertices)))
         query = _keys((home[mine][:, None, :] + around[None]).reshape(-1, 3))
@@ -187,13 +198,24 @@ def _walls(
         face = box[np.repeat(left, count) + slot]
         looks_back = np.einsum("ij,ij->i", normals[face], at[owner]) <= BACK
         owner, face = owner[looks_back], face[looks_back]
-        for start in range(0, len(owner), PAIR_CHUNK):
-            o, f = owner[start : start + PAIR_CHUNK], face[start : start + PAIR_CHUNK]
-            q = closest_points(vertices[o], corners[f])
-            behind = np.einsum("ij,ij->i", q - vertices[o], at[o]) < 0
-            distance = np.where(behind, np.linalg.norm(q - vertices[o], axis=1), np.inf)
-            np.minimum.at(wall, o, distance)
-    return wall
+        owners.append(owner)
+        candidates.append(face)
+        bounds.append(np.linalg.norm(vertices[owner] - centres[face], axis=1) - reach[face])
+    owner, face, bound = (np.concatenate(x) for x in (owners, candidates, bounds))
+    order = np.argsort(bound, kind="stable")
+    best, vertex = np.inf, -1
+    for start in range(0, len(order), BATCH):
+        batch = order[start : start + BATCH]
+        if bound[batch[0]] >= best:
+            break
+        o, f = owner[batch], face[batch]
+        q = closest_points(vertices[o], corners[f])
+        behind = np.einsum("ij,ij->i", q - vertices[o], at[o]) < 0
+        distance = np.where(behind, np.linalg.norm(q - vertices[o], axis=1), np.inf)
+        k = int(np.argmin(distance))
+        if distance[k] < best:
+            best, vertex = float(distance[k]), int(o[k])
+    return best, vertex
 
 
 def thinnest_wall(vertices: FloatArray, faces: IntArray) -> tuple[float | None, int | None]:
@@ -221,15 +243,14 @@ def thinnest_wall(vertices: FloatArray, faces: IntArray) -> tuple[float | None, 
     size = max(size, extent / 2.0**18)  # cells stay below 2**20 per axis (:func:`_keys`)
     while True:
         size = min(size, 2.0 * extent)
-        wall = _walls(vertices, faces, normals, at, size)
-        best = int(np.argmin(wall))
-        if wall[best] <= size or size >= 2.0 * extent:
+        wall, best = _thinnest(vertices, faces, normals, at, size)
+        if wall <= size or size >= 2.0 * extent:
             break
         # a wall found is an upper bound: cells that large hold the thinnest for certain
-        size = float(wall[best]) if np.isfinite(wall[best]) else 4.0 * size
-    if not np.isfinite(wall[best]):
+        size = wall if np.isfinite(wall) else 4.0 * size
+    if not np.isfinite(wall):
         return None, None
-    return float(wall[best]), best
+    return wall, best
 
 
 def steepest_overhang(
