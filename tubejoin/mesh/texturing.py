@@ -34,6 +34,7 @@ shift :math:`j` (last-ring vertex :math:`k` is first-ring vertex :math:`k - j \b
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -101,13 +102,19 @@ def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
 
 
 def tube_coordinates(
-    segments: list[Segment], start_extend: float, end_extend: float
+    segments: list[Segment],
+    start_extend: float,
+    end_extend: float,
+    fitted: tuple[FloatArray | None, FloatArray | None] = (None, None),
 ) -> tuple[FloatArray, FloatArray]:
     """``around`` and ``along`` of every vertex of a tube's rows (:func:`~.segment.tube_rows`'s
-    order: a shared ring is one row; sleeves repeat the end rings)."""
+    order: a shared ring is one row; sleeves repeat the end rings). ``fitted``: the fitted
+    sleeves' ``(m, 2)`` polylines :math:`(s, r)` at each end (:mod:`.fitted`), whose rows lie at
+    ``along`` :math:`L - s` before the start ring and :math:`s` past the end ring."""
     arounds: list[FloatArray] = []
     alongs: list[FloatArray] = []
-    offset = start_extend
+    start_fit, end_fit = fitted
+    offset = start_extend if start_fit is None else float(start_fit[0, 0])
     for number, segment in enumerate(segments):
         around, along = segment_rows(segment)
         for row in range(0 if number == 0 else 1, len(around)):  # a shared ring is one row
@@ -120,6 +127,14 @@ def tube_coordinates(
     if end_extend > 0:
         arounds.append(arounds[-1])
         alongs.append(np.full(len(arounds[-1]), offset + end_extend))
+    if start_fit is not None:
+        depth, first = float(start_fit[0, 0]), arounds[0]
+        arounds[:0] = [first] * (len(start_fit) - 1)
+        alongs[:0] = [np.full(len(first), depth - s) for s in start_fit[:-1, 0]]
+    if end_fit is not None:
+        last = arounds[-1]
+        arounds.extend([last] * (len(end_fit) - 1))
+        alongs.extend(np.full(len(last), offset + s) for s in end_fit[-2::-1, 0])
     return np.concatenate(arounds), np.concatenate(alongs)
 
 
@@ -146,6 +161,7 @@ def surface_texture(
     *,
     start_extend: float = 0.0,
     end_extend: float = 0.0,
+    sleeves: Any = None,
 ) -> TextureLayout:
     """The :class:`~tubejoin.exchange.texture.TextureLayout` of a capped tube (solid) or of two
     tubes joined by rims (hollow), lofted by :func:`~.loft.loft_solid` or
@@ -153,13 +169,16 @@ def surface_texture(
 
     Vertex order: the outer tube's rows, then the fan centres of circle caps (solid) or the
     inner tube's rows (hollow); groups: wall, start cap, end cap — or outer wall, inner wall,
-    start rim, end rim.
+    start rim, end rim. ``sleeves``: the fitted sleeves (:class:`~.fitted.Sleeves`), if any,
+    whose caps or rims lie at their mouths.
     """
     extend = (start_extend, end_extend)
-    around, along = tube_coordinates(outer, *extend)
+    fitted = (None, None) if sleeves is None else sleeves.profiles("outer")
+    around, along = tube_coordinates(outer, *extend, fitted)
     first, last = outer[0].start, outer[-1].end
     outer_tile = mean_perimeter(outer)
-    start_plane, end_plane = end_planes(first, last, *extend)
+    depths = [e if f is None else float(f[0, 0]) for e, f in zip(extend, fitted, strict=True)]
+    start_plane, end_plane = end_planes(first, last, *depths)
     if inner is None:
         fans = int(first.circle) + int(last.circle)
         ends = [0.0] * int(first.circle) + [along[-1]] * int(last.circle)
@@ -169,7 +188,8 @@ def surface_texture(
             tile=np.full(3, outer_tile),
             planes={1: start_plane, 2: end_plane},
         )
-    inner_around, inner_along = tube_coordinates(inner, *extend)
+    inner_fitted = (None, None) if sleeves is None else sleeves.profiles("inner")
+    inner_around, inner_along = tube_coordinates(inner, *extend, inner_fitted)
     return TextureLayout(
         around=np.concatenate([around, (-inner_around) % 1.0]),
         along=np.concatenate([along, inner_along]),
