@@ -1,4 +1,4 @@
-"""Regenerate the README's pictures in ``docs/images/`` from the specs in ``samples/``.
+"""Regenerate the pictures of README.md and docs/ (``docs/images/``) from ``samples/``.
 
 Run from anywhere: ``python docs/gallery.py``. Needs ``pip install 'tubejoin[preview]'``.
 """
@@ -33,6 +33,9 @@ RULE_TITLES = {
 """The bias rules compared on one bend, left to right, with each panel's title."""
 
 FIGURES = {
+    "elbow": "elbow: 90°, linear bias",
+    "pipe-run": "pipe-run: steps, four bends and a reducer",
+    "tee": "tee: hollow, genus 2",
     "hollow-elbow": "hollow-elbow: wall 2, arc bias, 10 mm stubs",
     "reducer": "reducer: radius 10 → 5, linear bias",
     "paper-linear": "paper-linear: 16 slices, β = d",
@@ -42,7 +45,13 @@ FIGURES = {
 }
 """Single pictures: sample name → title; those in :data:`WITH_SPLINES` show the construction."""
 
-WITH_SPLINES = {"paper-linear", "paper-exponential", "square-to-round", "oval-to-round"}
+WITH_SPLINES = {
+    "pipe-run",
+    "paper-linear",
+    "paper-exponential",
+    "square-to-round",
+    "oval-to-round",
+}
 
 RUNS = {
     "tee": "tee: hollow, genus 2",

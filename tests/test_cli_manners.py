@@ -110,7 +110,7 @@ def test_shell_completion_scripts(shell: str) -> None:
         [sys.executable, "-m", "tubejoin"], env=environment, capture_output=True, text=True
     )
     assert script.returncode == 0 and "_TUBEJOIN_COMPLETE" in script.stdout
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "docs" / "cli.md").read_text()
     assert f"_TUBEJOIN_COMPLETE={shell}_source tubejoin" in readme
 
 

@@ -332,7 +332,7 @@ class Bias:
 class Spec:
     """A validated joint spec. Build it with :func:`tubejoin.build`.
 
-    Every field obeys the rules of the README's spec reference, checked on construction:
+    Every field obeys the rules of docs/spec-reference.md, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
     ``volume_band`` is the accepted range of the joint's volume over its centreline estimate

@@ -16,7 +16,7 @@ COMMENT_COLUMN = 24
 STARTER_SPEC = """\
 # A tubejoin spec: two tube end rings and how to join them.
 # Build it with:  tubejoin build {filename}
-# Reference: README.md, "Spec reference"; JSON Schema: `tubejoin schema`.
+# Reference: docs/spec-reference.md; JSON Schema: `tubejoin schema`.
 
 name: {name}            # [A-Za-z0-9._-]+; default: the file's stem
 units: mm               # mm | cm | m | in
@@ -66,7 +66,7 @@ bias:
 PATH_STARTER = """\
 # A tubejoin run through several rings (a `path` of ports).
 # Build it with:  tubejoin build {filename}
-# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+# Reference: docs/runs.md; JSON Schema: `tubejoin schema`.
 
 name: {name}
 units: mm
@@ -89,7 +89,7 @@ bias: linear            # linear | exponential | constant | arc (catmull-rom kin
 STEPS_STARTER = """\
 # A tubejoin run drawn as on a piping isometric: a start ring and turtle `steps`.
 # Build it with:  tubejoin build {filename}
-# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+# Reference: docs/runs.md; JSON Schema: `tubejoin schema`.
 
 name: {name}
 units: mm
@@ -110,7 +110,7 @@ samples: 32
 PARTS_STARTER = """\
 # A tubejoin fitting: the union of runs and joints (here an equal tee).
 # Build it with:  tubejoin build {filename}
-# Reference: README.md, "Runs and branches"; JSON Schema: `tubejoin schema`.
+# Reference: docs/runs.md; JSON Schema: `tubejoin schema`.
 
 name: {name}
 units: mm

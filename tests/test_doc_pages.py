@@ -1,0 +1,106 @@
+"""The pages themselves: the README's shape and set-up commands, the index, the spec reference
+being current, and the comparison rules of the doc test (tests/doc_examples.py)."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import sys
+
+import pytest
+from doc_examples import ROOT, blocks, commands, line_matches, output_matches, pages
+
+README = ROOT / "README.md"
+DOCS = ROOT / "docs"
+
+
+def test_the_readme_is_short_and_opens_with_the_gallery_picture() -> None:
+    lines = README.read_text(encoding="utf-8").splitlines()
+    assert len(lines) <= 250
+    first_picture = next(i for i, line in enumerate(lines) if line.startswith("!["))
+    assert first_picture < 15
+
+
+def test_the_readme_set_up_is_the_two_commands_ci_runs() -> None:
+    readme = README.read_text(encoding="utf-8")
+    install = next(b for b in blocks(README) if b.language == "console")
+    (first, *_) = commands(install)
+    assert first.command == "tubejoin build samples/elbow.yaml --overwrite"
+    assert "$ pip install . && tubejoin build samples/elbow.yaml --overwrite" in install.text
+    assert "```sh\npip install '.[test]' && pytest\n```" in readme
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    assert "install --quiet '.[test]'" in ci
+    assert re.search(r"^\s+pytest$", ci, re.MULTILINE)
+
+
+def test_every_readme_and_docs_link_to_a_local_file_resolves() -> None:
+    later = {"adapters.md", "catalogue.md"}  # pages of features merged from other branches
+    for page in pages():
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text(encoding="utf-8")):
+            if target.startswith(("http://", "https://")) or target in later:
+                continue
+            assert (page.parent / target).exists(), f"{page.name}: {target}"
+
+
+def test_the_index_lists_every_page() -> None:
+    index = (DOCS / "index.md").read_text(encoding="utf-8")
+    for page in DOCS.glob("*.md"):
+        if page.name != "index.md":
+            assert f"]({page.name})" in index, f"docs/index.md does not list {page.name}"
+
+
+def _spec_reference():
+    spec = importlib.util.spec_from_file_location("spec_reference", DOCS / "spec_reference.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["spec_reference"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_spec_reference_is_generated_from_the_current_schema() -> None:
+    page = (DOCS / "spec-reference.md").read_text(encoding="utf-8")
+    assert page == _spec_reference().page(), (
+        "docs/spec-reference.md is stale: run python docs/spec_reference.py"
+    )
+
+
+def test_every_spec_reference_note_belongs_to_a_field() -> None:
+    module = _spec_reference()
+    fields = module.noted_fields()
+    for form, notes in module.NOTES.items():
+        assert set(notes) <= fields[form], f"{form}: notes on fields that do not exist"
+
+
+def test_the_spec_reference_lists_every_field_of_the_schema() -> None:
+    from tubejoin.spec.schema import spec_schema
+
+    page = (DOCS / "spec-reference.md").read_text(encoding="utf-8")
+    for form in spec_schema()["oneOf"]:
+        for key in form["properties"]:
+            assert f"| `{key}` |" in page
+
+
+@pytest.mark.parametrize(
+    ("shown", "printed", "matches"),
+    [
+        ("deviation 0.00974 mm, 0.42 s", "deviation 0.009738 mm, 1.9 s", True),
+        ("deviation 0.0099 mm", "deviation 0.009738 mm", False),
+        ("volume 1.8799e-05 m³", "volume 0.000018799 m³", False),
+        ("volume 0.000018799 m³", "volume 0.000018799 m³", True),
+        ("volume 18,799 mm³", "volume 18799 mm³", False),
+        ("volume 37,437.2 mm³", "volume 37,437 mm³", False),
+        ("radius 9.97", "radius 9.96788", True),
+        ("4,096 triangles", "4,097 triangles", False),
+        ("elbow.stl: ok", "elbow.stl: FAILED", False),
+        ("32 samples, 0.02 s", "32 samples, 12.5 s", True),
+    ],
+)
+def test_a_printed_line_matches_to_the_digits_shown(shown, printed, matches) -> None:
+    assert line_matches(shown, printed) is matches
+
+
+def test_an_ellipsis_line_stands_for_any_lines() -> None:
+    assert output_matches(["a", "...", "z 1"], ["a", "b", "c", "z 1"])
+    assert output_matches(["a", "..."], ["a"])
+    assert not output_matches(["a", "...", "z"], ["a", "b"])
+    assert not output_matches(["a"], ["a", "b"])
