@@ -224,6 +224,17 @@ def execute(
     When a chunk was lost or ``workers.died()``, the temporary files left beside the outputs of
     the submitted tasks are removed once every chunk has finished (a retried joint is written
     again in full; a file that was renamed into place is whole).
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+        The joints to build.
+    workers : Workers
+        Where the chunks run (:func:`in_process`, :func:`process_pool`, a Dask cluster).
+    fail_fast : bool
+        Submit no more chunks after the first problem.
+    stop : StopRequest or None
+        Set by a signal handler to stop submitting.
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
@@ -298,6 +309,13 @@ def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[BuildRes
     built: flushing releases the GIL, and on this workload it is a fifth of a joint's time.
     With ``fail_fast`` the chunk stops after its first joint that is ``invalid`` or ``failed``
     or hits an ``error`` while building; the rest of it is not run (and not reported).
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+        The joints of the chunk, built in this order.
+    fail_fast : bool
+        Stop after the first joint that is not ``ok``.
     """
     from concurrent.futures import ThreadPoolExecutor
 
@@ -314,7 +332,17 @@ def build_chunk(tasks: Sequence[Task], fail_fast: bool = False) -> list[BuildRes
 def chunks(tasks: Sequence[Task], parallel: int, cap: int) -> Iterator[Sequence[Task]]:
     """Consecutive slices of ``tasks`` of ``max(1, min(cap, len(tasks) // (8 * parallel)))``:
     large enough that a call's overhead costs little next to its builds, small enough that every
-    worker gets several."""
+    worker gets several.
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+        Everything to build.
+    parallel : int
+        How many chunks run at once (the workers' capacity).
+    cap : int
+        The largest chunk (:data:`CHUNK_TASKS` for a local pool).
+    """
     size = max(1, min(cap, len(tasks) // (8 * parallel)))
     for start in range(0, len(tasks), size):
         yield tasks[start : start + size]

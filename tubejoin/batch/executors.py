@@ -116,7 +116,13 @@ def _pool_lost(error: BaseException) -> Loss | None:
 def process_pool(jobs: int) -> Iterator[Workers]:
     """``jobs`` spawned processes, each importing the heavy modules once, at most ``2 * jobs``
     chunks in flight. A process that dies breaks the pool: its chunk's joints are ``error`` and
-    no more chunks are submitted."""
+    no more chunks are submitted.
+
+    Parameters
+    ----------
+    jobs : int
+        The number of worker processes.
+    """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
@@ -161,5 +167,11 @@ def _kill_workers(pool: Any) -> None:
 
 
 def local_workers(jobs: int) -> contextlib.AbstractContextManager[Workers]:
-    """:func:`process_pool` for more than one job, else :func:`in_process`."""
+    """:func:`process_pool` for more than one job, else :func:`in_process`.
+
+    Parameters
+    ----------
+    jobs : int
+        The number of worker processes (1: this process).
+    """
     return process_pool(jobs) if jobs > 1 else in_process()

@@ -35,6 +35,13 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str
 
     Neither argument is modified.
 
+    Parameters
+    ----------
+    base : mapping
+        The defaults (a fittings file's ``defaults:``).
+    override : mapping
+        One joint's own fields, which win.
+
     >>> deep_merge({"start": {"radius": 10, "extend": 5}}, {"start": {"radius": 8}})
     {'start': {'radius': 8, 'extend': 5}}
     """
@@ -53,6 +60,11 @@ def spec_files(inputs: Iterable[str | os.PathLike[str]]) -> list[Path]:
     A file is taken as it is, whatever its name; a folder is walked recursively in sorted order
     for ``*.yaml`` and ``*.yml``, skipping hidden files and folders and not following symbolic
     links to folders.
+
+    Parameters
+    ----------
+    inputs : iterable of str or os.PathLike
+        Spec files and folders, as given on the command line.
 
     Raises
     ------
@@ -83,7 +95,13 @@ def _walk(folder: Path) -> Iterator[Path]:
 
 def is_fittings(documents: Sequence[Any]) -> bool:
     """Whether parsed YAML documents are a fittings file: one mapping whose keys are
-    ``joints`` and optionally ``defaults``."""
+    ``joints`` and optionally ``defaults``.
+
+    Parameters
+    ----------
+    documents : sequence
+        The parsed YAML documents of one file (:func:`tubejoin.spec.read_yaml_documents`).
+    """
     if len(documents) != 1 or not isinstance(documents[0], Mapping):
         return False
     keys = set(documents[0])
@@ -97,6 +115,15 @@ def file_items(
 
     A problem with one joint makes that joint invalid; a problem with the whole file (unreadable,
     malformed YAML, a bad ``defaults:``) makes one invalid item named ``"<file>#1"``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A spec file, a multi-document file or a fittings file.
+    outdir : str or os.PathLike
+        The folder the outputs go to.
+    formats : sequence of str
+        The output formats, each a key of :data:`tubejoin.exchange.EXPORTERS` or ``"png"``.
     """
     source = os.fspath(path)
     try:
@@ -168,6 +195,15 @@ def output_paths(
 ) -> tuple[tuple[str, str], ...]:
     """``(format, path)`` of each output ``outdir/<name>.<format>``.
 
+    Parameters
+    ----------
+    outdir : str or os.PathLike
+        The folder the outputs go to.
+    name : str
+        The joint's name.
+    formats : sequence of str
+        The output formats.
+
     Raises
     ------
     SpecError
@@ -184,6 +220,11 @@ def duplicate_names(items: Iterable[BatchItem]) -> dict[str, list[str]]:
 
     Names are compared without regard to case: ``Elbow`` and ``elbow`` would be the same file
     on case-insensitive file systems (macOS, Windows).
+
+    Parameters
+    ----------
+    items : iterable of BatchItem
+        The planned joints.
     """
     places: dict[str, list[str]] = {}
     first: dict[str, str] = {}
@@ -241,6 +282,13 @@ def plan(
 def shard_of(name: str, count: int) -> int:
     """The 1-based shard of ``count`` that joint ``name`` belongs to: ``crc32(name) % count + 1``.
 
+    Parameters
+    ----------
+    name : str
+        The joint's name.
+    count : int
+        The number of shards, ≥ 1.
+
     >>> shard_of("elbow-90", 1)
     1
     """
@@ -249,6 +297,11 @@ def shard_of(name: str, count: int) -> int:
 
 def parse_shard(text: str) -> tuple[int, int]:
     """``"I/N"`` as ``(i, n)`` with ``1 <= i <= n``.
+
+    Parameters
+    ----------
+    text : str
+        ``--shard``'s value, ``"I/N"``.
 
     Raises
     ------

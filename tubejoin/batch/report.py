@@ -13,7 +13,19 @@ def result(
     item: BatchItem | Task, status: Status, message: str = "", **values: Any
 ) -> BuildResult:
     """A report entry: ``name, source, status, message, outputs, triangles, volume, genus,
-    seconds``."""
+    seconds``.
+
+    Parameters
+    ----------
+    item : BatchItem or Task
+        The joint the entry is about (its name, source and outputs).
+    status : Status
+        What happened to it.
+    message : str
+        One line saying why.
+    **values
+        The entry's other fields (``triangles``, ``volume``, ``genus``, ``seconds``, ...).
+    """
     source = item.where if isinstance(item, BatchItem) else item.source
     return BuildResult(
         name=item.name,
@@ -36,7 +48,17 @@ def problem_line(entry: Mapping[str, Any]) -> str:
 
 def report(results: Sequence[Mapping[str, Any]], summary: Summary, **extra: Any) -> dict[str, Any]:
     """The JSON report: ``{"joints": [...], "summary": {...}}``; ``extra`` goes into the
-    summary (e.g. ``shard``, ``formats``, ``jobs``)."""
+    summary (e.g. ``shard``, ``formats``, ``jobs``).
+
+    Parameters
+    ----------
+    results : sequence of mapping
+        The report entries (:func:`result`), one per joint.
+    summary : Summary
+        Their counts and totals.
+    **extra
+        More fields of the summary.
+    """
     return {
         "joints": [dict(entry) for entry in results],
         "summary": {**summary.to_dict(), **extra},

@@ -18,7 +18,17 @@ def triage(
     item: BatchItem, *, overwrite: bool = False, options: BuildOptions | None = None
 ) -> Task | BuildResult:
     """A :class:`Task` for an item that needs building, or its final result when it does not
-    (``invalid``, or ``skipped`` because every output exists and ``overwrite`` is false)."""
+    (``invalid``, or ``skipped`` because every output exists and ``overwrite`` is false).
+
+    Parameters
+    ----------
+    item : BatchItem
+        The planned joint.
+    overwrite : bool
+        Rebuild and replace outputs that exist.
+    options : BuildOptions or None
+        How to build (default: :class:`BuildOptions` ``()``).
+    """
     if item.spec is None:
         return result(item, Status.INVALID, item.error or "invalid spec")
     existing = () if overwrite else tuple(p for _, p in item.outputs if os.path.exists(p))
@@ -47,6 +57,11 @@ class Prepared:
 
 def prepare_task(task: Task) -> Prepared | BuildResult:
     """Build, check and encode one joint; never raises.
+
+    Parameters
+    ----------
+    task : Task
+        The joint to build, its outputs and build options.
 
     Returns
     -------
@@ -87,7 +102,13 @@ def prepare_task(task: Task) -> Prepared | BuildResult:
 
 
 def write_prepared(prepared: Prepared | BuildResult) -> BuildResult:
-    """Write a prepared joint's files atomically and return its report entry; never raises."""
+    """Write a prepared joint's files atomically and return its report entry; never raises.
+
+    Parameters
+    ----------
+    prepared : Prepared or BuildResult
+        What :func:`prepare_task` returned (a final result is passed through).
+    """
     if isinstance(prepared, BuildResult):
         return prepared
     task = prepared.task
@@ -103,6 +124,11 @@ def write_prepared(prepared: Prepared | BuildResult) -> BuildResult:
 def build_task(task: Task) -> BuildResult:
     """Build, check, encode and atomically write one joint; never raises.
 
+    Parameters
+    ----------
+    task : Task
+        The joint to build, its outputs and build options.
+
     Returns
     -------
     BuildResult
@@ -116,7 +142,17 @@ PREVIEW_FORMAT = "png"
 
 
 def encode_output(joint: Any, fmt: str, *, gltf_frame: str = "metres") -> bytes:
-    """The bytes of one output of a joint: a mesh format, or the ``png`` preview."""
+    """The bytes of one output of a joint: a mesh format, or the ``png`` preview.
+
+    Parameters
+    ----------
+    joint : Joint, Run or Assembly
+        The built joint.
+    fmt : str
+        A key of :data:`tubejoin.exchange.EXPORTERS`, or ``"png"``.
+    gltf_frame : str
+        ``"metres"`` or ``"raw"``, for glTF outputs (:data:`tubejoin.exchange.GLTF_FRAMES`).
+    """
     if fmt == PREVIEW_FORMAT:
         from ..preview import preview_png
 

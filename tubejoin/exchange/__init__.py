@@ -119,6 +119,13 @@ TEXT_FORMATS = frozenset({"gltf", "obj"})
 def format_of(path: str | os.PathLike[str], explicit: str | None = None) -> str:
     """The format name for ``path``: ``explicit`` if given, else the extension.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The output path.
+    explicit : str or None
+        A format named by ``--format``, which wins.
+
     Raises
     ------
     SpecError

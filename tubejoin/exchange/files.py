@@ -32,7 +32,13 @@ _PARTIAL_SUFFIX = ".part"
 def missing_folder(folder: Path) -> str:
     """Why ``folder``, which is not a directory, cannot hold an output: ``folder out does not
     exist``, or ``hose.stl is a file, not a folder`` when it or the first of its parents that
-    exists is a file."""
+    exists is a file.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder an output was to be written in.
+    """
     existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
     if existing is not None and not existing.is_dir():
         return f"{os.fspath(existing)} is a file, not a folder"
@@ -45,6 +51,15 @@ def write_atomic(path: str | os.PathLike[str], data: bytes, *, overwrite: bool =
     The bytes go to a temporary file in the same folder, are flushed to disk and then renamed
     into place. Without ``overwrite`` the final step is a hard link, which fails rather than
     replace a file that appeared meanwhile.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    data : bytes
+        Its whole contents.
+    overwrite : bool
+        Replace ``path`` if it exists.
 
     Raises
     ------
@@ -89,6 +104,11 @@ def partial_files(paths: Iterable[str | os.PathLike[str]]) -> list[Path]:
 
     A writer killed between creating its temporary file and renaming it into place leaves
     ``.<name>.<8 random characters>.part`` in the folder of ``<name>``; one listing per folder.
+
+    Parameters
+    ----------
+    paths : iterable of str or os.PathLike
+        The outputs whose folders are searched.
     """
     wanted: dict[Path, set[str]] = {}
     for path in map(Path, paths):

@@ -300,7 +300,13 @@ def _fit(image: Image, width: int, height: int) -> Image:
 
 def encode_png(image: Image) -> bytes:
     """PNG bytes of an RGBA ``image`` ``(h, w, 4)`` uint8, without time or software metadata,
-    so equal pixels give equal bytes."""
+    so equal pixels give equal bytes.
+
+    Parameters
+    ----------
+    image : (h, w, 4) uint8
+        An RGBA picture (:func:`render`).
+    """
     require_matplotlib()
     from matplotlib.image import imsave
 
@@ -320,6 +326,19 @@ def render_joint(
     """:func:`render` of a built joint, run or fitting, with its construction
     (:func:`built_overlay`) if ``show_splines``.
 
+    Parameters
+    ----------
+    joint : Joint, Run or Assembly
+        The built joint.
+    size : (int, int)
+        Width and height in pixels.
+    view : str
+        A key of :data:`VIEWS`.
+    show_splines : bool
+        Draw the construction (:func:`built_overlay`) over the mesh.
+    title : str or None
+        A line of text at the top.
+
     Returns
     -------
     (height, width, 4) uint8
@@ -335,5 +354,11 @@ def preview_png(
     view: str = "iso",
     show_splines: bool = False,
 ) -> bytes:
-    """PNG bytes of :func:`render_joint`; what a batch run writes beside each output."""
+    """PNG bytes of :func:`render_joint`; what a batch run writes beside each output.
+
+    Parameters
+    ----------
+    joint, size, view, show_splines
+        As for :func:`render_joint`.
+    """
     return encode_png(render_joint(joint, size=size, view=view, show_splines=show_splines))

@@ -158,7 +158,13 @@ def slices_overlay(
 
 def path_overlay(run: Run) -> Overlay:
     """The construction of a run: each segment's centre curve (dashed), every ring, and each
-    ring's travel tangent as an arrow one radius long, coloured by the ring's radius."""
+    ring's travel tangent as an arrow one radius long, coloured by the ring's radius.
+
+    Parameters
+    ----------
+    run : Run
+        A built run.
+    """
     from ..mesh.chain import chain_sections
 
     chain = run.chain
@@ -176,7 +182,13 @@ def path_overlay(run: Run) -> Overlay:
 def built_overlay(built: Joint | Run | Assembly | Bridged) -> Overlay:
     """:func:`construction_overlay` of a joint, :func:`path_overlay` of a run,
     :func:`parts_overlay` of a fitting's parts and :func:`bridge_overlay` of a bridged mesh (its
-    original vertices come first), by the built type (:func:`_overlay_table`)."""
+    original vertices come first), by the built type (:func:`_overlay_table`).
+
+    Parameters
+    ----------
+    built : Joint, Run, Assembly or Bridged
+        What :func:`tubejoin.build` or :func:`tubejoin.bridge` returned.
+    """
     table = _overlay_table()
     for kind in type(built).__mro__:
         if kind in table:
@@ -206,7 +218,13 @@ def parts_overlay(assembly: Assembly) -> Overlay:
 
 
 def combine_overlays(overlays: Sequence[Overlay]) -> Overlay:
-    """One overlay drawing everything of ``overlays`` (the first one's label)."""
+    """One overlay drawing everything of ``overlays`` (the first one's label).
+
+    Parameters
+    ----------
+    overlays : sequence of Overlay
+        At least one.
+    """
     return Overlay(
         curves=[curve for overlay in overlays for curve in overlay.curves],
         curve_values=np.concatenate([overlay.curve_values for overlay in overlays]),

@@ -38,6 +38,11 @@ VIEWS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] 
 def view_matrix(view: str) -> FloatArray:
     """The orthographic view of name ``view``.
 
+    Parameters
+    ----------
+    view : str
+        ``iso``, ``front``, ``side`` or ``top`` (:data:`VIEWS`).
+
     Returns
     -------
     (3, 3) float
@@ -58,7 +63,13 @@ def view_matrix(view: str) -> FloatArray:
 
 
 def face_normals(vertices: FloatArray, faces: NDArray[np.integer]) -> FloatArray:
-    """Area-weighted (unnormalised) face normals ``(m, 3)`` of outward-wound triangles."""
+    """Area-weighted (unnormalised) face normals ``(m, 3)`` of outward-wound triangles.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    """
     a, b, c = (vertices[faces[:, i]] for i in range(3))
     return np.cross(b - a, c - a)
 
@@ -72,6 +83,8 @@ def corner_normals(
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
+    crease_degrees : float
+        Corners whose vertex normal is more than this off the face normal take the face normal.
 
     Returns
     -------
@@ -91,6 +104,13 @@ def corner_normals(
 
 def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
     """Light intensity of unit ``normals`` ``(..., 3)`` seen through view ``matrix`` ``(3, 3)``.
+
+    Parameters
+    ----------
+    normals : (..., 3) float
+        Unit normals.
+    matrix : (3, 3) float
+        The view (:func:`view_matrix`).
 
     Returns
     -------

@@ -57,6 +57,13 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
     The joint's ``name`` defaults to the file's stem, made a valid name (:func:`default_name`).
     ``path = "-"`` reads standard input; the name then defaults to ``joint``.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The spec file; ``"-"`` reads standard input.
+    max_bytes : int
+        Files larger than this are refused before they are parsed (default 1 MiB).
+
     Raises
     ------
     SpecError
@@ -92,6 +99,11 @@ def default_name(path: str | os.PathLike[str]) -> str:
     Accented letters lose their accents (Unicode NFKD, combining marks dropped: ``mön elbow`` →
     ``mon-elbow``, ``ﬁtting`` → ``fitting``); every run of other characters becomes one ``-``,
     and ``-`` at either end is dropped. A stem with nothing left (``弯头``) gives ``joint``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The spec file (only its stem is used).
     """
     decomposed = unicodedata.normalize("NFKD", Path(path).stem)
     letters = "".join(c for c in decomposed if not unicodedata.combining(c))

@@ -1,0 +1,107 @@
+"""Every public function documents its parameters in a numpydoc ``Parameters`` section, and
+docs/api.md names every public name.
+
+Public: the names in ``__all__`` of ``tubejoin`` and of each subpackage that declares an
+``__all__`` (``tubejoin.spec``, ``checks``, ``exchange``, ``batch``, ``preview``); a subpackage
+without one (``geometry``, ``mesh``, ``cli``) is internal.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import re
+from types import ModuleType
+
+import pytest
+from doc_examples import ROOT
+
+import tubejoin
+
+_HEADER = re.compile(r"^(\S[^\n]*)\n-{3,}$", re.MULTILINE)
+_ENTRY = re.compile(r"^(\*{0,2}\w+(?:\s*,\s*\*{0,2}\w+)*)\s*(?::|$)")
+
+
+def public_modules() -> list[ModuleType]:
+    """``tubejoin`` and its subpackages that declare ``__all__``."""
+    modules = [tubejoin]
+    for info in pkgutil.iter_modules(tubejoin.__path__):
+        if info.ispkg:
+            module = importlib.import_module(f"tubejoin.{info.name}")
+            if hasattr(module, "__all__"):
+                modules.append(module)
+    return modules
+
+
+def public_functions() -> list[tuple[str, object]]:
+    found = []
+    for module in public_modules():
+        for name in module.__all__:
+            value = getattr(module, name)
+            if inspect.isfunction(value):
+                found.append((f"{module.__name__}.{name}", value))
+    return found
+
+
+def documented_parameters(docstring: str) -> set[str] | None:
+    """The names a numpydoc ``Parameters`` section lists (``None`` without one): each entry is
+    a line at the section's own indentation, ``name : type`` or ``a, b : type``."""
+    headers = list(_HEADER.finditer(docstring))
+    for index, header in enumerate(headers):
+        if header.group(1).strip() != "Parameters":
+            continue
+        end = headers[index + 1].start() if index + 1 < len(headers) else len(docstring)
+        names: set[str] = set()
+        for line in docstring[header.end() : end].splitlines():
+            entry = _ENTRY.match(line)
+            if entry and not line[:1].isspace():
+                names |= {part.strip() for part in entry.group(1).split(",")}
+        return names
+    return None
+
+
+def _signature_names(function: object) -> list[str]:
+    names = []
+    for parameter in inspect.signature(function).parameters.values():
+        prefix = {parameter.VAR_POSITIONAL: "*", parameter.VAR_KEYWORD: "**"}.get(
+            parameter.kind, ""
+        )
+        names.append(prefix + parameter.name)
+    return names
+
+
+def test_the_public_subpackages_are_found() -> None:
+    names = {module.__name__ for module in public_modules()}
+    assert {"tubejoin", "tubejoin.spec", "tubejoin.batch", "tubejoin.checks"} <= names
+    assert not {"tubejoin.geometry", "tubejoin.mesh", "tubejoin.cli"} & names
+
+
+FUNCTIONS = public_functions()
+
+
+@pytest.mark.parametrize(("name", "function"), FUNCTIONS, ids=[name for name, _ in FUNCTIONS])
+def test_every_public_function_documents_its_parameters(name: str, function: object) -> None:
+    parameters = _signature_names(function)
+    if not parameters:
+        return
+    documented = documented_parameters(inspect.getdoc(function) or "")
+    assert documented is not None, f"{name}: no numpydoc Parameters section"
+    missing = [p for p in parameters if p not in documented and p.lstrip("*") not in documented]
+    assert missing == [], f"{name}: parameters not documented: {missing}"
+
+
+def test_the_parser_reads_numpydoc_entries() -> None:
+    doc = "Summary.\n\nParameters\n----------\na, b : int\n    Two.\n**rest\n    More.\n\n" + (
+        "Returns\n-------\nc : int\n"
+    )
+    assert documented_parameters(doc) == {"a", "b", "**rest"}
+    assert documented_parameters("Summary only.") is None
+
+
+def test_the_api_page_names_every_public_name() -> None:
+    page = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    for module in public_modules():
+        assert f"### `{module.__name__}`" in page
+        for name in module.__all__:
+            assert f"| `{name}` |" in page, f"docs/api.md does not list {module.__name__}.{name}"
