@@ -14,7 +14,8 @@ The conventions (docs/index.md, "Examples are tests"):
 - Printed lines are compared line by line: the text exactly, each number to the digits the page
   shows (``0.00974`` matches a printed ``0.0097412``, not ``0.0099``; ``18,799`` needs the
   printed thousands separator; ``1.8799e-05`` needs the printed exponent), timings (a number
-  followed by `` s``) not at all, and a line ``...`` stands for any number of lines.
+  followed by `` s``) not at all, a word ``...`` stands for any one word (a count that depends
+  on a dependency's version) and a line ``...`` for any number of lines.
 - A ```` ```python ```` block runs, the page's blocks in order in one namespace, in the same
   folder; ``<!-- fragment -->`` before it only compiles it.
 - Any other fence (``sh``, ``bash``, ``json``, none) is text, not run.
@@ -124,10 +125,24 @@ def _number_matches(shown: str, printed: str) -> bool:
     return text == mantissa
 
 
+def _elided(shown: str, printed: str) -> str:
+    """``shown`` with each word ``...`` (punctuation after it allowed) replaced by the printed
+    word in its place, when both lines have as many words."""
+    words, printed_words = shown.split(" "), printed.split(" ")
+    if "..." not in shown or len(words) != len(printed_words):
+        return shown
+    for index, word in enumerate(words):
+        tail = word[3:]
+        if word.startswith("...") and printed_words[index].endswith(tail):
+            words[index] = printed_words[index]
+    return " ".join(words)
+
+
 def line_matches(shown: str, printed: str) -> bool:
     """Whether a printed line is the page's line: the same text, numbers to the digits shown,
-    timings masked."""
+    timings masked, a word ``...`` standing for any one word."""
     shown, printed = _masked(shown), _masked(printed)
+    shown = _elided(shown, printed)
     if _NUMBER.split(shown) != _NUMBER.split(printed):
         return False
     numbers, printed_numbers = _NUMBER.findall(shown), _NUMBER.findall(printed)

@@ -93,6 +93,9 @@ def test_the_spec_reference_lists_every_field_of_the_schema() -> None:
         ("4,096 triangles", "4,097 triangles", False),
         ("elbow.stl: ok", "elbow.stl: FAILED", False),
         ("32 samples, 0.02 s", "32 samples, 12.5 s", True),
+        ("tee: ... triangles, volume 9", "tee: 3,988 triangles, volume 9", True),
+        ("tee: ... triangles, volume 9", "tee: 3,988 triangles, volume 8", False),
+        ("tee: ..., volume 9", "tee: 3,988 triangles, volume 9", False),
     ],
 )
 def test_a_printed_line_matches_to_the_digits_shown(shown, printed, matches) -> None:
