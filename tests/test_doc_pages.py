@@ -4,8 +4,12 @@ being current, and the comparison rules of the doc test (tests/doc_examples.py).
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
+import shutil
+import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from doc_examples import ROOT, blocks, commands, line_matches, output_matches, pages
@@ -31,6 +35,21 @@ def test_the_readme_set_up_is_the_two_commands_ci_runs() -> None:
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     assert "install --quiet '.[test]'" in ci
     assert re.search(r"^\s+pytest$", ci, re.MULTILINE)
+
+
+def test_the_first_set_up_command_can_be_run_again(tmp_path) -> None:
+    (first, *_) = commands(next(b for b in blocks(README) if b.language == "console"))
+    shutil.copytree(ROOT / "samples", tmp_path / "samples")
+    environment = {
+        **os.environ,
+        "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+    }
+    for _ in range(2):
+        ran = subprocess.run(
+            ["bash", "-c", first.command], cwd=tmp_path, env=environment, capture_output=True
+        )
+        assert ran.returncode == 0, ran.stderr
+    assert (tmp_path / "elbow.stl").stat().st_size == 84 + 50 * 4096
 
 
 def test_every_readme_and_docs_link_to_a_local_file_resolves() -> None:
