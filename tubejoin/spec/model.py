@@ -339,7 +339,7 @@ class Bias:
 class Spec:
     """A validated joint spec. Build it with :func:`tubejoin.build`.
 
-    Every field obeys the rules of the README's spec reference, checked on construction:
+    Every field obeys the rules of docs/spec-reference.md, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
 
     ``min_wall`` is the thinnest printable wall (:mod:`tubejoin.checks.printability`; ``None``:
