@@ -12,12 +12,14 @@ from .._version import __version__
 from .batch import batch_command
 from .bridge import bridge_command
 from .build import build_command
+from .catalogue import catalogue_command
 from .check import check_command
 from .init import init_command
 from .options import InterruptibleGroup
 from .preview import preview_command
 from .schema import schema_command
 from .validate import validate_command
+from .view import view_command
 
 
 @click.group(cls=InterruptibleGroup, context_settings={"help_option_names": ["-h", "--help"]})
@@ -35,8 +37,10 @@ def main() -> None:
 main.add_command(batch_command)
 main.add_command(bridge_command)
 main.add_command(build_command)
+main.add_command(catalogue_command)
 main.add_command(check_command)
 main.add_command(init_command)
 main.add_command(schema_command)
 main.add_command(preview_command)
 main.add_command(validate_command)
+main.add_command(view_command)

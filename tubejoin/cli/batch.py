@@ -106,6 +106,12 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
     is_flag=True,
     help="Also write <name>.png beside each joint's outputs: a shaded picture (needs matplotlib).",
 )
+@click.option(
+    "--catalogue",
+    is_flag=True,
+    help="Also write OUTDIR/index.html: a page of every joint (with --preview, their pictures) "
+    "that filters, sorts and opens each joint in 3-D, offline (see tubejoin catalogue).",
+)
 @gltf_frame_option
 @overwrite_option
 @json_option
@@ -124,6 +130,7 @@ def batch_command(
     shard: tuple[int, int],
     scheduler: str | None,
     preview: bool,
+    catalogue: bool,
     gltf_frame: str,
     overwrite: bool,
     as_json: bool,
@@ -214,7 +221,12 @@ def batch_command(
             "formats": list(formats),
             "outdir": str(outdir),
         }
-        _finish(results, summary, extra, report_path, as_json)
+        data = _finish(results, summary, extra, report_path, as_json)
+        if catalogue:
+            from ..batch.catalogue import write_catalogue
+
+            index = write_catalogue(data, outdir)
+            click.echo(f"catalogue: {index}", err=True)
     if stop.signum is not None:
         raise Interrupted(stop.signum)
     if not summary.passed:
@@ -227,9 +239,9 @@ def _finish(
     extra: dict[str, Any],
     report_path: Path | None,
     as_json: bool,
-) -> None:
+) -> dict[str, Any]:
     """Print each problem on stderr, write the report (``extra`` in its summary), print the
-    summary line (or the report with ``--json``)."""
+    summary line (or the report with ``--json``); return the report."""
     import json
     from dataclasses import replace
 
@@ -250,6 +262,7 @@ def _finish(
         echo_json(data)
     else:
         click.echo(summary.line())
+    return data
 
 
 def _cluster_opener(

@@ -1,0 +1,194 @@
+"""The catalogue and viewer pages without a browser (issue 21): the vendored three.js and its
+licence, pages that name no URL, the commands' outputs and their refusals.
+
+tests/test_pages_in_browser.py opens the same pages in Chromium.
+"""
+
+from __future__ import annotations
+
+import base64
+import fnmatch
+import json
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from tubejoin.cli import main
+from tubejoin.preview.page import THREE_ASSETS, asset_text, three_version
+
+ROOT = Path(__file__).resolve().parent.parent
+ASSETS = ROOT / "tubejoin" / "preview" / "assets"
+SAMPLES = ROOT / "samples"
+SMALL = "segments: 12\nsamples: 6\n"
+
+
+def straight(name: str, length: float = 20) -> str:
+    return (
+        f"name: {name}\n{SMALL}start: {{center: [0, 0, 0], direction: [0, 0, 1], radius: 4}}\n"
+        f"end: {{center: [0, 0, {length}], direction: [0, 0, -1], radius: 4}}\n"
+    )
+
+
+def urls(page: str) -> list[str]:
+    """Every ``src``/``href`` attribute and CSS ``url()`` of a page's markup (the inline
+    scripts' text aside)."""
+    from lxml import html
+
+    tree = html.fromstring(page)
+    found = [
+        value
+        for element in tree.iter()
+        for key, value in element.items()
+        if key in ("src", "href")
+    ]
+    for style in tree.iter("style"):
+        found += re.findall(r"url\(([^)]*)\)", style.text or "")
+    return found
+
+
+def test_three_js_is_vendored_with_its_licence_and_version() -> None:
+    sizes = {name: (ASSETS / name).stat().st_size for name in THREE_ASSETS}
+    assert sum(sizes.values()) < 1_500_000
+    licence = asset_text("LICENSE-three.txt")
+    assert licence.startswith("The MIT License") and "three.js authors" in licence
+    version = three_version()
+    assert re.fullmatch(r"0\.\d+\.\d+", version)
+    assert f"three.js {version} " in asset_text("three.min.js")[:200]
+    assert f"THREE={version}\n" in (ROOT / ".ci" / "vendor-three.sh").read_text()
+    assert json.loads(asset_text("three.json"))["license"] == "MIT"
+
+
+def test_the_assets_are_package_data() -> None:
+    pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    patterns = pyproject["tool"]["setuptools"]["package-data"]["tubejoin"]
+    for path in ASSETS.iterdir():
+        relative = path.relative_to(ROOT / "tubejoin").as_posix()
+        assert any(fnmatch.fnmatch(relative, pattern) for pattern in patterns), relative
+
+
+def test_view_writes_one_page_that_names_no_url(tmp_path: Path, monkeypatch) -> None:
+    import webbrowser
+
+    opened: list[str] = []
+    monkeypatch.setattr(webbrowser, "open", opened.append)
+    page = tmp_path / "elbow.html"
+    result = CliRunner().invoke(main, ["view", str(SAMPLES / "elbow.yaml"), "-o", str(page)])
+    assert result.exit_code == 0, result.output
+    assert re.fullmatch(
+        rf"{re.escape(str(page))}: 3-D view of 4,096 triangles, .* s\n", result.output
+    )
+    assert opened == []  # -o: written, not opened
+    text = page.read_text()
+    assert urls(text) == []
+    assert "fetch(" not in text and "import(" not in text
+    data = json.loads(re.search(r'id="mesh">(.*?)</script>', text, re.S).group(1))
+    positions = np.frombuffer(base64.b64decode(data["positions"]), "<f4").reshape(-1, 3)
+    indices = np.frombuffer(base64.b64decode(data["indices"]), "<u4").reshape(-1, 3)
+    assert len(indices) == 4096 and indices.max() == len(positions) - 1
+    assert data["loops"] and data["lines"]  # the end rings and the centre curve
+    assert "elbow" in data["spec"]
+
+
+def test_view_opens_a_temporary_page_unless_told_not_to(tmp_path: Path, monkeypatch) -> None:
+    import webbrowser
+
+    opened: list[str] = []
+    monkeypatch.setattr(webbrowser, "open", opened.append)
+    mesh = tmp_path / "straight.stl"
+    spec = tmp_path / "straight.yaml"
+    spec.write_text(straight("straight"))
+    assert CliRunner().invoke(main, ["build", str(spec), "-o", str(mesh)]).exit_code == 0
+    result = CliRunner().invoke(main, ["view", str(mesh)])
+    assert result.exit_code == 0, result.output
+    written = Path(result.output.split(":")[0])
+    assert written.name == "straight.html" and written.is_file()
+    assert opened == [written.resolve().as_uri()]
+    assert CliRunner().invoke(main, ["view", str(mesh), "--no-open"]).exit_code == 0
+    assert len(opened) == 1
+
+
+def test_view_refuses_bad_input(tmp_path: Path) -> None:
+    page = tmp_path / "page.html"
+    page.write_text("mine")
+    runner = CliRunner()
+    cases = [
+        (["view", str(SAMPLES / "elbow.yaml"), "-o", str(tmp_path / "x.png")], "as .html"),
+        (["view", str(SAMPLES / "elbow.yaml"), "-o", str(page)], "exists"),
+        (["view", str(tmp_path / "none.stl"), "--no-open"], "none.stl: no such file"),
+    ]
+    for args, message in cases:
+        result = runner.invoke(main, args)
+        assert result.exit_code == 2 and message in result.output, result.output
+        assert "Traceback" not in result.output
+    assert page.read_text() == "mine"
+
+
+@pytest.fixture
+def built(tmp_path: Path, monkeypatch) -> Path:
+    """A batch of two joints and an invalid one, with its report (relative paths), without
+    pictures: its output folder."""
+    monkeypatch.chdir(tmp_path)
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    (specs / "two.yaml").write_text(straight("short") + "---\n" + straight("long", 40))
+    (specs / "bad.yaml").write_text(straight("bad").replace("radius: 4}\nend", "radius: -4}\nend"))
+    args = ["batch", "specs", "-o", "out", "--format", "stl,glb", "--catalogue"]
+    result = CliRunner().invoke(main, [*args, "--report", "out/report.json"])
+    assert result.exit_code == 1, result.output
+    out = tmp_path / "out"
+    assert f"catalogue: {out.resolve() / 'index.html'}" in result.output
+    return out
+
+
+def test_batch_catalogue_links_every_written_file(built: Path) -> None:
+    page = (built / "index.html").read_text()
+    links = urls(page)
+    assert sorted(links) == sorted(
+        f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")
+    )
+    assert all((built / link).is_file() for link in links)
+    meshes = sorted(p.name for p in (built / "catalogue").iterdir())
+    assert meshes == ["mesh-0.js", "mesh-1.js"]
+    assert "start.radius: must be &gt; 0, got -4" in page
+    assert 'data-status="invalid"' in page and page.count("<tr data-name=") == 3
+
+
+def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
+    built: Path, tmp_path: Path, monkeypatch
+) -> None:
+    (built / "index.html").unlink()
+    report = json.loads((built / "report.json").read_text())
+    monkeypatch.chdir(built)  # the report's relative paths are not found from here...
+    assert not Path(report["joints"][1]["outputs"][0]).exists()
+    page = tmp_path / "site"
+    result = CliRunner().invoke(main, ["catalogue", "report.json", "-o", str(page)])
+    assert result.exit_code == 0, result.output
+    assert re.fullmatch(r".*index\.html: 3 joints, 2 3-D views, [\d.]+ s\n", result.output)
+    links = urls((page / "index.html").read_text())  # ...but beside the report
+    assert len(links) == 4 and all((page / link).resolve().is_file() for link in links)
+
+
+def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
+    cases = {
+        "missing.json": (None, "missing.json: no such file"),
+        "text.json": ("not json", "text.json: not a JSON report"),
+        "list.json": ("[1, 2]", "list.json: joints: missing: not a batch report"),
+        "nameless.json": ('{"joints": [{}]}', "nameless.json: joints[0].name: missing"),
+    }
+    for name, (text, message) in cases.items():
+        path = tmp_path / name
+        if text is not None:
+            path.write_text(text)
+        result = CliRunner().invoke(main, ["catalogue", str(path), "-o", str(tmp_path / "o")])
+        assert result.exit_code == 2 and message in result.output, result.output
+        assert len(result.output.splitlines()) == 1
+    assert not (tmp_path / "o").exists()

@@ -1,0 +1,272 @@
+"""A batch's catalogue: ``index.html`` of every joint in a report, and the assets beside it.
+
+The page lists each joint (its preview picture, name, status, triangles, volume, genus, source
+spec, the message of a joint that failed and links to every file written), filters by status,
+searches by name, sorts by any column and opens a joint in the 3-D viewer of
+:mod:`tubejoin.preview.page`. It loads nothing from the network and works from ``file://``:
+the scripts and the spec texts are inline; the thumbnails are the ``--preview`` pictures,
+lazy-loaded; each mesh is a small classic script in ``catalogue/`` (``mesh-K.js``) added only
+when a joint is opened — browsers run classic scripts from ``file://`` but refuse ``fetch``
+and ES modules there.
+
+Paths in a report are as the batch was given them; a relative one is looked up from the
+current folder, then from the report's folder, as it is and then by its file name alone.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+from urllib.parse import quote
+
+from ..exchange import write_atomic
+from ..results import STATUSES
+from ..text import counted
+
+CATALOGUE_ASSETS = "catalogue"
+"""The folder beside ``index.html`` that holds the meshes' scripts."""
+
+MESH_ORDER = ("stl", "ply", "obj", "3mf", "glb", "gltf")
+"""Which written file a joint's 3-D view shows, first found first: spec units before glTF's
+metres (the viewer frames whatever it is given)."""
+
+SPEC_LIMIT = 200_000
+"""Spec files longer than this many characters are not shown beside the view."""
+
+COLUMNS = (
+    ("Picture", None),
+    ("Name", "text"),
+    ("Status", "text"),
+    ("Triangles", "number"),
+    ("Volume", "number"),
+    ("Genus", "number"),
+    ("Source", "text"),
+    ("Message", "text"),
+    ("Files", None),
+)
+"""The table's columns and how each sorts (``None``: not sortable)."""
+
+
+def _locate(path: str, folders: Sequence[Path]) -> Path | None:
+    """The file ``path`` names: absolute, or the first of ``folders`` it exists in, first as
+    the path, then by its file name alone (a report kept in the batch's output folder, read
+    from elsewhere)."""
+    candidate = Path(path)
+    if candidate.is_absolute():
+        return candidate if candidate.is_file() else None
+    for relative in (candidate, Path(candidate.name)):
+        for folder in folders:
+            if (folder / relative).is_file():
+                return (folder / relative).resolve()
+    return None
+
+
+def _spec_file(source: str) -> str:
+    """The file of a report's ``source`` (``file#index`` names a document of a file)."""
+    head, sep, tail = source.rpartition("#")
+    return head if sep and tail.isdigit() else source
+
+
+def _href(target: Path, page_folder: Path) -> str:
+    """A relative URL from the page's folder to ``target``."""
+    return quote(Path(os.path.relpath(target, page_folder)).as_posix())
+
+
+def _number(value: Any, digits: int) -> tuple[str, str]:
+    """``(sort key, shown text)`` of a count or a measure; blanks for ``None``."""
+    if value is None:
+        return "", ""
+    return repr(float(value)), f"{value:,.{digits}f}"
+
+
+def _mesh_payload(path: Path, name: str) -> dict[str, Any]:
+    """The viewer's payload of one written mesh file, +Z up (:func:`~.exchange.load.z_up`)."""
+    from ..exchange.load import declared_units, load_mesh, z_up
+    from ..preview.page import mesh_payload
+
+    vertices, faces = load_mesh(path, keep_order=True)
+    units = declared_units(path)
+    return mesh_payload(z_up(path, vertices), faces, name=name, units=units)
+
+
+class _Assets:
+    """The meshes and specs a page refers to, each once, however many joints share it."""
+
+    def __init__(
+        self, page_folder: Path, search: Sequence[Path], on_mesh: Callable[[Path], None] | None
+    ) -> None:
+        self.page_folder, self.search, self.on_mesh = page_folder, search, on_mesh
+        self.meshes: dict[Path, str] = {}
+        self.specs: dict[str, str] = {}
+        self.spec_keys: dict[Path, str] = {}
+
+    def mesh(self, outputs: Iterable[str]) -> str | None:
+        """The key of the script of the first mesh of ``outputs`` (:data:`MESH_ORDER`), written
+        when first asked for; ``None`` when there is none or it cannot be read."""
+        from ..exchange.load import MeshLoadError
+        from ..preview.page import inline_json
+
+        found = [p for p in (_locate(o, self.search) for o in outputs) if p is not None]
+        by_format = {p.suffix.lower().lstrip("."): p for p in found}
+        path = next((by_format[fmt] for fmt in MESH_ORDER if fmt in by_format), None)
+        if path is None or path in self.meshes:
+            return None if path is None else self.meshes[path] or None
+        try:
+            payload = inline_json(_mesh_payload(path, path.stem))
+        except MeshLoadError:
+            self.meshes[path] = ""
+            return None
+        key = self.meshes[path] = f"mesh-{len(self.meshes)}"
+        if self.on_mesh is not None:
+            self.on_mesh(path)
+        script = f"TubejoinCatalogue.loaded({inline_json(key)},{payload});\n"
+        target = self.page_folder / CATALOGUE_ASSETS / f"{key}.js"
+        write_atomic(target, script.encode("utf-8"), overwrite=True)
+        return key
+
+    def spec(self, source: str) -> str:
+        path = _locate(_spec_file(source), self.search)
+        if path is None:
+            return ""
+        if path not in self.spec_keys:
+            key = self.spec_keys[path] = str(len(self.spec_keys))
+            try:
+                text = path.read_text(encoding="utf-8", errors="replace")
+            except OSError:
+                text = ""
+            header = f"# {path.name}\n"
+            self.specs[key] = header + text if len(text) <= SPEC_LIMIT else header + "(too long)"
+        return self.spec_keys[path]
+
+
+def _row(entry: Mapping[str, Any], assets: _Assets) -> str:
+    """One ``<tr>`` of the table."""
+    esc = html.escape
+    name, status = str(entry.get("name", "")), str(entry.get("status", ""))
+    source, message = str(entry.get("source", "")), str(entry.get("message", ""))
+    outputs = [str(o) for o in entry.get("outputs") or ()]
+    problem = status in ("invalid", "failed", "error")
+    located = f"{source}: {message}" if problem else ""
+    mesh = assets.mesh(outputs)
+    spec = assets.spec(source)
+    picture = next((p for p in outputs if p.lower().endswith(".png")), None)
+    picture_path = None if picture is None else _locate(picture, assets.search)
+    image = ""
+    if picture_path is not None:
+        src = _href(picture_path, assets.page_folder)
+        image = f'<img loading="lazy" decoding="async" src="{src}" alt="{esc(name)}"'
+        image += ' width="160" height="120">'
+    links = []
+    for output in outputs:
+        path = _locate(output, assets.search)
+        if path is not None:
+            links.append(f'<a href="{_href(path, assets.page_folder)}">{esc(path.name)}</a>')
+    label = f'<button class="open" type="button">{esc(name)}</button>' if mesh else esc(name)
+    cells = [f'<td class="picture">{image}</td>', f"<td>{label}</td>"]
+    cells.append(f'<td class="status-{esc(status)}">{esc(status)}</td>')
+    for key, digits in (("triangles", 0), ("volume", 1), ("genus", 0)):
+        value, text = _number(entry.get(key), digits)
+        cells.append(f'<td class="number" data-v="{value}">{text}</td>')
+    cells.append(f"<td>{esc(source)}</td>")
+    cells.append(f'<td class="message">{esc(message if problem else "")}</td>')
+    cells.append(f"<td>{' '.join(links)}</td>")
+    data = f' data-name="{esc(name)}" data-status="{esc(status)}" data-spec="{spec}"'
+    if mesh:
+        data += f' data-mesh="{mesh}"'
+    if located:
+        data += f' data-message="{esc(located)}"'
+    return f"<tr{data}>{''.join(cells)}</tr>"
+
+
+def _summary_line(summary: Mapping[str, Any]) -> str:
+    joints = int(summary.get("joints", 0) or 0)
+    counts = ", ".join(f"{summary[s.value]} {s.value}" for s in STATUSES if summary.get(s.value))
+    triangles = summary.get("triangles")
+    seconds = summary.get("seconds")
+    parts = [counted(joints, "joint") + (f": {counts}" if counts else "")]
+    if triangles is not None:
+        parts.append(f"{int(triangles):,} triangles")
+    if seconds is not None:
+        parts.append(f"{float(seconds):.1f} s")
+    return "; ".join(parts)
+
+
+def catalogue_page(report: Mapping[str, Any], assets: _Assets) -> str:
+    """The HTML of ``index.html`` for ``report`` (a batch's JSON report)."""
+    from ..preview.page import asset_text, inline_json, inline_script, three_version
+
+    esc = html.escape
+    summary = report.get("summary") or {}
+    rows = "\n".join(_row(entry, assets) for entry in report.get("joints") or ())
+    cols = "".join(
+        f'<col class="{label.lower()}">'
+        if label in ("Picture", "Status")
+        else f'<col class="{"number" if kind == "number" else ""}">'
+        for label, kind in COLUMNS
+    )
+    heads = "".join(
+        f'<th data-sort="{kind}">{label}</th>' if kind else f"<th>{label}</th>"
+        for label, kind in COLUMNS
+    )
+    options = "".join(f'<option value="{s.value}">{s.value}</option>' for s in STATUSES)
+    title = "tubejoin catalogue"
+    return (
+        "<!DOCTYPE html>\n"
+        '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{title}</title>\n<style>\n{asset_text('page.css')}\n</style>\n</head>\n<body>\n"
+        f'<header><h1>{title}</h1><p class="summary" id="summary">'
+        f"{esc(_summary_line(summary))}</p>"
+        f'<span class="note">three.js {three_version()}</span></header>\n'
+        '<div class="controls"><label>Status <select id="status"><option value="">all</option>'
+        f"{options}</select></label>"
+        '<label>Name <input id="search" type="search" placeholder="search"></label>'
+        '<span id="shown"></span></div>\n'
+        f'<table id="joints"><colgroup>{cols}</colgroup>'
+        f"<thead><tr>{heads}</tr></thead>\n<tbody>\n{rows}\n</tbody></table>\n"
+        '<section id="joint" hidden><div class="bar"><strong id="joint-name"></strong>'
+        '<button id="joint-close" type="button">Close</button></div>'
+        '<div class="body"><div id="joint-view" class="view"></div>'
+        '<div><pre id="joint-message"></pre><pre id="joint-spec" class="spec"></pre></div>'
+        "</div></section>\n"
+        f'<script type="application/json" id="specs">{inline_json(assets.specs)}</script>\n'
+        f"{inline_script('three.min.js', run=False)}\n{inline_script('viewer.js', run=False)}\n"
+        f"{inline_script('catalogue.js')}\n</body>\n</html>\n"
+    )
+
+
+def write_catalogue(
+    report: Mapping[str, Any],
+    folder: str | os.PathLike[str],
+    *,
+    report_folder: str | os.PathLike[str] | None = None,
+    on_mesh: Callable[[Path], None] | None = None,
+) -> Path:
+    """Write ``folder/index.html`` of ``report`` and the meshes' scripts it opens.
+
+    Parameters
+    ----------
+    report : mapping
+        A batch's JSON report (:func:`~tubejoin.batch.report`).
+    folder : path-like
+        Created when missing; ``index.html`` and ``catalogue/`` in it are replaced.
+    report_folder : path-like, optional
+        Where relative paths are looked up after the current folder.
+    on_mesh : callable, optional
+        Called with each mesh file as it is converted (progress).
+
+    Returns
+    -------
+    Path
+        The ``index.html`` written. Every file is written atomically, the page last.
+    """
+    page_folder = Path(folder).resolve()
+    (page_folder / CATALOGUE_ASSETS).mkdir(parents=True, exist_ok=True)
+    search = [Path.cwd()] + ([Path(report_folder).resolve()] if report_folder else [])
+    page = catalogue_page(report, _Assets(page_folder, search, on_mesh))
+    index = page_folder / "index.html"
+    write_atomic(index, page.encode("utf-8"), overwrite=True)
+    return index

@@ -1,0 +1,73 @@
+"""``tubejoin catalogue REPORT.json -o DIR``: the HTML catalogue of a batch, from its report."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import click
+
+from .options import debug_option, reports_errors
+
+
+def read_report(path: Path) -> dict:
+    """A batch's JSON report.
+
+    Raises
+    ------
+    SpecError
+        ``<path>: [<field>: ]<why>`` (exit code 2) for a file that is missing, not JSON or not
+        a batch report.
+    """
+    from ..errors import SpecError
+
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SpecError("", "no such file", os.fspath(path)) from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise SpecError("", f"not a JSON report: {error}", os.fspath(path)) from None
+    if not isinstance(data, dict) or not isinstance(data.get("joints"), list):
+        why = "missing: not a batch report (tubejoin batch --report)"
+        raise SpecError("joints", why, os.fspath(path))
+    for index, joint in enumerate(data["joints"]):
+        if not isinstance(joint, dict) or not isinstance(joint.get("name"), str):
+            raise SpecError(f"joints[{index}].name", "missing", os.fspath(path))
+    return data
+
+
+@click.command("catalogue")
+@click.argument("report_path", metavar="REPORT.json", type=click.Path(path_type=Path))
+@click.option(
+    "-o",
+    "--outdir",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Folder for index.html and its catalogue/ of meshes; created when missing.",
+)
+@debug_option
+@reports_errors
+def catalogue_command(report_path: Path, outdir: Path, debug: bool) -> None:
+    """Write OUTDIR/index.html, a page of every joint in the batch report REPORT.json, without
+    building any joint again.
+
+    The page shows each joint's preview picture (batch --preview), figures, source, failure
+    and files; it filters, searches, sorts, and opens a joint in 3-D. It works offline and from
+    file://. Relative paths in the report are looked up from the current folder, then from the
+    report's folder.
+    """
+    import time
+
+    from ..batch.catalogue import write_catalogue
+    from ..text import counted
+
+    started = time.perf_counter()
+    report = read_report(report_path)
+    meshes: list[Path] = []
+    folder = report_path.parent
+    index = write_catalogue(report, outdir, report_folder=folder, on_mesh=meshes.append)
+    click.echo(
+        f"{index}: {counted(len(report['joints']), 'joint')}, "
+        f"{counted(len(meshes), '3-D view')}, {time.perf_counter() - started:.2f} s"
+    )
