@@ -230,7 +230,8 @@ def test_a_gltf_in_metres_y_up_is_drawn_the_way_its_spec_is(
     for name in ("elbow.stl", "elbow.glb"):
         target = tmp_path / f"{name}.png"
         mesh = elbow.export(tmp_path / name)
-        result = run("preview", mesh, "-o", str(target), "--size", "160x120", "--view", "front")
+        args = ["-o", str(target), "--size", "160x120", "--view", "front", "--no-scale"]
+        result = run("preview", mesh, *args)  # the bars differ: 20 mm, 0.02 m
         assert result.exit_code == 0, result.output
         masks.append(object_mask(decode_png(target.read_bytes()) * 255))
     assert (masks[0] == masks[1]).mean() > 0.99

@@ -68,6 +68,12 @@ class SizeType(click.ParamType):
     "tangents, coloured by bias length. For a mesh with open ends: the bridge `tubejoin bridge` "
     "would build, over the original mesh.",
 )
+@click.option(
+    "--no-scale",
+    is_flag=True,
+    help="Leave out the scale bar (in the spec's units; a mesh file's declared unit, if any) "
+    "and the x, y, z axes drawn under the object.",
+)
 @loops_option
 @joint_option
 @overwrite_option
@@ -80,6 +86,7 @@ def preview_command(
     size: tuple[int, int],
     view: str,
     show_splines: bool,
+    no_scale: bool,
     loop_indices: tuple[int, ...] | None,
     joint_name: str | None,
     overwrite: bool,
@@ -117,14 +124,16 @@ def preview_command(
         if joint.report is not None and not joint.report.passed:
             failures = "; ".join(joint.report.failures)
             click.echo(f"warning: this joint fails its check: {failures}", err=True)
-        image = render_joint(joint, size=size, view=view, show_splines=show_splines)
+        image = render_joint(
+            joint, size=size, view=view, show_splines=show_splines, scale=not no_scale
+        )
         triangles = len(joint.faces)
     else:
         target = output if output is not None else Path(f"{source.stem}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
         from ..errors import MeshError
-        from ..exchange.load import MeshLoadError, load_mesh, z_up
+        from ..exchange.load import MeshLoadError, declared_units, load_mesh, z_up
 
         try:
             vertices, faces = load_mesh(source, keep_order=True)
@@ -141,7 +150,16 @@ def preview_command(
             except MeshError as error:
                 raise unusable_mesh(source, error) from None
             overlay = bridge_overlay(vertices, tubes)
-        image = render(vertices, faces, size=size, view=view, overlay=overlay)
+        units = declared_units(source)
+        image = render(
+            vertices,
+            faces,
+            size=size,
+            view=view,
+            overlay=overlay,
+            scale=not no_scale,
+            units=units,
+        )
         triangles = len(faces)
     write_atomic(target, encode_png(image), overwrite=overwrite)
     click.echo(

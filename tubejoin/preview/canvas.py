@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import TubejoinError
 from ..typed import FloatArray
+from .axes import AXES_BAND, draw_scale
 from .hidden import visible_runs
 from .overlays import Overlay, built_overlay
 from .shading import MESH_COLOR, corner_normals, face_normals, project, shade, view_matrix
@@ -82,18 +83,21 @@ def _frame_limits(
     fill: float = FILL,
     right: float = 0.0,
     top: float = 0.0,
+    bottom: float = 0.0,
 ) -> tuple[tuple[float, float], tuple[float, float]]:
     """Axis limits, at equal aspect, that centre 2D ``points`` ``(k, 2)`` in the image less a
-    band of ``right`` of its width and ``top`` of its height, spanning ``fill`` of that box's
-    limiting dimension."""
+    band of ``right`` of its width and ``top`` and ``bottom`` of its height, spanning ``fill``
+    of that box's limiting dimension."""
     low, high = points.min(axis=0), points.max(axis=0)
     centre = (low + high) / 2.0
     extent = np.maximum(high - low, 1e-9)
-    box_width, box_height = width * (1.0 - right), height * (1.0 - top)
+    box_width, box_height = width * (1.0 - right), height * (1.0 - top - bottom)
     half_x = max(extent[0], extent[1] * box_width / box_height) / (2.0 * fill)
     half_y = half_x * box_height / box_width
     x0, y0 = centre[0] - half_x, centre[1] - half_y
-    return (x0, x0 + 2.0 * half_x / (1.0 - right)), (y0, y0 + 2.0 * half_y / (1.0 - top))
+    span_y = 2.0 * half_y / (1.0 - top - bottom)
+    y0 -= span_y * bottom
+    return (x0, x0 + 2.0 * half_x / (1.0 - right)), (y0, y0 + span_y)
 
 
 def render(
@@ -105,6 +109,8 @@ def render(
     overlay: Overlay | None = None,
     title: str | None = None,
     color: tuple[float, float, float] = MESH_COLOR,
+    scale: bool = False,
+    units: str | None = None,
 ) -> Image:
     """A shaded picture of a triangle mesh.
 
@@ -123,6 +129,11 @@ def render(
         A line of text in the top left corner.
     color : (3,) float
         The surface's base RGB colour in ``[0, 1]``.
+    scale : bool
+        Draw a scale bar and the world axes in a band under the object
+        (:func:`~.axes.draw_scale`).
+    units : str, optional
+        The coordinates' unit, written on the scale bar.
 
     Returns
     -------
@@ -169,6 +180,7 @@ def render(
         height,
         right=0.0 if overlay is None else COLORBAR_BAND,
         top=0.0 if not title else TITLE_BAND,
+        bottom=AXES_BAND if scale else 0.0,
     )
     axes.set_xlim(*xlim)
     axes.set_ylim(*ylim)
@@ -187,6 +199,8 @@ def render(
     )
     if overlay is not None:
         _draw_overlay(figure, axes, overlay, matrix, screen[visible])
+    if scale:
+        draw_scale(axes, matrix, xlim, ylim, units)
     if title:
         axes.text(
             0.02,
@@ -316,16 +330,28 @@ def render_joint(
     view: str = "iso",
     show_splines: bool = False,
     title: str | None = None,
+    scale: bool = False,
 ) -> Image:
     """:func:`render` of a built joint, run or fitting, with its construction
-    (:func:`built_overlay`) if ``show_splines``.
+    (:func:`built_overlay`) if ``show_splines`` and a scale bar in its spec's units if
+    ``scale``.
 
     Returns
     -------
     (height, width, 4) uint8
     """
     overlay = built_overlay(joint) if show_splines else None
-    return render(joint.vertices, joint.faces, size=size, view=view, overlay=overlay, title=title)
+    units = getattr(joint.spec, "units", None)
+    return render(
+        joint.vertices,
+        joint.faces,
+        size=size,
+        view=view,
+        overlay=overlay,
+        title=title,
+        scale=scale,
+        units=units,
+    )
 
 
 def preview_png(
