@@ -92,7 +92,8 @@ def test_view_writes_one_page_that_names_no_url(tmp_path: Path, monkeypatch) -> 
     assert "fetch(" not in text and "import(" not in text
     data = json.loads(re.search(r'id="mesh">(.*?)</script>', text, re.S).group(1))
     positions = np.frombuffer(base64.b64decode(data["positions"]), "<f4").reshape(-1, 3)
-    indices = np.frombuffer(base64.b64decode(data["indices"]), "<u4").reshape(-1, 3)
+    assert data["index_bytes"] == 2
+    indices = np.frombuffer(base64.b64decode(data["indices"]), "<u2").reshape(-1, 3)
     assert len(indices) == 4096 and indices.max() == len(positions) - 1
     assert data["loops"] and data["lines"]  # the end rings and the centre curve
     assert "elbow" in data["spec"]
@@ -145,7 +146,7 @@ def built(tmp_path: Path, monkeypatch) -> Path:
     result = CliRunner().invoke(main, [*args, "--report", "out/report.json"])
     assert result.exit_code == 1, result.output
     out = tmp_path / "out"
-    assert f"catalogue: {out.resolve() / 'index.html'}" in result.output
+    assert "catalogue: out/index.html\n" in result.output
     return out
 
 
@@ -172,7 +173,9 @@ def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
     page = tmp_path / "site"
     result = CliRunner().invoke(main, ["catalogue", "report.json", "-o", str(page)])
     assert result.exit_code == 0, result.output
-    assert re.fullmatch(r".*index\.html: 3 joints, 2 3-D views, [\d.]+ s\n", result.output)
+    assert re.fullmatch(
+        r".*site/index\.html: 3 joints, 2 meshes to view in 3-D, [\d.]+ s\n", result.output
+    )
     links = urls((page / "index.html").read_text())  # ...but beside the report
     assert len(links) == 4 and all((page / link).resolve().is_file() for link in links)
 
@@ -192,3 +195,25 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
         assert result.exit_code == 2 and message in result.output, result.output
         assert len(result.output.splitlines()) == 1
     assert not (tmp_path / "o").exists()
+
+
+def test_large_meshes_take_four_byte_indices() -> None:
+    from tubejoin.preview.page import mesh_payload
+
+    for count, width, dtype in ((1 << 16, 2, "<u2"), ((1 << 16) + 1, 4, "<u4")):
+        faces = np.array([[0, 1, count - 1]])
+        payload = mesh_payload(np.zeros((count, 3)), faces, name="n")
+        assert payload["index_bytes"] == width
+        decoded = np.frombuffer(base64.b64decode(payload["indices"]), dtype)
+        np.testing.assert_array_equal(decoded, faces.ravel())
+
+
+def test_a_mesh_over_the_limit_is_shown_by_its_picture_only(built: Path, tmp_path: Path) -> None:
+    from tubejoin.batch.catalogue import write_catalogue
+
+    report = json.loads((built / "report.json").read_text())
+    sizes = sorted(p.stat().st_size for p in (built / "catalogue").iterdir())
+    write_catalogue(report, tmp_path / "small", max_mesh_bytes=sizes[0], links=False)
+    page = (tmp_path / "small" / "index.html").read_text()
+    assert page.count("data-mesh=") == 1 and urls(page) == []
+    assert len(list((tmp_path / "small" / "catalogue").iterdir())) == 1

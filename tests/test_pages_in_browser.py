@@ -237,3 +237,19 @@ def test_a_thousand_joints_load_within_the_budget(
     assert pictures < 100  # lazy: only the rows near the window
     assert not any("/catalogue/mesh-" in url for url in seen.requests)
     assert len(list((tmp_path / "big" / "catalogue").iterdir())) == 3  # one per mesh file
+
+
+def test_the_published_example_catalogue_loads_cleanly(driver: Any) -> None:
+    page = Path(__file__).resolve().parent.parent / "docs" / "catalogue" / "index.html"
+    seen = visit(driver, page)
+    assert seen.errors == [] and seen.failures == [] and seen.remote == []
+    broken = driver.execute_async_script(
+        """const done = arguments[arguments.length - 1];
+        const images = [...document.querySelectorAll('#joints img')];
+        images.forEach(img => { img.loading = 'eager'; });
+        Promise.all(images.map(img => img.decode().then(() => null, () => img.src)))
+            .then(found => done(found.filter(Boolean)));"""
+    )
+    assert broken == []
+    canvas = open_view(driver, "tee")
+    assert screenshot(canvas).std() > 0.05

@@ -99,6 +99,8 @@ class _Assets:
         self, page_folder: Path, search: Sequence[Path], on_mesh: Callable[[Path], None] | None
     ) -> None:
         self.page_folder, self.search, self.on_mesh = page_folder, search, on_mesh
+        self.links = True
+        self.max_mesh_bytes: int | None = None
         self.meshes: dict[Path, str] = {}
         self.specs: dict[str, str] = {}
         self.spec_keys: dict[Path, str] = {}
@@ -119,10 +121,14 @@ class _Assets:
         except MeshLoadError:
             self.meshes[path] = ""
             return None
-        key = self.meshes[path] = f"mesh-{len(self.meshes)}"
+        key = f"mesh-{sum(map(bool, self.meshes.values()))}"
+        script = f"TubejoinCatalogue.loaded({inline_json(key)},{payload});\n"
+        if self.max_mesh_bytes is not None and len(script) > self.max_mesh_bytes:
+            self.meshes[path] = ""
+            return None
+        self.meshes[path] = key
         if self.on_mesh is not None:
             self.on_mesh(path)
-        script = f"TubejoinCatalogue.loaded({inline_json(key)},{payload});\n"
         target = self.page_folder / CATALOGUE_ASSETS / f"{key}.js"
         write_atomic(target, script.encode("utf-8"), overwrite=True)
         return key
@@ -160,7 +166,7 @@ def _row(entry: Mapping[str, Any], assets: _Assets) -> str:
         image = f'<img loading="lazy" decoding="async" src="{src}" alt="{esc(name)}"'
         image += ' width="160" height="120">'
     links = []
-    for output in outputs:
+    for output in outputs if assets.links else ():
         path = _locate(output, assets.search)
         if path is not None:
             links.append(f'<a href="{_href(path, assets.page_folder)}">{esc(path.name)}</a>')
@@ -244,6 +250,8 @@ def write_catalogue(
     *,
     report_folder: str | os.PathLike[str] | None = None,
     on_mesh: Callable[[Path], None] | None = None,
+    links: bool = True,
+    max_mesh_bytes: int | None = None,
 ) -> Path:
     """Write ``folder/index.html`` of ``report`` and the meshes' scripts it opens.
 
@@ -257,6 +265,12 @@ def write_catalogue(
         Where relative paths are looked up after the current folder.
     on_mesh : callable, optional
         Called with each mesh file as it is converted (progress).
+    links : bool
+        Link each joint's written files; ``False`` for a page published without them
+        (``docs/build_catalogue.py``).
+    max_mesh_bytes : int, optional
+        A mesh whose script would be larger is left out: its joint shows its picture, not a
+        3-D view (to keep a published page small).
 
     Returns
     -------
@@ -266,7 +280,9 @@ def write_catalogue(
     page_folder = Path(folder).resolve()
     (page_folder / CATALOGUE_ASSETS).mkdir(parents=True, exist_ok=True)
     search = [Path.cwd()] + ([Path(report_folder).resolve()] if report_folder else [])
-    page = catalogue_page(report, _Assets(page_folder, search, on_mesh))
+    assets = _Assets(page_folder, search, on_mesh)
+    assets.links, assets.max_mesh_bytes = links, max_mesh_bytes
+    page = catalogue_page(report, assets)
     index = page_folder / "index.html"
     write_atomic(index, page.encode("utf-8"), overwrite=True)
     return index

@@ -225,8 +225,8 @@ def batch_command(
         if catalogue:
             from ..batch.catalogue import write_catalogue
 
-            index = write_catalogue(data, outdir)
-            click.echo(f"catalogue: {index}", err=True)
+            write_catalogue(data, outdir)
+            click.echo(f"catalogue: {outdir / 'index.html'}", err=True)
     if stop.signum is not None:
         raise Interrupted(stop.signum)
     if not summary.passed:

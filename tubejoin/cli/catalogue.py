@@ -66,8 +66,9 @@ def catalogue_command(report_path: Path, outdir: Path, debug: bool) -> None:
     report = read_report(report_path)
     meshes: list[Path] = []
     folder = report_path.parent
-    index = write_catalogue(report, outdir, report_folder=folder, on_mesh=meshes.append)
+    write_catalogue(report, outdir, report_folder=folder, on_mesh=meshes.append)
     click.echo(
-        f"{index}: {counted(len(report['joints']), 'joint')}, "
-        f"{counted(len(meshes), '3-D view')}, {time.perf_counter() - started:.2f} s"
+        f"{outdir / 'index.html'}: {counted(len(report['joints']), 'joint')}, "
+        f"{counted(len(meshes), 'mesh', 'meshes')} to view in 3-D, "
+        f"{time.perf_counter() - started:.2f} s"
     )

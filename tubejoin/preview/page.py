@@ -3,10 +3,10 @@
 A page carries everything it needs inline: the vendored three.js bundle
 (``assets/three.min.js``, its version in ``assets/three.json``, its MIT licence in
 ``assets/LICENSE-three.txt``), tubejoin's viewer script (``assets/viewer.js``), the style sheet
-and the mesh itself, as base64 little-endian ``float32`` positions and ``uint32`` triangle
-indices. Browsers refuse ES modules and ``fetch`` from ``file://`` URLs, so nothing is loaded
-from elsewhere: the page asks for no URL at all and opens the same from a folder, an e-mail
-attachment or a static web server.
+and the mesh itself, as base64 little-endian ``float32`` positions and ``uint16`` or
+``uint32`` triangle indices. Browsers refuse ES modules and ``fetch`` from ``file://`` URLs,
+so nothing is loaded from elsewhere: the page asks for no URL at all and opens the same from
+a folder, an e-mail attachment or a static web server.
 
 :func:`mesh_payload` makes the mesh's JSON, :func:`viewer_page` the page of one mesh; the batch
 catalogue (:mod:`tubejoin.batch.catalogue`) puts many payloads behind one page with
@@ -82,16 +82,19 @@ def mesh_payload(
     Returns
     -------
     dict
-        ``name``, ``units``, ``positions`` (base64 float32, ``3n``), ``indices`` (base64 uint32,
-        ``3m``), ``loops`` and ``lines`` (flat coordinate lists), ``spec``.
+        ``name``, ``units``, ``positions`` (base64 float32, ``3n``), ``indices`` (base64
+        ``3m``, uint16 for meshes of up to 65,536 vertices, else uint32: ``index_bytes``),
+        ``loops`` and ``lines`` (flat coordinate lists), ``spec``.
     """
     vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    index_type = "<u2" if len(vertices) <= 1 << 16 else "<u4"
     return {
         "name": name,
         "units": units or "",
         "positions": _base64(vertices, "<f4"),
-        "indices": _base64(faces, "<u4"),
+        "indices": _base64(faces, index_type),
+        "index_bytes": int(index_type[-1]),
         "loops": [] if overlay is None else _polylines(overlay.loops),
         "lines": [] if overlay is None else _polylines(overlay.dashed),
         "spec": spec or "",

@@ -50,7 +50,8 @@
     var geometry = new T.BufferGeometry();
     geometry.setAttribute('position',
       new T.BufferAttribute(decode(payload.positions, Float32Array), 3));
-    geometry.setIndex(new T.BufferAttribute(decode(payload.indices, Uint32Array), 1));
+    geometry.setIndex(new T.BufferAttribute(
+      decode(payload.indices, payload.index_bytes === 2 ? Uint16Array : Uint32Array), 1));
     var shaded = T.toCreasedNormals(geometry, Math.PI / 6);
     var mesh = new T.Mesh(shaded, new T.MeshStandardMaterial(
       { color: 0x8aa4c8, roughness: 0.55, metalness: 0.05 }));
