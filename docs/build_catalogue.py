@@ -30,8 +30,9 @@ SITE = ROOT / "docs" / "catalogue"
 SHRINK = 4
 """Each side of a picture is divided by this (block means of the 1024×768 previews)."""
 MAX_MESH_BYTES = 120_000
-"""The samples' larger meshes (pipe-run, handrail, hollow-elbow, square-to-round, …: 150 to
-470 kB each) show their picture only, which keeps the example near 2 MB instead of 3.8 MB."""
+"""The samples' six larger meshes (adapter-32-25, arc-elbow, handrail, hollow-elbow, pipe-run,
+square-to-round: 150 to 470 kB each) show their picture only, which keeps the example at
+2.1 MB instead of 3.8 MB."""
 
 
 def shrunk(path: Path) -> bytes:
