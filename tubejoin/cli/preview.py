@@ -74,6 +74,12 @@ class SizeType(click.ParamType):
     help="Cut away the half nearer the viewer through the part's standing axis (a spec's start "
     "direction, a mesh's z), showing the wall profile.",
 )
+@click.option(
+    "--no-scale",
+    is_flag=True,
+    help="Leave out the scale bar (in the spec's units; a mesh file's declared unit, if any) "
+    "and the x, y, z axes drawn under the object.",
+)
 @loops_option
 @joint_option
 @overwrite_option
@@ -87,6 +93,7 @@ def preview_command(
     view: str,
     show_splines: bool,
     section: bool,
+    no_scale: bool,
     loop_indices: tuple[int, ...] | None,
     joint_name: str | None,
     overwrite: bool,
@@ -129,16 +136,19 @@ def preview_command(
         if section:
             from ..preview.section import cut_built
 
-            image = render(*cut_built(joint, view), size=size, view=view)
+            cut = cut_built(joint, view)
+            image = render(*cut, size=size, view=view, scale=not no_scale, units=joint.spec.units)
         else:
-            image = render_joint(joint, size=size, view=view, show_splines=show_splines)
+            image = render_joint(
+                joint, size=size, view=view, show_splines=show_splines, scale=not no_scale
+            )
         triangles = len(joint.faces)
     else:
         target = output if output is not None else Path(f"{source.stem}.png")
         if not overwrite and target.exists():
             raise OutputExists(os.fspath(target))
         from ..errors import MeshError
-        from ..exchange.load import MeshLoadError, load_mesh, z_up
+        from ..exchange.load import MeshLoadError, declared_units, load_mesh, z_up
 
         try:
             vertices, faces = load_mesh(source, keep_order=True)
@@ -159,7 +169,16 @@ def preview_command(
             from ..preview.section import cut_mesh
 
             vertices, faces = cut_mesh(vertices, faces, view)
-        image = render(vertices, faces, size=size, view=view, overlay=overlay)
+        units = declared_units(source)
+        image = render(
+            vertices,
+            faces,
+            size=size,
+            view=view,
+            overlay=overlay,
+            scale=not no_scale,
+            units=units,
+        )
         triangles = len(faces)
     write_atomic(target, encode_png(image), overwrite=overwrite)
     click.echo(
