@@ -164,7 +164,7 @@ def test_overlay_arrows_are_the_tangents() -> None:
     overlay = construction_overlay(joint)
     start, end = end_rings(frame, 10.0, 16)
     m0, m1 = slice_tangents(
-        "exponential", start, end, frame.start_tangent, frame.end_tangent, frame.bias_params
+        "exponential", start, end, frame.start_tangent, frame.end_tangent, frame.bias.params
     )
     np.testing.assert_allclose(overlay.arrow_vectors * 3.0, np.vstack([m0, m1]))
     np.testing.assert_allclose(overlay.arrow_tails[:16], start)

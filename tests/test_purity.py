@@ -37,7 +37,7 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     points = frozen(np.stack([np.cos(t), np.sin(t), t], axis=1))
     frames.rotation_minimizing_frames(points, frozen(hermite.normalize(points)), seam)
     frames.ring_points(frozen([0, 0, 0.0]), t_s, seam, 2.0, 8)
-    grid = frozen(slices.slice_grid(a, b, t_s, t_e, "linear", {"scale": 1.0}, 4))
+    grid = frozen(slices.slice_grid(a, b, t_s, t_e, bias.LINEAR, 4))
     shape = loft.TubeShape.of([6] * 4, [None] * 3)
     vertices, faces, groups = loft.loft_solid(list(grid), shape)
     loft.loft_hollow(list(grid), shape, [frozen(row * 0.5) for row in grid], shape)

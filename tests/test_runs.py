@@ -101,23 +101,11 @@ def test_a_four_port_run_passes_through_every_ring_with_g1_slices() -> None:
     for port in (1, 2):
         before, after = segments[port - 1], segments[port]
         ring = rows[port * (samples - 1)]
-        from tubejoin.geometry.bias import slice_tangents
-
-        _, arriving = slice_tangents(
-            before.bias_kind,
-            rows[(port - 1) * (samples - 1)],
-            ring,
-            before.start_tangent,
-            before.end_tangent,
-            before.bias_params,
+        _, arriving = before.bias.tangents(
+            rows[(port - 1) * (samples - 1)], ring, before.start_tangent, before.end_tangent
         )
-        leaving, _ = slice_tangents(
-            after.bias_kind,
-            ring,
-            rows[(port + 1) * (samples - 1)],
-            after.start_tangent,
-            after.end_tangent,
-            after.bias_params,
+        leaving, _ = after.bias.tangents(
+            ring, rows[(port + 1) * (samples - 1)], after.start_tangent, after.end_tangent
         )
         cosine = np.einsum("ij,ij->i", arriving, leaving) / (
             np.linalg.norm(arriving, axis=1) * np.linalg.norm(leaving, axis=1)

@@ -13,6 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import tubejoin
+from tubejoin.geometry.bias import LINEAR
 from tubejoin.geometry.hermite import hermite_points
 from tubejoin.geometry.pairing import pair
 from tubejoin.geometry.profiles import make_profile, sampling, to_ring
@@ -127,9 +128,7 @@ def test_staircase_surface_passes_through_the_slices_and_lies_on_both_profiles()
     a = to_ring(s0.points, here.center, here.tangent, here.seam)
     b = to_ring(s1.points, there.center, there.tangent, there.seam)
     pairs = pair("arclength", s0, s1, a, b)
-    surface = staircase_surface(
-        start, end, here, there, pairs, s0.fractions, s1.fractions, "linear", {"scale": 1.0}
-    )
+    surface = staircase_surface(start, end, here, there, pairs, s0.fractions, s1.fractions, LINEAR)
     # slice k sits at σ = k/K: from start vertex i_k (t = 0) to end vertex j_k (t = 1)
     at_slices = np.arange(len(pairs)) / len(pairs)
     first = surface(np.stack([at_slices, np.zeros_like(at_slices)], 1))

@@ -76,7 +76,7 @@ def summary(result: Mapping[str, Any]) -> str:
 )
 @click.option(
     "--bias",
-    "bias_kind",
+    "bias_text",
     default="linear",
     show_default=True,
     help="Bias rule and optional parameters, as KIND or KIND:NAME=VALUE,...: linear, "
@@ -124,7 +124,7 @@ def bridge_command(
     output: Path | None,
     loop_indices: tuple[int, ...] | None,
     list_loops: bool,
-    bias_kind: str,
+    bias_text: str,
     samples: int | None,
     tolerance: float | None,
     pairing: str,
@@ -200,7 +200,7 @@ def bridge_command(
             vertices,
             faces,
             loop_indices,
-            bias=bias_mapping(bias_kind),
+            bias=bias_mapping(bias_text),
             samples=samples,
             tolerance=tolerance,
             pairing=pairing,

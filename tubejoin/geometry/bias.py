@@ -72,12 +72,90 @@ class Parameter:
 
 @dataclass(frozen=True)
 class BiasRule:
-    """A named rule: its parameters and the function giving both end tangents."""
+    """A named rule: its parameters and the function giving both end tangents.
+
+    Attributes
+    ----------
+    name, summary : str
+    tangents : callable
+        ``(A, B, t_s, t_e, params) → (m0, m1)``.
+    parameters : mapping of str to Parameter
+    derived : callable, optional
+        ``mean_radius → {name: value}``: defaults that depend on the mean radius of the two
+        rings, filled in where the spec leaves the parameter out.
+    splits_past_quarter_turn : bool
+        Whether a segment under this rule turning more than 90° is split into pieces of at most
+        90° (:func:`tubejoin.mesh.chain.split_arcs`).
+    """
 
     name: str
     summary: str
     tangents: TangentRule
     parameters: Mapping[str, Parameter] = field(default_factory=dict)
+    derived: Callable[[float], Mapping[str, float]] | None = None
+    splits_past_quarter_turn: bool = False
+
+    def resolve(self, given: Mapping[str, float], *, mean_radius: float) -> ResolvedBias:
+        """This rule with every parameter filled in: the given value, else the derived one
+        (from ``mean_radius``), else the table's default."""
+        derived = {} if self.derived is None else self.derived(mean_radius)
+        values = []
+        for name, parameter in self.parameters.items():
+            value = given.get(name, parameter.default)
+            if value is None:
+                value = derived.get(name)
+            values.append((name, value))
+        return ResolvedBias(self.name, tuple(values))
+
+
+@dataclass(frozen=True)
+class ResolvedBias:
+    """A bias rule with its parameters resolved: everything a slice needs to get its tangents.
+
+    Frozen and hashable (the values are a tuple of ``(name, value)`` pairs in the rule's table
+    order), so segments and frames that hold one compare and hash by content.
+
+    Attributes
+    ----------
+    kind : str
+        A key of :data:`RULES`.
+    values : tuple of (str, float or None)
+        Every parameter of the rule, defaults resolved (``None``: the rule derives it per slice,
+        e.g. the ``catmull-rom`` reach).
+    """
+
+    kind: str
+    values: tuple[tuple[str, float | None], ...]
+
+    @property
+    def rule(self) -> BiasRule:
+        return RULES[self.kind]
+
+    @property
+    def params(self) -> dict[str, float | None]:
+        """The parameters as a mapping, e.g. ``{"scale": 1.0}``."""
+        return dict(self.values)
+
+    @property
+    def splits_past_quarter_turn(self) -> bool:
+        """See :attr:`BiasRule.splits_past_quarter_turn`."""
+        return self.rule.splits_past_quarter_turn
+
+    def tangents(
+        self, start_points: ArrayLike, end_points: ArrayLike, t_s: ArrayLike, t_e: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """End tangents of every slice (:func:`slice_tangents` under this rule).
+
+        Parameters
+        ----------
+        start_points, end_points : (k, 3) float
+        t_s, t_e : (3,) float
+
+        Returns
+        -------
+        m0, m1 : (k, 3) float
+        """
+        return slice_tangents(self.kind, start_points, end_points, t_s, t_e, self.params)
 
 
 def chord_lengths(start_points: ArrayLike, end_points: ArrayLike) -> FloatArray:
@@ -187,6 +265,7 @@ RULES: dict[str, BiasRule] = {
                 "L; default 3 × the mean of the two radii", exclusive_minimum=0.0
             ),
         },
+        derived=lambda mean_radius: {"reference_length": 3.0 * mean_radius},
     ),
     "catmull-rom": BiasRule(
         "catmull-rom",
@@ -211,6 +290,7 @@ RULES: dict[str, BiasRule] = {
         "β = d·2·tan(θ/4)/sin(θ/2): near-circular slices, constant bend radius",
         _axial(lambda d, theta, p: arc_bias(d, theta)),
         {"scale": _SCALE},
+        splits_past_quarter_turn=True,
     ),
 }
 """The bias rules by name. Adding a rule touches only this table."""
@@ -251,14 +331,18 @@ def slice_tangents(
     )
 
 
+def resolve_bias(kind: str, given: Mapping[str, float], *, mean_radius: float) -> ResolvedBias:
+    """Rule ``kind`` with ``given`` parameters and every default resolved
+    (:meth:`BiasRule.resolve`)."""
+    return RULES[kind].resolve(given, mean_radius=mean_radius)
+
+
 def resolve_parameters(
     kind: str, given: Mapping[str, float], *, mean_radius: float
 ) -> dict[str, float | None]:
-    """Fill in defaults: the rule's own, and ``reference_length = 3 × mean_radius``."""
-    rule = RULES[kind]
-    resolved: dict[str, float | None] = {
-        name: given.get(name, parameter.default) for name, parameter in rule.parameters.items()
-    }
-    if kind == "exponential" and resolved["reference_length"] is None:
-        resolved["reference_length"] = 3.0 * mean_radius
-    return resolved
+    """The parameters of :func:`resolve_bias` as a mapping."""
+    return resolve_bias(kind, given, mean_radius=mean_radius).params
+
+
+LINEAR = ResolvedBias("linear", (("scale", 1.0),))
+"""The default rule with its default parameters."""

@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..typed import FloatArray
-from .bias import slice_tangents
+from .bias import ResolvedBias
 from .hermite import hermite_basis
 from .profiles import Profile, points_at, to_ring
 
@@ -109,8 +109,7 @@ def staircase_surface(
     pairs: ArrayLike,
     start_fractions: ArrayLike,
     end_fractions: ArrayLike,
-    bias_kind: str,
-    bias_params: dict,
+    bias: ResolvedBias,
 ) -> Surface:
     r"""The smooth surface a segment's mesh approximates, :math:`S(\sigma, t)`.
 
@@ -129,9 +128,8 @@ def staircase_surface(
     start_fractions : (n0,) float
     end_fractions : (n1,) float
         Arc-length fractions of the sampled ring vertices (:attr:`ProfileSamples.fractions`).
-    bias_kind : str
-    bias_params : mapping
-        Resolved bias parameters.
+    bias : ResolvedBias
+        The bias rule with its parameters resolved.
 
     Returns
     -------
@@ -158,7 +156,7 @@ def staircase_surface(
             flat, _ = points_at(profile, s[k] + f * step[k])
             placed.append(to_ring(flat, where.center, where.tangent, where.seam))
         t_s, t_e = start_placement.tangent, end_placement.tangent
-        m0, m1 = slice_tangents(bias_kind, placed[0], placed[1], t_s, t_e, bias_params)
+        m0, m1 = bias.tangents(placed[0], placed[1], t_s, t_e)
         basis = hermite_basis(parameters[:, 1])  # (k, 4)
         controls = np.stack([placed[0], m0, placed[1], m1], axis=1)  # (k, 4, 3)
         return np.einsum("kj,kjc->kc", basis, controls)

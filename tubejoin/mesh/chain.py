@@ -1,12 +1,14 @@
 r"""A chain of segments through placed rings: splitting arcs, carrying the frame, the grid.
 
 A :class:`Chain` is the resolved form of a run (or of one joint that has to be split): ring
-centres, unit travel tangents and radii at every port, and per segment the bias rule, its
+centres, unit travel tangents and radii at every port, and per segment the bias rule with its
 resolved parameters and the number of rings. Its stages:
 
-1. :func:`split_arcs` — an ``arc`` segment turning :math:`\theta > 90°` becomes
-   :math:`k = \lceil\theta / 90°\rceil` segments (at most ``samples − 1``) by inserting rings on
-   the exact circle when the two rings form a planar circular bend
+1. :func:`split_arcs` — an ``arc`` segment (its rule
+   :attr:`~tubejoin.geometry.bias.BiasRule.splits_past_quarter_turn`) turning
+   :math:`\theta > 90°` becomes :math:`k = \lceil\theta / 90°\rceil` segments (at most
+   ``samples − 1``) by inserting rings on the exact circle when the two rings form a planar
+   circular bend
    (:func:`~tubejoin.geometry.path.circular_bend`), otherwise at the centre curve's points
    :math:`c(j/k)` with its unit tangents there. An inserted ring's radius is
    :math:`h_{00}(j/k)\,r_0 + h_{01}(j/k)\,r_1`, the radius the unsplit joint has there; the
@@ -24,13 +26,13 @@ resolved parameters and the number of rings. Its stages:
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..geometry.bias import tangent_angle
+from ..geometry.bias import RULES, ResolvedBias, tangent_angle
 from ..geometry.frames import rotate_about
 from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
@@ -40,6 +42,9 @@ from .pairing import pair_sections
 from .rings import JointFrame, segment_frame
 from .sections import Section, place_section
 from .segment import Segment
+
+if TYPE_CHECKING:
+    from ..spec import Bias
 
 
 @dataclass(frozen=True)
@@ -51,11 +56,9 @@ class Chain:
     centers, tangents : (n, 3) float
         Ring centres and unit travel directions.
     radii : (n,) float
-    kinds : tuple of str
-        Bias rule of each segment; ``n − 1`` segments, or ``n`` when ``closed`` (the last joins
-        ring ``n − 1`` to ring 0).
-    params : tuple of mapping
-        Resolved bias parameters of each segment.
+    biases : tuple of ResolvedBias
+        The bias rule of each segment; ``n − 1`` segments, or ``n`` when ``closed`` (the last
+        joins ring ``n − 1`` to ring 0).
     samples : tuple of int
         Rings of each segment, both of its end rings included.
     closed : bool
@@ -71,8 +74,7 @@ class Chain:
     centers: FloatArray
     tangents: FloatArray
     radii: FloatArray
-    kinds: tuple[str, ...]
-    params: tuple[Mapping[str, float | None], ...]
+    biases: tuple[ResolvedBias, ...]
     samples: tuple[int, ...]
     closed: bool = False
     outlines: tuple[Any, ...] | None = None
@@ -80,7 +82,12 @@ class Chain:
 
     @property
     def segment_count(self) -> int:
-        return len(self.kinds)
+        return len(self.biases)
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        """The bias rule name of each segment."""
+        return tuple(bias.kind for bias in self.biases)
 
     @property
     def rows(self) -> int:
@@ -109,8 +116,7 @@ def split_arcs(chain: Chain) -> Chain:
         The same chain when nothing needs splitting.
     """
     centers, tangents, radii, outlines = [], [], [], []
-    kinds: list[str] = []
-    params: list[Mapping[str, float | None]] = []
+    biases: list[ResolvedBias] = []
     samples: list[int] = []
     origins: list[int] = []
     for index in range(len(chain.centers)):
@@ -126,18 +132,16 @@ def split_arcs(chain: Chain) -> Chain:
         tangents.extend(directions)
         radii.extend(piece_radii)
         outlines.extend([outlines[-1]] * (pieces - 1))
-        kinds.extend([chain.kinds[index]] * pieces)
-        params.extend([chain.params[index]] * pieces)
+        biases.extend([chain.biases[index]] * pieces)
         samples.extend(share_samples(chain.samples[index], pieces))
         origins.extend([index if chain.origins is None else chain.origins[index]] * pieces)
-    if len(kinds) == chain.segment_count:
+    if len(biases) == chain.segment_count:
         return chain
     return Chain(
         np.array(centers),
         normalize(np.array(tangents)),
         np.array(radii),
-        tuple(kinds),
-        tuple(params),
+        tuple(biases),
         tuple(samples),
         chain.closed,
         None if chain.outlines is None else tuple(outlines),
@@ -147,7 +151,7 @@ def split_arcs(chain: Chain) -> Chain:
 
 def _pieces(chain: Chain, index: int) -> int:
     """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections."""
-    if chain.kinds[index] != "arc":
+    if not chain.biases[index].splits_past_quarter_turn:
         return 1
     first, last = chain.ends(index)
     if chain.outlines is not None and chain.outlines[first] != chain.outlines[last]:
@@ -173,7 +177,7 @@ def _inserted_rings(
         theta, radius, toward = bend
         points, directions = bend_points(c0, t0, toward, radius, theta * fractions)
         return points, directions, radii
-    frame = segment_frame(c0, c1, t0, t1, t0, chain.kinds[index], chain.params[index])
+    frame = segment_frame(c0, c1, t0, t1, t0, chain.biases[index])
     samples = 2 * pieces + 1  # t = j / k are among t = i / (2k)
     points, derivatives = frame.centre_curve(samples)
     return points[2:-1:2], normalize(derivatives[2:-1:2]), radii
@@ -240,8 +244,7 @@ def chain_frames(
             chain.tangents[first],
             chain.tangents[last],
             seam,
-            chain.kinds[index],
-            chain.params[index],
+            chain.biases[index],
         )
         _, derivatives = frame.centre_curve()
         speed = np.linalg.norm(derivatives, axis=1)
@@ -324,8 +327,7 @@ def chain_segments(
             sections[index],
             sections[index + 1],
             pair_sections(sections[index], sections[index + 1]),
-            frame.bias_kind,
-            frame.bias_params,
+            frame.bias,
             chain.samples[index],
         )
         for index, frame in enumerate(frames.segments)
@@ -356,29 +358,26 @@ def resolved_chain(
     centers: FloatArray,
     tangents: FloatArray,
     radii: FloatArray,
-    biases: Sequence[tuple[str, Mapping[str, float]]],
+    biases: Sequence[Bias],
     samples: Sequence[int],
     *,
     closed: bool = False,
     outlines: Sequence[Any] | None = None,
     origins: Sequence[int] | None = None,
 ) -> Chain:
-    """A :class:`Chain` with every bias parameter resolved (the exponential ``L`` from the mean
-    radius of each segment's two rings), arcs past 90° split (``origins``: see
-    :attr:`Chain.origins`)."""
-    from ..geometry.bias import resolve_parameters
-
+    """A :class:`Chain` with every segment's bias (a spec's rule and given parameters)
+    resolved (the exponential ``L`` from the mean radius of the segment's two rings), arcs past
+    90° split (``origins``: see :attr:`Chain.origins`)."""
     count = len(centers)
-    params = tuple(
-        resolve_parameters(kind, given, mean_radius=(radii[i] + radii[(i + 1) % count]) / 2.0)
-        for i, (kind, given) in enumerate(biases)
+    resolved = tuple(
+        RULES[bias.kind].resolve(bias.params, mean_radius=(radii[i] + radii[(i + 1) % count]) / 2)
+        for i, bias in enumerate(biases)
     )
     chain = Chain(
         np.asarray(centers, dtype=np.float64),
         normalize(np.asarray(tangents, dtype=np.float64)),
         np.asarray(radii, dtype=np.float64),
-        tuple(kind for kind, _ in biases),
-        params,
+        resolved,
         tuple(samples),
         closed,
         None if outlines is None else tuple(outlines),
@@ -403,15 +402,14 @@ def split_joint_segments(
         ``None`` when the joint needs no split (not ``arc``, turning at most 90°, too few
         samples, or not two circles).
     """
-    if frame.bias_kind != "arc" or start.radius is None or end.radius is None:
+    if not frame.bias.splits_past_quarter_turn or start.radius is None or end.radius is None:
         return None
     chain = split_arcs(
         Chain(
             np.stack([frame.start_center, frame.end_center]),
             np.stack([frame.start_tangent, frame.end_tangent]),
             np.array([start.radius, end.radius], dtype=np.float64),
-            (frame.bias_kind,),
-            (frame.bias_params,),
+            (frame.bias,),
             (samples,),
         )
     )

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.bias import slice_tangents
 from ..geometry.hermite import hermite_basis, hermite_derivatives
 from ..spec import Spec
 from ..text import quantity
@@ -48,9 +47,7 @@ def hermite_second_derivatives(
 def failure_hints(spec: Spec, frame: JointFrame, samples: int = FRAME_SAMPLES) -> list[str]:
     """``hint: …`` lines for the causes of a failed check that the spec shows (see above)."""
     start, end = frame.start_center, frame.end_center
-    m0, m1 = slice_tangents(
-        frame.bias_kind, start, end, frame.start_tangent, frame.end_tangent, frame.bias_params
-    )
+    m0, m1 = frame.bias.tangents(start, end, frame.start_tangent, frame.end_tangent)
     hints = []
     t = np.linspace(0.0, 1.0, samples)
     first = hermite_derivatives(start, m0, end, m1, t)

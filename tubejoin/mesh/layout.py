@@ -194,7 +194,7 @@ def joint_layout(
     def segment(inner: bool) -> Segment:
         start, end = (end_section(spec, frame, key, counts[key], inner=inner) for key in counts)
         pairs = pair_sections(start, end, spec.pairing, spec.keys)
-        return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
+        return Segment(start, end, pairs, frame.bias, samples)
 
     def pieces(whole: Segment) -> tuple[Segment, ...]:
         if whole.start.count != whole.end.count:

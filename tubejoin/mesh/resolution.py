@@ -76,8 +76,7 @@ def segment_surface(segment: Segment) -> Callable[[FloatArray], FloatArray]:
         segment.pairs,
         start.fractions,
         end.fractions,
-        segment.bias_kind,
-        dict(segment.bias_params),
+        segment.bias,
     )
 
 

@@ -11,13 +11,12 @@ rotation-minimizing frame, then turned by ``twist`` degrees counter-clockwise ab
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..geometry.bias import resolve_parameters, slice_tangents
+from ..geometry.bias import RULES, ResolvedBias
 from ..geometry.frames import (
     default_seam,
     minimal_rotation,
@@ -48,9 +47,8 @@ class JointFrame:
         :math:`t_s` and :math:`t_e`, unit travel directions.
     start_seam, end_seam : (3,) float
         :math:`u_s \\perp t_s` and :math:`u_e \\perp t_e`, unit: the direction of vertex 0.
-    bias_kind : str
-    bias_params : mapping
-        The rule's parameters with every default resolved (e.g. the exponential ``L``).
+    bias : ResolvedBias
+        The rule with every default resolved (e.g. the exponential ``L``).
     """
 
     start_center: FloatArray
@@ -59,8 +57,7 @@ class JointFrame:
     end_tangent: FloatArray
     start_seam: FloatArray
     end_seam: FloatArray
-    bias_kind: str
-    bias_params: Mapping[str, float | None]
+    bias: ResolvedBias
 
     def centre_curve(self, samples: int = FRAME_SAMPLES) -> tuple[FloatArray, FloatArray]:
         """Points and derivatives of the centre hermite at ``t = i / (samples - 1)``.
@@ -69,13 +66,8 @@ class JointFrame:
         -------
         points, derivatives : (samples, 3) float
         """
-        m0, m1 = slice_tangents(
-            self.bias_kind,
-            self.start_center,
-            self.end_center,
-            self.start_tangent,
-            self.end_tangent,
-            self.bias_params,
+        m0, m1 = self.bias.tangents(
+            self.start_center, self.end_center, self.start_tangent, self.end_tangent
         )
         t = np.linspace(0.0, 1.0, samples)
         ends = (self.start_center, m0, self.end_center, m1)
@@ -120,8 +112,7 @@ def segment_frame(
     start_tangent: FloatArray,
     end_tangent: FloatArray,
     start_seam: FloatArray,
-    bias_kind: str,
-    bias_params: Mapping[str, float | None],
+    bias: ResolvedBias,
 ) -> JointFrame:
     """The frame of one segment between two placed rings: ``start_seam`` carried to the end
     ring along the segment's centre curve (:func:`transported_seam`), no twist.
@@ -131,9 +122,7 @@ def segment_frame(
     start_center, end_center : (3,) float
     start_tangent, end_tangent : (3,) float, unit travel directions
     start_seam : (3,) float, unit, perpendicular to ``start_tangent``
-    bias_kind : str
-    bias_params : mapping
-        Resolved (:func:`~tubejoin.geometry.bias.resolve_parameters`).
+    bias : ResolvedBias
     """
     provisional = JointFrame(  # the centre curve needs no end seam; it is filled in below
         start_center=np.asarray(start_center, dtype=np.float64),
@@ -142,8 +131,7 @@ def segment_frame(
         end_tangent=end_tangent,
         start_seam=start_seam,
         end_seam=start_seam,
-        bias_kind=bias_kind,
-        bias_params=bias_params,
+        bias=bias,
     )
     points, derivatives = provisional.centre_curve()
     end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
@@ -159,10 +147,8 @@ def joint_frame(spec: Spec) -> JointFrame:
         if spec.seam is None
         else project_to_plane(spec.seam, start_tangent)
     )
-    params = resolve_parameters(
-        spec.bias.kind,
-        spec.bias.params,
-        mean_radius=(spec.start.size + spec.end.size) / 2.0,
+    bias = RULES[spec.bias.kind].resolve(
+        spec.bias.params, mean_radius=(spec.start.size + spec.end.size) / 2.0
     )
     frame = segment_frame(
         np.asarray(spec.start.center, dtype=np.float64),
@@ -170,8 +156,7 @@ def joint_frame(spec: Spec) -> JointFrame:
         start_tangent,
         end_tangent,
         start_seam,
-        spec.bias.kind,
-        params,
+        bias,
     )
     return replace(
         frame, end_seam=rotate_about(frame.end_seam, end_tangent, np.radians(spec.twist))

@@ -126,7 +126,7 @@ def run_chain(spec: RunSpec) -> Chain:
         centers,
         tangents,
         radii,
-        [(bias.kind, bias.params) for bias in biases],
+        biases,
         samples,
         closed=spec.closed,
         outlines=outlines,

@@ -23,14 +23,14 @@ Several segments make one tube when each one's end section is the next one's sta
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..geometry.bias import slice_tangents
+from ..geometry.bias import LINEAR, ResolvedBias
 from ..typed import FloatArray, IntArray
 from .loft import TubeShape, tube_faces
 from .sections import Section
@@ -82,9 +82,8 @@ class Segment:
     start, end : Section
     pairs : (K, 2) int
         The staircase, starting at ``(0, 0)``.
-    bias_kind : str
-    bias_params : mapping
-        Resolved parameters of the bias rule.
+    bias : ResolvedBias
+        The bias rule with its parameters resolved.
     samples : int
         :math:`S \\ge 2`, rows including both rings.
     """
@@ -92,8 +91,7 @@ class Segment:
     start: Section
     end: Section
     pairs: IntArray
-    bias_kind: str
-    bias_params: Mapping[str, float | None]
+    bias: ResolvedBias
     samples: int
 
     @property
@@ -116,9 +114,7 @@ class Segment:
     @cached_property
     def tangents(self) -> tuple[FloatArray, FloatArray]:
         """Each slice's end tangents :math:`m_0, m_1`, ``(K, 3)`` each."""
-        return slice_tangents(
-            self.bias_kind, *self.ends, self.start.tangent, self.end.tangent, self.bias_params
-        )
+        return self.bias.tangents(*self.ends, self.start.tangent, self.end.tangent)
 
     @cached_property
     def grid(self) -> FloatArray:
@@ -128,8 +124,7 @@ class Segment:
             *self.ends,
             self.start.tangent,
             self.end.tangent,
-            self.bias_kind,
-            self.bias_params,
+            self.bias,
             self.samples,
         )
 
@@ -196,8 +191,7 @@ class Segment:
                 *self.ends,
                 self.start.tangent,
                 self.end.tangent,
-                self.bias_kind,
-                self.bias_params,
+                self.bias,
                 samples,
             )
         )
@@ -257,8 +251,7 @@ def loft_rings(
     pairs: ArrayLike,
     *,
     samples: int,
-    bias_kind: str = "linear",
-    bias_params: Mapping[str, float | None] | None = None,
+    bias: ResolvedBias = LINEAR,
 ) -> tuple[FloatArray, IntArray]:
     """An open tube between two given rings of 3D vertices, through a staircase.
 
@@ -279,11 +272,8 @@ def loft_rings(
         The staircase from ``(0, 0)`` (:mod:`tubejoin.geometry.pairing`).
     samples : int
         :math:`S \\ge 2`, rows including both rings.
-    bias_kind : str
-        A bias rule (default ``linear``).
-    bias_params : mapping, optional
-        The rule's parameters with defaults resolved
-        (:func:`tubejoin.geometry.bias.resolve_parameters`); default: ``{"scale": 1}``.
+    bias : ResolvedBias, optional
+        The bias rule with its parameters resolved; default ``linear`` with ``scale`` 1.
 
     Returns
     -------
@@ -294,7 +284,6 @@ def loft_rings(
     start_ring = np.asarray(start_ring, dtype=np.float64)
     end_ring = np.asarray(end_ring, dtype=np.float64)
     pairs = np.asarray(pairs, dtype=np.int64)
-    params = {"scale": 1.0} if bias_params is None else bias_params
     start_tangent = np.asarray(start_tangent, dtype=np.float64)
     end_tangent = np.asarray(end_tangent, dtype=np.float64)
     grid = slice_grid(
@@ -302,8 +291,7 @@ def loft_rings(
         end_ring[pairs[:, 1]],
         start_tangent,
         end_tangent,
-        bias_kind,
-        params,
+        bias,
         samples,
     )
     staircases = segment_staircases(pairs, len(start_ring), len(end_ring), samples)

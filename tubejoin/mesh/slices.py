@@ -8,11 +8,9 @@ rule (:mod:`tubejoin.geometry.bias`) and is sampled at :math:`t_i = i / (S - 1)`
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 import numpy as np
 
-from ..geometry.bias import slice_tangents
+from ..geometry.bias import ResolvedBias
 from ..geometry.hermite import hermite_points
 from ..typed import FloatArray
 
@@ -22,8 +20,7 @@ def slice_grid(
     end_ring: FloatArray,
     start_tangent: FloatArray,
     end_tangent: FloatArray,
-    bias_kind: str,
-    bias_params: Mapping[str, float | None],
+    bias: ResolvedBias,
     samples: int,
 ) -> FloatArray:
     """Sample every slice spline.
@@ -34,9 +31,7 @@ def slice_grid(
         :math:`A_k` and :math:`B_k`.
     start_tangent, end_tangent : (3,) float
         :math:`t_s` and :math:`t_e`, unit travel directions.
-    bias_kind : str
-    bias_params : mapping
-        Resolved rule parameters.
+    bias : ResolvedBias
     samples : int
         :math:`S \\ge 2`, rings along the joint including both end rings.
 
@@ -45,9 +40,7 @@ def slice_grid(
     (S, N, 3) float
         Row 0 is exactly ``start_ring`` and row ``S - 1`` exactly ``end_ring``.
     """
-    m0, m1 = slice_tangents(
-        bias_kind, start_ring, end_ring, start_tangent, end_tangent, bias_params
-    )
+    m0, m1 = bias.tangents(start_ring, end_ring, start_tangent, end_tangent)
     grid = hermite_points(start_ring, m0, end_ring, m1, np.linspace(0.0, 1.0, samples))
     grid[0], grid[-1] = start_ring, end_ring  # exact, so the stubs and caps meet them exactly
     return grid

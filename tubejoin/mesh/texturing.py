@@ -36,7 +36,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..exchange.texture import TextureLayout
-from ..geometry.bias import slice_tangents
 from ..geometry.hermite import hermite_basis, hermite_derivatives
 from ..typed import FloatArray
 from .sections import Section
@@ -59,13 +58,8 @@ def centre_arc_length(segment: Segment) -> FloatArray:
         Starts at 0, non-decreasing.
     """
     start, end = segment.start, segment.end
-    m0, m1 = slice_tangents(
-        segment.bias_kind,
-        start.center[None],
-        end.center[None],
-        start.tangent,
-        end.tangent,
-        segment.bias_params,
+    m0, m1 = segment.bias.tangents(
+        start.center[None], end.center[None], start.tangent, end.tangent
     )
     gaps = segment.samples - 1
     per_row = -(-ARC_LENGTH_INTERVALS // gaps)

@@ -136,12 +136,10 @@ def slices_overlay(
     -------
     Overlay
     """
-    from ..geometry.bias import slice_tangents
     from ..mesh.slices import slice_grid
 
-    args = (frame.start_tangent, frame.end_tangent, frame.bias_kind, frame.bias_params)
-    grid = slice_grid(start, end, *args, samples)
-    m0, m1 = slice_tangents(frame.bias_kind, start, end, *args[:2], frame.bias_params)
+    grid = slice_grid(start, end, frame.start_tangent, frame.end_tangent, frame.bias, samples)
+    m0, m1 = frame.bias.tangents(start, end, frame.start_tangent, frame.end_tangent)
     length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
     centre, _ = frame.centre_curve(96)
     return Overlay(

@@ -93,8 +93,7 @@ def tube_mesh(vertices: ArrayLike, tube: Tube, first_new: int) -> tuple[FloatArr
         frame.end_tangent,
         tube.pairs,
         samples=tube.spec.samples,
-        bias_kind=frame.bias_kind,
-        bias_params=frame.bias_params,
+        bias=frame.bias,
     )
     interior = len(lofted) - len(start) - len(end)
     index = np.concatenate([start, first_new + np.arange(interior), end])

@@ -12,7 +12,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ...errors import MeshError, SpecError
-from ...geometry.bias import slice_tangents
 from ...geometry.hermite import normalize
 from ...geometry.pairing import RULES as PAIRING_RULES
 from ...geometry.pairing import pair
@@ -204,9 +203,7 @@ def plan_tube(
         if not tolerance > 0:
             raise SpecError("tolerance", f"must be > 0, got {tolerance!r}")
         a, b = vertices[start.ring[pairs[:, 0]]], vertices[end.ring[pairs[:, 1]]]
-        m0, m1 = slice_tangents(
-            frame.bias_kind, a, b, frame.start_tangent, frame.end_tangent, frame.bias_params
-        )
+        m0, m1 = frame.bias.tangents(a, b, frame.start_tangent, frame.end_tangent)
         spec = replace(spec, samples=slice_samples(a, m0, b, m1, tolerance))
     elif samples is None:
         points, _ = frame.centre_curve()
