@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..geometry.profiles import ProfileError, make_profile, offset
+from ..geometry.staircase import IDENTITY, Staircase
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
 from .chain import split_joint_segments
@@ -42,8 +43,8 @@ class JointLayout:
         The inner surface of a hollow joint.
     start_extend, end_extend : float
         Sleeve lengths (0: none).
-    start_rim, end_rim : (K, 2) int or None
-        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    start_rim, end_rim : Staircase
+        Rim staircases (outer vertex, inner vertex).
     outer_pieces, inner_pieces : tuple of Segment
         When not empty, the consecutive segments the surface is actually lofted from (an
         ``arc`` joint past 90° split, :func:`~.chain.split_joint_segments`), sharing ``outer``'s
@@ -54,8 +55,8 @@ class JointLayout:
     inner: Segment | None = None
     start_extend: float = 0.0
     end_extend: float = 0.0
-    start_rim: IntArray | None = None
-    end_rim: IntArray | None = None
+    start_rim: Staircase = IDENTITY
+    end_rim: Staircase = IDENTITY
     outer_pieces: tuple[Segment, ...] = ()
     inner_pieces: tuple[Segment, ...] = ()
 

@@ -31,18 +31,13 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..geometry.staircase import IDENTITY, Staircase, identity_pairs
 from ..typed import FloatArray, IntArray
 
 
 def read_only(array: IntArray) -> IntArray:
     array.flags.writeable = False
     return array
-
-
-def identity_pairs(count: int) -> IntArray:
-    """The staircase ``(k, k)`` of two rows of ``count`` vertices: ``(count, 2)`` int."""
-    k = np.arange(count, dtype=np.int64)
-    return np.stack([k, k], axis=1)
 
 
 def strip_faces(lower_start: int, upper_start: int, pairs: ArrayLike) -> tuple[IntArray, IntArray]:
@@ -84,29 +79,24 @@ class TubeShape:
     ----------
     sizes : tuple of int
         Vertices in each row; row ``r`` starts at ``sum(sizes[:r])``.
-    staircases : tuple of bytes
-        For strip ``r`` (rows ``r`` and ``r + 1``), its ``(K, 2)`` int64 pairs as bytes, or
-        empty bytes for the identity staircase of two rows of equal size. Bytes keep the shape
-        hashable, so face arrays are cached per shape.
+    staircases : tuple of Staircase
+        For strip ``r`` (rows ``r`` and ``r + 1``), its staircase; :data:`IDENTITY` for the
+        identity of two rows of equal size. Staircases hash by content, so face arrays are
+        cached per shape.
     """
 
     sizes: tuple[int, ...]
-    staircases: tuple[bytes, ...]
+    staircases: tuple[Staircase, ...]
 
     @classmethod
-    def of(cls, sizes: Sequence[int], staircases: Sequence[IntArray | None]) -> TubeShape:
-        """From row sizes and one staircase (or ``None`` for the identity) per strip."""
+    def of(
+        cls, sizes: Sequence[int], staircases: Sequence[Staircase | IntArray | None]
+    ) -> TubeShape:
+        """From row sizes and one staircase per strip (pairs, or ``None`` for the identity,
+        are made :class:`~tubejoin.geometry.staircase.Staircase` values)."""
         if len(staircases) != len(sizes) - 1:
             raise ValueError(f"{len(sizes)} rows need {len(sizes) - 1} strips")
-        return cls(
-            tuple(map(int, sizes)),
-            tuple(
-                b"" if s is None else np.ascontiguousarray(s, dtype=np.int64).tobytes()
-                for s in staircases
-            )
-            if any(s is not None for s in staircases)
-            else (b"",) * len(staircases),
-        )
+        return cls(tuple(map(int, sizes)), tuple(map(Staircase.of, staircases)))
 
     @property
     def starts(self) -> IntArray:
@@ -115,10 +105,7 @@ class TubeShape:
 
     def pairs(self, strip: int) -> IntArray:
         """The ``(K, 2)`` staircase of ``strip``."""
-        data = self.staircases[strip]
-        if not data:
-            return identity_pairs(self.sizes[strip])
-        return np.frombuffer(data, dtype=np.int64).reshape(-1, 2)
+        return self.staircases[strip].pairs(self.sizes[strip])
 
     @property
     def vertex_count(self) -> int:
@@ -138,7 +125,7 @@ def tube_faces(shape: TubeShape) -> tuple[IntArray, IntArray, IntArray]:
         The staircase step of each face within its strip (the slice, for a joint's strips).
     """
     starts = shape.starts
-    if all(not s for s in shape.staircases) and len(set(shape.sizes)) == 1:
+    if all(s.is_identity for s in shape.staircases) and len(set(shape.sizes)) == 1:
         faces, steps = strip_faces(0, shape.sizes[0], identity_pairs(shape.sizes[0]))
         rows = len(shape.sizes) - 1
         offsets = (np.arange(rows, dtype=np.int64) * shape.sizes[0])[:, None, None]
@@ -369,7 +356,10 @@ def _fan_solid_faces(shape: TubeShape) -> tuple[IntArray, IntArray]:
 
 @lru_cache(maxsize=32)
 def hollow_faces(
-    outer: TubeShape, inner: TubeShape, start_rim: bytes = b"", end_rim: bytes = b""
+    outer: TubeShape,
+    inner: TubeShape,
+    start_rim: Staircase = IDENTITY,
+    end_rim: Staircase = IDENTITY,
 ) -> tuple[IntArray, IntArray]:
     """Faces of a hollow joint over an outer then an inner tube.
 
@@ -377,9 +367,8 @@ def hollow_faces(
     ----------
     outer, inner : TubeShape
         The inner tube's first and last rows have the outer tube's first and last row sizes.
-    start_rim, end_rim : bytes
-        ``(K, 2)`` int64 staircases (outer vertex, inner vertex) of the rims as bytes; empty
-        for the identity.
+    start_rim, end_rim : Staircase
+        The rims' staircases (outer vertex, inner vertex).
 
     Returns
     -------
@@ -390,20 +379,15 @@ def hollow_faces(
     offset = outer.vertex_count
     outer_last, inner_last = int(outer.starts[-2]), int(inner.starts[-2])
 
-    def rim(data: bytes, size: int) -> IntArray:
-        if not data:
-            return identity_pairs(size)
-        return np.frombuffer(data, dtype=np.int64).reshape(-1, 2)
-
     return _stack(
         [
             tube_faces(outer)[0],
             tube_faces(inner)[0][:, ::-1] + offset,
-            rim_faces(0, offset, rim(start_rim, outer.sizes[0]), facing_travel=False),
+            rim_faces(0, offset, start_rim.pairs(outer.sizes[0]), facing_travel=False),
             rim_faces(
                 outer_last,
                 offset + inner_last,
-                rim(end_rim, outer.sizes[-1]),
+                end_rim.pairs(outer.sizes[-1]),
                 facing_travel=True,
             ),
         ]
@@ -444,8 +428,8 @@ def loft_hollow(
     outer_shape: TubeShape,
     inner: Sequence[FloatArray],
     inner_shape: TubeShape,
-    start_rim: IntArray | None = None,
-    end_rim: IntArray | None = None,
+    start_rim: Staircase | IntArray | None = IDENTITY,
+    end_rim: Staircase | IntArray | None = IDENTITY,
 ) -> tuple[FloatArray, IntArray, IntArray]:
     """A closed hollow joint from an outer and an inner tube joined by rims.
 
@@ -454,8 +438,9 @@ def loft_hollow(
     outer, inner : sequence of (n_r, 3) float
         Rows of the two tubes.
     outer_shape, inner_shape : TubeShape
-    start_rim, end_rim : (K, 2) int or None
-        Staircases (outer vertex, inner vertex) of the rims; ``None`` for the identity.
+    start_rim, end_rim : Staircase, optional
+        Staircases (outer vertex, inner vertex) of the rims (default: the identity; ``(K, 2)``
+        pairs or ``None`` are accepted too).
 
     Returns
     -------
@@ -465,8 +450,5 @@ def loft_hollow(
         Smoothing groups (see :func:`hollow_faces`).
     """
     vertices = np.concatenate([*outer, *inner])
-    rims = (
-        b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
-        for rim in (start_rim, end_rim)
-    )
+    rims = (Staircase.of(start_rim), Staircase.of(end_rim))
     return (vertices, *hollow_faces(outer_shape, inner_shape, *rims))

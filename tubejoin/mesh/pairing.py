@@ -14,8 +14,8 @@ import numpy as np
 
 from ..errors import SpecError
 from ..geometry.pairing import pair
+from ..geometry.staircase import IDENTITY, Staircase, identity_pairs
 from ..typed import IntArray
-from .loft import identity_pairs
 from .sections import Section
 from .segment import is_identity
 
@@ -57,14 +57,15 @@ def pair_sections(
         raise SpecError(field, message) from None
 
 
-def rim_staircase(outer: Section, inner: Section) -> IntArray | None:
+def rim_staircase(outer: Section, inner: Section) -> Staircase:
     """The staircase of a planar rim from an outer ring to the inner ring of its end: the
-    ``distance`` pairing, the shortest rim edges (``None``, the identity, for two circles).
+    ``distance`` pairing, the shortest rim edges (:data:`~tubejoin.geometry.staircase.IDENTITY`
+    for two circles).
 
     ``arclength`` would do for convex profiles, but at a reflex corner of a ``points`` profile
     the inner ring's fractions run ahead of the outer ring's and its rim triangles crossed the
     inner sleeve (found by the self-intersection check); the shortest edges do not."""
     if outer.circle and inner.circle:
-        return None
+        return IDENTITY
     pairs = pair_sections(outer, inner, "distance")
-    return None if is_identity(pairs, outer.count, inner.count) else pairs
+    return IDENTITY if is_identity(pairs, outer.count, inner.count) else Staircase(pairs)

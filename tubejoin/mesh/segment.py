@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..geometry.bias import LINEAR, ResolvedBias
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
 from .loft import TubeShape, tube_faces
 from .sections import Section
@@ -49,8 +50,8 @@ def is_identity(pairs: ArrayLike, start_count: int, end_count: int) -> bool:
 
 def segment_staircases(
     pairs: ArrayLike, start_count: int, end_count: int, samples: int
-) -> list[IntArray | None]:
-    """The staircases of a segment's ``samples − 1`` strips (``None`` = identity).
+) -> list[Staircase]:
+    """The staircases of a segment's ``samples − 1`` strips.
 
     Parameters
     ----------
@@ -60,17 +61,19 @@ def segment_staircases(
 
     Returns
     -------
-    list of (K, 2) int or None
+    list of Staircase
+        :data:`~tubejoin.geometry.staircase.IDENTITY` between interior rows, and for every
+        strip of an identity segment.
     """
     pairs = np.asarray(pairs, dtype=np.int64)
     if is_identity(pairs, start_count, end_count):
-        return [None] * (samples - 1)
+        return [IDENTITY] * (samples - 1)
     if samples == 2:
-        return [pairs]
+        return [Staircase(pairs)]
     k = np.arange(len(pairs), dtype=np.int64)
-    first = np.stack([pairs[:, 0], k], axis=1)
-    last = np.stack([k, pairs[:, 1]], axis=1)
-    return [first, *([None] * (samples - 3)), last]
+    first = Staircase(np.stack([pairs[:, 0], k], axis=1))
+    last = Staircase(np.stack([k, pairs[:, 1]], axis=1))
+    return [first, *([IDENTITY] * (samples - 3)), last]
 
 
 @dataclass(frozen=True, eq=False)
@@ -207,10 +210,10 @@ class Segment:
             return list(self.grid)
         return [self.start.vertices, *self.grid[1:-1], self.end.vertices]
 
-    def staircases(self) -> list[IntArray | None]:
+    def staircases(self) -> list[Staircase]:
         """The staircase of each of the ``S − 1`` strips (see :func:`segment_staircases`)."""
         if self.identity:
-            return [None] * (self.samples - 1)
+            return [IDENTITY] * (self.samples - 1)
         return segment_staircases(self.pairs, self.start.count, self.end.count, self.samples)
 
 
@@ -229,17 +232,17 @@ def tube_rows(
     shape : TubeShape
     """
     rows: list[FloatArray] = []
-    staircases: list[IntArray | None] = []
+    staircases: list[Staircase] = []
     for number, segment in enumerate(segments):
         segment_rows = segment.rows()
         rows.extend(segment_rows if number == 0 else segment_rows[1:])
         staircases.extend(segment.staircases())
     if start_extend > 0:
         rows.insert(0, rows[0] - segments[0].start.tangent * start_extend)
-        staircases.insert(0, None)
+        staircases.insert(0, IDENTITY)
     if end_extend > 0:
         rows.append(rows[-1] + segments[-1].end.tangent * end_extend)
-        staircases.append(None)
+        staircases.append(IDENTITY)
     return rows, TubeShape.of([len(row) for row in rows], staircases)
 
 

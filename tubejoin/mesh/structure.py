@@ -14,8 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import IntArray
-from .loft import TubeShape, identity_pairs, read_only, strip_faces, tube_faces
+from .loft import TubeShape, read_only, strip_faces, tube_faces
 
 if TYPE_CHECKING:
     from ..checks.structured import MeshStructure
@@ -32,7 +33,9 @@ def _grid_runs(shape: TubeShape) -> list[tuple[int, int]]:
     """Maximal row ranges ``[r0, r1]`` joined by identity strips between rows of one size."""
     runs, first = [], 0
     for strip in range(len(shape.sizes) - 1):
-        plain = not shape.staircases[strip] and shape.sizes[strip] == shape.sizes[strip + 1]
+        plain = (
+            shape.staircases[strip].is_identity and shape.sizes[strip] == shape.sizes[strip + 1]
+        )
         if not plain:
             if strip > first:
                 runs.append((first, strip))
@@ -119,7 +122,10 @@ def loop_structure(shape: TubeShape) -> MeshStructure:
 
 @lru_cache(maxsize=32)
 def hollow_structure(
-    outer: TubeShape, inner: TubeShape, start_rim: bytes = b"", end_rim: bytes = b""
+    outer: TubeShape,
+    inner: TubeShape,
+    start_rim: Staircase = IDENTITY,
+    end_rim: Staircase = IDENTITY,
 ) -> MeshStructure:
     """The quad grids of :func:`hollow_faces` (see :func:`solid_structure`).
 
@@ -135,19 +141,15 @@ def hollow_structure(
     outer_walls, inner_walls = len(tube_faces(outer)[0]), len(tube_faces(inner)[0])
     rims = outer_walls + inner_walls
     start_size, end_size = outer.sizes[0], outer.sizes[-1]
-    start_pairs = (
-        np.frombuffer(start_rim, dtype=np.int64).reshape(-1, 2)
-        if start_rim
-        else identity_pairs(start_size)
-    )
+    start_pairs = start_rim.pairs(start_size)
     start_rim_faces = len(strip_faces(0, 0, start_pairs)[0])
     outer_runs, inner_runs = _grid_runs(outer), _grid_runs(inner)
     last_outer, last_inner = len(outer.sizes) - 1, len(inner.sizes) - 1
     single = (
         outer_runs == [(0, last_outer)]
         and inner_runs == [(0, last_inner)]
-        and not start_rim
-        and not end_rim
+        and start_rim.is_identity
+        and end_rim.is_identity
         and start_size == end_size == inner.sizes[0]
     )
     k = np.arange(start_size)
@@ -185,8 +187,8 @@ def hollow_structure(
             False,
         ),
     )
-    for data, outer_row, inner_row, first, size, inward_first in ends:
-        if data or inner.sizes[0 if inward_first else -1] != size:
+    for staircase, outer_row, inner_row, first, size, inward_first in ends:
+        if not staircase.is_identity or inner.sizes[0 if inward_first else -1] != size:
             continue
         ring = np.arange(size)
         pair = [offset + inner_row + ring, outer_row + ring]

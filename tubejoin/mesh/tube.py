@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
 from .chain import loop_faces
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
@@ -61,8 +62,8 @@ class TubeLayout:
         The inner surface's, one per outer segment (a hollow tube).
     start_extend, end_extend : float
         Sleeve lengths (0: none).
-    start_rim, end_rim : (K, 2) int or None
-        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    start_rim, end_rim : Staircase
+        Rim staircases (outer vertex, inner vertex).
     closed_shift : int or None
         For a closed loop, the frame shift :math:`j` (arrival vertex :math:`k` is start vertex
         :math:`k - j \\bmod N`); ``None`` for an open tube.
@@ -75,8 +76,8 @@ class TubeLayout:
     inner: tuple[Segment, ...] | None = None
     start_extend: float = 0.0
     end_extend: float = 0.0
-    start_rim: IntArray | None = None
-    end_rim: IntArray | None = None
+    start_rim: Staircase = IDENTITY
+    end_rim: Staircase = IDENTITY
     closed_shift: int | None = None
     names: tuple[str, ...] | None = None
 
@@ -124,11 +125,7 @@ class TubeLayout:
             return loop_structure(shape)
         if self.inner_tube is None:
             return solid_structure(shape, self.outer[0].start.circle, self.outer[-1].end.circle)
-        rims = (
-            b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
-            for rim in (self.start_rim, self.end_rim)
-        )
-        return hollow_structure(shape, self.inner_tube[1], *rims)
+        return hollow_structure(shape, self.inner_tube[1], self.start_rim, self.end_rim)
 
     def texture(self) -> Any:
         """The :class:`~tubejoin.exchange.texture.TextureLayout` of :meth:`mesh`
