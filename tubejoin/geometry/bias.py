@@ -48,26 +48,12 @@ from numpy.typing import ArrayLike
 
 from ..typed import FloatArray
 from .hermite import biased_tangent, normalize
+from .parameters import Parameter
 
 TangentRule = Callable[
     [FloatArray, FloatArray, FloatArray, FloatArray, Mapping[str, Any]],
     tuple[FloatArray, FloatArray],
 ]
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """One parameter of a bias rule.
-
-    ``default`` of ``None`` with ``required=False`` means the rule derives it (see the rule).
-    """
-
-    description: str
-    default: float | None = None
-    required: bool = False
-    minimum: float | None = None
-    exclusive_minimum: float | None = None
-    maximum: float | None = None
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..geometry.bias import RULES, Parameter
-from ..geometry.profiles import SHAPES, ShapeParameter
+from ..geometry.bias import RULES
+from ..geometry.parameters import Parameter
+from ..geometry.profiles import SHAPES
 from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, DEFAULT_VOLUME_BAND, NAME_PATTERN, UNITS
 from .model import PAIRINGS
 
@@ -37,19 +38,7 @@ def _section(*, profile: str | None) -> dict[str, Any]:
 
 
 def _parameter(parameter: Parameter) -> dict[str, Any]:
-    schema: dict[str, Any] = {"type": "number", "description": parameter.description}
-    if parameter.default is not None:
-        schema["default"] = parameter.default
-    if parameter.minimum is not None:
-        schema["minimum"] = parameter.minimum
-    if parameter.exclusive_minimum is not None:
-        schema["exclusiveMinimum"] = parameter.exclusive_minimum
-    if parameter.maximum is not None:
-        schema["maximum"] = parameter.maximum
-    return schema
-
-
-def _shape_parameter(parameter: ShapeParameter) -> dict[str, Any]:
+    """The schema of one parameter of a bias rule or a profile shape."""
     if parameter.kind == "points":
         point = {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2}
         return {
@@ -68,6 +57,8 @@ def _shape_parameter(parameter: ShapeParameter) -> dict[str, Any]:
         schema["minimum"] = parameter.minimum
     if parameter.exclusive_minimum is not None:
         schema["exclusiveMinimum"] = parameter.exclusive_minimum
+    if parameter.maximum is not None:
+        schema["maximum"] = parameter.maximum
     return schema
 
 
@@ -77,10 +68,10 @@ def _profile_variant(name: str) -> dict[str, Any]:
     required: list[str] = ["shape"]
     alternatives = []
     for key, parameter in shape.parameters.items():
-        properties[key] = _shape_parameter(parameter)
+        properties[key] = _parameter(parameter)
         if parameter.diameter:
             properties[parameter.diameter] = {
-                **_shape_parameter(parameter),
+                **_parameter(parameter),
                 "description": f"twice the {key}, instead of it",
             }
             if parameter.required:

@@ -31,6 +31,7 @@ is the parameter's path inside the profile (``"corner"``, ``"points[3]"``, ``"se
 whose ``message`` is one line; a spec reader prefixes its own path (``end.profile.corner``).
 """
 
+from ..parameters import Parameter
 from .chord import CHORD_PROBES, chord_error, segments_for_tolerance
 from .inset import offset
 from .outline import TWO_PI
@@ -44,7 +45,7 @@ from .placement import (
     sampling,
     to_ring,
 )
-from .registry import SHAPES, ProfileError, Shape, ShapeParameter, make_profile
+from .registry import SHAPES, ProfileError, Shape, make_profile
 from .shapes import SHARP_CORNER, Circle, Ellipse, Points, Polygon, Profile, Rectangle
 
 __all__ = [
@@ -54,6 +55,7 @@ __all__ = [
     "TWO_PI",
     "Circle",
     "Ellipse",
+    "Parameter",
     "Points",
     "Polygon",
     "Profile",
@@ -61,7 +63,6 @@ __all__ = [
     "ProfileSamples",
     "Rectangle",
     "Shape",
-    "ShapeParameter",
     "check_segments",
     "chord_error",
     "corner_count",

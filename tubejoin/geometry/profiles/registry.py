@@ -7,10 +7,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
+from ..parameters import Parameter
 from ..polygon2d import first_crossing, signed_area
 from .shapes import Circle, Ellipse, Points, Polygon, Profile, Rectangle
 
@@ -34,30 +35,12 @@ class ProfileError(ValueError):
 
 
 @dataclass(frozen=True)
-class ShapeParameter:
-    """One parameter of a profile shape, described once for the validator and the JSON Schema.
-
-    ``kind`` is ``"number"``, ``"integer"`` or ``"points"`` (a list of ``[u, v]`` pairs).
-    ``diameter`` names an alternative spelling giving twice the value (``radius`` ↔
-    ``diameter``); giving both is an error for the spec reader to report.
-    """
-
-    description: str
-    kind: Literal["number", "integer", "points"] = "number"
-    required: bool = True
-    default: float | None = None
-    minimum: float | None = None
-    exclusive_minimum: float | None = None
-    diameter: str | None = None
-
-
-@dataclass(frozen=True)
 class Shape:
     """A named shape: its parameters (for validators and the JSON Schema) and its constructor."""
 
     name: str
     summary: str
-    parameters: Mapping[str, ShapeParameter]
+    parameters: Mapping[str, Parameter]
     make: Callable[[Mapping[str, Any]], Profile] = field(repr=False)
 
 
@@ -142,7 +125,7 @@ def _make_points(params: Mapping[str, Any]) -> Points:
     return Points(tuple((float(x), float(y)) for x, y in vertices))
 
 
-_RADIUS = ShapeParameter("radius", exclusive_minimum=0.0, diameter="diameter")
+_RADIUS = Parameter("radius", required=True, exclusive_minimum=0.0, diameter="diameter")
 
 SHAPES: dict[str, Shape] = {
     "circle": Shape("circle", "a circle", {"radius": _RADIUS}, _make_circle),
@@ -150,8 +133,8 @@ SHAPES: dict[str, Shape] = {
         "ellipse",
         "an ellipse, width along u",
         {
-            "width": ShapeParameter("full extent along u", exclusive_minimum=0.0),
-            "height": ShapeParameter("full extent along v", exclusive_minimum=0.0),
+            "width": Parameter("full extent along u", required=True, exclusive_minimum=0.0),
+            "height": Parameter("full extent along v", required=True, exclusive_minimum=0.0),
         },
         _make_ellipse,
     ),
@@ -159,11 +142,10 @@ SHAPES: dict[str, Shape] = {
         "rectangle",
         "a rectangle, width along u, optional rounded corners",
         {
-            "width": ShapeParameter("full extent along u", exclusive_minimum=0.0),
-            "height": ShapeParameter("full extent along v", exclusive_minimum=0.0),
-            "corner": ShapeParameter(
+            "width": Parameter("full extent along u", required=True, exclusive_minimum=0.0),
+            "height": Parameter("full extent along v", required=True, exclusive_minimum=0.0),
+            "corner": Parameter(
                 "corner radius, at most half the smaller side; 0 = sharp",
-                required=False,
                 default=0.0,
                 minimum=0.0,
             ),
@@ -174,9 +156,12 @@ SHAPES: dict[str, Shape] = {
         "polygon",
         "a regular polygon with a vertex on u",
         {
-            "sides": ShapeParameter("number of sides", kind="integer", minimum=3),
-            "radius": ShapeParameter(
-                "circumradius (centre to vertex)", exclusive_minimum=0.0, diameter="diameter"
+            "sides": Parameter("number of sides", kind="integer", required=True, minimum=3),
+            "radius": Parameter(
+                "circumradius (centre to vertex)",
+                required=True,
+                exclusive_minimum=0.0,
+                diameter="diameter",
             ),
         },
         _make_polygon,
@@ -184,7 +169,11 @@ SHAPES: dict[str, Shape] = {
     "points": Shape(
         "points",
         "a closed simple polygon through [u, v] points, either orientation",
-        {"points": ShapeParameter("the polygon's vertices [[u, v], ...], ≥ 3", kind="points")},
+        {
+            "points": Parameter(
+                "the polygon's vertices [[u, v], ...], ≥ 3", kind="points", required=True
+            )
+        },
         _make_points,
     ),
 }
