@@ -123,7 +123,7 @@ def _circle(segments: int) -> Any:
     return Polygon(np.column_stack([10 * np.cos(angles), 10 * np.sin(angles)]))
 
 
-def _centre_path(samples: int) -> Any:
+def _center_path(samples: int) -> Any:
     import numpy as np
 
     s = np.linspace(0, np.pi / 2, samples)
@@ -131,7 +131,7 @@ def _centre_path(samples: int) -> Any:
 
 
 def case_large_sweep(workdir: Path, segments: int, samples: int) -> dict:
-    polygon, path = _circle(segments), _centre_path(samples)
+    polygon, path = _circle(segments), _center_path(samples)
     baseline = _rss_kib()
     started = time.perf_counter()
     triangles = _sweep_check_export(polygon, path, workdir / "large-sweep.stl")
@@ -144,7 +144,7 @@ def case_large_sweep(workdir: Path, segments: int, samples: int) -> dict:
 
 def case_small_sweep_loop(workdir: Path, count: int) -> dict:
     started = time.perf_counter()
-    polygon, path = _circle(64), _centre_path(32)
+    polygon, path = _circle(64), _center_path(32)
     out = workdir / "sweep-small"
     out.mkdir(exist_ok=True)
     for index in range(count):

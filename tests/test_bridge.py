@@ -86,9 +86,9 @@ def test_loop_shape_and_list(tmp_path) -> None:
     area = polygon_area(10, 16)
     perimeter = 16 * 2 * 10 * math.sin(math.pi / 16)
     first, second = (loop.shape for loop in loops)
-    np.testing.assert_allclose(first.centre, [0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(first.center, [0, 0, 0], atol=1e-12)
     np.testing.assert_allclose(first.normal, [0, 0, 1], atol=1e-12)
-    np.testing.assert_allclose(second.centre, END_CENTRE, atol=1e-12)
+    np.testing.assert_allclose(second.center, END_CENTRE, atol=1e-12)
     np.testing.assert_allclose(second.normal, [-1, 0, 0], atol=1e-12)
     assert first.radius == pytest.approx(math.sqrt(area / math.pi), rel=1e-12)
     assert first.circularity == pytest.approx(4 * math.pi * area / perimeter**2, rel=1e-12)
@@ -500,11 +500,11 @@ def test_tube_spec_is_the_spec_its_ends_describe() -> None:
     start, end = tube.start, tube.end
     data = {
         "name": "bridge",
-        "start": {"center": start.centre.tolist(), "direction": start.direction.tolist()},
-        "end": {"center": end.centre.tolist(), "direction": end.direction.tolist()},
+        "start": {"center": start.center.tolist(), "direction": start.direction.tolist()},
+        "end": {"center": end.center.tolist(), "direction": end.direction.tolist()},
         "segments": 16,
         "samples": 9,
-        "seam": (vertices[start.seam] - start.centre).tolist(),
+        "seam": (vertices[start.seam] - start.center).tolist(),
         "bias": {"kind": "constant", "length": 30},
     }
     data["start"]["radius"], data["end"]["radius"] = start.radius, end.radius

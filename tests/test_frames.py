@@ -139,7 +139,7 @@ def test_end_frame_does_not_depend_on_mesh_resolution() -> None:
     np.testing.assert_array_equal(coarse.end_seam, fine.end_seam)
 
 
-def test_catmull_rom_centre_curve_still_ends_in_the_end_plane() -> None:
+def test_catmull_rom_center_curve_still_ends_in_the_end_plane() -> None:
     data = with_changes(sample_data("skew"), bias={"kind": "catmull-rom"})
     frame = frame_of(data)
     assert abs(frame.end_seam @ frame.end_tangent) < 1e-12

@@ -64,13 +64,13 @@ def test_loft_between_given_rings_keeps_their_vertices_and_closes_with_caps() ->
     assert len(vertices) == 16 + 4 * 24 + 24
     # close the open tube with two fans and check it is a solid of genus 0
     n = len(vertices)
-    centres = np.array([[0.0, 0, 0], [0, 0, 30.0]])
+    centers = np.array([[0.0, 0, 0], [0, 0, 30.0]])
     k16, k24 = np.arange(16), np.arange(24)
     start_cap = np.stack([np.full(16, n), (k16 + 1) % 16, k16], 1)
     end_cap = np.stack([np.full(24, n + 1), n - 24 + k24, n - 24 + (k24 + 1) % 24], 1)
     mesh = manifold3d.Manifold(
         manifold3d.Mesh(
-            vert_properties=np.concatenate([vertices, centres]).astype(np.float32),
+            vert_properties=np.concatenate([vertices, centers]).astype(np.float32),
             tri_verts=np.concatenate([faces, start_cap, end_cap]).astype(np.uint32),
         )
     )

@@ -66,8 +66,8 @@ def test_v_times_the_mean_circumference_is_the_arc_length_of_a_bend() -> None:
     v = np.array([mesh.uv[wall[row == r], 1].mean() for r in rows])
     spread = np.array([np.ptp(mesh.uv[wall[row == r], 1]) for r in rows])
     assert spread.max() == 0.0  # every vertex of a ring has the same v
-    centres = np.array([joint.vertices[r * 48 : (r + 1) * 48].mean(axis=0) for r in rows])
-    offsets = centres - [40, 0, 0]
+    centers = np.array([joint.vertices[r * 48 : (r + 1) * 48].mean(axis=0) for r in rows])
+    offsets = centers - [40, 0, 0]
     angle = np.arctan2(offsets[:, 2], -offsets[:, 0])  # 0 at the start ring, π/2 at the end
     arc = 40 * angle
     assert v[0] == 0.0

@@ -108,7 +108,7 @@ def oriented_boxes(
     """Oriented boxes of the patches ``need``: frames (rows u, v, w), centres, half sizes."""
     count = len(nodes)
     frame = np.tile(np.eye(3), (count, 1, 1))
-    centre = np.zeros((count, 3))
+    center = np.zeros((count, 3))
     half = np.full((count, 3), np.inf)
     index = np.flatnonzero(need)
     points = _node_points(cut, nodes[index])  # (k, P, 3)
@@ -126,9 +126,9 @@ def oriented_boxes(
     projected = points @ f.transpose(0, 2, 1)  # (k, P, 3)
     low, high = projected.min(axis=1), projected.max(axis=1)
     frame[index] = f
-    centre[index] = np.einsum("kj,kji->ki", (low + high) / 2, f)
+    center[index] = np.einsum("kj,kji->ki", (low + high) / 2, f)
     half[index] = (high - low) / 2 + pad
-    return frame, centre, half
+    return frame, center, half
 
 
 def _split(nodes: IntArray) -> IntArray:
@@ -276,15 +276,15 @@ _I2 = np.array([2, 0, 1])
 def separated(
     frame_a: FloatArray,
     half_a: FloatArray,
-    centre_a: FloatArray,
+    center_a: FloatArray,
     frame_b: FloatArray,
     half_b: FloatArray,
-    centre_b: FloatArray,
+    center_b: FloatArray,
 ) -> BoolArray:
     """15-axis separating-axis test of oriented boxes; True where surely apart."""
     rotation = frame_a @ frame_b.transpose(0, 2, 1)
     absolute = np.abs(rotation) + 1e-12
-    t = (frame_a @ (centre_b - centre_a)[:, :, None])[:, :, 0]
+    t = (frame_a @ (center_b - center_a)[:, :, None])[:, :, 0]
     apart = (np.abs(t) > half_a + (absolute @ half_b[:, :, None])[:, :, 0]).any(axis=1)
     t_b = (rotation.transpose(0, 2, 1) @ t[:, :, None])[:, :, 0]
     reach = half_b + (absolute.transpose(0, 2, 1) @ half_a[:, :, None])[:, :, 0]

@@ -87,16 +87,16 @@ def apart_in_projection(
     def flat(points: FloatArray) -> FloatArray:
         return np.take_along_axis(points, keep, axis=1)
 
-    centre = flat(w)
+    center = flat(w)
     p1, p2, q1, q2 = (flat(x) for x in (edge_p[:, 0], edge_p[:, 1], edge_q[:, 0], edge_q[:, 1]))
-    turn_p, turn_q = orient2d(centre, p1, p2), orient2d(centre, q1, q2)
+    turn_p, turn_q = orient2d(center, p1, p2), orient2d(center, q1, q2)
     proper = (turn_p != 0) & (turn_q != 0)
     # sides of each angle, anticlockwise
     p1, p2 = np.where((turn_p > 0)[:, None], p1, p2), np.where((turn_p > 0)[:, None], p2, p1)
     q1, q2 = np.where((turn_q > 0)[:, None], q1, q2), np.where((turn_q > 0)[:, None], q2, q1)
 
     def within(side: FloatArray, first: FloatArray, last: FloatArray) -> BoolArray:
-        return (orient2d(centre, first, side) >= 0) & (orient2d(centre, side, last) >= 0)
+        return (orient2d(center, first, side) >= 0) & (orient2d(center, side, last) >= 0)
 
     meet = within(q1, p1, p2) | within(q2, p1, p2) | within(p1, q1, q2) | within(p2, q1, q2)
     return proper & ~meet

@@ -156,8 +156,8 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     )
     need = np.zeros(len(owner), dtype=bool)
     need[i] = need[j] = True
-    frame, centre, half = oriented_boxes(cut, nodes, axis, need, pad)
-    apart = separated(frame[i], half[i], centre[i], frame[j], half[j], centre[j])
+    frame, center, half = oriented_boxes(cut, nodes, axis, need, pad)
+    apart = separated(frame[i], half[i], center[i], frame[j], half[j], center[j])
     i, j = i[~apart], j[~apart]
     if len(i):
         refine(certificate._pairs, certificate.uncleared, cut, nodes[i], nodes[j], pad)

@@ -61,15 +61,15 @@ def unproven_fans(vertices: FloatArray, grid: Grid) -> IntArray:
             normal = np.cross(corners - apex, ahead - apex).sum(axis=0)
             drop = int(np.argmax(np.abs(normal)))
             keep = [axis for axis in range(3) if axis != drop]
-            centre = np.broadcast_to(apex[keep], (len(ring), 2))
+            center = np.broadcast_to(apex[keep], (len(ring), 2))
             first, last = corners[:, keep], ahead[:, keep]
-            turn = orient2d(centre, first, last).astype(np.int64)
+            turn = orient2d(center, first, last).astype(np.int64)
             sense = turn[0]
             good = bool(sense != 0 and (turn == sense).all())
             if good:
                 start = np.broadcast_to(first[0], first.shape)
-                inside = (orient2d(centre, first, start) * sense >= 0) & (
-                    orient2d(centre, start, last) * sense >= 0
+                inside = (orient2d(center, first, start) * sense >= 0) & (
+                    orient2d(center, start, last) * sense >= 0
                 )
                 end = len(ring) - 1 if grid.periodic_columns else len(ring)
                 good = not inside[1:end].any()
@@ -192,9 +192,9 @@ def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatA
 def _star_about(xy: FloatArray, following: FloatArray, skip: BoolArray) -> BoolArray:
     """Loops (points ``xy`` and their successors) star-shaped about their mean, winding once."""
     weight = (~skip).astype(float)
-    centre = (xy * weight[..., None]).sum(axis=1) / weight.sum(axis=1)[:, None]
-    a = xy - centre[:, None, :]
-    b = following - centre[:, None, :]
+    center = (xy * weight[..., None]).sum(axis=1) / weight.sum(axis=1)[:, None]
+    a = xy - center[:, None, :]
+    b = following - center[:, None, :]
     cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     ra = np.sqrt((a * a).sum(-1))
     rb = np.sqrt((b * b).sum(-1))
@@ -242,11 +242,11 @@ def _simple_compact(points: FloatArray, count: IntArray) -> BoolArray:
     real = k[None, :] < count[:, None]
     after = np.where(k[None, :] + 1 < count[:, None], k[None, :] + 1, 0)
     start, end = points, np.take_along_axis(points, after[..., None], axis=1)
-    centre = (points * real[..., None]).sum(axis=1) / count[:, None]
-    scale = np.where(real, np.abs(points - centre[:, None, :]).max(axis=2), 0.0).max(axis=1)
+    center = (points * real[..., None]).sum(axis=1) / count[:, None]
+    scale = np.where(real, np.abs(points - center[:, None, :]).max(axis=2), 0.0).max(axis=1)
     margin = (SIMPLE_MARGIN * scale * scale)[:, None]
-    ax, ay = start[..., 0] - centre[:, None, 0], start[..., 1] - centre[:, None, 1]
-    bx, by = end[..., 0] - centre[:, None, 0], end[..., 1] - centre[:, None, 1]
+    ax, ay = start[..., 0] - center[:, None, 0], start[..., 1] - center[:, None, 1]
+    bx, by = end[..., 0] - center[:, None, 0], end[..., 1] - center[:, None, 1]
     area = np.where(real, ax * by - ay * bx, 0.0).sum(axis=1)
     ok = area > margin[:, 0] * count
     edge = end - start

@@ -200,7 +200,7 @@ class LoopShape:
 
     Attributes
     ----------
-    centre : (3,) float
+    center : (3,) float
         Length-weighted mean of the edge midpoints.
     normal : (3,) float
         Unit Newell normal of the *reversed* loop: the normal the cap closing the hole would
@@ -215,17 +215,17 @@ class LoopShape:
         :math:`4 \\pi A / L^2`: 1 for a circle, about 0.9984 for a regular 64-gon, 0.785 for a
         square.
     planarity : float
-        Largest distance of a vertex from the plane through ``centre`` normal to ``normal``,
+        Largest distance of a vertex from the plane through ``center`` normal to ``normal``,
         over ``radius``: 0 for a planar loop.
     facing : float
         Length-weighted mean of :math:`\\hat n_f \\cdot \\hat r_e` over the loop's edges, with
         :math:`\\hat n_f` the unit normal of the face owning edge :math:`e` and :math:`\\hat r_e`
-        the unit direction from ``centre`` to the edge's midpoint within the loop's plane:
+        the unit direction from ``center`` to the edge's midpoint within the loop's plane:
         near +1 where the faces around the loop face away from its axis (the outside of a
         tube), near −1 where they face it (a bore), near 0 for a hole in a flat sheet.
     """
 
-    centre: FloatArray
+    center: FloatArray
     normal: FloatArray
     area: float
     radius: float
@@ -237,7 +237,7 @@ class LoopShape:
     def to_dict(self) -> dict[str, object]:
         """JSON-ready data."""
         return {
-            "centre": self.centre.tolist(),
+            "centre": self.center.tolist(),
             "normal": (self.normal + 0.0).tolist(),
             "radius": self.radius,
             "area": self.area,
@@ -284,7 +284,7 @@ def loop_shape(vertices: ArrayLike, loop: ArrayLike, edge_faces: ArrayLike) -> L
     Returns
     -------
     LoopShape
-        ``centre`` :math:`c = \sum_e \ell_e\,m_e / \sum_e \ell_e` over edges with lengths
+        ``center`` :math:`c = \sum_e \ell_e\,m_e / \sum_e \ell_e` over edges with lengths
         :math:`\ell_e` and midpoints :math:`m_e`; ``normal`` :math:`-N / \lVert N \rVert` with
         :math:`N` the :func:`newell_vector` of the loop in its own order; see
         :class:`LoopShape` for the rest.
@@ -296,23 +296,23 @@ def loop_shape(vertices: ArrayLike, loop: ArrayLike, edge_faces: ArrayLike) -> L
     lengths = np.linalg.norm(following - points, axis=1)
     midpoints = (points + following) / 2.0
     length = float(lengths.sum())
-    centre = (lengths[:, None] * midpoints).sum(axis=0) / length
+    center = (lengths[:, None] * midpoints).sum(axis=0) / length
     area_vector = -newell_vector(points)
     area = float(np.linalg.norm(area_vector))
     normal = area_vector / area if area > 0 else np.zeros(3)
     radius = float(np.sqrt(area / np.pi))
-    height = np.abs((points - centre) @ normal)
+    height = np.abs((points - center) @ normal)
     planarity = float(height.max() / radius) if radius > 0 else float("inf")
     circularity = 4.0 * np.pi * area / length**2
     return LoopShape(
-        centre=centre,
+        center=center,
         normal=normal,
         area=area,
         radius=radius,
         length=length,
         circularity=float(circularity),
         planarity=planarity,
-        facing=_facing(vertices, np.asarray(edge_faces), loop, centre, normal, lengths),
+        facing=_facing(vertices, np.asarray(edge_faces), loop, center, normal, lengths),
     )
 
 
@@ -320,7 +320,7 @@ def _facing(
     vertices: FloatArray,
     edge_faces: IntArray,
     loop: IntArray,
-    centre: FloatArray,
+    center: FloatArray,
     normal: FloatArray,
     lengths: FloatArray,
 ) -> float:
@@ -328,7 +328,7 @@ def _facing(
     triangles = vertices[edge_faces]
     face_normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     face_normals /= np.maximum(np.linalg.norm(face_normals, axis=1, keepdims=True), 1e-300)
-    midpoints = (vertices[loop] + vertices[np.roll(loop, -1)]) / 2.0 - centre
+    midpoints = (vertices[loop] + vertices[np.roll(loop, -1)]) / 2.0 - center
     radial = midpoints - np.outer(midpoints @ normal, normal)
     radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-300)
     facing = np.einsum("ij,ij->i", face_normals, radial)

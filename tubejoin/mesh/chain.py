@@ -179,7 +179,7 @@ def _inserted_rings(
         return points, directions, radii
     frame = segment_frame(c0, c1, t0, t1, t0, chain.biases[index])
     samples = 2 * pieces + 1  # t = j / k are among t = i / (2k)
-    points, derivatives = frame.centre_curve(samples)
+    points, derivatives = frame.center_curve(samples)
     return points[2:-1:2], normalize(derivatives[2:-1:2]), radii
 
 
@@ -246,7 +246,7 @@ def chain_frames(
             seam,
             chain.biases[index],
         )
-        _, derivatives = frame.centre_curve()
+        _, derivatives = frame.center_curve()
         speed = np.linalg.norm(derivatives, axis=1)
         lengths[index] = ((speed[1:] + speed[:-1]) / 2.0).sum() / (len(speed) - 1)
         frames.append(frame)

@@ -104,7 +104,7 @@ class JointLayout:
             V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,c'(t) \cdot n(t)\,dt
                   + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
 
-        with :math:`c` the centre curve (:meth:`~.rings.JointFrame.centre_curve`), :math:`n(t)`
+        with :math:`c` the centre curve (:meth:`~.rings.JointFrame.center_curve`), :math:`n(t)`
         the unit normal of the rings at :math:`t` (:func:`~.volume.swept_volume`),
         :math:`\mathcal A(a, b)` the area of the paired ring polygons blended by the hermite
         weights of the slices' end points (:meth:`~.segment.Segment.blend_areas`; for two

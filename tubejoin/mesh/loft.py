@@ -143,14 +143,14 @@ def tube_faces(shape: TubeShape) -> tuple[IntArray, IntArray, IntArray]:
     return read_only(all_faces), read_only(strips), read_only(all_steps)
 
 
-def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: bool) -> IntArray:
+def fan_faces(ring_start: int, center: int, segments: int, *, facing_travel: bool) -> IntArray:
     """A fan closing one ring around a centre vertex.
 
     Parameters
     ----------
     ring_start : int
         Index of the ring's vertex 0; the ring's vertices are consecutive.
-    centre : int
+    center : int
         Index of the centre vertex.
     segments : int
     facing_travel : bool
@@ -162,8 +162,8 @@ def fan_faces(ring_start: int, centre: int, segments: int, *, facing_travel: boo
     """
     k = np.arange(segments)
     here, after = ring_start + k, ring_start + (k + 1) % segments
-    centres = np.full(segments, centre)
-    order = (centres, here, after) if facing_travel else (centres, after, here)
+    centers = np.full(segments, center)
+    order = (centers, here, after) if facing_travel else (centers, after, here)
     return np.stack(order, axis=-1).astype(np.int64)
 
 
@@ -327,15 +327,15 @@ def solid_faces(shape: TubeShape, start: Cap, end: Cap) -> tuple[IntArray, IntAr
         return _fan_solid_faces(shape)
     count = shape.vertex_count
     last = int(shape.starts[-2])
-    centre = count
+    center = count
     caps = []
     for cap, ring_start, size, facing in (
         (start, 0, shape.sizes[0], False),
         (end, last, shape.sizes[-1], True),
     ):
         if cap.fan:
-            caps.append(fan_faces(ring_start, centre, size, facing_travel=facing))
-            centre += 1
+            caps.append(fan_faces(ring_start, center, size, facing_travel=facing))
+            center += 1
         else:
             caps.append(polygon_cap_faces(cap.profile, ring_start, facing_travel=facing))
     return _stack([tube_faces(shape)[0], *caps])
@@ -416,10 +416,10 @@ def loft_solid(
     groups : (F,) int
         Smoothing groups (see :func:`solid_faces`).
     """
-    centres = [
+    centers = [
         row.mean(axis=0)[None] for row, cap in ((rows[0], start), (rows[-1], end)) if cap.fan
     ]
-    vertices = np.concatenate([*rows, *centres])
+    vertices = np.concatenate([*rows, *centers])
     return (vertices, *solid_faces(shape, start, end))
 
 

@@ -59,7 +59,7 @@ class JointFrame:
     end_seam: FloatArray
     bias: ResolvedBias
 
-    def centre_curve(self, samples: int = FRAME_SAMPLES) -> tuple[FloatArray, FloatArray]:
+    def center_curve(self, samples: int = FRAME_SAMPLES) -> tuple[FloatArray, FloatArray]:
         """Points and derivatives of the centre hermite at ``t = i / (samples - 1)``.
 
         Returns
@@ -133,7 +133,7 @@ def segment_frame(
         end_seam=start_seam,
         bias=bias,
     )
-    points, derivatives = provisional.centre_curve()
+    points, derivatives = provisional.center_curve()
     end_seam = transported_seam(points, derivatives, start_seam, start_tangent, end_tangent)
     return replace(provisional, end_seam=end_seam)
 

@@ -76,7 +76,7 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
     count, walls = shape.vertex_count, len(tube_faces(shape)[0])
     start_cap = walls
     end_cap = walls + (shape.sizes[0] if start_fan else shape.sizes[0] - 2)
-    end_centre = count + int(start_fan)
+    end_center = count + int(start_fan)
     last_row = len(shape.sizes) - 1
     grids = []
     for run in _grid_runs(shape):
@@ -93,7 +93,7 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
         if end_fan and run[1] == last_row:
             cap = np.full((1, size, 2), -1, dtype=np.int64)
             cap[0, :, 0] = end_cap + k
-            vertices = np.concatenate([vertices, np.full((1, size), end_centre)])
+            vertices = np.concatenate([vertices, np.full((1, size), end_center)])
             faces = np.concatenate([faces, cap])
             bands.append(len(faces) - 1)
         grids.append(Grid(read_only(vertices), read_only(faces), bands=tuple(bands)))

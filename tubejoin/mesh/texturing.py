@@ -12,7 +12,7 @@ work:
   weights of its end points). The inner wall faces the other way, so it takes :math:`(-f) \bmod 1`;
 * ``along`` of a segment's row :math:`r` is the arc length
   :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` of the segment's centre curve :math:`c`
-  (the hermite between its sections' centres under its bias rule; :func:`centre_arc_length`),
+  (the hermite between its sections' centres under its bias rule; :func:`center_arc_length`),
   after the start sleeve's length :math:`e_s`, so that the first row is at 0 and the last at
   :math:`e_s + s(1) + e_e`;
 * each wall's tile length is its mean perimeter (:math:`2\pi \bar r` for circles); caps and rims
@@ -42,11 +42,11 @@ from .sections import Section
 from .segment import Segment, is_identity
 
 ARC_LENGTH_INTERVALS = 4096
-"""Trapezoid intervals (at least) over a centre curve for :func:`centre_arc_length`; the rule's
+"""Trapezoid intervals (at least) over a centre curve for :func:`center_arc_length`; the rule's
 error is :math:`O(h^2)`: on the bundled elbow 2 and 500 rows give the same length to 1e-9."""
 
 
-def centre_arc_length(segment: Segment) -> FloatArray:
+def center_arc_length(segment: Segment) -> FloatArray:
     r"""Arc length of a segment's centre curve at its rows' parameters :math:`t_r = r / (S - 1)`.
 
     :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` by the trapezoid rule on a uniform grid
@@ -89,7 +89,7 @@ def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
     around = list(slices)
     if not is_identity(segment.pairs, segment.start.count, segment.end.count):
         around = [start, *around[1:-1], end]
-    return around, centre_arc_length(segment)
+    return around, center_arc_length(segment)
 
 
 def tube_coordinates(

@@ -63,10 +63,10 @@ def swept_volume(
         Rows to evaluate on; default the segment's own :attr:`~.segment.Segment.samples`.
     """
     samples = surfaces[0][0].samples if samples is None else samples
-    centres, _ = frame.centre_curve(samples)
+    centers, _ = frame.center_curve(samples)
     weights = hermite_basis(np.linspace(0.0, 1.0, samples))[:, [0, 2]]
     area = sum(sign * segment.blend_areas(weights) for segment, sign in surfaces)
-    chords = np.diff(centres, axis=0)
+    chords = np.diff(centers, axis=0)
     normals = surfaces[0][0].ring_normals(samples)
     lengths = np.linalg.norm(chords, axis=1, keepdims=True)
     along = chords / np.where(lengths > 0, lengths, 1.0)

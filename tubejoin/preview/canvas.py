@@ -87,12 +87,12 @@ def _frame_limits(
     band of ``right`` of its width and ``top`` of its height, spanning ``fill`` of that box's
     limiting dimension."""
     low, high = points.min(axis=0), points.max(axis=0)
-    centre = (low + high) / 2.0
+    center = (low + high) / 2.0
     extent = np.maximum(high - low, 1e-9)
     box_width, box_height = width * (1.0 - right), height * (1.0 - top)
     half_x = max(extent[0], extent[1] * box_width / box_height) / (2.0 * fill)
     half_y = half_x * box_height / box_width
-    x0, y0 = centre[0] - half_x, centre[1] - half_y
+    x0, y0 = center[0] - half_x, center[1] - half_y
     return (x0, x0 + 2.0 * half_x / (1.0 - right)), (y0, y0 + 2.0 * half_y / (1.0 - top))
 
 

@@ -141,12 +141,12 @@ def slices_overlay(
     grid = slice_grid(start, end, frame.start_tangent, frame.end_tangent, frame.bias, samples)
     m0, m1 = frame.bias.tangents(start, end, frame.start_tangent, frame.end_tangent)
     length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
-    centre, _ = frame.centre_curve(96)
+    center, _ = frame.center_curve(96)
     return Overlay(
         curves=list(np.swapaxes(grid, 0, 1)),
         curve_values=(length0 + length1) / 2.0,
         loops=list(rings),
-        dashed=[centre],
+        dashed=[center],
         arrow_tails=np.vstack([start, end - m1 / 3.0]),
         arrow_vectors=np.vstack([m0, m1]) / 3.0,
         arrow_values=np.concatenate([length0, length1]),
@@ -163,7 +163,7 @@ def path_overlay(run: Run) -> Overlay:
     sections = chain_sections(chain, run.frames, run.spec.segments)
     return Overlay(
         loops=[section.vertices for section in sections],
-        dashed=[frame.centre_curve(96)[0] for frame in run.frames.segments],
+        dashed=[frame.center_curve(96)[0] for frame in run.frames.segments],
         arrow_tails=chain.centers,
         arrow_vectors=chain.tangents * chain.radii[:, None],
         arrow_values=chain.radii,

@@ -42,7 +42,7 @@ class Outline:
 def pieces_outline(
     starts: FloatArray,
     ends: FloatArray,
-    centres: FloatArray,
+    centers: FloatArray,
     sweeps: FloatArray,
     *,
     pin_all: bool = False,
@@ -55,9 +55,9 @@ def pieces_outline(
     """
     is_arc = sweeps > 0
     chord = ends - starts
-    radius = np.where(is_arc, np.linalg.norm(starts - centres, axis=1), 0.0)
+    radius = np.where(is_arc, np.linalg.norm(starts - centers, axis=1), 0.0)
     length = np.where(is_arc, radius * sweeps, np.linalg.norm(chord, axis=1))
-    angle0 = np.arctan2(starts[:, 1] - centres[:, 1], starts[:, 0] - centres[:, 0])
+    angle0 = np.arctan2(starts[:, 1] - centers[:, 1], starts[:, 0] - centers[:, 0])
     # tangent directions at each piece's start and end
     line_dir = np.arctan2(chord[:, 1], chord[:, 0])
     dir_start = np.where(is_arc, angle0 + np.pi / 2, line_dir)
@@ -78,7 +78,7 @@ def pieces_outline(
         angle = angle0[p] + t * sweeps[p]
         radial = np.stack([np.cos(angle), np.sin(angle)], axis=1)
         on_line = starts[p] + t[:, None] * chord[p]
-        on_arc = centres[p] + radius[p, None] * radial
+        on_arc = centers[p] + radius[p, None] * radial
         line_normal = np.stack([np.sin(line_dir[p]), -np.cos(line_dir[p])], axis=1)
         arc = is_arc[p, None]
         points = np.where(arc, on_arc, on_line)

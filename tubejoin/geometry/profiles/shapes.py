@@ -257,19 +257,19 @@ class Rectangle:
             corners = np.array([[x, y], [-x, y], [-x, -y], [x, -y]])
             return polygon_outline(np.concatenate([[[x, 0.0]], corners]))
         # arc centres, counter-clockwise from the (+u, +v) corner
-        centres = np.array([[x - c, y - c], [-x + c, y - c], [-x + c, -y + c], [x - c, -y + c]])
+        centers = np.array([[x - c, y - c], [-x + c, y - c], [-x + c, -y + c], [x - c, -y + c]])
         out = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])  # side normals
         starts, ends, pivots, sweeps = [], [], [], []
         for k in range(4):  # four sides and four arcs; not a per-vertex loop
-            side_start = centres[k - 1] + c * out[k]
-            side_end = centres[k] + c * out[k]
+            side_start = centers[k - 1] + c * out[k]
+            side_end = centers[k] + c * out[k]
             if k == 0:  # the +u side starts at the seam point
                 side_start = np.array([x, 0.0])
             starts += [side_start, side_end]
-            ends += [side_end, centres[k] + c * out[(k + 1) % 4]]
-            pivots += [side_start, centres[k]]
+            ends += [side_end, centers[k] + c * out[(k + 1) % 4]]
+            pivots += [side_start, centers[k]]
             sweeps += [0.0, np.pi / 2]
-        starts.append(centres[3] + c * out[0])
+        starts.append(centers[3] + c * out[0])
         ends.append(np.array([x, 0.0]))
         pivots.append(starts[-1])
         sweeps.append(0.0)

@@ -46,13 +46,13 @@ class Loop:
         """One line: index, vertex count, centre, normal, radius, circularity, planarity."""
         shape = self.shape
         # rounding noise far below the loop's size is shown as 0
-        noise = 1e-12 * (shape.radius + float(np.abs(shape.centre).max()))
-        centre = ", ".join(
-            f"{x:.6g}" for x in np.where(np.abs(shape.centre) < noise, 0.0, shape.centre)
+        noise = 1e-12 * (shape.radius + float(np.abs(shape.center).max()))
+        center = ", ".join(
+            f"{x:.6g}" for x in np.where(np.abs(shape.center) < noise, 0.0, shape.center)
         )
         normal = ", ".join(f"{x:.4f}" for x in shape.normal + 0.0)
         return (
-            f"loop {self.index}: {len(self.vertices)} vertices, centre [{centre}], normal "
+            f"loop {self.index}: {len(self.vertices)} vertices, centre [{center}], normal "
             f"[{normal}], radius {shape.radius:.6g}, circularity {shape.circularity:.4f}, "
             f"planarity {shape.planarity:.3g}" + (", bore" if self.bore else "")
         )
@@ -174,7 +174,7 @@ def _annular_pairs(loops: Sequence[Loop]) -> list[tuple[int, int]] | None:
         inside = [
             o
             for o in outer
-            if np.linalg.norm(bore.shape.centre - o.shape.centre) < o.shape.radius
+            if np.linalg.norm(bore.shape.center - o.shape.center) < o.shape.radius
             and bore.shape.radius < o.shape.radius
         ]
         if len(inside) != 1:

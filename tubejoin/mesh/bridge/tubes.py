@@ -35,7 +35,7 @@ class BridgeEnd:
     ring : (n,) int
         The loop's vertex indices ordered counter-clockwise about the travel tangent, from the
         seam vertex.
-    centre : (3,) float
+    center : (3,) float
     direction : (3,) float
         Unit, out of its own tube toward the joint (a spec's ``direction``).
     radius : float
@@ -43,7 +43,7 @@ class BridgeEnd:
 
     loop: int
     ring: IntArray
-    centre: FloatArray
+    center: FloatArray
     direction: FloatArray
     radius: float
 
@@ -72,7 +72,7 @@ def bridge_end(loop: Loop, *, at_start: bool) -> BridgeEnd:
     # the loop in its own order runs counter-clockwise about -normal
     reverse = at_start != loop.bore
     ring = np.roll(loop.vertices[::-1], 1) if reverse else loop.vertices
-    return BridgeEnd(loop.index, ring, loop.shape.centre, direction, loop.shape.radius)
+    return BridgeEnd(loop.index, ring, loop.shape.center, direction, loop.shape.radius)
 
 
 @dataclass(frozen=True)
@@ -192,7 +192,7 @@ def plan_tube(
             f"unknown pairing rule {pairing!r}; expected one of: {', '.join(PAIRING_RULES)}",
         )
     start, end = bridge_end(first, at_start=True), bridge_end(second, at_start=False)
-    seam = vertices[start.seam] - start.centre
+    seam = vertices[start.seam] - start.center
     spec = tube_spec(start, end, seam, bias=bias, samples=samples, name=name, units=units)
     frame = joint_frame(spec)
     end = replace(end, ring=_turn_to_seam(vertices, end, frame))
@@ -206,7 +206,7 @@ def plan_tube(
         m0, m1 = frame.bias.tangents(a, b, frame.start_tangent, frame.end_tangent)
         spec = replace(spec, samples=slice_samples(a, m0, b, m1, tolerance))
     elif samples is None:
-        points, _ = frame.centre_curve()
+        points, _ = frame.center_curve()
         length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
         spacing = (_vertex_spacing(vertices, start) + _vertex_spacing(vertices, end)) / 2.0
         spec = replace(spec, samples=max(2, round(length / spacing) + 1))
@@ -214,7 +214,7 @@ def plan_tube(
 
 
 def ring_samples(
-    points: ArrayLike, centre: ArrayLike, tangent: ArrayLike, seam: ArrayLike
+    points: ArrayLike, center: ArrayLike, tangent: ArrayLike, seam: ArrayLike
 ) -> ProfileSamples:
     r"""What the pairing rules need of a ring of given 3-D vertices.
 
@@ -235,7 +235,7 @@ def ring_samples(
     -------
     ProfileSamples
     """
-    offsets = np.asarray(points, dtype=np.float64) - centre
+    offsets = np.asarray(points, dtype=np.float64) - center
     u = np.asarray(seam, dtype=np.float64)
     flat = np.stack([offsets @ u, offsets @ np.cross(tangent, u)], axis=1)
     edges = np.roll(flat, -1, axis=0) - flat
@@ -313,7 +313,7 @@ def tube_spec(
     ends = []
     for key, given in (("start", start), ("end", end)):
         with fields.within(key):
-            ends.append(TubeEnd(given.centre.tolist(), given.direction.tolist(), given.radius))
+            ends.append(TubeEnd(given.center.tolist(), given.direction.tolist(), given.radius))
     return Spec(
         name="joint" if name is None else name,
         units="mm" if units is None else units,
@@ -331,7 +331,7 @@ def tube_spec(
 def _turn_to_seam(vertices: FloatArray, end: BridgeEnd, frame: JointFrame) -> IntArray:
     """The end ring rolled to start at the vertex whose direction from the centre, within the
     end plane, is nearest in angle to the carried seam :math:`u_e`."""
-    offsets = vertices[end.ring] - end.centre
+    offsets = vertices[end.ring] - end.center
     tangent = frame.end_tangent
     radial = normalize(offsets - np.outer(offsets @ tangent, tangent))
     return np.roll(end.ring, -int(np.argmax(radial @ frame.end_seam)))
