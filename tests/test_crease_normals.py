@@ -14,7 +14,7 @@ import pytest
 from conftest import build_data, sample_data
 
 import tubejoin
-from tubejoin.exchange.texture import shade
+from tubejoin.exchange.texture import split_for_shading
 from tubejoin.spec import parse_spec
 
 
@@ -99,8 +99,10 @@ def test_a_smooth_elbow_is_split_as_before() -> None:
     by its groups alone (the 64 × 32 elbow's counts: 32 rows of 65 round its wall, the seam
     column twice, and two flat caps of 64 and a centre)."""
     joint = build_data(sample_data("elbow"))
-    by_groups = shade(joint.vertices, joint.faces, joint.groups, joint.texture)
-    creased = shade(joint.vertices, joint.faces, joint.groups, joint.texture, crease=30.0)
+    by_groups = split_for_shading(joint.vertices, joint.faces, joint.groups, joint.texture)
+    creased = split_for_shading(
+        joint.vertices, joint.faces, joint.groups, joint.texture, crease=30.0
+    )
     assert len(creased.vertices) == len(by_groups.vertices) == 32 * 65 + 2 * 64 + 2
     assert np.array_equal(creased.normals, by_groups.normals)
     assert np.array_equal(creased.faces, by_groups.faces)
@@ -120,7 +122,7 @@ def test_a_cube_in_one_group_splits_into_its_six_faces() -> None:
         array.flags.writeable = False  # and nothing is changed in place
     fans = crease_fans(vertices, faces, groups, 30.0)
     assert fans.shape == faces.shape and fans.max() == 2  # three sides meet at each corner
-    shaded = shade(vertices, faces, groups, crease=30.0)
+    shaded = split_for_shading(vertices, faces, groups, crease=30.0)
     assert len(shaded.vertices) == 24
     np.testing.assert_allclose(
         shaded.normals[shaded.faces],
@@ -128,4 +130,4 @@ def test_a_cube_in_one_group_splits_into_its_six_faces() -> None:
         atol=1e-12,
     )
     # a crease angle above 90° keeps the cube smooth: one copy per corner, as by groups
-    assert len(shade(vertices, faces, groups, crease=100.0).vertices) == 8
+    assert len(split_for_shading(vertices, faces, groups, crease=100.0).vertices) == 8

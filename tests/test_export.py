@@ -19,7 +19,7 @@ import tubejoin
 from tubejoin.errors import CheckFailed, OutputExists, SpecError
 from tubejoin.exchange import EXPORTERS, write_atomic
 from tubejoin.exchange.load import LOADERS, MESH_SUFFIXES
-from tubejoin.exchange.texture import shade
+from tubejoin.exchange.texture import split_for_shading
 
 
 @pytest.fixture(scope="module")
@@ -197,7 +197,7 @@ def test_every_format_written_has_a_reader_in_the_one_table_of_loaders() -> None
 
 def test_shading_normals_are_smooth_on_walls_and_flat_on_caps() -> None:
     joint = build_data(sample_data("reducer"), segments=24, samples=8)
-    shaded = shade(joint.vertices, joint.faces, joint.groups)
+    shaded = split_for_shading(joint.vertices, joint.faces, joint.groups)
     vertices, faces, normals = shaded.vertices, shaded.faces, shaded.normals
     cap_vertices = np.unique(faces[joint.groups == 1])
     np.testing.assert_allclose(

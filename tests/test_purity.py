@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tubejoin.exchange.texture import shade
+from tubejoin.exchange.texture import split_for_shading
 from tubejoin.geometry import bias, frames, hermite
 from tubejoin.mesh import loft, segment, slices
 
@@ -45,7 +45,7 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     loft.polygon_cap_faces(square, 0, facing_travel=True)
     pairs = frozen(np.array([[0, 0], [0, 1], [1, 2], [2, 2]]))
     segment.loft_rings(a[:3], b[:3], t_s, t_e, pairs, samples=3)
-    shade(frozen(vertices), faces, groups)
+    split_for_shading(frozen(vertices), faces, groups)
 
 
 def test_cached_face_grids_are_read_only() -> None:

@@ -11,11 +11,11 @@ import pytest
 from conftest import build_data, sample_data
 
 import tubejoin
-from tubejoin.exchange.texture import shade
+from tubejoin.exchange.texture import split_for_shading
 
 
 def shaded(joint):
-    return shade(joint.vertices, joint.faces, joint.groups, joint.texture)
+    return split_for_shading(joint.vertices, joint.faces, joint.groups, joint.texture)
 
 
 def uv_winding(mesh) -> np.ndarray:

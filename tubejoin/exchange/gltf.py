@@ -8,7 +8,7 @@ the units and the rotation of −90° about x (:math:`(x, y, z) \mapsto (x, z, -
 is the root's only child in both.
 
 Each primitive has ``POSITION``, ``NORMAL`` (smooth over walls, flat over caps and rims:
-:func:`~tubejoin.exchange.texture.shade`) and, when the surface has a texture layout,
+:func:`~tubejoin.exchange.texture.split_for_shading`) and, when the surface has a texture layout,
 ``TEXCOORD_0`` with the seam duplicated; its material is core metallic-roughness (no extensions)
 with a 1×1 white base-colour texture, so the texture coordinates are in use (the Khronos
 validator reports unused ones) and a user can swap in an image. ``asset.extras`` records
@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._version import __version__
-from .texture import shade
+from .texture import split_for_shading
 
 if TYPE_CHECKING:
     from .surface import Surface
@@ -134,7 +134,7 @@ def gltf_document(
     """
     name = str(metadata.get("name") or "joint")
     units = str(metadata.get("units", "mm"))
-    shaded = shade(
+    shaded = split_for_shading(
         surface.vertices, surface.faces, surface.groups, surface.texture, surface.crease
     )
     buffer = _Buffer()

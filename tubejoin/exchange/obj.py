@@ -1,10 +1,10 @@
 """Wavefront OBJ: shared positions, with texture coordinates (``vt``) and normals (``vn``).
 
-OBJ indexes positions, texture coordinates and normals separately (``f v/vt/vn``), so the
-positions stay shared — a reader that ignores ``vt``/``vn`` still sees a closed mesh — while
-each corner gets the normal and texture coordinate of its smoothing group and seam side
-(:func:`~tubejoin.exchange.texture.shade`). trimesh's exporter writes one ``vt``/``vn`` per
-position, which would need the vertices split (cracks at every seam for such a reader); this
+OBJ indexes positions, texture coordinates and normals separately (``f v/vt/vn``), so the positions
+stay shared — a reader that ignores ``vt``/``vn`` still sees a closed mesh — while each corner gets
+the normal and texture coordinate of its smoothing group and seam side
+(:func:`~tubejoin.exchange.texture.split_for_shading`). trimesh's exporter writes one ``vt``/``vn``
+per position, which would need the vertices split (cracks at every seam for such a reader); this
 writer formats the numpy arrays directly. Coordinates are the float32 values the other formats
 store (``%.9g`` round-trips them), or with ``Surface.double`` the float64 values (``%.17g``
 round-trips those); ``vt`` follows OBJ's convention (``v`` up).
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .texture import shade
+from .texture import split_for_shading
 
 if TYPE_CHECKING:
     from .surface import Surface
@@ -44,7 +44,7 @@ def export_obj(surface: Surface, metadata: Mapping[str, Any]) -> bytes:
     metadata : mapping
         ``name`` and ``units``.
     """
-    shaded = shade(
+    shaded = split_for_shading(
         surface.vertices, surface.faces, surface.groups, surface.texture, surface.crease
     )
     if surface.double:

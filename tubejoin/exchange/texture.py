@@ -3,8 +3,8 @@ r"""Texture coordinates and shading vertices: what the mesh stage hands over, an
 The mesh stage describes its surface with a :class:`TextureLayout` — per vertex, how far round its
 ring and how far along the centre curve it lies; per smoothing group, the length one texture unit
 spans and, for flat groups (caps, rims), the plane to project onto. Exporters turn that into
-texture coordinates with :func:`shade`, which also splits vertices where shading or texture
-coordinates differ:
+texture coordinates with :func:`split_for_shading`, which also splits vertices where shading or
+texture coordinates differ:
 
 * **walls** (groups not in ``planes``): :math:`u = a + w`, :math:`v = s / \ell_g`, with :math:`a
   \in [0, 1)` the vertex's fraction of the way round, :math:`s` its arc length along the centre
@@ -152,7 +152,7 @@ def corner_around(layout: TextureLayout, faces: IntArray, closing: np.ndarray) -
     return np.where(closing, np.asarray(layout.closing, dtype=np.float64)[faces], around)
 
 
-def shade(
+def split_for_shading(
     vertices: FloatArray,
     faces: IntArray,
     groups: IntArray | None,
@@ -264,3 +264,7 @@ def texture_coordinates(
         origin, axes = np.asarray(plane[0]), np.asarray(plane[1:])
         uv[which] = (vertices[source[which]] - origin) @ axes.T / tile[which, None]
     return uv
+
+
+shade = split_for_shading
+"""The old name of :func:`split_for_shading`, kept for importers."""

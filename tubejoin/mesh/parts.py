@@ -234,7 +234,7 @@ def sliver_repairs(
             yield repaired, tri, face_ids
 
 
-def expected_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
+def fitting_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) -> int | None:
     """:math:`P - 1` for a hollow fitting with :math:`P` ports of hollow parts, plus one per
     closed loop; ``None`` when a hollow fitting has no port (a sealed void)."""
     loops = sum(1 for spec in specs if isinstance(spec, RunSpec) and spec.closed)
@@ -329,7 +329,7 @@ def build_parts(
         )
     report = None
     if check_mesh:
-        genus = expected_genus(spec.parts, exposed)
+        genus = fitting_genus(spec.parts, exposed)
         report = check(as_stored(vertices), faces, expected_genus=genus, self_check=self_check)
         if report.intersections:
             for repaired in sliver_repairs(vertices, faces, ids):

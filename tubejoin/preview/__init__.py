@@ -43,9 +43,10 @@ from .shading import (
     VIEWS,
     corner_normals,
     face_normals,
-    shade,
+    lighting,
     view_matrix,
 )
+from .shading import shade as shade  # the old name of lighting
 
 __all__ = [
     "BACKGROUND",
@@ -72,12 +73,12 @@ __all__ = [
     "encode_png",
     "face_normals",
     "hidden_points",
+    "lighting",
     "path_overlay",
     "preview_png",
     "render",
     "render_joint",
     "require_matplotlib",
-    "shade",
     "slices_overlay",
     "view_matrix",
 ]

@@ -23,7 +23,7 @@ from ..errors import TubejoinError
 from ..typed import FloatArray
 from .hidden import visible_runs
 from .overlays import Overlay, built_overlay
-from .shading import MESH_COLOR, corner_normals, face_normals, project, shade, view_matrix
+from .shading import MESH_COLOR, corner_normals, face_normals, lighting, project, view_matrix
 
 if TYPE_CHECKING:
     from ..mesh.joint import Joint
@@ -153,7 +153,7 @@ def render(
     visible = faces[facing]
     order = np.argsort(screen[visible, 2].mean(axis=1), kind="stable")  # far first
     visible = visible[order]
-    corners = shade(corner_normals(vertices, faces)[facing][order], matrix)
+    corners = lighting(corner_normals(vertices, faces)[facing][order], matrix)
 
     framed = screen[:, :2]
     if overlay is not None:

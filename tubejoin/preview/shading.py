@@ -21,7 +21,7 @@ from ..geometry.hermite import normalize
 from ..typed import FloatArray
 
 MESH_COLOR = (0.55, 0.66, 0.80)
-"""Base colour of the surface (a light steel blue), lit by :func:`shade`."""
+"""Base colour of the surface (a light steel blue), lit by :func:`lighting`."""
 CREASE_DEGREES = 35.0
 """Corners whose smoothed normal is further than this from the face normal are shaded flat."""
 _SHADING = {"ambient": 0.22, "head": 0.48, "key": 0.38, "specular": 0.18, "shininess": 24.0}
@@ -89,7 +89,7 @@ def corner_normals(
     return np.where(keep[..., None], smooth, flat[:, None, :])
 
 
-def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
+def lighting(normals: FloatArray, matrix: FloatArray) -> FloatArray:
     """Light intensity of unit ``normals`` ``(..., 3)`` seen through view ``matrix`` ``(3, 3)``.
 
     Returns
@@ -111,3 +111,7 @@ def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
 def project(points: FloatArray, matrix: FloatArray) -> FloatArray:
     """Screen ``x, y`` ``(k, 2)`` of world ``points`` ``(k, 3)``."""
     return np.reshape(points, (-1, 3)) @ matrix[:2].T
+
+
+shade = lighting
+"""The old name of :func:`lighting`, kept for importers."""
