@@ -18,9 +18,10 @@ from typing import Any
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
 from .run import STEP_KINDS, AnySpec, PartsSpec, Port, RunSpec, Step, Straight
+from .section import radius_or_diameter
 
 __all__ = [
     "RUN_FORMS",

@@ -27,12 +27,10 @@ from .model import (
     DEFAULT_SEGMENTS,
     UNITS,
     Bias,
-    Profile,
     Spec,
     TubeEnd,
-    check_section,
-    section_profile,
 )
+from .section import Profile, check_section, section_profile
 
 if TYPE_CHECKING:
     from ..geometry.turtle import TurtleStep
