@@ -20,7 +20,8 @@ from .model import (
 )
 from .parse import default_name, load_spec, parse_spec
 from .reading import read_yaml_documents
-from .run import AnySpec, Bend, PartsSpec, Port, Reduce, RunSpec, Straight
+from .run import AnySpec, PartsSpec, Port, RunSpec
+from .steps import Bend, Reduce, Straight
 
 __all__ = [
     "DEFAULT_SAMPLES",

@@ -20,8 +20,9 @@ from ..limits import MAX_FILE_BYTES
 from . import fields
 from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
-from .run import STEP_KINDS, AnySpec, PartsSpec, Port, RunSpec, Step, Straight
+from .run import AnySpec, PartsSpec, Port, RunSpec
 from .section import radius_or_diameter
+from .steps import STEP_KINDS, Step, Straight
 
 __all__ = [
     "RUN_FORMS",

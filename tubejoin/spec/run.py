@@ -11,14 +11,15 @@ by :mod:`.parse`).
     A branch fitting: the union of runs and joints (:class:`PartsSpec`).
 
 A port's ``tangent`` is the *direction of travel* along the path; a two-port path is the
-``start``/``end`` joint with ``end.direction`` negated.
+``start``/``end`` joint with ``end.direction`` negated. The steps are in :mod:`.steps` (their
+names are re-exported here).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import SpecError
 from . import fields
@@ -31,9 +32,7 @@ from .model import (
     TubeEnd,
 )
 from .section import Profile, check_section, section_profile
-
-if TYPE_CHECKING:
-    from ..geometry.turtle import TurtleStep
+from .steps import STEP_KINDS, Bend, Reduce, Step, Straight
 
 __all__ = [
     "STEP_KINDS",
@@ -108,124 +107,6 @@ class Port:
     circle = TubeEnd.circle
     outline = TubeEnd.outline
     size = TubeEnd.size
-
-
-@dataclass(frozen=True)
-class Straight:
-    """A straight sleeve of ``length`` along the travel direction; ``samples`` rings along it
-    (``None``: the run's)."""
-
-    length: float
-    samples: int | None = None
-
-    def __post_init__(self) -> None:
-        fields.store(
-            self,
-            length=fields.number(self.length, "", exclusive_minimum=0.0),
-            samples=fields.optional_integer(self.samples, "samples", minimum=2),
-        )
-
-    def turtle_step(self) -> TurtleStep:
-        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
-        from ..geometry.turtle import TurtleStep
-
-        return TurtleStep("straight", length=self.length)
-
-
-@dataclass(frozen=True)
-class Bend:
-    """A circular bend of the centre line.
-
-    Attributes
-    ----------
-    angle : float
-        Degrees turned, ``0 < angle < 360``.
-    radius : float
-        Bend radius of the centre line, larger than the tube radius.
-    toward : (3,) float or None
-        Direction from the current centre toward the bend's centre of curvature (projected
-        perpendicular to the travel direction).
-    roll : float or None
-        Instead of ``toward``: degrees the previous bend's plane is turned counter-clockwise about
-        the travel direction (0 when neither is given: the previous plane).
-    samples : int or None
-        Rings along each piece of the bend (one piece per 90° or less); ``None``: the run's.
-    """
-
-    angle: float
-    radius: float
-    toward: Vector | None = None
-    roll: float | None = None
-    samples: int | None = None
-
-    def __post_init__(self) -> None:
-        angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
-        if angle >= 360.0:
-            raise SpecError("angle", f"must be < 360 degrees, got {fields.fmt(angle)}")
-        toward = fields.optional_vector(self.toward, "toward", unit=True)
-        roll = fields.optional_number(self.roll, "roll")
-        if toward is not None and roll is not None:
-            raise SpecError("roll", "give toward or roll, not both")
-        fields.store(
-            self,
-            angle=angle,
-            radius=fields.number(self.radius, "radius", exclusive_minimum=0.0),
-            toward=toward,
-            roll=roll,
-            samples=fields.optional_integer(self.samples, "samples", minimum=2),
-        )
-
-    def turtle_step(self) -> TurtleStep:
-        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
-        from ..geometry.turtle import TurtleStep
-
-        return TurtleStep(
-            "bend",
-            angle=self.angle,
-            bend_radius=self.radius,
-            toward=self.toward,
-            roll=self.roll,
-        )
-
-
-@dataclass(frozen=True)
-class Reduce:
-    """A straight joint of ``length`` to a new section: a circle of ``radius`` or a ``profile``
-    (the run's bias rule), with ``samples`` rings along it (``None``: the run's)."""
-
-    length: float
-    radius: float | None = None
-    profile: Profile | None = None
-    samples: int | None = None
-
-    def __post_init__(self) -> None:
-        profile = section_profile(self.radius, self.profile)
-        fields.store(
-            self,
-            length=fields.number(self.length, "length", exclusive_minimum=0.0),
-            radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
-            profile=profile,
-            samples=fields.optional_integer(self.samples, "samples", minimum=2),
-        )
-
-    def turtle_step(self) -> TurtleStep:
-        """The step as the turtle walks it (:func:`~tubejoin.geometry.turtle.walk`)."""
-        from ..geometry.turtle import TurtleStep
-
-        return TurtleStep(
-            "reduce",
-            length=self.length,
-            size=self.size,
-            outline=None if self.circle else self.outline,
-        )
-
-    circle = TubeEnd.circle
-    outline = TubeEnd.outline
-    size = TubeEnd.size
-
-
-Step = Straight | Bend | Reduce
-STEP_KINDS = {"straight": Straight, "bend": Bend, "reduce": Reduce}
 
 
 @dataclass(frozen=True)
