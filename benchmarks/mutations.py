@@ -58,7 +58,7 @@ MUTATIONS = (
     ),
     Mutation(
         "loop-seam-per-segment",
-        "tubejoin/mesh/chain.py",
+        "tubejoin/mesh/chain_layout.py",
         "along = np.concatenate([[0.0], np.cumsum(lengths)]) / lengths.sum()",
         "along = np.arange(len(lengths) + 1) / len(lengths)",
         ("test_runs.py",),

@@ -84,7 +84,7 @@ def test_a_closed_loop_of_an_ellipse_takes_its_whole_mismatch() -> None:
     assert run.frames.mismatch == pytest.approx(holonomy, abs=1e-3)
     np.testing.assert_allclose(run.frames.seams[-1], run.frames.seams[0], atol=1e-9)
     # the last ring closes onto the first: the mesh's first ring is the ellipse itself
-    from tubejoin.mesh.chain import chain_sections
+    from tubejoin.mesh.chain_layout import chain_sections
 
     sections = chain_sections(run.chain, run.frames, 32)
     np.testing.assert_allclose(sections[-1].vertices, sections[0].vertices, atol=1e-9)

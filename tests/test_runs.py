@@ -270,7 +270,7 @@ def test_a_non_planar_loop_spreads_its_mismatch_and_closes_exactly() -> None:
     assert abs(run.frames.mismatch) > 1e-3  # the transported frame does come back turned …
     assert abs(run.frames.mismatch) <= math.pi / 32 + 1e-12  # … by less than one vertex step
     # … and the arrival ring, built from the corrected carried frame, is the start ring
-    from tubejoin.mesh.chain import chain_sections
+    from tubejoin.mesh.chain_layout import chain_sections
 
     sections = chain_sections(run.chain, run.frames, 32)
     arrival = sections[-1].vertices

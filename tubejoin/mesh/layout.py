@@ -22,7 +22,7 @@ from ..geometry.profiles import ProfileError, make_profile, offset
 from ..geometry.staircase import IDENTITY, Staircase
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
-from .chain import split_joint_segments
+from .chain_layout import split_joint_segments
 from .pairing import pair_sections, rim_staircase
 from .rings import JointFrame
 from .sections import Section, place_section
@@ -47,8 +47,9 @@ class JointLayout:
         Rim staircases (outer vertex, inner vertex).
     outer_pieces, inner_pieces : tuple of Segment
         When not empty, the consecutive segments the surface is actually lofted from (an
-        ``arc`` joint past 90° split, :func:`~.chain.split_joint_segments`), sharing ``outer``'s
-        end sections and its ``samples`` rings; ``outer``/``inner`` still describe the joint.
+        ``arc`` joint past 90° split, :func:`~.chain_layout.split_joint_segments`), sharing
+        ``outer``'s end sections and its ``samples`` rings; ``outer``/``inner`` still describe
+        the joint.
     """
 
     outer: Segment
@@ -184,7 +185,7 @@ def joint_layout(
     rule and resolved bias parameters (so the exponential ``L`` is the outer one's), and rims
     joining each outer ring to the inner ring of its end. An ``arc`` joint turning more than 90°
     between two circles of equal vertex counts is lofted from its pieces
-    (:func:`~.chain.split_joint_segments`).
+    (:func:`~.chain_layout.split_joint_segments`).
     """
     counts = {
         "start": spec.segments_at("start") if start_segments is None else start_segments,

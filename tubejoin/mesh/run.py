@@ -7,14 +7,14 @@ centripetal Catmull–Rom rule, :func:`~tubejoin.geometry.path.centripetal_tange
 consecutive pair of rings is a joint exactly as :func:`tubejoin.build` makes one (one biased
 hermite per slice); the shared ring is one ring of vertices, so the run is one mesh, G1 at every
 port because each slice leaves and enters a ring along that ring's tangent. One
-rotation-minimizing frame is carried across the whole run (:func:`~.chain.chain_frames`); a closed
-loop spreads the seam mismatch over its arc length modulo the ring's symmetry, so it has no seam
-twist and is genus 1.
+rotation-minimizing frame is carried across the whole run
+(:func:`~.chain_layout.chain_frames`); a closed loop spreads the seam mismatch over its arc
+length modulo the ring's symmetry, so it has no seam twist and is genus 1.
 
 Faces: the open run is lofted like a joint (:func:`~.loft.loft_solid`, :func:`~.loft.loft_hollow`);
-a closed loop is one tube whose last row is its first (:func:`~.chain.loop_faces`). Both come from
-the run's one :class:`~.tube.TubeLayout` (:func:`run_layout`), which also gives the structure
-declared to the check, the texture, the volume estimate and the failure locator.
+a closed loop is one tube whose last row is its first (:func:`~.chain_layout.loop_faces`). Both
+come from the run's one :class:`~.tube.TubeLayout` (:func:`run_layout`), which also gives the
+structure declared to the check, the texture, the volume estimate and the failure locator.
 """
 
 from __future__ import annotations
@@ -36,14 +36,8 @@ from ..limits import MAX_VERTICES
 from ..spec.model import DEFAULT_VOLUME_BAND, Bias
 from ..spec.run import RunSpec
 from ..typed import FloatArray, IntArray
-from .chain import (
-    Chain,
-    ChainFrames,
-    chain_frames,
-    chain_sections,
-    chain_segments,
-    resolved_chain,
-)
+from .chain import Chain, resolved_chain
+from .chain_layout import ChainFrames, chain_frames, chain_sections, chain_segments
 from .output import BuiltMesh
 from .pairing import rim_staircase
 from .segment import Segment

@@ -102,8 +102,8 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
 
 @lru_cache(maxsize=32)
 def loop_structure(shape: TubeShape) -> MeshStructure:
-    """The quad grids of a closed loop's tube (:func:`~.chain.loop_faces`): the identity runs of
-    ``shape`` short of its last row, which the loop re-indexes onto the first.
+    """The quad grids of a closed loop's tube (:func:`~.chain_layout.loop_faces`): the identity
+    runs of ``shape`` short of its last row, which the loop re-indexes onto the first.
 
     The closing strip (last row → first) is not declared, so the check tests it in general; the
     face numbering is :func:`tube_faces`', which the loop keeps.

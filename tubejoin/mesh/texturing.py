@@ -179,7 +179,7 @@ def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
     segments : list of Segment
         The loop's segments, the last one's end section the first one's start turned.
     shift : int
-        The frame shift :math:`j` (:func:`~.chain.loop_faces`).
+        The frame shift :math:`j` (:func:`~.chain_layout.loop_faces`).
     """
     around, along = tube_coordinates(segments, 0.0, 0.0)
     count = segments[0].start.count

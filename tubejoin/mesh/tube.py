@@ -2,7 +2,7 @@ r"""One tube layout for every lofted form: a joint, an open run and a closed loo
 
 A :class:`TubeLayout` is the outer surface's consecutive segments (:mod:`.segment`), optionally
 the inner surface's (a hollow tube), the sleeves, the rim staircases and, for a closed loop, the
-frame shift that maps its last ring onto its first (:func:`~.chain.loop_faces`). It is built
+frame shift that maps its last ring onto its first (:func:`~.chain_layout.loop_faces`). It is built
 once per build, and everything later stages ask of the mesh comes from it:
 
 - :meth:`~TubeLayout.mesh` — vertices, faces and smoothing groups (:mod:`.loft`);
@@ -31,7 +31,7 @@ import numpy as np
 
 from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
-from .chain import loop_faces
+from .chain_layout import loop_faces
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
 from .sections import Section

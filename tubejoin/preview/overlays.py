@@ -157,7 +157,7 @@ def slices_overlay(
 def path_overlay(run: Run) -> Overlay:
     """The construction of a run: each segment's centre curve (dashed), every ring, and each
     ring's travel tangent as an arrow one radius long, coloured by the ring's radius."""
-    from ..mesh.chain import chain_sections
+    from ..mesh.chain_layout import chain_sections
 
     chain = run.chain
     sections = chain_sections(chain, run.frames, run.spec.segments)
