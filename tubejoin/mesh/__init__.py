@@ -17,7 +17,8 @@ slice
 staircase
     Which start-ring vertex each slice leaves from and which end-ring vertex it reaches: the
     identity for equal counts, else the pairing's monotone path (:mod:`.pairing`,
-    :mod:`tubejoin.geometry.pairing`).
+    :mod:`tubejoin.geometry.pairing`); a strip's staircase is a
+    :class:`~tubejoin.geometry.staircase.Staircase` value.
 segment
     Two sections, the staircase between them, the bias rule and the number of rows sampled
     along the slices (:class:`.segment.Segment`): the piece every form is made of.
@@ -31,7 +32,7 @@ joint
     :mod:`.joint`.
 run
     One tube through many rings, from a ``path`` of ports or turtle ``steps``; a closed run is a
-    loop (:mod:`.run`, :mod:`.chain`).
+    loop (:mod:`.run`, :mod:`.chain`, :mod:`.chain_layout`).
 port
     A ring a run passes through (centre, tangent, section), or an open end of a fitting.
 loop
