@@ -3,8 +3,8 @@ r"""Texture coordinates and shading vertices: what the mesh stage hands over, an
 The mesh stage describes its surface with a :class:`TextureLayout` — per vertex, how far round its
 ring and how far along the centre curve it lies; per smoothing group, the length one texture unit
 spans and, for flat groups (caps, rims), the plane to project onto. Exporters turn that into
-texture coordinates with :func:`shade`, which also splits vertices where shading or texture
-coordinates differ:
+texture coordinates with :func:`split_for_shading`, which also splits vertices where shading or
+texture coordinates differ:
 
 * **walls** (groups not in ``planes``): :math:`u = a + w`, :math:`v = s / \ell_g`, with :math:`a
   \in [0, 1)` the vertex's fraction of the way round, :math:`s` its arc length along the centre
@@ -83,7 +83,7 @@ class CornerTexture:
     """Texture coordinates given per face corner, used as they are: a fitting's union, whose
     faces carry their parts' coordinates through the boolean (:mod:`tubejoin.mesh.union`).
 
-    :func:`shade` splits a vertex wherever the corners meeting there differ in :math:`(u, v)`
+    :func:`split_for_shading` splits a vertex wherever the corners meeting there differ in :math:`(u, v)`
     (a part's seam, a cap's edge), as well as by group and crease.
 
     Attributes
@@ -169,7 +169,7 @@ def corner_around(layout: TextureLayout, faces: IntArray, closing: np.ndarray) -
     return np.where(closing, np.asarray(layout.closing, dtype=np.float64)[faces], around)
 
 
-def shade(
+def split_for_shading(
     vertices: FloatArray,
     faces: IntArray,
     groups: IntArray | None,
@@ -293,7 +293,7 @@ def _shade_corners(
     fans: int,
     layout: CornerTexture,
 ) -> ShadedMesh:
-    """:func:`shade` of a mesh with per-corner texture coordinates: one copy per
+    """:func:`split_for_shading` of a mesh with per-corner texture coordinates: one copy per
     (group, vertex, fan, :math:`(u, v)`)."""
     uv = np.asarray(layout.uv, dtype=np.float64).reshape(-1, 2)
     if len(uv) != faces.size:
@@ -342,3 +342,7 @@ def texture_coordinates(
         origin, axes = np.asarray(plane[0]), np.asarray(plane[1:])
         uv[which] = (vertices[source[which]] - origin) @ axes.T / tile[which, None]
     return uv
+
+
+shade = split_for_shading
+"""The old name of :func:`split_for_shading`, kept for importers."""

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..geometry.sleeve import SleeveProfile, revolved_volume
+from ..geometry.staircase import IDENTITY
 from ..spec.fit import sleeve_of
 from ..typed import FloatArray
 from .loft import TubeShape
@@ -154,5 +155,5 @@ def fitted_tube_rows(
     elif margin > 0:
         after = [rows[-1] + last.tangent * margin]
     sizes = [len(row) for row in before] + list(shape.sizes) + [len(row) for row in after]
-    staircases = (b"",) * len(before) + shape.staircases + (b"",) * len(after)
+    staircases = (IDENTITY,) * len(before) + shape.staircases + (IDENTITY,) * len(after)
     return [*before, *rows, *after], TubeShape(tuple(sizes), staircases)

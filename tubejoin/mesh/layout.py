@@ -19,9 +19,10 @@ import numpy as np
 
 from ..errors import SpecError
 from ..geometry.profiles import ProfileError, make_profile, offset
+from ..geometry.staircase import IDENTITY, Staircase
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
-from .chain import split_joint_segments
+from .chain_layout import split_joint_segments
 from .fitted import Sleeves, fitted_sleeves
 from .pairing import pair_sections, rim_staircase
 from .rings import JointFrame
@@ -43,22 +44,23 @@ class JointLayout:
         The inner surface of a hollow joint.
     start_extend, end_extend : float
         Sleeve lengths (0: none).
-    start_rim, end_rim : (K, 2) int or None
-        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    start_rim, end_rim : Staircase
+        Rim staircases (outer vertex, inner vertex).
     fitted : Sleeves or None
         Fitted sleeves (:mod:`.fitted`), when an end has a ``fit``.
     outer_pieces, inner_pieces : tuple of Segment
         When not empty, the consecutive segments the surface is actually lofted from (an
-        ``arc`` joint past 90° split, :func:`~.chain.split_joint_segments`), sharing ``outer``'s
-        end sections and its ``samples`` rings; ``outer``/``inner`` still describe the joint.
+        ``arc`` joint past 90° split, :func:`~.chain_layout.split_joint_segments`), sharing
+        ``outer``'s end sections and its ``samples`` rings; ``outer``/``inner`` still describe
+        the joint.
     """
 
     outer: Segment
     inner: Segment | None = None
     start_extend: float = 0.0
     end_extend: float = 0.0
-    start_rim: IntArray | None = None
-    end_rim: IntArray | None = None
+    start_rim: Staircase = IDENTITY
+    end_rim: Staircase = IDENTITY
     outer_pieces: tuple[Segment, ...] = ()
     inner_pieces: tuple[Segment, ...] = ()
     fitted: Sleeves | None = None
@@ -108,7 +110,7 @@ class JointLayout:
             V_c = \int_0^1 \mathcal A\big(h_{00}(t), h_{01}(t)\big)\,c'(t) \cdot n(t)\,dt
                   + \mathcal A_s\,e_s + \mathcal A_e\,e_e,
 
-        with :math:`c` the centre curve (:meth:`~.rings.JointFrame.centre_curve`), :math:`n(t)`
+        with :math:`c` the centre curve (:meth:`~.rings.JointFrame.center_curve`), :math:`n(t)`
         the unit normal of the rings at :math:`t` (:func:`~.volume.swept_volume`),
         :math:`\mathcal A(a, b)` the area of the paired ring polygons blended by the hermite
         weights of the slices' end points (:meth:`~.segment.Segment.blend_areas`; for two
@@ -192,7 +194,7 @@ def joint_layout(
     rule and resolved bias parameters (so the exponential ``L`` is the outer one's), and rims
     joining each outer ring to the inner ring of its end. An ``arc`` joint turning more than 90°
     between two circles of equal vertex counts is lofted from its pieces
-    (:func:`~.chain.split_joint_segments`).
+    (:func:`~.chain_layout.split_joint_segments`).
     """
     counts = {
         "start": spec.segments_at("start") if start_segments is None else start_segments,
@@ -203,7 +205,7 @@ def joint_layout(
     def segment(inner: bool) -> Segment:
         start, end = (end_section(spec, frame, key, counts[key], inner=inner) for key in counts)
         pairs = pair_sections(start, end, spec.pairing, spec.keys)
-        return Segment(start, end, pairs, frame.bias_kind, frame.bias_params, samples)
+        return Segment(start, end, pairs, frame.bias, samples)
 
     def pieces(whole: Segment) -> tuple[Segment, ...]:
         if whole.start.count != whole.end.count:

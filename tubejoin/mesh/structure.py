@@ -14,8 +14,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import IntArray
-from .loft import TubeShape, identity_pairs, read_only, strip_faces, tube_faces
+from .loft import TubeShape, read_only, strip_faces, tube_faces
 
 if TYPE_CHECKING:
     from ..checks.structured import MeshStructure
@@ -32,7 +33,9 @@ def _grid_runs(shape: TubeShape) -> list[tuple[int, int]]:
     """Maximal row ranges ``[r0, r1]`` joined by identity strips between rows of one size."""
     runs, first = [], 0
     for strip in range(len(shape.sizes) - 1):
-        plain = not shape.staircases[strip] and shape.sizes[strip] == shape.sizes[strip + 1]
+        plain = (
+            shape.staircases[strip].is_identity and shape.sizes[strip] == shape.sizes[strip + 1]
+        )
         if not plain:
             if strip > first:
                 runs.append((first, strip))
@@ -73,7 +76,7 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
     count, walls = shape.vertex_count, len(tube_faces(shape)[0])
     start_cap = walls
     end_cap = walls + (shape.sizes[0] if start_fan else shape.sizes[0] - 2)
-    end_centre = count + int(start_fan)
+    end_center = count + int(start_fan)
     last_row = len(shape.sizes) - 1
     grids = []
     for run in _grid_runs(shape):
@@ -90,7 +93,7 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
         if end_fan and run[1] == last_row:
             cap = np.full((1, size, 2), -1, dtype=np.int64)
             cap[0, :, 0] = end_cap + k
-            vertices = np.concatenate([vertices, np.full((1, size), end_centre)])
+            vertices = np.concatenate([vertices, np.full((1, size), end_center)])
             faces = np.concatenate([faces, cap])
             bands.append(len(faces) - 1)
         grids.append(Grid(read_only(vertices), read_only(faces), bands=tuple(bands)))
@@ -99,8 +102,8 @@ def solid_structure(shape: TubeShape, start_fan: bool, end_fan: bool) -> MeshStr
 
 @lru_cache(maxsize=32)
 def loop_structure(shape: TubeShape) -> MeshStructure:
-    """The quad grids of a closed loop's tube (:func:`~.chain.loop_faces`): the identity runs of
-    ``shape`` short of its last row, which the loop re-indexes onto the first.
+    """The quad grids of a closed loop's tube (:func:`~.chain_layout.loop_faces`): the identity
+    runs of ``shape`` short of its last row, which the loop re-indexes onto the first.
 
     The closing strip (last row → first) is not declared, so the check tests it in general; the
     face numbering is :func:`tube_faces`', which the loop keeps.
@@ -119,7 +122,10 @@ def loop_structure(shape: TubeShape) -> MeshStructure:
 
 @lru_cache(maxsize=32)
 def hollow_structure(
-    outer: TubeShape, inner: TubeShape, start_rim: bytes = b"", end_rim: bytes = b""
+    outer: TubeShape,
+    inner: TubeShape,
+    start_rim: Staircase = IDENTITY,
+    end_rim: Staircase = IDENTITY,
 ) -> MeshStructure:
     """The quad grids of :func:`hollow_faces` (see :func:`solid_structure`).
 
@@ -135,19 +141,15 @@ def hollow_structure(
     outer_walls, inner_walls = len(tube_faces(outer)[0]), len(tube_faces(inner)[0])
     rims = outer_walls + inner_walls
     start_size, end_size = outer.sizes[0], outer.sizes[-1]
-    start_pairs = (
-        np.frombuffer(start_rim, dtype=np.int64).reshape(-1, 2)
-        if start_rim
-        else identity_pairs(start_size)
-    )
+    start_pairs = start_rim.pairs(start_size)
     start_rim_faces = len(strip_faces(0, 0, start_pairs)[0])
     outer_runs, inner_runs = _grid_runs(outer), _grid_runs(inner)
     last_outer, last_inner = len(outer.sizes) - 1, len(inner.sizes) - 1
     single = (
         outer_runs == [(0, last_outer)]
         and inner_runs == [(0, last_inner)]
-        and not start_rim
-        and not end_rim
+        and start_rim.is_identity
+        and end_rim.is_identity
         and start_size == end_size == inner.sizes[0]
     )
     k = np.arange(start_size)
@@ -185,8 +187,8 @@ def hollow_structure(
             False,
         ),
     )
-    for data, outer_row, inner_row, first, size, inward_first in ends:
-        if data or inner.sizes[0 if inward_first else -1] != size:
+    for staircase, outer_row, inner_row, first, size, inward_first in ends:
+        if not staircase.is_identity or inner.sizes[0 if inward_first else -1] != size:
             continue
         ring = np.arange(size)
         pair = [offset + inner_row + ring, outer_row + ring]

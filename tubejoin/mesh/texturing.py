@@ -12,7 +12,7 @@ work:
   weights of its end points). The inner wall faces the other way, so it takes :math:`(-f) \bmod 1`;
 * ``along`` of a segment's row :math:`r` is the arc length
   :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` of the segment's centre curve :math:`c`
-  (the hermite between its sections' centres under its bias rule; :func:`centre_arc_length`),
+  (the hermite between its sections' centres under its bias rule; :func:`center_arc_length`),
   after the start sleeve's length :math:`e_s`, so that the first row is at 0 and the last at
   :math:`e_s + s(1) + e_e`;
 * each wall's tile length is its mean perimeter (:math:`2\pi \bar r` for circles); caps and rims
@@ -39,18 +39,17 @@ from typing import Any
 import numpy as np
 
 from ..exchange.texture import TextureLayout
-from ..geometry.bias import slice_tangents
 from ..geometry.hermite import hermite_basis, hermite_derivatives
 from ..typed import FloatArray
 from .sections import Section
 from .segment import Segment, is_identity
 
 ARC_LENGTH_INTERVALS = 4096
-"""Trapezoid intervals (at least) over a centre curve for :func:`centre_arc_length`; the rule's
+"""Trapezoid intervals (at least) over a centre curve for :func:`center_arc_length`; the rule's
 error is :math:`O(h^2)`: on the bundled elbow 2 and 500 rows give the same length to 1e-9."""
 
 
-def centre_arc_length(segment: Segment) -> FloatArray:
+def center_arc_length(segment: Segment) -> FloatArray:
     r"""Arc length of a segment's centre curve at its rows' parameters :math:`t_r = r / (S - 1)`.
 
     :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` by the trapezoid rule on a uniform grid
@@ -62,13 +61,8 @@ def centre_arc_length(segment: Segment) -> FloatArray:
         Starts at 0, non-decreasing.
     """
     start, end = segment.start, segment.end
-    m0, m1 = slice_tangents(
-        segment.bias_kind,
-        start.center[None],
-        end.center[None],
-        start.tangent,
-        end.tangent,
-        segment.bias_params,
+    m0, m1 = segment.bias.tangents(
+        start.center[None], end.center[None], start.tangent, end.tangent
     )
     gaps = segment.samples - 1
     per_row = -(-ARC_LENGTH_INTERVALS // gaps)
@@ -98,7 +92,7 @@ def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
     around = list(slices)
     if not is_identity(segment.pairs, segment.start.count, segment.end.count):
         around = [start, *around[1:-1], end]
-    return around, centre_arc_length(segment)
+    return around, center_arc_length(segment)
 
 
 def tube_coordinates(
@@ -207,7 +201,7 @@ def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
     segments : list of Segment
         The loop's segments, the last one's end section the first one's start turned.
     shift : int
-        The frame shift :math:`j` (:func:`~.chain.loop_faces`).
+        The frame shift :math:`j` (:func:`~.chain_layout.loop_faces`).
     """
     around, along = tube_coordinates(segments, 0.0, 0.0)
     count = segments[0].start.count

@@ -2,7 +2,7 @@ r"""One tube layout for every lofted form: a joint, an open run and a closed loo
 
 A :class:`TubeLayout` is the outer surface's consecutive segments (:mod:`.segment`), optionally
 the inner surface's (a hollow tube), the sleeves, the rim staircases and, for a closed loop, the
-frame shift that maps its last ring onto its first (:func:`~.chain.loop_faces`). It is built
+frame shift that maps its last ring onto its first (:func:`~.chain_layout.loop_faces`). It is built
 once per build, and everything later stages ask of the mesh comes from it:
 
 - :meth:`~TubeLayout.mesh` — vertices, faces and smoothing groups (:mod:`.loft`);
@@ -29,8 +29,9 @@ from typing import Any
 
 import numpy as np
 
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
-from .chain import loop_faces
+from .chain_layout import loop_faces
 from .fitted import Sleeves, fitted_tube_rows
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
@@ -62,8 +63,8 @@ class TubeLayout:
         The inner surface's, one per outer segment (a hollow tube).
     start_extend, end_extend : float
         Sleeve lengths (0: none).
-    start_rim, end_rim : (K, 2) int or None
-        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    start_rim, end_rim : Staircase
+        Rim staircases (outer vertex, inner vertex).
     closed_shift : int or None
         For a closed loop, the frame shift :math:`j` (arrival vertex :math:`k` is start vertex
         :math:`k - j \\bmod N`); ``None`` for an open tube.
@@ -81,8 +82,8 @@ class TubeLayout:
     inner: tuple[Segment, ...] | None = None
     start_extend: float = 0.0
     end_extend: float = 0.0
-    start_rim: IntArray | None = None
-    end_rim: IntArray | None = None
+    start_rim: Staircase = IDENTITY
+    end_rim: Staircase = IDENTITY
     closed_shift: int | None = None
     names: tuple[str, ...] | None = None
     fitted: Sleeves | None = None
@@ -137,11 +138,7 @@ class TubeLayout:
             return loop_structure(shape)
         if self.inner_tube is None:
             return solid_structure(shape, self.outer[0].start.circle, self.outer[-1].end.circle)
-        rims = (
-            b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
-            for rim in (self.start_rim, self.end_rim)
-        )
-        return hollow_structure(shape, self.inner_tube[1], *rims)
+        return hollow_structure(shape, self.inner_tube[1], self.start_rim, self.end_rim)
 
     def texture(self) -> Any:
         """The :class:`~tubejoin.exchange.texture.TextureLayout` of :meth:`mesh`

@@ -1,7 +1,7 @@
 r"""The boolean union of a fitting's textured solids, its texture coordinates carried through.
 
 Each solid goes to manifold3d with five properties per vertex copy, :math:`(x, y, z, u, v)`: the
-copies are those :func:`~tubejoin.exchange.texture.shade` makes of the part's texture layout (a
+copies are those :func:`~tubejoin.exchange.texture.split_for_shading` makes of the part's texture layout (a
 vertex on a seam, a cap's edge or a loop's closing ring has one copy per side), tied to one
 position by manifold3d's merge vectors, so the solid is the same closed manifold as without
 them. A boolean keeps the properties of every surviving corner and interpolates them
@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..checks import as_stored
-from ..exchange.texture import TextureLayout, shade
+from ..exchange.texture import TextureLayout, split_for_shading
 from ..typed import FloatArray, IntArray
 
 PROPERTIES = 5
@@ -76,7 +76,7 @@ def textured_solid(
     ValueError
         When manifold3d does not take the mesh as an oriented 2-manifold: a caller's bug.
     """
-    shaded = shade(vertices, faces, groups, texture)
+    shaded = split_for_shading(vertices, faces, groups, texture)
     assert shaded.uv is not None
     properties = np.hstack([np.asarray(vertices, dtype=np.float64)[shaded.source], shaded.uv])
     ids = groups if face_ids is None else face_ids

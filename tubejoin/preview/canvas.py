@@ -24,7 +24,7 @@ from ..typed import FloatArray
 from .axes import AXES_BAND, draw_scale
 from .hidden import visible_runs
 from .overlays import Overlay, built_overlay
-from .shading import MESH_COLOR, corner_normals, face_normals, project, shade, view_matrix
+from .shading import MESH_COLOR, corner_normals, face_normals, lighting, project, view_matrix
 
 if TYPE_CHECKING:
     from ..mesh.joint import Joint
@@ -89,12 +89,12 @@ def _frame_limits(
     band of ``right`` of its width and ``top`` and ``bottom`` of its height, spanning ``fill``
     of that box's limiting dimension."""
     low, high = points.min(axis=0), points.max(axis=0)
-    centre = (low + high) / 2.0
+    center = (low + high) / 2.0
     extent = np.maximum(high - low, 1e-9)
     box_width, box_height = width * (1.0 - right), height * (1.0 - top - bottom)
     half_x = max(extent[0], extent[1] * box_width / box_height) / (2.0 * fill)
     half_y = half_x * box_height / box_width
-    x0, y0 = centre[0] - half_x, centre[1] - half_y
+    x0, y0 = center[0] - half_x, center[1] - half_y
     span_y = 2.0 * half_y / (1.0 - top - bottom)
     y0 -= span_y * bottom
     return (x0, x0 + 2.0 * half_x / (1.0 - right)), (y0, y0 + span_y)
@@ -164,7 +164,7 @@ def render(
     visible = faces[facing]
     order = np.argsort(screen[visible, 2].mean(axis=1), kind="stable")  # far first
     visible = visible[order]
-    corners = shade(corner_normals(vertices, faces)[facing][order], matrix)
+    corners = lighting(corner_normals(vertices, faces)[facing][order], matrix)
 
     framed = screen[:, :2]
     if overlay is not None:

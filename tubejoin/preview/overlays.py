@@ -136,19 +136,17 @@ def slices_overlay(
     -------
     Overlay
     """
-    from ..geometry.bias import slice_tangents
     from ..mesh.slices import slice_grid
 
-    args = (frame.start_tangent, frame.end_tangent, frame.bias_kind, frame.bias_params)
-    grid = slice_grid(start, end, *args, samples)
-    m0, m1 = slice_tangents(frame.bias_kind, start, end, *args[:2], frame.bias_params)
+    grid = slice_grid(start, end, frame.start_tangent, frame.end_tangent, frame.bias, samples)
+    m0, m1 = frame.bias.tangents(start, end, frame.start_tangent, frame.end_tangent)
     length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
-    centre, _ = frame.centre_curve(96)
+    center, _ = frame.center_curve(96)
     return Overlay(
         curves=list(np.swapaxes(grid, 0, 1)),
         curve_values=(length0 + length1) / 2.0,
         loops=list(rings),
-        dashed=[centre],
+        dashed=[center],
         arrow_tails=np.vstack([start, end - m1 / 3.0]),
         arrow_vectors=np.vstack([m0, m1]) / 3.0,
         arrow_values=np.concatenate([length0, length1]),
@@ -165,13 +163,13 @@ def path_overlay(run: Run) -> Overlay:
     run : Run
         A built run.
     """
-    from ..mesh.chain import chain_sections
+    from ..mesh.chain_layout import chain_sections
 
     chain = run.chain
     sections = chain_sections(chain, run.frames, run.spec.segments)
     return Overlay(
         loops=[section.vertices for section in sections],
-        dashed=[frame.centre_curve(96)[0] for frame in run.frames.segments],
+        dashed=[frame.center_curve(96)[0] for frame in run.frames.segments],
         arrow_tails=chain.centers,
         arrow_vectors=chain.tangents * chain.radii[:, None],
         arrow_values=chain.radii,

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from ...exchange.texture import CornerTexture, TextureLayout, shade
+from ...exchange.texture import CornerTexture, TextureLayout, split_for_shading
 from ...typed import FloatArray, IntArray
 from ..loft import TubeShape
 from ..segment import segment_staircases
@@ -134,7 +134,7 @@ def bridged_texture(
         tiles.append(float(layout.tile[0]))
         local = np.full(len(vertices), -1, dtype=np.int64)
         local[index] = np.arange(len(index))
-        shaded = shade(vertices[index], local[faces[block]], None, layout)
+        shaded = split_for_shading(vertices[index], local[faces[block]], None, layout)
         assert shaded.uv is not None
         uv[block] = shaded.uv[shaded.faces]
     original = np.flatnonzero(groups == 0)
