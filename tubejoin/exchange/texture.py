@@ -83,8 +83,8 @@ class CornerTexture:
     """Texture coordinates given per face corner, used as they are: a fitting's union, whose
     faces carry their parts' coordinates through the boolean (:mod:`tubejoin.mesh.union`).
 
-    :func:`split_for_shading` splits a vertex wherever the corners meeting there differ in :math:`(u, v)`
-    (a part's seam, a cap's edge), as well as by group and crease.
+    :func:`split_for_shading` splits a vertex wherever the corners meeting there differ in
+    :math:`(u, v)` (a part's seam, a cap's edge), as well as by group and crease.
 
     Attributes
     ----------

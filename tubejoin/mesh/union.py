@@ -1,10 +1,10 @@
 r"""The boolean union of a fitting's textured solids, its texture coordinates carried through.
 
 Each solid goes to manifold3d with five properties per vertex copy, :math:`(x, y, z, u, v)`: the
-copies are those :func:`~tubejoin.exchange.texture.split_for_shading` makes of the part's texture layout (a
-vertex on a seam, a cap's edge or a loop's closing ring has one copy per side), tied to one
-position by manifold3d's merge vectors, so the solid is the same closed manifold as without
-them. A boolean keeps the properties of every surviving corner and interpolates them
+copies are those :func:`~tubejoin.exchange.texture.split_for_shading` makes of the part's texture
+layout (a vertex on a seam, a cap's edge or a loop's closing ring has one copy per side), tied
+to one position by manifold3d's merge vectors, so the solid is the same closed manifold as
+without them. A boolean keeps the properties of every surviving corner and interpolates them
 barycentrically, within the face it cuts, at every new vertex; so each face of the union has the
 texture coordinates of the part surface it lies on, and the faces the union cuts interpolate
 them. Properties change neither positions nor triangles: the union's triangles are those of the
