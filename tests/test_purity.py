@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tubejoin.exchange.texture import shade
+from tubejoin.exchange.texture import split_for_shading
 from tubejoin.geometry import bias, frames, hermite
 from tubejoin.mesh import loft, segment, slices
 
@@ -37,7 +37,7 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     points = frozen(np.stack([np.cos(t), np.sin(t), t], axis=1))
     frames.rotation_minimizing_frames(points, frozen(hermite.normalize(points)), seam)
     frames.ring_points(frozen([0, 0, 0.0]), t_s, seam, 2.0, 8)
-    grid = frozen(slices.slice_grid(a, b, t_s, t_e, "linear", {"scale": 1.0}, 4))
+    grid = frozen(slices.slice_grid(a, b, t_s, t_e, bias.LINEAR, 4))
     shape = loft.TubeShape.of([6] * 4, [None] * 3)
     vertices, faces, groups = loft.loft_solid(list(grid), shape)
     loft.loft_hollow(list(grid), shape, [frozen(row * 0.5) for row in grid], shape)
@@ -45,7 +45,7 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     loft.polygon_cap_faces(square, 0, facing_travel=True)
     pairs = frozen(np.array([[0, 0], [0, 1], [1, 2], [2, 2]]))
     segment.loft_rings(a[:3], b[:3], t_s, t_e, pairs, samples=3)
-    shade(frozen(vertices), faces, groups)
+    split_for_shading(frozen(vertices), faces, groups)
 
 
 def test_cached_face_grids_are_read_only() -> None:

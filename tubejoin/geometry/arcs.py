@@ -31,14 +31,13 @@ parallels).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..typed import FloatArray
-from .bias import RULES
+from .bias import ResolvedBias
 from .profiles import points_at
 
 CUBIC_ERROR = 1.82e-5
@@ -54,10 +53,15 @@ CIRCLE_TOLERANCE = 1e-8
 """How far (unit vectors, dimensionless) a slice may be from the circle test and still be one."""
 
 
-def stands_for_circles(bias_kind: str, bias_params: Mapping[str, Any]) -> bool:
-    """Whether a bias rule's slices stand for circular arcs: a rule marked
-    :attr:`~tubejoin.geometry.bias.BiasRule.circular`, its tangents not scaled."""
-    return RULES[bias_kind].circular and bias_params.get("scale", 1.0) in (None, 1.0)
+def stands_for_circles(bias: ResolvedBias) -> bool:
+    """Whether a resolved bias's slices stand for circular arcs: a rule marked
+    :attr:`~tubejoin.geometry.bias.BiasRule.circular`, its tangents not scaled.
+
+    Parameters
+    ----------
+    bias : ResolvedBias
+    """
+    return bias.circular and bias.params.get("scale", 1.0) in (None, 1.0)
 
 
 def exact_slices(

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike
 
 from ..typed import FloatArray
 from .arcs import exact_slices, stands_for_circles
-from .bias import slice_tangents
+from .bias import ResolvedBias
 from .hermite import hermite_basis
 from .profiles import Profile, points_at, to_ring
 
@@ -110,8 +110,7 @@ def staircase_surface(
     pairs: ArrayLike,
     start_fractions: ArrayLike,
     end_fractions: ArrayLike,
-    bias_kind: str,
-    bias_params: dict,
+    bias: ResolvedBias,
 ) -> Surface:
     r"""The smooth surface a segment's mesh approximates, :math:`S(\sigma, t)`.
 
@@ -135,9 +134,8 @@ def staircase_surface(
     start_fractions : (n0,) float
     end_fractions : (n1,) float
         Arc-length fractions of the sampled ring vertices (:attr:`ProfileSamples.fractions`).
-    bias_kind : str
-    bias_params : mapping
-        Resolved bias parameters.
+    bias : ResolvedBias
+        The bias rule with its parameters resolved.
 
     Returns
     -------
@@ -146,7 +144,7 @@ def staircase_surface(
     """
     pairs = np.asarray(pairs, dtype=np.int64)
     count = len(pairs)
-    circles = stands_for_circles(bias_kind, bias_params)
+    circles = stands_for_circles(bias)
     ends = []
     for column, fractions in ((0, start_fractions), (1, end_fractions)):
         s = np.asarray(fractions, dtype=np.float64)[pairs[:, column]]
@@ -165,7 +163,7 @@ def staircase_surface(
             flat, _ = points_at(profile, s[k] + f * step[k])
             placed.append(to_ring(flat, where.center, where.tangent, where.seam))
         t_s, t_e = start_placement.tangent, end_placement.tangent
-        m0, m1 = slice_tangents(bias_kind, placed[0], placed[1], t_s, t_e, bias_params)
+        m0, m1 = bias.tangents(placed[0], placed[1], t_s, t_e)
         basis = hermite_basis(parameters[:, 1])  # (k, 4)
         controls = np.stack([placed[0], m0, placed[1], m1], axis=1)  # (k, 4, 3)
         cubic = np.einsum("kj,kjc->kc", basis, controls)

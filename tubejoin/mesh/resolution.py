@@ -81,8 +81,7 @@ def segment_surface(segment: Segment) -> Callable[[FloatArray], FloatArray]:
         segment.pairs,
         start.fractions,
         end.fractions,
-        segment.bias_kind,
-        dict(segment.bias_params),
+        segment.bias,
     )
 
 
@@ -270,7 +269,7 @@ def estimated_samples(segment: Segment, tolerance: float) -> int:
     else Wang's bound (:func:`~tubejoin.geometry.tolerance.slice_samples`); the end row
     included."""
     a, b = segment.ends
-    if stands_for_circles(segment.bias_kind, segment.bias_params):
+    if stands_for_circles(segment.bias):
         start, end = segment.start.tangent, segment.end.tangent
         circular, theta, radius, _ = circular_slices(a, b, start, end)
         if circular.all():

@@ -33,7 +33,8 @@ from typing import Protocol
 from ..errors import SpecError
 from ..geometry.profiles import Circle, segments_for_tolerance
 from ..spec.run import RunSpec
-from .chain import Chain, ChainFrames
+from .chain import Chain
+from .chain_layout import ChainFrames
 from .resolution import (
     MAX_ROUNDS,
     Deviation,

@@ -23,14 +23,15 @@ Several segments make one tube when each one's end section is the next one's sta
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..geometry.bias import slice_tangents
+from ..geometry.bias import LINEAR, ResolvedBias
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
 from .loft import TubeShape, tube_faces
 from .sections import Section
@@ -49,8 +50,8 @@ def is_identity(pairs: ArrayLike, start_count: int, end_count: int) -> bool:
 
 def segment_staircases(
     pairs: ArrayLike, start_count: int, end_count: int, samples: int
-) -> list[IntArray | None]:
-    """The staircases of a segment's ``samples − 1`` strips (``None`` = identity).
+) -> list[Staircase]:
+    """The staircases of a segment's ``samples − 1`` strips.
 
     Parameters
     ----------
@@ -60,17 +61,19 @@ def segment_staircases(
 
     Returns
     -------
-    list of (K, 2) int or None
+    list of Staircase
+        :data:`~tubejoin.geometry.staircase.IDENTITY` between interior rows, and for every
+        strip of an identity segment.
     """
     pairs = np.asarray(pairs, dtype=np.int64)
     if is_identity(pairs, start_count, end_count):
-        return [None] * (samples - 1)
+        return [IDENTITY] * (samples - 1)
     if samples == 2:
-        return [pairs]
+        return [Staircase(pairs)]
     k = np.arange(len(pairs), dtype=np.int64)
-    first = np.stack([pairs[:, 0], k], axis=1)
-    last = np.stack([k, pairs[:, 1]], axis=1)
-    return [first, *([None] * (samples - 3)), last]
+    first = Staircase(np.stack([pairs[:, 0], k], axis=1))
+    last = Staircase(np.stack([k, pairs[:, 1]], axis=1))
+    return [first, *([IDENTITY] * (samples - 3)), last]
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,9 +85,8 @@ class Segment:
     start, end : Section
     pairs : (K, 2) int
         The staircase, starting at ``(0, 0)``.
-    bias_kind : str
-    bias_params : mapping
-        Resolved parameters of the bias rule.
+    bias : ResolvedBias
+        The bias rule with its parameters resolved.
     samples : int
         :math:`S \\ge 2`, rows including both rings.
     """
@@ -92,8 +94,7 @@ class Segment:
     start: Section
     end: Section
     pairs: IntArray
-    bias_kind: str
-    bias_params: Mapping[str, float | None]
+    bias: ResolvedBias
     samples: int
 
     @property
@@ -116,9 +117,7 @@ class Segment:
     @cached_property
     def tangents(self) -> tuple[FloatArray, FloatArray]:
         """Each slice's end tangents :math:`m_0, m_1`, ``(K, 3)`` each."""
-        return slice_tangents(
-            self.bias_kind, *self.ends, self.start.tangent, self.end.tangent, self.bias_params
-        )
+        return self.bias.tangents(*self.ends, self.start.tangent, self.end.tangent)
 
     @cached_property
     def grid(self) -> FloatArray:
@@ -128,8 +127,7 @@ class Segment:
             *self.ends,
             self.start.tangent,
             self.end.tangent,
-            self.bias_kind,
-            self.bias_params,
+            self.bias,
             self.samples,
         )
 
@@ -196,8 +194,7 @@ class Segment:
                 *self.ends,
                 self.start.tangent,
                 self.end.tangent,
-                self.bias_kind,
-                self.bias_params,
+                self.bias,
                 samples,
             )
         )
@@ -213,10 +210,10 @@ class Segment:
             return list(self.grid)
         return [self.start.vertices, *self.grid[1:-1], self.end.vertices]
 
-    def staircases(self) -> list[IntArray | None]:
+    def staircases(self) -> list[Staircase]:
         """The staircase of each of the ``S − 1`` strips (see :func:`segment_staircases`)."""
         if self.identity:
-            return [None] * (self.samples - 1)
+            return [IDENTITY] * (self.samples - 1)
         return segment_staircases(self.pairs, self.start.count, self.end.count, self.samples)
 
 
@@ -235,17 +232,17 @@ def tube_rows(
     shape : TubeShape
     """
     rows: list[FloatArray] = []
-    staircases: list[IntArray | None] = []
+    staircases: list[Staircase] = []
     for number, segment in enumerate(segments):
         segment_rows = segment.rows()
         rows.extend(segment_rows if number == 0 else segment_rows[1:])
         staircases.extend(segment.staircases())
     if start_extend > 0:
         rows.insert(0, rows[0] - segments[0].start.tangent * start_extend)
-        staircases.insert(0, None)
+        staircases.insert(0, IDENTITY)
     if end_extend > 0:
         rows.append(rows[-1] + segments[-1].end.tangent * end_extend)
-        staircases.append(None)
+        staircases.append(IDENTITY)
     return rows, TubeShape.of([len(row) for row in rows], staircases)
 
 
@@ -257,8 +254,7 @@ def loft_rings(
     pairs: ArrayLike,
     *,
     samples: int,
-    bias_kind: str = "linear",
-    bias_params: Mapping[str, float | None] | None = None,
+    bias: ResolvedBias = LINEAR,
 ) -> tuple[FloatArray, IntArray]:
     """An open tube between two given rings of 3D vertices, through a staircase.
 
@@ -279,11 +275,8 @@ def loft_rings(
         The staircase from ``(0, 0)`` (:mod:`tubejoin.geometry.pairing`).
     samples : int
         :math:`S \\ge 2`, rows including both rings.
-    bias_kind : str
-        A bias rule (default ``linear``).
-    bias_params : mapping, optional
-        The rule's parameters with defaults resolved
-        (:func:`tubejoin.geometry.bias.resolve_parameters`); default: ``{"scale": 1}``.
+    bias : ResolvedBias, optional
+        The bias rule with its parameters resolved; default ``linear`` with ``scale`` 1.
 
     Returns
     -------
@@ -294,7 +287,6 @@ def loft_rings(
     start_ring = np.asarray(start_ring, dtype=np.float64)
     end_ring = np.asarray(end_ring, dtype=np.float64)
     pairs = np.asarray(pairs, dtype=np.int64)
-    params = {"scale": 1.0} if bias_params is None else bias_params
     start_tangent = np.asarray(start_tangent, dtype=np.float64)
     end_tangent = np.asarray(end_tangent, dtype=np.float64)
     grid = slice_grid(
@@ -302,8 +294,7 @@ def loft_rings(
         end_ring[pairs[:, 1]],
         start_tangent,
         end_tangent,
-        bias_kind,
-        params,
+        bias,
         samples,
     )
     staircases = segment_staircases(pairs, len(start_ring), len(end_ring), samples)

@@ -12,7 +12,7 @@ work:
   weights of its end points). The inner wall faces the other way, so it takes :math:`(-f) \bmod 1`;
 * ``along`` of a segment's row :math:`r` is the arc length
   :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` of the segment's centre curve :math:`c`
-  (the hermite between its sections' centres under its bias rule; :func:`centre_arc_length`),
+  (the hermite between its sections' centres under its bias rule; :func:`center_arc_length`),
   after the start sleeve's length :math:`e_s`, so that the first row is at 0 and the last at
   :math:`e_s + s(1) + e_e`;
 * each wall's tile length is its mean perimeter (:math:`2\pi \bar r` for circles); caps and rims
@@ -33,21 +33,23 @@ shift :math:`j` (last-ring vertex :math:`k` is first-ring vertex :math:`k - j \b
 
 from __future__ import annotations
 
+from dataclasses import replace
+from typing import Any
+
 import numpy as np
 
 from ..exchange.texture import TextureLayout
-from ..geometry.bias import slice_tangents
 from ..geometry.hermite import hermite_basis, hermite_derivatives
 from ..typed import FloatArray
 from .sections import Section
 from .segment import Segment, is_identity
 
 ARC_LENGTH_INTERVALS = 4096
-"""Trapezoid intervals (at least) over a centre curve for :func:`centre_arc_length`; the rule's
+"""Trapezoid intervals (at least) over a centre curve for :func:`center_arc_length`; the rule's
 error is :math:`O(h^2)`: on the bundled elbow 2 and 500 rows give the same length to 1e-9."""
 
 
-def centre_arc_length(segment: Segment) -> FloatArray:
+def center_arc_length(segment: Segment) -> FloatArray:
     r"""Arc length of a segment's centre curve at its rows' parameters :math:`t_r = r / (S - 1)`.
 
     :math:`s(t_r) = \int_0^{t_r} \lVert c'(t) \rVert\,dt` by the trapezoid rule on a uniform grid
@@ -59,13 +61,8 @@ def centre_arc_length(segment: Segment) -> FloatArray:
         Starts at 0, non-decreasing.
     """
     start, end = segment.start, segment.end
-    m0, m1 = slice_tangents(
-        segment.bias_kind,
-        start.center[None],
-        end.center[None],
-        start.tangent,
-        end.tangent,
-        segment.bias_params,
+    m0, m1 = segment.bias.tangents(
+        start.center[None], end.center[None], start.tangent, end.tangent
     )
     gaps = segment.samples - 1
     per_row = -(-ARC_LENGTH_INTERVALS // gaps)
@@ -95,17 +92,23 @@ def segment_rows(segment: Segment) -> tuple[list[FloatArray], FloatArray]:
     around = list(slices)
     if not is_identity(segment.pairs, segment.start.count, segment.end.count):
         around = [start, *around[1:-1], end]
-    return around, centre_arc_length(segment)
+    return around, center_arc_length(segment)
 
 
 def tube_coordinates(
-    segments: list[Segment], start_extend: float, end_extend: float
+    segments: list[Segment],
+    start_extend: float,
+    end_extend: float,
+    fitted: tuple[FloatArray | None, FloatArray | None] = (None, None),
 ) -> tuple[FloatArray, FloatArray]:
     """``around`` and ``along`` of every vertex of a tube's rows (:func:`~.segment.tube_rows`'s
-    order: a shared ring is one row; sleeves repeat the end rings)."""
+    order: a shared ring is one row; sleeves repeat the end rings). ``fitted``: the fitted
+    sleeves' ``(m, 2)`` polylines :math:`(s, r)` at each end (:mod:`.fitted`), whose rows lie at
+    ``along`` :math:`L - s` before the start ring and :math:`s` past the end ring."""
     arounds: list[FloatArray] = []
     alongs: list[FloatArray] = []
-    offset = start_extend
+    start_fit, end_fit = fitted
+    offset = start_extend if start_fit is None else float(start_fit[0, 0])
     for number, segment in enumerate(segments):
         around, along = segment_rows(segment)
         for row in range(0 if number == 0 else 1, len(around)):  # a shared ring is one row
@@ -118,6 +121,14 @@ def tube_coordinates(
     if end_extend > 0:
         arounds.append(arounds[-1])
         alongs.append(np.full(len(arounds[-1]), offset + end_extend))
+    if start_fit is not None:
+        depth, first = float(start_fit[0, 0]), arounds[0]
+        arounds[:0] = [first] * (len(start_fit) - 1)
+        alongs[:0] = [np.full(len(first), depth - s) for s in start_fit[:-1, 0]]
+    if end_fit is not None:
+        last = arounds[-1]
+        arounds.extend([last] * (len(end_fit) - 1))
+        alongs.extend(np.full(len(last), offset + s) for s in end_fit[-2::-1, 0])
     return np.concatenate(arounds), np.concatenate(alongs)
 
 
@@ -144,6 +155,7 @@ def surface_texture(
     *,
     start_extend: float = 0.0,
     end_extend: float = 0.0,
+    sleeves: Any = None,
 ) -> TextureLayout:
     """The :class:`~tubejoin.exchange.texture.TextureLayout` of a capped tube (solid) or of two
     tubes joined by rims (hollow), lofted by :func:`~.loft.loft_solid` or
@@ -151,13 +163,16 @@ def surface_texture(
 
     Vertex order: the outer tube's rows, then the fan centres of circle caps (solid) or the
     inner tube's rows (hollow); groups: wall, start cap, end cap — or outer wall, inner wall,
-    start rim, end rim.
+    start rim, end rim. ``sleeves``: the fitted sleeves (:class:`~.fitted.Sleeves`), if any,
+    whose caps or rims lie at their mouths.
     """
     extend = (start_extend, end_extend)
-    around, along = tube_coordinates(outer, *extend)
+    fitted = (None, None) if sleeves is None else sleeves.profiles("outer")
+    around, along = tube_coordinates(outer, *extend, fitted)
     first, last = outer[0].start, outer[-1].end
     outer_tile = mean_perimeter(outer)
-    start_plane, end_plane = end_planes(first, last, *extend)
+    depths = [e if f is None else float(f[0, 0]) for e, f in zip(extend, fitted, strict=True)]
+    start_plane, end_plane = end_planes(first, last, *depths)
     if inner is None:
         fans = int(first.circle) + int(last.circle)
         ends = [0.0] * int(first.circle) + [along[-1]] * int(last.circle)
@@ -167,7 +182,8 @@ def surface_texture(
             tile=np.full(3, outer_tile),
             planes={1: start_plane, 2: end_plane},
         )
-    inner_around, inner_along = tube_coordinates(inner, *extend)
+    inner_fitted = (None, None) if sleeves is None else sleeves.profiles("inner")
+    inner_around, inner_along = tube_coordinates(inner, *extend, inner_fitted)
     return TextureLayout(
         around=np.concatenate([around, (-inner_around) % 1.0]),
         along=np.concatenate([along, inner_along]),
@@ -185,7 +201,7 @@ def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
     segments : list of Segment
         The loop's segments, the last one's end section the first one's start turned.
     shift : int
-        The frame shift :math:`j` (:func:`~.chain.loop_faces`).
+        The frame shift :math:`j` (:func:`~.chain_layout.loop_faces`).
     """
     around, along = tube_coordinates(segments, 0.0, 0.0)
     count = segments[0].start.count
@@ -205,3 +221,12 @@ def loop_texture(segments: list[Segment], shift: int) -> TextureLayout:
         period=length,
         closing=np.concatenate([closing, np.zeros(len(around) - 2 * count)]),
     )
+
+
+def bore_texture(solid: TextureLayout, margin: float) -> TextureLayout:
+    r"""The texture of a fitting's bore — a solid tube whose wall becomes the fitting's inner wall
+    once subtracted — from its own solid layout: ``around`` mirrored, :math:`a \mapsto -a \bmod
+    1`, so the coordinates are not mirrored seen from inside the fitting (as a hollow tube's
+    inner wall, :func:`surface_texture`), and ``along`` shifted back by the ``margin`` its
+    sleeves reach past the part's, so :math:`v` runs with the part's outer wall."""
+    return replace(solid, around=(-solid.around) % 1.0, along=solid.along - margin)

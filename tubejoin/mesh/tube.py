@@ -2,7 +2,7 @@ r"""One tube layout for every lofted form: a joint, an open run and a closed loo
 
 A :class:`TubeLayout` is the outer surface's consecutive segments (:mod:`.segment`), optionally
 the inner surface's (a hollow tube), the sleeves, the rim staircases and, for a closed loop, the
-frame shift that maps its last ring onto its first (:func:`~.chain.loop_faces`). It is built
+frame shift that maps its last ring onto its first (:func:`~.chain_layout.loop_faces`). It is built
 once per build, and everything later stages ask of the mesh comes from it:
 
 - :meth:`~TubeLayout.mesh` — vertices, faces and smoothing groups (:mod:`.loft`);
@@ -29,14 +29,16 @@ from typing import Any
 
 import numpy as np
 
+from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
-from .chain import loop_faces
+from .chain_layout import loop_faces
+from .fitted import Sleeves, fitted_tube_rows
 from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
 from .sections import Section
 from .segment import Segment, tube_rows
 from .structure import hollow_structure, loop_structure, solid_structure
-from .texturing import loop_texture, surface_texture
+from .texturing import bore_texture, loop_texture, surface_texture
 from .volume import swept_volume
 
 
@@ -61,24 +63,31 @@ class TubeLayout:
         The inner surface's, one per outer segment (a hollow tube).
     start_extend, end_extend : float
         Sleeve lengths (0: none).
-    start_rim, end_rim : (K, 2) int or None
-        Rim staircases (outer vertex, inner vertex); ``None`` is the identity.
+    start_rim, end_rim : Staircase
+        Rim staircases (outer vertex, inner vertex).
     closed_shift : int or None
         For a closed loop, the frame shift :math:`j` (arrival vertex :math:`k` is start vertex
         :math:`k - j \\bmod N`); ``None`` for an open tube.
+    fitted : Sleeves or None
+        Fitted sleeves at the ends (:mod:`.fitted`), instead of ``extend``'s.
     names : tuple of str or None
         What :meth:`locate` calls each segment (a run's ``"segment 2 between ports 2 and 3"``);
         ``None`` describes the tube as one joint, its rows as ``samples`` from the start ring.
+    bore_margin : float
+        For a bore (:meth:`bore`), how far its sleeves reach past the tube's: its
+        :meth:`texture` is the inner wall's, seen from inside the fitting.
     """
 
     outer: tuple[Segment, ...]
     inner: tuple[Segment, ...] | None = None
     start_extend: float = 0.0
     end_extend: float = 0.0
-    start_rim: IntArray | None = None
-    end_rim: IntArray | None = None
+    start_rim: Staircase = IDENTITY
+    end_rim: Staircase = IDENTITY
     closed_shift: int | None = None
     names: tuple[str, ...] | None = None
+    fitted: Sleeves | None = None
+    bore_margin: float = 0.0
 
     @property
     def hollow(self) -> bool:
@@ -91,6 +100,9 @@ class TubeLayout:
     @cached_property
     def outer_tube(self) -> tuple[list[FloatArray], TubeShape]:
         """Rows and shape of the outer surface (:func:`~.segment.tube_rows`)."""
+        if self.fitted is not None:
+            profiles = self.fitted.profiles("outer")
+            return fitted_tube_rows(self.outer, *profiles, margin=self.bore_margin)
         return tube_rows(self.outer, start_extend=self.start_extend, end_extend=self.end_extend)
 
     @cached_property
@@ -98,6 +110,8 @@ class TubeLayout:
         """Rows and shape of the inner surface, ``None`` for a solid tube."""
         if self.inner is None:
             return None
+        if self.fitted is not None:
+            return fitted_tube_rows(self.inner, *self.fitted.profiles("inner"))
         return tube_rows(self.inner, start_extend=self.start_extend, end_extend=self.end_extend)
 
     def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
@@ -124,11 +138,7 @@ class TubeLayout:
             return loop_structure(shape)
         if self.inner_tube is None:
             return solid_structure(shape, self.outer[0].start.circle, self.outer[-1].end.circle)
-        rims = (
-            b"" if rim is None else np.ascontiguousarray(rim, dtype=np.int64).tobytes()
-            for rim in (self.start_rim, self.end_rim)
-        )
-        return hollow_structure(shape, self.inner_tube[1], *rims)
+        return hollow_structure(shape, self.inner_tube[1], self.start_rim, self.end_rim)
 
     def texture(self) -> Any:
         """The :class:`~tubejoin.exchange.texture.TextureLayout` of :meth:`mesh`
@@ -136,11 +146,23 @@ class TubeLayout:
         turned by the frame shift, :func:`~.texturing.loop_texture`)."""
         if self.closed_shift is not None:
             return loop_texture(list(self.outer), self.closed_shift)
+        if self.bore_margin:
+            margin, extends = self.bore_margin, (self.start_extend, self.end_extend)
+            sleeves = None
+            if self.fitted is not None:  # rows as fitted_tube_rows lays them out
+                sleeves = self.fitted.lengthened(margin)
+                fits = self.fitted.profiles("outer")
+                extends = tuple(0.0 if fit is not None else margin for fit in fits)
+            solid = surface_texture(
+                list(self.outer), start_extend=extends[0], end_extend=extends[1], sleeves=sleeves
+            )
+            return bore_texture(solid, margin)
         return surface_texture(
             list(self.outer),
             None if self.inner is None else list(self.inner),
             start_extend=self.start_extend,
             end_extend=self.end_extend,
+            sleeves=self.fitted,
         )
 
     def volume(self, frames: Sequence[JointFrame]) -> float:
@@ -155,18 +177,18 @@ class TubeLayout:
             total += swept_volume(surfaces, frame)
         return total
 
-    def bore(self, margin: float) -> tuple[FloatArray, IntArray]:
-        """The inner surface as a capped solid, its sleeves lengthened by ``margin`` past both
-        ends (a fitting's bore): vertices ``(n, 3)`` and faces ``(m, 3)``."""
+    def bore(self, margin: float) -> TubeLayout:
+        """The inner surface as a capped solid tube, its sleeves lengthened by ``margin`` past
+        both ends (a fitting's bore): its :meth:`mesh` is the solid, its :meth:`texture` the
+        coordinates of the fitting's inner wall."""
         assert self.inner is not None, "a solid tube has no bore"
-        rows, shape = tube_rows(
+        return TubeLayout(
             self.inner,
             start_extend=self.start_extend + margin,
             end_extend=self.end_extend + margin,
+            fitted=None if self.fitted is None else self.fitted.of_bore(),
+            bore_margin=margin,
         )
-        start, end = cap_of(self.inner[0].start), cap_of(self.inner[-1].end)
-        vertices, faces, _ = loft_solid(rows, shape, start, end)
-        return vertices, faces
 
     def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:
         """Each wall's name, strip and step per face (see :func:`~.loft.tube_faces`)."""
@@ -174,6 +196,12 @@ class TubeLayout:
         if self.inner_tube is not None:
             walls.append(("inner wall", self.inner_tube[1]))
         return [(name, *tube_faces(shape)[1:]) for name, shape in walls]
+
+    def _first_rows(self, name: str) -> int:
+        """Rows of ``name``'s wall before the start ring (its start sleeve)."""
+        if self.fitted is None:
+            return int(self.start_extend > 0)
+        return self.fitted.rows("inner" if name == "inner wall" else "outer")[0]
 
     def _rows_text(self, name: str, row: np.ndarray, column: np.ndarray) -> list[str]:
         """``row`` (strips from the first ring, sleeves negative or past the end) and
@@ -221,13 +249,13 @@ class TubeLayout:
             that segment from 0 at its first ring).
         """
         which = np.unique(np.asarray(which, dtype=np.int64))
-        first = int(self.start_extend > 0)
         parts = []
         offset = 0
         for name, strips, steps in self.wall_faces():
             inside = which[(which >= offset) & (which < offset + len(strips))] - offset
             offset += len(strips)
             if len(inside):
+                first = self._first_rows(name)
                 parts.extend(self._rows_text(name, strips[inside] - first, steps[inside]))
         if self.closed:
             return "; ".join(parts)

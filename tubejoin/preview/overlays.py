@@ -136,19 +136,17 @@ def slices_overlay(
     -------
     Overlay
     """
-    from ..geometry.bias import slice_tangents
     from ..mesh.slices import slice_grid
 
-    args = (frame.start_tangent, frame.end_tangent, frame.bias_kind, frame.bias_params)
-    grid = slice_grid(start, end, *args, samples)
-    m0, m1 = slice_tangents(frame.bias_kind, start, end, *args[:2], frame.bias_params)
+    grid = slice_grid(start, end, frame.start_tangent, frame.end_tangent, frame.bias, samples)
+    m0, m1 = frame.bias.tangents(start, end, frame.start_tangent, frame.end_tangent)
     length0, length1 = np.linalg.norm(m0, axis=1), np.linalg.norm(m1, axis=1)
-    centre, _ = frame.centre_curve(96)
+    center, _ = frame.center_curve(96)
     return Overlay(
         curves=list(np.swapaxes(grid, 0, 1)),
         curve_values=(length0 + length1) / 2.0,
         loops=list(rings),
-        dashed=[centre],
+        dashed=[center],
         arrow_tails=np.vstack([start, end - m1 / 3.0]),
         arrow_vectors=np.vstack([m0, m1]) / 3.0,
         arrow_values=np.concatenate([length0, length1]),
@@ -158,14 +156,20 @@ def slices_overlay(
 
 def path_overlay(run: Run) -> Overlay:
     """The construction of a run: each segment's centre curve (dashed), every ring, and each
-    ring's travel tangent as an arrow one radius long, coloured by the ring's radius."""
-    from ..mesh.chain import chain_sections
+    ring's travel tangent as an arrow one radius long, coloured by the ring's radius.
+
+    Parameters
+    ----------
+    run : Run
+        A built run.
+    """
+    from ..mesh.chain_layout import chain_sections
 
     chain = run.chain
     sections = chain_sections(chain, run.frames, run.spec.segments)
     return Overlay(
         loops=[section.vertices for section in sections],
-        dashed=[frame.centre_curve(96)[0] for frame in run.frames.segments],
+        dashed=[frame.center_curve(96)[0] for frame in run.frames.segments],
         arrow_tails=chain.centers,
         arrow_vectors=chain.tangents * chain.radii[:, None],
         arrow_values=chain.radii,
@@ -176,7 +180,13 @@ def path_overlay(run: Run) -> Overlay:
 def built_overlay(built: Joint | Run | Assembly | Bridged) -> Overlay:
     """:func:`construction_overlay` of a joint, :func:`path_overlay` of a run,
     :func:`parts_overlay` of a fitting's parts and :func:`bridge_overlay` of a bridged mesh (its
-    original vertices come first), by the built type (:func:`_overlay_table`)."""
+    original vertices come first), by the built type (:func:`_overlay_table`).
+
+    Parameters
+    ----------
+    built : Joint, Run, Assembly or Bridged
+        What :func:`tubejoin.build` or :func:`tubejoin.bridge` returned.
+    """
     table = _overlay_table()
     for kind in type(built).__mro__:
         if kind in table:
@@ -206,7 +216,13 @@ def parts_overlay(assembly: Assembly) -> Overlay:
 
 
 def combine_overlays(overlays: Sequence[Overlay]) -> Overlay:
-    """One overlay drawing everything of ``overlays`` (the first one's label)."""
+    """One overlay drawing everything of ``overlays`` (the first one's label).
+
+    Parameters
+    ----------
+    overlays : sequence of Overlay
+        At least one.
+    """
     return Overlay(
         curves=[curve for overlay in overlays for curve in overlay.curves],
         curve_values=np.concatenate([overlay.curve_values for overlay in overlays]),

@@ -21,7 +21,7 @@ from ..geometry.hermite import normalize
 from ..typed import FloatArray
 
 MESH_COLOR = (0.55, 0.66, 0.80)
-"""Base colour of the surface (a light steel blue), lit by :func:`shade`."""
+"""Base colour of the surface (a light steel blue), lit by :func:`lighting`."""
 CREASE_DEGREES = 35.0
 """Corners whose smoothed normal is further than this from the face normal are shaded flat."""
 _SHADING = {"ambient": 0.22, "head": 0.48, "key": 0.38, "specular": 0.18, "shininess": 24.0}
@@ -37,6 +37,11 @@ VIEWS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] 
 
 def view_matrix(view: str) -> FloatArray:
     """The orthographic view of name ``view``.
+
+    Parameters
+    ----------
+    view : str
+        ``iso``, ``front``, ``side`` or ``top`` (:data:`VIEWS`).
 
     Returns
     -------
@@ -58,7 +63,13 @@ def view_matrix(view: str) -> FloatArray:
 
 
 def face_normals(vertices: FloatArray, faces: NDArray[np.integer]) -> FloatArray:
-    """Area-weighted (unnormalised) face normals ``(m, 3)`` of outward-wound triangles."""
+    """Area-weighted (unnormalised) face normals ``(m, 3)`` of outward-wound triangles.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    """
     a, b, c = (vertices[faces[:, i]] for i in range(3))
     return np.cross(b - a, c - a)
 
@@ -72,6 +83,8 @@ def corner_normals(
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
+    crease_degrees : float
+        Corners whose vertex normal is more than this off the face normal take the face normal.
 
     Returns
     -------
@@ -89,8 +102,15 @@ def corner_normals(
     return np.where(keep[..., None], smooth, flat[:, None, :])
 
 
-def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
+def lighting(normals: FloatArray, matrix: FloatArray) -> FloatArray:
     """Light intensity of unit ``normals`` ``(..., 3)`` seen through view ``matrix`` ``(3, 3)``.
+
+    Parameters
+    ----------
+    normals : (..., 3) float
+        Unit normals.
+    matrix : (3, 3) float
+        The view (:func:`view_matrix`).
 
     Returns
     -------
@@ -111,3 +131,7 @@ def shade(normals: FloatArray, matrix: FloatArray) -> FloatArray:
 def project(points: FloatArray, matrix: FloatArray) -> FloatArray:
     """Screen ``x, y`` ``(k, 2)`` of world ``points`` ``(k, 3)``."""
     return np.reshape(points, (-1, 3)) @ matrix[:2].T
+
+
+shade = lighting
+"""The old name of :func:`lighting`, kept for importers."""

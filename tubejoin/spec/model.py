@@ -1,5 +1,8 @@
 """The spec's value objects: what the user asked for, validated on construction.
 
+A tube end's section (a circle or a :class:`~.section.Profile`) is described in
+:mod:`.section`; its names are re-exported here.
+
 Each object checks its own fields in ``__post_init__`` with the validators of :mod:`.fields`
 (the same ones, with the same messages, that :func:`~tubejoin.spec.parse_spec` applies to a
 file) and stores them in canonical form: floats, tuples, unit directions. So
@@ -17,6 +20,8 @@ from typing import Any
 
 from ..errors import SpecError
 from . import fields
+from .fit import fitted_end, resolve_spec_ends, sleeve_rows
+from .section import Profile, check_section, radius_or_diameter, section_outlines, section_profile
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -49,188 +54,6 @@ PAIRINGS = ("arclength", "normal", "distance")
 """Pairing rules (:data:`tubejoin.geometry.pairing.RULES`), the default first."""
 
 
-def radius_or_diameter(data: Mapping[str, Any], path: str, radius: str = "radius") -> Any:
-    """The radius given in ``data`` as ``radius`` or as ``diameter`` (halved); not both.
-
-    Returns ``None`` when neither is given. A diameter that is not a number is passed on as
-    given, for the radius validator to name.
-    """
-    diameter = "diameter" if radius == "radius" else f"{radius}_diameter"
-    given_radius, given_diameter = data.get(radius), data.get(diameter)
-    if given_radius is not None and given_diameter is not None:
-        raise SpecError(
-            fields.join(path, diameter),
-            f"give {radius} or {diameter}, not both (got {fields.fmt(given_radius)} and "
-            f"{fields.fmt(given_diameter)})",
-        )
-    if given_diameter is None:
-        return given_radius
-    with fields.within(path):
-        value = fields.number(given_diameter, diameter, exclusive_minimum=0.0)
-    return value / 2.0
-
-
-@dataclass(frozen=True)
-class Profile:
-    """A closed profile of a tube end: a shape of :data:`tubejoin.geometry.profiles.SHAPES`
-    and its parameters, in the ring frame :math:`(u, v)`.
-
-    ``params`` may spell a radius as a ``diameter`` (not both); it is stored as the radius.
-    Validation is the shape's own (a corner radius over half the smaller side, a
-    self-intersecting or zero-area ``points`` polygon are errors naming the parameter).
-    """
-
-    shape: str
-    params: Mapping[str, Any] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        from ..geometry.profiles import SHAPES, ProfileError, make_profile
-
-        if not isinstance(self.shape, str) or self.shape not in SHAPES:
-            close = fields.unknown_key(self.shape, tuple(SHAPES)).removeprefix("unknown key; ")
-            raise SpecError("shape", f"unknown profile shape {fields.fmt(self.shape)}; {close}")
-        entry = SHAPES[self.shape]
-        aliases = tuple(p.diameter for p in entry.parameters.values() if p.diameter)
-        given = dict(fields.mapping(self.params, "", (*entry.parameters, *aliases)))
-        params: dict[str, Any] = {}
-        for name, parameter in entry.parameters.items():
-            value = radius_or_diameter(given, "", name) if parameter.diameter else given.get(name)
-            if value is None:
-                if parameter.required:
-                    raise SpecError(name, f"is required for a {self.shape}")
-                continue
-            if parameter.kind == "integer":
-                params[name] = fields.integer(value, name, minimum=int(parameter.minimum or 0))
-            elif parameter.kind == "points":
-                params[name] = _points(value, name)
-            else:
-                params[name] = fields.number(
-                    value,
-                    name,
-                    minimum=parameter.minimum,
-                    exclusive_minimum=parameter.exclusive_minimum,
-                )
-        try:
-            make_profile(self.shape, params)
-        except ProfileError as error:
-            raise SpecError(error.field, error.message) from None
-        fields.store(self, params=params)
-
-    @property
-    def outline(self) -> Any:
-        """The geometry's profile object (:func:`tubejoin.geometry.profiles.make_profile`)."""
-        from ..geometry.profiles import make_profile
-
-        return make_profile(self.shape, self.params)
-
-
-def _points(value: Any, path: str) -> tuple[tuple[float, float], ...]:
-    """A list of ``[u, v]`` pairs of finite numbers."""
-    if not isinstance(value, list | tuple):
-        raise SpecError(path, f"must be a list of [u, v] points, got {fields.kind(value)}")
-    points = []
-    for index, item in enumerate(value):
-        where = f"{path}[{index}]"
-        if not isinstance(item, list | tuple) or len(item) != 2:
-            raise SpecError(where, f"must be a point [u, v], got {fields.kind(item)}")
-        points.append(
-            (fields.number(item[0], f"{where}[0]"), fields.number(item[1], f"{where}[1]"))
-        )
-    return tuple(points)
-
-
-def section_profile(radius: Any, profile: Any) -> Profile | None:
-    """The :class:`Profile` of a ring given as ``radius`` (a circle: ``None``) or ``profile``
-    (a :class:`Profile` or its mapping), exactly one of the two."""
-    if isinstance(profile, Mapping):
-        data = dict(profile)
-        with fields.within("profile"):
-            shape = fields.lookup(data, "shape", "shape")
-            profile = Profile(shape, {k: v for k, v in data.items() if k != "shape"})
-    if profile is not None and not isinstance(profile, Profile):
-        raise SpecError("profile", f"must be a mapping, got {fields.kind(profile)}")
-    if profile is None and radius is None:
-        raise SpecError("radius", "is required (or give a profile)")
-    if profile is not None and radius is not None:
-        raise SpecError("profile", "give radius (a circle) or profile, not both")
-    return profile
-
-
-def section_outlines(
-    section: Any, where: str, *, wall: float | None = None, wall_field: str = "wall"
-) -> list[tuple[Any, str]]:
-    """The outlines a ring of ``section`` is sampled on: its profile and, with a ``wall``, the
-    profile's inward offset (:func:`~tubejoin.geometry.profiles.offset`), each with the words
-    that say which it is in a message (``""``, ``"offset by the wall 1.13, "``). None for a
-    circle: every count ``>= 3`` holds it, and its wall is checked against its radius by whoever
-    knows which radius that is.
-
-    Raises
-    ------
-    SpecError
-        Naming ``wall_field`` when the offset vanishes or splits (``wall: 5 is too thick for
-        path[0].profile: …``); ``where`` is the profile's field.
-    """
-    if section.circle:
-        return []
-    from ..geometry.profiles import ProfileError, offset
-
-    outlines = [(section.outline, "")]
-    if wall is not None:
-        try:
-            outlines.append((offset(section.outline, wall), f"offset by the wall {wall:g}, "))
-        except ProfileError as error:
-            raise SpecError(
-                wall_field, f"{fields.fmt(wall)} is too thick for {where}: {error.message}"
-            ) from None
-    return outlines
-
-
-def check_section(
-    section: Any,
-    segments: int | None,
-    where: str,
-    *,
-    wall: float | None = None,
-    wall_field: str = "wall",
-) -> None:
-    """Refuse a profile section that its ring cannot be built from, naming the field.
-
-    A ring of ``segments`` vertices must hold every pinned point
-    (:func:`~tubejoin.geometry.profiles.check_segments`) of each of the
-    :func:`section_outlines`: the profile and, with a ``wall``, its inward offset, which must
-    exist (an offset deeper than a rounded corner makes that corner sharp).
-
-    Parameters
-    ----------
-    section : TubeEnd, Port or Reduce
-        Anything with ``circle`` and ``outline``.
-    segments : int or None
-        The ring's vertex count; ``None`` when a tolerance chooses it (then only the offset is
-        checked, and the tolerance chooses no fewer than :meth:`Spec.fewest_segments`).
-    where : str
-        The profile's field, named in the message (``end.profile``, ``path[1].profile``).
-    wall, wall_field : optional
-        The wall thickness at this section and the field it was given in.
-
-    Raises
-    ------
-    SpecError
-        Naming ``where`` (``path[1].profile: segments 4 is fewer than the 5 vertices a polygon
-        with 5 sharp corners needs``), or ``wall_field`` when the offset vanishes or splits.
-    """
-    from ..geometry.profiles import ProfileError, check_segments
-
-    outlines = section_outlines(section, where, wall=wall, wall_field=wall_field)
-    if segments is None:
-        return
-    for outline, offset_by in outlines:
-        try:
-            check_segments(outline, segments)
-        except ProfileError as error:
-            raise SpecError(where, f"{offset_by}segments {error.message}") from None
-
-
 @dataclass(frozen=True)
 class TubeEnd:
     """One tube end: its ring's centre and axis, and its section.
@@ -238,7 +61,8 @@ class TubeEnd:
     ``direction`` points *out of its own tube toward the joint*; any non-zero length is accepted
     and stored normalised. The section is a circle of ``radius`` (the historical ring) or a
     ``profile``, exactly one of the two. ``segments`` (vertices around this end's ring) and
-    ``wall`` (this end's wall thickness) override the spec's top-level values when given.
+    ``wall`` (this end's wall thickness) override the spec's top-level values when given. A
+    ``fit`` (:mod:`.fit`) describes the pipe the end fits instead of its section.
 
     Raises
     ------
@@ -253,9 +77,12 @@ class TubeEnd:
     profile: Profile | None = None
     segments: int | None = None
     wall: float | None = None
+    fit: Any = None
 
     def __post_init__(self) -> None:
-        profile = section_profile(self.radius, self.profile)
+        fit = fitted_end(self)
+        unresolved = fit is not None and self.radius is None  # its Spec resolves it (.fit)
+        profile = None if unresolved else section_profile(self.radius, self.profile)
         fields.store(
             self,
             center=fields.vector(self.center, "center"),
@@ -267,8 +94,10 @@ class TubeEnd:
             if self.segments is None
             else fields.integer(self.segments, "segments", minimum=3),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            fit=fit,
         )
-        check_section(self, self.segments, "profile")
+        if not unresolved:
+            check_section(self, self.segments, "profile")
 
     @property
     def circle(self) -> bool:
@@ -332,8 +161,11 @@ class Bias:
 class Spec:
     """A validated joint spec. Build it with :func:`tubejoin.build`.
 
-    Every field obeys the rules of the README's spec reference, checked on construction:
+    Every field obeys the rules of docs/spec-reference.md, checked on construction:
     ``bias`` may also be given as a rule name (``"arc"``).
+
+    ``min_wall`` is the thinnest printable wall (:mod:`tubejoin.checks.printability`; ``None``:
+    0.8 mm in the spec's units).
 
     ``volume_band`` is the accepted range of the joint's volume over its centreline estimate
     (``(low, high)``, or ``"off"`` to skip that check; ``None`` means the default).
@@ -368,6 +200,7 @@ class Spec:
     fixed_segments: bool = False
     fixed_samples: bool = False
     volume_band: tuple[float, float] | str = DEFAULT_VOLUME_BAND
+    min_wall: float | None = None
 
     def __post_init__(self) -> None:
         for key in ("start", "end"):
@@ -400,7 +233,9 @@ class Spec:
                 if self.volume_band is None
                 else fields.band(self.volume_band, "volume_band")
             ),
+            min_wall=fields.optional_number(self.min_wall, "min_wall", exclusive_minimum=0.0),
         )
+        fields.store(self, **resolve_spec_ends(self))
         self._check_together()
 
     def _check_together(self) -> None:
@@ -472,8 +307,8 @@ class Spec:
 
     def fewest_segments(self, key: str) -> int:
         """The fewest vertices end ``key``'s ring can have: every pinned point of its profile
-        and, when hollow, of its bore (:func:`section_outlines`; 3 for a circle), and a vertex
-        for every index of ``keys`` on that ring. A tolerance chooses no fewer."""
+        and, when hollow, of its bore (:func:`~.section.section_outlines`; 3 for a circle), and a
+        vertex for every index of ``keys`` on that ring. A tolerance chooses no fewer."""
         from ..geometry.profiles import minimum_segments
 
         tube_end = getattr(self, key)
@@ -530,11 +365,13 @@ class Spec:
         fans = 0 if self.hollow else 2
         n0, n1 = start_segments, end_segments
         sleeves = (self.start.extend > 0, self.end.extend > 0)
+        hollow = self.hollow
+        fitted = n0 * sleeve_rows(self.start, hollow) + n1 * sleeve_rows(self.end, hollow)
         if self.identity_pairing(n0, n1):
-            return surfaces * (samples + sum(sleeves)) * n0 + fans
+            return surfaces * (samples + sum(sleeves)) * n0 + fans + fitted
         interior = max(samples - 2, 0) * (n0 + n1)
         rings = n0 * (1 + sleeves[0]) + n1 * (1 + sleeves[1])
-        return surfaces * (interior + rings) + fans
+        return surfaces * (interior + rings) + fans + fitted
 
 
 def _keys(value: Any) -> tuple[tuple[int, int], ...]:

@@ -18,9 +18,11 @@ from typing import Any
 from ..errors import SpecError
 from ..limits import MAX_FILE_BYTES
 from . import fields
-from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd, radius_or_diameter
+from .model import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, Bias, Spec, TubeEnd
 from .reading import STDIN, STDIN_LABEL, read_yaml_documents
-from .run import STEP_KINDS, AnySpec, PartsSpec, Port, RunSpec, Step, Straight
+from .run import AnySpec, PartsSpec, Port, RunSpec
+from .section import radius_or_diameter
+from .steps import STEP_KINDS, Step, Straight
 
 __all__ = [
     "RUN_FORMS",
@@ -47,8 +49,19 @@ _TOP_KEYS = (
     "keys",
     "tolerance",
     "volume_band",
+    "min_wall",
 )
-_END_KEYS = ("center", "direction", "radius", "diameter", "profile", "segments", "extend", "wall")
+_END_KEYS = (
+    "center",
+    "direction",
+    "radius",
+    "diameter",
+    "profile",
+    "segments",
+    "extend",
+    "wall",
+    "fit",
+)
 
 
 def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> AnySpec:
@@ -56,6 +69,13 @@ def load_spec(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) 
 
     The joint's ``name`` defaults to the file's stem, made a valid name (:func:`default_name`).
     ``path = "-"`` reads standard input; the name then defaults to ``joint``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The spec file; ``"-"`` reads standard input.
+    max_bytes : int
+        Files larger than this are refused before they are parsed (default 1 MiB).
 
     Raises
     ------
@@ -92,6 +112,11 @@ def default_name(path: str | os.PathLike[str]) -> str:
     Accented letters lose their accents (Unicode NFKD, combining marks dropped: ``mön elbow`` →
     ``mon-elbow``, ``ﬁtting`` → ``fitting``); every run of other characters becomes one ``-``,
     and ``-`` at either end is dropped. A stem with nothing left (``弯头``) gives ``joint``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The spec file (only its stem is used).
     """
     decomposed = unicodedata.normalize("NFKD", Path(path).stem)
     letters = "".join(c for c in decomposed if not unicodedata.combining(c))
@@ -156,6 +181,7 @@ def _parse(data: Any, default_name: str, source: str | None) -> Spec:
         fixed_segments=top.get("segments") is not None,
         fixed_samples=top.get("samples") is not None,
         volume_band=fields.lookup(top, "volume_band", "volume_band", None),
+        min_wall=fields.lookup(top, "min_wall", "min_wall", None),
     )
 
 
@@ -173,6 +199,7 @@ def _tube_end(data: Mapping[str, Any], key: str) -> TubeEnd:
             profile=profile,
             segments=fields.lookup(end, "segments", "segments", None),
             wall=fields.lookup(end, "wall", "wall", None),
+            fit=fields.lookup(end, "fit", "fit", None),
         )
 
 
@@ -214,7 +241,17 @@ RUN_FORMS = ("path", "steps", "bend", "parts")
 _SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall", "tolerance")
 _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
-_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall", "tolerance")
+_PARTS_KEYS = (
+    "name",
+    "units",
+    "parts",
+    "segments",
+    "samples",
+    "bias",
+    "wall",
+    "tolerance",
+    "min_wall",
+)
 _INHERITED = ("segments", "samples", "bias", "wall", "tolerance")
 _PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples", "tolerance")
 _START_KEYS = ("center", "direction", "radius", "diameter")
@@ -371,6 +408,8 @@ def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
             if key in item:
                 raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
         merged = {**shared, **item, "units": units}
+        if not is_run_form(merged) and top.get("min_wall") is not None:
+            merged.setdefault("min_wall", top["min_wall"])  # a joint part's printability
         with fields.within(here):
             if is_run_form(merged):
                 parts.append(_run(merged, f"part-{index + 1}", None))

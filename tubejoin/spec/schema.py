@@ -8,12 +8,21 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..geometry.bias import RULES, Parameter
-from ..geometry.profiles import SHAPES, ShapeParameter
+from ..geometry.bias import RULES
+from ..geometry.parameters import Parameter
+from ..geometry.profiles import SHAPES
 from . import DEFAULT_SAMPLES, DEFAULT_SEGMENTS, DEFAULT_VOLUME_BAND, NAME_PATTERN, UNITS
+from .fit import fit_schema
 from .model import PAIRINGS
 
 __all__ = ["spec_schema"]
+
+MIN_WALL = {
+    "type": "number",
+    "exclusiveMinimum": 0,
+    "description": "Thinnest printable wall: a thinner one is a warning (an error with "
+    "--strict); default 0.8 mm.",
+}
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
@@ -40,19 +49,7 @@ def _section(*, profile: str | None) -> dict[str, Any]:
 
 
 def _parameter(parameter: Parameter) -> dict[str, Any]:
-    schema: dict[str, Any] = {"type": "number", "description": parameter.description}
-    if parameter.default is not None:
-        schema["default"] = parameter.default
-    if parameter.minimum is not None:
-        schema["minimum"] = parameter.minimum
-    if parameter.exclusive_minimum is not None:
-        schema["exclusiveMinimum"] = parameter.exclusive_minimum
-    if parameter.maximum is not None:
-        schema["maximum"] = parameter.maximum
-    return schema
-
-
-def _shape_parameter(parameter: ShapeParameter) -> dict[str, Any]:
+    """The schema of one parameter of a bias rule or a profile shape."""
     if parameter.kind == "points":
         point = {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2}
         return {
@@ -71,6 +68,8 @@ def _shape_parameter(parameter: ShapeParameter) -> dict[str, Any]:
         schema["minimum"] = parameter.minimum
     if parameter.exclusive_minimum is not None:
         schema["exclusiveMinimum"] = parameter.exclusive_minimum
+    if parameter.maximum is not None:
+        schema["maximum"] = parameter.maximum
     return schema
 
 
@@ -80,10 +79,10 @@ def _profile_variant(name: str) -> dict[str, Any]:
     required: list[str] = ["shape"]
     alternatives = []
     for key, parameter in shape.parameters.items():
-        properties[key] = _shape_parameter(parameter)
+        properties[key] = _parameter(parameter)
         if parameter.diameter:
             properties[parameter.diameter] = {
-                **_shape_parameter(parameter),
+                **_parameter(parameter),
                 "description": f"twice the {key}, instead of it",
             }
             if parameter.required:
@@ -104,6 +103,8 @@ def _profile_variant(name: str) -> dict[str, Any]:
 
 def _tube_end(which: str) -> dict[str, Any]:
     section = _section(profile="A closed profile in the ring frame (u = seam, v = t × u).")
+    section["oneOf"] = [*section["oneOf"], {"required": ["fit"]}]
+    section["properties"]["fit"] = fit_schema()
     return {
         "type": "object",
         "description": f"The {which} tube's end: its ring and its section (a circle of radius "
@@ -229,6 +230,7 @@ def _joint_form() -> dict[str, Any]:
                     },
                 ],
             },
+            "min_wall": MIN_WALL,
         },
     }
 
@@ -376,6 +378,7 @@ def _parts_form() -> dict[str, Any]:
         "required": ["parts"],
         "properties": {
             **properties,
+            "min_wall": MIN_WALL,
             "parts": {
                 "type": "array",
                 "minItems": 1,
