@@ -258,3 +258,51 @@ def arc_points(
         np.sin(phi) * np.asarray(t_s, dtype=np.float64)
         + (1.0 - np.cos(phi)) * np.asarray(toward, dtype=np.float64)
     )
+
+
+def torus_distance(
+    points: ArrayLike,
+    start_center: ArrayLike,
+    start_tangent: ArrayLike,
+    toward: ArrayLike,
+    bend_radius: float,
+    theta: float,
+    tube_radius: float,
+) -> FloatArray:
+    r"""Distance of each point from the wall of a torus section: a tube of radius :math:`r`
+    along the bend of radius :math:`R` from ``start_center`` (travel :math:`t_0`, bend centre
+    :math:`C = c_0 + R\,n` with :math:`n` = ``toward``) turning :math:`\theta` about
+    :math:`z = t_0 \times n`.
+
+    Closed form: with :math:`x = -n`, :math:`y = t_0` and a point's height :math:`h`, distance
+    :math:`\rho` from the axis and angle :math:`\varphi` about it (from :math:`x` toward
+    :math:`y`), the distance is :math:`\bigl|\sqrt{(\rho - R)^2 + h^2} - r\bigr|` for
+    :math:`0 \le \varphi \le \theta` (the nearest point of the whole torus lies in the point's
+    meridian plane); outside the bend, the distance from the nearer end circle.
+
+    Parameters
+    ----------
+    points : (k, 3) float
+    start_center, start_tangent, toward : (3,) float
+        :math:`c_0`, unit :math:`t_0`, unit :math:`n \perp t_0`.
+    bend_radius, theta, tube_radius : float
+        :math:`R`, :math:`\theta` (radians, :math:`0 < \theta < 2\pi`), :math:`r`.
+
+    Returns
+    -------
+    (k,) float
+    """
+    n = np.asarray(toward, dtype=np.float64)
+    y = np.asarray(start_tangent, dtype=np.float64)
+    z = np.cross(y, n)
+    p = np.asarray(points, dtype=np.float64) - (np.asarray(start_center) + bend_radius * n)
+    px, py, h = -(p @ n), p @ y, p @ z
+    rho = np.hypot(px, py)
+    phi = np.mod(np.arctan2(py, px), 2.0 * np.pi)
+    inside = phi <= theta
+    wall = np.abs(np.hypot(rho - bend_radius, h) - tube_radius)
+    nearer_end = np.where(phi - theta < 2.0 * np.pi - phi, theta, 0.0)  # outside: which end
+    along = px * np.cos(nearer_end) + py * np.sin(nearer_end)
+    off = py * np.cos(nearer_end) - px * np.sin(nearer_end)
+    ring = np.hypot(off, np.abs(np.hypot(along - bend_radius, h) - tube_radius))
+    return np.where(inside, wall, ring)

@@ -192,7 +192,8 @@ def surface_distance(
     forward-difference Jacobian (``step`` in parameter units, backward at the upper end),
     :math:`t` clamped to :math:`[0, 1]`, :math:`\sigma` wrapped with ``periodic`` else clamped. A
     step is kept only where it brings the point closer, so the result never exceeds the distance
-    at the guess; points stop iterating once a step gains less than :math:`10^{-12}` relative.
+    at the guess; points stop iterating once a step gains less than :math:`10^{-12}` relative, and
+    points within :math:`10^{-12}` of the surface at their guess take no step.
     Three surface evaluations per step, over the points still moving. ``iterations=0`` gives the
     distance to the surface point of the guessed parameters, an upper bound.
 
@@ -211,7 +212,9 @@ def surface_distance(
     params = np.array(guesses, dtype=np.float64)
     here = surface(params)
     distance = np.linalg.norm(here - points, axis=1)
-    active = np.arange(len(points))
+    # a point already on the surface (a vertex of a hermite slice) cannot gain what the stopping
+    # rule below asks for: it takes no steps
+    active = np.flatnonzero(distance > 1e-12)
     for _ in range(iterations):  # a few Gauss–Newton steps, each vectorised over all points
         p, on, target = params[active], here[active], points[active]
         columns = []
@@ -254,3 +257,66 @@ def surface_distance(
         if active.size == 0:
             break
     return distance
+
+
+def largest_distances(
+    points: ArrayLike,
+    guesses: ArrayLike,
+    surface: Surface,
+    groups: ArrayLike,
+    *,
+    iterations: int = 8,
+    chunk: int = 512,
+) -> FloatArray:
+    r"""The largest :func:`surface_distance` within each group of points, refining only the
+    points that can be largest.
+
+    The distance to the surface point of a point's own parameters is an upper bound
+    :math:`u_i` on its refined distance :math:`d_i \le u_i` (:func:`surface_distance` keeps a
+    step only where it brings the point closer). A group's largest refined distance so far,
+    :math:`M_g`, therefore already is the group's largest once no unrefined point of it has
+    :math:`u_i > M_g`: points are refined, those of largest :math:`u_i` first and ``chunk`` at
+    a time, until none is left that could raise a group's maximum. The result equals the
+    maxima over every point refined; on a tube whose points are all about as far as their
+    bound (a straight or bent tube between equal rings) only the points near the maximum are.
+
+    Parameters
+    ----------
+    points : (k, 3) float
+    guesses : (k, 2) float
+    surface : callable
+        ``(k, 2)`` → ``(k, 3)``, vectorised.
+    groups : (g, k) bool
+        Membership of each point in each group; every group non-empty.
+    iterations : int
+        Gauss–Newton steps of each refined point.
+    chunk : int
+        Points refined at a time (> 0); changes only the work done, not the result.
+
+    Returns
+    -------
+    (g,) float
+        Each group's largest distance.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    guesses = np.asarray(guesses, dtype=np.float64)
+    groups = np.asarray(groups, dtype=bool)
+    upper = surface_distance(points, guesses, surface, iterations=0)
+    if iterations == 0:
+        return np.array([upper[g].max() for g in groups])
+    distance = upper.copy()
+    refined = np.zeros(len(points), dtype=bool)
+    while True:
+        known = [distance[g & refined].max(initial=-np.inf) for g in groups]
+        needed = np.zeros(len(points), dtype=bool)
+        for group, largest in zip(groups, known, strict=True):
+            needed |= group & ~refined & (upper > largest)
+        candidates = np.flatnonzero(needed)
+        if candidates.size == 0:
+            return np.array(known)
+        if candidates.size > chunk:
+            candidates = candidates[np.argpartition(-upper[candidates], chunk - 1)[:chunk]]
+        distance[candidates] = surface_distance(
+            points[candidates], guesses[candidates], surface, iterations=iterations
+        )
+        refined[candidates] = True

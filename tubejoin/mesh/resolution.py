@@ -14,8 +14,13 @@ triangles' centroids: from each point, Gauss–Newton steps
 parameters (the corners' parameters combined as the point combines the corners) and move to the
 nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles lie
 along the surface away from their parameters' point: on ``samples/square-to-round.yaml`` with
-``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656. Caps, rims
-and sleeves are flat or straight: their deviation is the ring's, measured on the ring rows.
+``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656. The
+upper bound still saves the work: only the points whose bound exceeds the largest distance
+found so far are stepped (:func:`~tubejoin.geometry.tolerance.largest_distances`, the same
+maxima), and a segment that is a torus section (:func:`segment_torus`) is measured in closed
+form (:func:`~tubejoin.geometry.arcs.torus_distance`) — 0.054 → 0.018 s on
+``samples/elbow.yaml``, 0.14 → 0.007 s on ``samples/arc-elbow.yaml``. Caps, rims and sleeves are
+flat or straight: their deviation is the ring's, measured on the ring rows.
 
 Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
 each direction getting half the tolerance (the errors add at a quad's centre):
@@ -53,9 +58,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import SpecError
-from ..geometry.arcs import arc_intervals, circular_slices, stands_for_circles
+from ..geometry.arcs import arc_intervals, circular_slices, stands_for_circles, torus_distance
+from ..geometry.path import circular_bend
 from ..geometry.profiles import segments_for_tolerance
-from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
+from ..geometry.tolerance import (
+    Placement,
+    largest_distances,
+    slice_samples,
+    staircase_surface,
+)
 from ..typed import FloatArray
 from .layout import JointLayout, joint_layout
 from .segment import Segment
@@ -125,31 +136,70 @@ def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
     parameters, an upper bound)."""
     grid = segment.grid
     rows, slices = grid.shape[:2]
-    surface = segment_surface(segment)
     wrapped = np.concatenate([grid, grid[:, :1]], axis=1)  # (S, K + 1, 3)
     t_rows = np.linspace(0.0, 1.0, rows)
     k, r = np.meshgrid(np.arange(slices), np.arange(rows), indexing="xy")
-    found: dict[str, list[FloatArray]] = {name: [] for name, _ in _STENCILS}
-    ring_rows: dict[str, FloatArray] = {}
+    meshes, guesses, names, first_rows = [], [], [], []
     for name, corners in _STENCILS:
         last_row = rows - (1 if any(dr for _, dr in corners) else 0)
         kk, rr = k[:last_row].ravel(), r[:last_row].ravel()
-        mesh = sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners)
+        meshes.append(sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners))
         tau = sum(kk + dk for dk, _ in corners) / len(corners)
         t = sum(t_rows[rr + dr] for _, dr in corners) / len(corners)
-        guesses = np.stack([tau / slices, t], axis=1)
-        distance = surface_distance(mesh, guesses, surface, iterations=iterations)
-        found[name].append(distance)
-        if name == "ring":
-            ring_rows["start"] = distance[rr == 0]
-            ring_rows["end"] = distance[rr == rows - 1]
-    every = np.concatenate([d for ds in found.values() for d in ds])
-    return Deviation(
-        maximum=float(every.max()),
-        start_ring=float(ring_rows["start"].max()),
-        end_ring=float(ring_rows["end"].max()),
-        along=float(np.concatenate(found["along"]).max()),
+        guesses.append(np.stack([tau / slices, t], axis=1))
+        names.append(np.full(len(kk), name))
+        first_rows.append(rr)
+    names_of, row_of = np.concatenate(names), np.concatenate(first_rows)
+    ring = names_of == "ring"
+    groups = np.stack(
+        [
+            np.ones(len(names_of), dtype=bool),
+            ring & (row_of == 0),
+            ring & (row_of == rows - 1),
+            names_of == "along",
+        ]
     )
+    points = np.concatenate(meshes)
+    torus = segment_torus(segment) if iterations > 0 else None
+    if torus is not None:  # the nearest surface point in closed form
+        distance = torus_distance(points, *torus)
+        return Deviation(*(float(distance[group].max()) for group in groups))
+    largest = largest_distances(
+        points, np.concatenate(guesses), segment_surface(segment), groups, iterations=iterations
+    )
+    return Deviation(*map(float, largest))
+
+
+def segment_torus(
+    segment: Segment,
+) -> tuple[FloatArray, FloatArray, FloatArray, float, float, float] | None:
+    """The torus section a segment's surface is, when it is one: slices standing for circles
+    (:func:`~tubejoin.geometry.arcs.stands_for_circles`) between two equal circles on a
+    planar circular bend, every slice on its circle (the torus's parallels).
+
+    Parameters
+    ----------
+    segment : Segment
+
+    Returns
+    -------
+    tuple or None
+        The arguments of :func:`~tubejoin.geometry.arcs.torus_distance` after the points, else
+        ``None``.
+    """
+    start, end = segment.start, segment.end
+    if not stands_for_circles(segment.bias) or start.radius is None or end.radius is None:
+        return None
+    if abs(start.radius - end.radius) > 1e-12 * start.radius:
+        return None
+    bend = circular_bend(start.center, start.tangent, end.center, end.tangent)
+    if bend is None:
+        return None
+    a, b = segment.ends
+    if not circular_slices(a, b, start.tangent, end.tangent)[0].all():
+        return None
+    theta, bend_radius, toward = bend
+    return start.center, start.tangent, toward, bend_radius, theta, float(start.radius)
 
 
 def surface_deviation(segments: Sequence[Segment], *, iterations: int = 8) -> Deviation:
