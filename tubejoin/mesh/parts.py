@@ -20,10 +20,13 @@ when rounding makes its slivers cross their neighbours, they are collapsed
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..checks import CheckReport, as_stored, check
 from ..errors import SpecError
@@ -45,6 +48,10 @@ BORE_MARGIN = 0.5
 
 GROUP_STRIDE = 16
 """Smoothing groups of part ``p`` are numbered from ``p * GROUP_STRIDE`` through the union."""
+
+BORE_GROUPS = 8
+"""A part's bore's faces are numbered from ``p * GROUP_STRIDE + BORE_GROUPS``: the face ids tell
+each face of the union the part, and the surface of it, it lies on."""
 
 
 @dataclass(frozen=True)
@@ -204,6 +211,36 @@ def _part_failure(name: str, report: CheckReport) -> CheckReport:
     return replace(report, failures=[f"part {name}: {failure}" for failure in report.failures])
 
 
+def locate_union_faces(names: Sequence[str], ids: IntArray, which: ArrayLike) -> str:
+    """Where faces of a fitting's union are: the part, and the part's surface, each lies on
+    (its face id, :data:`GROUP_STRIDE` and :data:`BORE_GROUPS`).
+
+    Parameters
+    ----------
+    names : sequence of str
+        The parts' names, in order.
+    ids : (m,) int
+        The union's face ids.
+    which : (k,) int
+        Face indices.
+
+    Returns
+    -------
+    str
+        e.g. ``"part main, outside: faces 12, 40; part branch, bore: faces 7"``.
+    """
+    which = np.unique(np.asarray(which, dtype=np.int64))
+    part, surface = np.divmod(ids[which], GROUP_STRIDE)
+    in_bore = surface >= BORE_GROUPS
+    texts = []
+    for number, bore in sorted(set(zip(part.tolist(), in_bore.tolist(), strict=True))):
+        mine = which[(part == number) & (in_bore == bore)]
+        listed = ", ".join(str(int(i)) for i in mine[:5]) + (" …" if len(mine) > 5 else "")
+        name = names[number] if number < len(names) else str(number)
+        texts.append(f"part {name}, {'bore' if bore else 'outside'}: faces {listed}")
+    return "; ".join(texts)
+
+
 def _volume_failures(volume: float, part_volumes: list[float], hollow: bool) -> list[str]:
     total = sum(part_volumes)
     low = 0.0 if hollow else max(part_volumes)
@@ -277,10 +314,11 @@ def build_parts(
         for index, part in enumerate(built)
     ]
     bores = []
-    for part_spec, part in zip(spec.parts, built, strict=True):
+    for index, (part_spec, part) in enumerate(zip(spec.parts, built, strict=True)):
         if (bore := part_bore(part_spec, part)) is not None:
             vertices, faces, groups = bore.mesh()
-            bores.append(textured_solid(vertices, faces, groups, bore.texture()))
+            ids = groups + GROUP_STRIDE * index + BORE_GROUPS
+            bores.append(textured_solid(vertices, faces, groups, bore.texture(), face_ids=ids))
     union = union_mesh(solids, bores)
     if len(union.vertices) > max_vertices:
         raise SpecError(
@@ -292,13 +330,22 @@ def build_parts(
     report = None
     if check_mesh:
         genus = fitting_genus(spec.parts, exposed)
+        names = [part.name for part in built]
         report = check(
-            as_stored(union.vertices), union.faces, expected_genus=genus, self_check=self_check
+            as_stored(union.vertices),
+            union.faces,
+            expected_genus=genus,
+            self_check=self_check,
+            locate=partial(locate_union_faces, names, union.ids),
         )
         if report.intersections:
             for repaired in sliver_repairs(union):
                 again = check(
-                    repaired.vertices, repaired.faces, expected_genus=genus, self_check=self_check
+                    repaired.vertices,
+                    repaired.faces,
+                    expected_genus=genus,
+                    self_check=self_check,
+                    locate=partial(locate_union_faces, names, repaired.ids),
                 )
                 if again.intersections == 0:
                     union, report = repaired, again
