@@ -341,3 +341,82 @@ def bend_between(start, tangent, toward, bend_radius: float, degrees: float, rad
     # revolve's start point (R, 0, 0) must land on `start`, its start direction +y on `tangent`
     x, y = -toward, tangent
     return solid.transform(np.column_stack([x, y, np.cross(x, y), centre]))
+
+
+# --- distances to the exact torus (issue 18) ------------------------------------------------
+
+
+def torus_distance(
+    points, centre, axis, toward, bend_radius: float, radius: float, degrees, *, ends=True
+):
+    """Distance of each point from the torus section a tube of ``radius`` sweeps along a
+    circular bend of ``bend_radius`` about ``centre`` (``axis`` its unit normal), from the
+    direction ``toward`` (unit, centre → centre line at the start) turning ``degrees`` about
+    ``axis`` by the right-hand rule, its two flat end discs included.
+
+    Closed form: in cylindrical coordinates about the axis, a point at height ``h``, distance
+    ``ρ`` from the axis and angle ``φ`` is ``|√((ρ − R)² + h²) − r|`` from the tube when ``φ``
+    lies within the bend; otherwise the nearest end disc's distance (the disc at angle 0 or
+    ``degrees``), computed in that disc's plane. ``ends=False``: the wall alone (outside the
+    bend, the distance to the nearest end circle), for a bend between other pieces of a run.
+    """
+    p = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
+    z, x = unit(np.asarray(axis, float)), unit(np.asarray(toward, float))
+    y = np.cross(z, x)
+    px, py, h = p @ x, p @ y, p @ z
+    rho, phi = np.hypot(px, py), np.mod(np.arctan2(py, px), 2.0 * np.pi)
+    span = math.radians(degrees)
+    tube = np.abs(np.hypot(rho - bend_radius, h) - radius)
+
+    def disc(angle: float) -> np.ndarray:
+        e = np.array([math.cos(angle), math.sin(angle)])
+        normal = np.array([-math.sin(angle), math.cos(angle)])
+        along = px * e[0] + py * e[1]  # in the disc's plane, from the axis
+        off = px * normal[0] + py * normal[1]  # out of the plane
+        radial = np.hypot(along - bend_radius, h)
+        inside = np.maximum(radial - radius, 0.0) if ends else np.abs(radial - radius)
+        return np.hypot(off, inside)
+
+    within = phi <= span + 1e-12
+    nearest_end = np.minimum(disc(0.0), disc(span))
+    return np.where(within, np.minimum(tube, nearest_end) if ends else tube, nearest_end)
+
+
+def cylinder_distance(points, start, end, radius: float, *, ends=True) -> np.ndarray:
+    """Distance of each point from the cylinder of ``radius`` from ``start`` to ``end``: its
+    wall (beyond either end, the distance to that end's circle) and with ``ends`` its two
+    flat discs."""
+    p = np.asarray(points, dtype=float) - np.asarray(start, dtype=float)
+    axis = np.asarray(end, dtype=float) - np.asarray(start, dtype=float)
+    length = float(np.linalg.norm(axis))
+    axis = axis / length
+    s = p @ axis
+    rho = np.linalg.norm(p - s[:, None] * axis, axis=1)
+    excess = np.maximum(np.maximum(-s, s - length), 0.0)
+    wall = np.hypot(excess, rho - radius)
+    if not ends:
+        return wall
+    discs = np.minimum(
+        np.hypot(s, np.maximum(rho - radius, 0.0)),
+        np.hypot(s - length, np.maximum(rho - radius, 0.0)),
+    )
+    return np.minimum(wall, discs)
+
+
+def mesh_sample_points(vertices, faces) -> np.ndarray:
+    """Every vertex, every edge midpoint and every face centroid of a triangle mesh."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    edges = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    edges = np.unique(np.sort(edges, axis=1), axis=0)
+    return np.concatenate([v, v[edges].mean(axis=1), v[f].mean(axis=1)])
+
+
+def disc_distance(points, centre, normal, radius: float) -> np.ndarray:
+    """Distance of each point from the flat disc of ``radius`` about ``centre`` (unit
+    ``normal``): an open end's cap."""
+    p = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
+    n = unit(np.asarray(normal, dtype=float))
+    off = p @ n
+    rho = np.linalg.norm(p - off[:, None] * n, axis=1)
+    return np.hypot(off, np.maximum(rho - radius, 0.0))

@@ -72,6 +72,10 @@ class BiasRule:
     splits_past_quarter_turn : bool
         Whether a segment under this rule turning more than 90° is split into pieces of at most
         90° (:func:`tubejoin.mesh.chain.split_arcs`).
+    circular : bool
+        Whether the slices stand for circular arcs: where a slice's ends and tangents lie on
+        one circle, the intended surface is that circle (:mod:`tubejoin.geometry.arcs`), the
+        cubic its approximation, and a bend may be split into exact pieces for a tolerance.
     """
 
     name: str
@@ -80,6 +84,7 @@ class BiasRule:
     parameters: Mapping[str, Parameter] = field(default_factory=dict)
     derived: Callable[[float], Mapping[str, float]] | None = None
     splits_past_quarter_turn: bool = False
+    circular: bool = False
 
     def resolve(self, given: Mapping[str, float], *, mean_radius: float) -> ResolvedBias:
         """This rule with every parameter filled in: the given value, else the derived one
@@ -126,6 +131,11 @@ class ResolvedBias:
     def splits_past_quarter_turn(self) -> bool:
         """See :attr:`BiasRule.splits_past_quarter_turn`."""
         return self.rule.splits_past_quarter_turn
+
+    @property
+    def circular(self) -> bool:
+        """See :attr:`BiasRule.circular`."""
+        return self.rule.circular
 
     def tangents(
         self, start_points: ArrayLike, end_points: ArrayLike, t_s: ArrayLike, t_e: ArrayLike
@@ -277,6 +287,7 @@ RULES: dict[str, BiasRule] = {
         _axial(lambda d, theta, p: arc_bias(d, theta)),
         {"scale": _SCALE},
         splits_past_quarter_turn=True,
+        circular=True,
     ),
 }
 """The bias rules by name. Adding a rule touches only this table."""

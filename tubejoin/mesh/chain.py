@@ -11,7 +11,13 @@ on the exact circle when the two rings form a planar circular bend
 (:func:`~tubejoin.geometry.path.circular_bend`), otherwise at the centre curve's points
 :math:`c(j/k)` with its unit tangents there. An inserted ring's radius is
 :math:`h_{00}(j/k)\,r_0 + h_{01}(j/k)\,r_1`, the radius the unsplit joint has there; the
-segment's rings are shared out so the total stays the same.
+segment's rings are shared out so the total stays the same. With a ``tolerance``, a segment whose
+slices stand for circles (:func:`~tubejoin.geometry.arcs.stands_for_circles`) on a planar
+circular bend is split into as many pieces as the cubic's error needs,
+:func:`~tubejoin.geometry.arcs.bend_pieces` on its outermost slice for
+:data:`~tubejoin.geometry.arcs.CUBIC_SHARE` of the tolerance (the smallest count up to twice
+that dividing the rows, so the pieces step equally;
+:func:`~tubejoin.geometry.arcs.tolerance_pieces`).
 
 Carrying the frame across a chain and lofting its sections and segments is
 :mod:`.chain_layout`.
@@ -25,6 +31,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..geometry.arcs import (
+    CUBIC_SHARE,
+    bend_pieces,
+    profile_reach,
+    stands_for_circles,
+    tolerance_pieces,
+)
 from ..geometry.bias import RULES, ResolvedBias, tangent_angle
 from ..geometry.hermite import hermite_basis, normalize
 from ..geometry.path import bend_points, circular_bend, split_count
@@ -95,8 +108,10 @@ def share_samples(samples: int, pieces: int) -> list[int]:
     return [base + 1 + (1 if j < extra else 0) for j in range(pieces)]
 
 
-def split_arcs(chain: Chain) -> Chain:
-    """Split every ``arc`` segment turning more than 90° (see the module docstring).
+def split_arcs(chain: Chain, tolerance: float | Sequence[float | None] | None = None) -> Chain:
+    """Split every ``arc`` segment turning more than 90°, and with a ``tolerance`` every
+    circular one into as many pieces as it needs (see the module docstring); ``tolerance`` one
+    for the chain or one per segment.
 
     Returns
     -------
@@ -114,7 +129,8 @@ def split_arcs(chain: Chain) -> Chain:
         outlines.append(None if chain.outlines is None else chain.outlines[index])
         if index >= chain.segment_count:
             continue
-        pieces = _pieces(chain, index)
+        given = tolerance if tolerance is None or np.isscalar(tolerance) else tolerance[index]
+        pieces = _pieces(chain, index, given)
         points, directions, piece_radii = _inserted_rings(chain, index, pieces)
         centers.extend(points)
         tangents.extend(directions)
@@ -137,15 +153,29 @@ def split_arcs(chain: Chain) -> Chain:
     )
 
 
-def _pieces(chain: Chain, index: int) -> int:
-    """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections."""
+def _pieces(chain: Chain, index: int, tolerance: float | None = None) -> int:
+    """Pieces of segment ``index``: 1 unless an ``arc`` past 90° between equal sections, or
+    with a ``tolerance`` a circular bend
+    (:func:`~tubejoin.geometry.arcs.tolerance_pieces`)."""
     if not chain.biases[index].splits_past_quarter_turn:
         return 1
     first, last = chain.ends(index)
     if chain.outlines is not None and chain.outlines[first] != chain.outlines[last]:
         return 1
     theta = tangent_angle(chain.tangents[first], chain.tangents[last])
-    return min(split_count(theta), chain.samples[index] - 1)
+    quarters = min(split_count(theta), chain.samples[index] - 1)
+    if tolerance is None or not stands_for_circles(chain.biases[index]):
+        return quarters
+    bend = circular_bend(
+        chain.centers[first], chain.tangents[first], chain.centers[last], chain.tangents[last]
+    )
+    if bend is None:
+        return quarters
+    outline = None if chain.outlines is None else chain.outlines[first]
+    reach = float(chain.radii[first]) if outline is None else profile_reach(outline)
+    return tolerance_pieces(
+        bend_pieces(bend[0], bend[1] + reach, tolerance * CUBIC_SHARE), chain.samples[index] - 1
+    )
 
 
 def _inserted_rings(
@@ -181,10 +211,12 @@ def resolved_chain(
     closed: bool = False,
     outlines: Sequence[Any] | None = None,
     origins: Sequence[int] | None = None,
+    tolerance: float | Sequence[float | None] | None = None,
 ) -> Chain:
     """A :class:`Chain` with every segment's bias (a spec's rule and given parameters)
     resolved (the exponential ``L`` from the mean radius of the segment's two rings), arcs past
-    90° split (``origins``: see :attr:`Chain.origins`)."""
+    90° split, and with a ``tolerance`` circular bends into the pieces they need (``origins``:
+    see :attr:`Chain.origins`)."""
     count = len(centers)
     resolved = tuple(
         RULES[bias.kind].resolve(bias.params, mean_radius=(radii[i] + radii[(i + 1) % count]) / 2)
@@ -200,4 +232,4 @@ def resolved_chain(
         None if outlines is None else tuple(outlines),
         None if origins is None else tuple(origins),
     )
-    return split_arcs(chain)
+    return split_arcs(chain, tolerance)

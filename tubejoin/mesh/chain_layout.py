@@ -204,14 +204,15 @@ def loop_faces(faces: np.ndarray, rows: int, segments: int, shift: int) -> np.nd
 
 
 def split_joint_segments(
-    frame: JointFrame, start: Section, end: Section, samples: int
+    frame: JointFrame, start: Section, end: Section, samples: int, tolerance: float | None = None
 ) -> list[Segment] | None:
     """The pieces of one ``arc`` joint turning more than 90° between two circle sections.
 
     The joint's own end sections are kept exactly; between them the frame is carried across the
     pieces and the mismatch with the joint's end seam (its ``twist``, and for a non-planar joint
     the difference between the split and the unsplit centre curve) is spread over arc length.
-    The pieces share the joint's ``samples`` rings.
+    The pieces share the joint's ``samples`` rings. With a ``tolerance``, a circular bend is
+    split into as many pieces as it needs (:func:`~.chain.split_arcs`).
 
     Returns
     -------
@@ -228,7 +229,8 @@ def split_joint_segments(
             np.array([start.radius, end.radius], dtype=np.float64),
             (frame.bias,),
             (samples,),
-        )
+        ),
+        tolerance,
     )
     if chain.segment_count == 1:
         return None

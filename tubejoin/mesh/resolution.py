@@ -1,19 +1,26 @@
 r"""Resolution by tolerance: vertex counts from a distance bound, checked by measurement.
 
-The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices
-the slice's two ends move along the exact start and end profiles, and at every
-:math:`\sigma` the surface is the biased hermite between them under the joint's bias rule
-(:func:`tubejoin.geometry.tolerance.staircase_surface`). Mesh vertices lie on it by
-construction. The **deviation** (:func:`deviation`) is the largest distance from it over every
-wall quad's edge midpoints (along the ring, along the slice and across) and both triangles'
-centroids: from each point, Gauss–Newton steps
+The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices the
+slice's two ends move along the exact start and end profiles, and at every :math:`\sigma` the
+surface is the biased hermite between them under the joint's bias rule
+(:func:`tubejoin.geometry.tolerance.staircase_surface`); for ``arc`` slices lying on one circle the
+slice is that circle, so a bend between equal circles is measured against the exact torus. Mesh
+vertices lie on it by construction (an ``arc`` cubic's within its error,
+:mod:`tubejoin.geometry.arcs`). A joint lofted from pieces is measured piece by piece
+(:func:`tube_deviation`). The **deviation** (:func:`deviation`) is the largest distance from it
+over every wall quad's edge midpoints (along the ring, along the slice and across) and both
+triangles' centroids: from each point, Gauss–Newton steps
 (:func:`~tubejoin.geometry.tolerance.surface_distance`) start at the surface point of the same
 parameters (the corners' parameters combined as the point combines the corners) and move to the
-nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles
-lie along the surface away from their parameters' point: on ``samples/square-to-round.yaml``
-with ``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656.
-Caps, rims and sleeves are flat or straight: their deviation is the ring's, measured on the ring
-rows.
+nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles lie
+along the surface away from their parameters' point: on ``samples/square-to-round.yaml`` with
+``tolerance: 0.1`` the upper bound asked for 152,000 triangles, the distance for 18,656. The
+upper bound still saves the work: only the points whose bound exceeds the largest distance
+found so far are stepped (:func:`~tubejoin.geometry.tolerance.largest_distances`, the same
+maxima), and a segment that is a torus section (:func:`segment_torus`) is measured in closed
+form (:func:`~tubejoin.geometry.arcs.torus_distance`) — 0.054 → 0.018 s on
+``samples/elbow.yaml``, 0.14 → 0.007 s on ``samples/arc-elbow.yaml``. Caps, rims and sleeves are
+flat or straight: their deviation is the ring's, measured on the ring rows.
 
 Given ``tolerance`` :math:`\varepsilon`, :func:`resolve` picks the counts not given explicitly,
 each direction getting half the tolerance (the errors add at a quad's centre):
@@ -22,8 +29,9 @@ each direction getting half the tolerance (the errors add at a quad's centre):
   stretch's curvature radius :math:`\rho` and turning :math:`\theta`,
   :math:`\lceil \theta / (2 \arccos(1 - \varepsilon/2\rho)) \rceil`; a circle
   :math:`\lceil \pi / \arccos(1 - \varepsilon / 2r) \rceil`);
-- along the slices, Wang's bound on a cubic's chord error,
-  :func:`tubejoin.geometry.tolerance.slice_samples`:
+- along circular slices (``arc``), equal-angle steps on the largest
+  (:func:`~tubejoin.geometry.arcs.arc_intervals`); along other slices, Wang's bound on a
+  cubic's chord error, :func:`tubejoin.geometry.tolerance.slice_samples`:
   :math:`\lceil \sqrt{0.75\,M / (\varepsilon/2)} \rceil` intervals plus the end row, with
   :math:`M = \max(\lVert B - A - (2m_0 + m_1)/3 \rVert, \lVert A - B + (m_0 + 2m_1)/3
   \rVert)`, the largest over all slices of both surfaces.
@@ -43,18 +51,26 @@ triangles at any ``samples``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import SpecError
+from ..geometry.arcs import arc_intervals, circular_slices, stands_for_circles, torus_distance
+from ..geometry.path import circular_bend
 from ..geometry.profiles import segments_for_tolerance
-from ..geometry.tolerance import Placement, slice_samples, staircase_surface, surface_distance
+from ..geometry.tolerance import (
+    Placement,
+    largest_distances,
+    slice_samples,
+    staircase_surface,
+)
 from ..typed import FloatArray
 from .layout import JointLayout, joint_layout
 from .segment import Segment
+from .tube import TubeLayout
 
 if TYPE_CHECKING:
     from ..spec import Spec
@@ -101,6 +117,7 @@ class Deviation:
 
 
 _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
+    ("vertex", ((0, 0),)),
     ("ring", ((0, 0), (1, 0))),
     ("along", ((0, 0), (0, 1))),
     ("diagonal", ((0, 0), (1, 1))),
@@ -108,7 +125,8 @@ _STENCILS: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = (
     ("centroid", ((0, 0), (1, 1), (0, 1))),
 )
 """Measured points of each quad ``(k, r)``: corners as (slice step, row step), equal weights —
-edge midpoints along the ring, along the slice and across, and both triangles' centroids."""
+its first corner (the vertices: an ``arc`` slice's lie on its cubic, off the circle), edge
+midpoints along the ring, along the slice and across, and both triangles' centroids."""
 
 
 def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
@@ -118,40 +136,105 @@ def segment_deviation(segment: Segment, *, iterations: int = 8) -> Deviation:
     parameters, an upper bound)."""
     grid = segment.grid
     rows, slices = grid.shape[:2]
-    surface = segment_surface(segment)
     wrapped = np.concatenate([grid, grid[:, :1]], axis=1)  # (S, K + 1, 3)
     t_rows = np.linspace(0.0, 1.0, rows)
     k, r = np.meshgrid(np.arange(slices), np.arange(rows), indexing="xy")
-    found: dict[str, list[FloatArray]] = {"ring": [], "along": [], "diagonal": [], "centroid": []}
-    ring_rows: dict[str, FloatArray] = {}
+    meshes, guesses, names, first_rows = [], [], [], []
     for name, corners in _STENCILS:
         last_row = rows - (1 if any(dr for _, dr in corners) else 0)
         kk, rr = k[:last_row].ravel(), r[:last_row].ravel()
-        mesh = sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners)
+        meshes.append(sum(wrapped[rr + dr, kk + dk] for dk, dr in corners) / len(corners))
         tau = sum(kk + dk for dk, _ in corners) / len(corners)
         t = sum(t_rows[rr + dr] for _, dr in corners) / len(corners)
-        guesses = np.stack([tau / slices, t], axis=1)
-        distance = surface_distance(mesh, guesses, surface, iterations=iterations)
-        found[name].append(distance)
-        if name == "ring":
-            ring_rows["start"] = distance[rr == 0]
-            ring_rows["end"] = distance[rr == rows - 1]
-    every = np.concatenate([d for ds in found.values() for d in ds])
+        guesses.append(np.stack([tau / slices, t], axis=1))
+        names.append(np.full(len(kk), name))
+        first_rows.append(rr)
+    names_of, row_of = np.concatenate(names), np.concatenate(first_rows)
+    ring = names_of == "ring"
+    groups = np.stack(
+        [
+            np.ones(len(names_of), dtype=bool),
+            ring & (row_of == 0),
+            ring & (row_of == rows - 1),
+            names_of == "along",
+        ]
+    )
+    points = np.concatenate(meshes)
+    torus = segment_torus(segment) if iterations > 0 else None
+    if torus is not None:  # the nearest surface point in closed form
+        distance = torus_distance(points, *torus)
+        return Deviation(*(float(distance[group].max()) for group in groups))
+    largest = largest_distances(
+        points, np.concatenate(guesses), segment_surface(segment), groups, iterations=iterations
+    )
+    return Deviation(*map(float, largest))
+
+
+def segment_torus(
+    segment: Segment,
+) -> tuple[FloatArray, FloatArray, FloatArray, float, float, float] | None:
+    """The torus section a segment's surface is, when it is one: slices standing for circles
+    (:func:`~tubejoin.geometry.arcs.stands_for_circles`) between two equal circles on a
+    planar circular bend, every slice on its circle (the torus's parallels).
+
+    Parameters
+    ----------
+    segment : Segment
+
+    Returns
+    -------
+    tuple or None
+        The arguments of :func:`~tubejoin.geometry.arcs.torus_distance` after the points, else
+        ``None``.
+    """
+    start, end = segment.start, segment.end
+    if not stands_for_circles(segment.bias) or start.radius is None or end.radius is None:
+        return None
+    if abs(start.radius - end.radius) > 1e-12 * start.radius:
+        return None
+    bend = circular_bend(start.center, start.tangent, end.center, end.tangent)
+    if bend is None:
+        return None
+    a, b = segment.ends
+    if not circular_slices(a, b, start.tangent, end.tangent)[0].all():
+        return None
+    theta, bend_radius, toward = bend
+    return start.center, start.tangent, toward, bend_radius, theta, float(start.radius)
+
+
+def surface_deviation(segments: Sequence[Segment], *, iterations: int = 8) -> Deviation:
+    """:class:`Deviation` of one surface lofted from consecutive ``segments`` (a split bend's
+    pieces, a run's segments; :func:`joined`)."""
+    return joined([segment_deviation(segment, iterations=iterations) for segment in segments])
+
+
+def joined(parts: Sequence[Deviation]) -> Deviation:
+    """The :class:`Deviation` of consecutive segments' own: the first one's start ring, the
+    last one's end ring, the largest of the rest."""
     return Deviation(
-        maximum=float(every.max()),
-        start_ring=float(ring_rows["start"].max()),
-        end_ring=float(ring_rows["end"].max()),
-        along=float(np.concatenate(found["along"]).max()),
+        maximum=max(p.maximum for p in parts),
+        start_ring=parts[0].start_ring,
+        end_ring=parts[-1].end_ring,
+        along=max(p.along for p in parts),
     )
 
 
-def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
-    """The largest :class:`Deviation` over a joint's outer and inner surfaces
-    (:func:`segment_deviation`)."""
-    parts = [segment_deviation(layout.outer, iterations=iterations)]
-    if layout.inner is not None:
-        parts.append(segment_deviation(layout.inner, iterations=iterations))
+def widest(parts: Sequence[Deviation]) -> Deviation:
+    """Each field's largest over ``parts`` (a tube's outer and inner surfaces)."""
     return Deviation(*(max(getattr(p, f) for p in parts) for f in Deviation.__dataclass_fields__))
+
+
+def tube_deviation(tube: TubeLayout, *, iterations: int = 8) -> Deviation:
+    """The largest :class:`Deviation` over a tube's outer and inner surfaces, each measured
+    on the segments it is lofted from (:func:`surface_deviation`)."""
+    surfaces = [tube.outer] + ([tube.inner] if tube.inner is not None else [])
+    return widest([surface_deviation(surface, iterations=iterations) for surface in surfaces])
+
+
+def deviation(layout: JointLayout, *, iterations: int = 8) -> Deviation:
+    """The largest :class:`Deviation` over a joint's outer and inner surfaces, on the segments
+    the mesh is lofted from (a split ``arc`` joint's pieces; :func:`tube_deviation`)."""
+    return tube_deviation(layout.tube, iterations=iterations)
 
 
 def resolve(
@@ -199,10 +282,7 @@ def resolve(
     if free["samples"]:
         rings = joint_layout(spec, frame, **{**counts, "samples": 2})
         segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
-        counts["samples"] = max(
-            slice_samples(s.ends[0], s.tangents[0], s.ends[1], s.tangents[1], tolerance / 2.0)
-            for s in segments
-        )
+        counts["samples"] = max(estimated_samples(s, tolerance / 2.0) for s in segments)
     best: tuple[dict[str, int], Deviation] | None = None
     for _ in range(MAX_ROUNDS):
         check_counts(spec, counts, max_vertices)
@@ -230,6 +310,21 @@ def resolve(
         f"{measured.maximum:.4g}); give larger counts or a larger tolerance",
         spec.source,
     )
+
+
+def estimated_samples(segment: Segment, tolerance: float) -> int:
+    """Rows along a segment's slices for a chord error within ``tolerance``: for slices that
+    stand for circles and lie on them, equal-angle steps on the largest one
+    (:func:`~tubejoin.geometry.arcs.arc_intervals`, the cubic being near-uniform in angle),
+    else Wang's bound (:func:`~tubejoin.geometry.tolerance.slice_samples`); the end row
+    included."""
+    a, b = segment.ends
+    if stands_for_circles(segment.bias):
+        start, end = segment.start.tangent, segment.end.tangent
+        circular, theta, radius, _ = circular_slices(a, b, start, end)
+        if circular.all():
+            return arc_intervals(theta, radius, tolerance) + 1
+    return slice_samples(a, segment.tangents[0], b, segment.tangents[1], tolerance)
 
 
 STALL_GROWTH = 2.0

@@ -80,7 +80,7 @@ class Port:
     tangent : (3,) float, unit, or None
         Direction of travel through the ring; ``None`` for the centripetal Catmull–Rom direction
         (interior ports) or the chord to the neighbour (end ports).
-    bias, samples : optional
+    bias, samples, tolerance : optional
         Of the segment leaving this port; ``None`` for the run's.
     profile : Profile or None
     """
@@ -91,6 +91,7 @@ class Port:
     bias: Bias | None = None
     samples: int | None = None
     profile: Profile | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
@@ -102,6 +103,7 @@ class Port:
             bias=None if self.bias is None else _run_bias(self.bias),
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
             profile=profile,
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     circle = TubeEnd.circle
@@ -113,10 +115,13 @@ class Port:
 class RunSpec:
     """A validated run: a ``path`` of ports, or a ``start`` ring and turtle ``steps``.
 
-    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel
-    direction. Checked on construction: at least two ports (three for a closed loop),
-    consecutive centres distinct, every bend radius larger than the tube radius there, a first
-    bend with ``toward``, a wall thinner than every tube and no wall on a closed loop.
+    Exactly one of ``ports`` and ``start`` is given. ``start.direction`` is the travel direction.
+    With a ``tolerance`` (here or on a port or step) the counts not given (``fixed_segments``,
+    ``fixed_samples``, a port's or step's ``samples``) are chosen to meet it
+    (:mod:`tubejoin.mesh.run_resolution`). Checked on construction: at least two ports (three for a
+    closed loop), consecutive centres distinct, every bend radius larger than the tube radius
+    there, a first bend with ``toward``, a wall thinner than every tube and no wall on a closed
+    loop.
 
     Raises
     ------
@@ -136,6 +141,9 @@ class RunSpec:
     bias: Bias = field(default_factory=Bias)
     wall: float | None = None
     source: str | None = None
+    tolerance: float | None = None
+    fixed_segments: bool = False
+    fixed_samples: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.closed, bool):
@@ -149,6 +157,9 @@ class RunSpec:
             seam=fields.optional_vector(self.seam, "seam", unit=True),
             bias=_run_bias(self.bias),
             wall=fields.optional_number(self.wall, "wall", exclusive_minimum=0.0),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
+            fixed_segments=bool(self.fixed_segments),
+            fixed_samples=bool(self.fixed_samples),
             ports=tuple(self.ports),
             steps=tuple(self.steps),
         )
@@ -239,6 +250,14 @@ class RunSpec:
     @property
     def hollow(self) -> bool:
         return self.wall is not None
+
+    def tolerances(self) -> tuple[float | None, ...]:
+        """The tolerance of each port's leaving segment (a ``path``) or of each step: its own,
+        else the run's; ``None`` where neither is given."""
+        given = self.ports if self.start is None else self.steps
+        return tuple(
+            self.tolerance if item.tolerance is None else item.tolerance for item in given
+        )
 
     @property
     def sections(self) -> tuple[tuple[Port | TubeEnd | Reduce, str], ...]:

@@ -24,16 +24,18 @@ Vector = tuple[float, float, float]
 @dataclass(frozen=True)
 class Straight:
     """A straight sleeve of ``length`` along the travel direction; ``samples`` rings along it
-    (``None``: the run's)."""
+    and its ``tolerance`` (``None``: the run's)."""
 
     length: float
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         fields.store(
             self,
             length=fields.number(self.length, "", exclusive_minimum=0.0),
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
@@ -61,6 +63,8 @@ class Bend:
         the travel direction (0 when neither is given: the previous plane).
     samples : int or None
         Rings along each piece of the bend (one piece per 90° or less); ``None``: the run's.
+    tolerance : float or None
+        The bend's own tolerance (its samples and exact pieces); ``None``: the run's.
     """
 
     angle: float
@@ -68,6 +72,7 @@ class Bend:
     toward: Vector | None = None
     roll: float | None = None
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         angle = fields.number(self.angle, "angle", exclusive_minimum=0.0)
@@ -84,6 +89,7 @@ class Bend:
             toward=toward,
             roll=roll,
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
@@ -102,12 +108,14 @@ class Bend:
 @dataclass(frozen=True)
 class Reduce:
     """A straight joint of ``length`` to a new section: a circle of ``radius`` or a ``profile``
-    (the run's bias rule), with ``samples`` rings along it (``None``: the run's)."""
+    (the run's bias rule), with ``samples`` rings along it and its ``tolerance`` (``None``: the
+    run's)."""
 
     length: float
     radius: float | None = None
     profile: Profile | None = None
     samples: int | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         profile = section_profile(self.radius, self.profile)
@@ -117,6 +125,7 @@ class Reduce:
             radius=fields.optional_number(self.radius, "radius", exclusive_minimum=0.0),
             profile=profile,
             samples=fields.optional_integer(self.samples, "samples", minimum=2),
+            tolerance=fields.optional_number(self.tolerance, "tolerance", exclusive_minimum=0.0),
         )
 
     def turtle_step(self) -> TurtleStep:
