@@ -37,7 +37,7 @@ from .layout import joint_layout
 from .output import BuiltMesh
 from .run import Run, build_run, run_layout
 from .tube import TubeLayout
-from .union import sliver_repairs, textured_solid, union_mesh
+from .union import property_solid, sliver_repairs, textured_solid, union_mesh
 
 BORE_MARGIN = 0.5
 """How far a bore reaches past an open end, in wall thicknesses."""
@@ -114,6 +114,29 @@ class Assembly(BuiltMesh):
 
         turns = [largest_smooth_angle(p.vertices, p.faces, p.groups) for p in self.parts]
         return max(CREASE_DEGREES, 1.5 * max(turns, default=0.0))
+
+
+def collar_solids(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Any]:
+    """The blend collars (:mod:`.blend`) as textured manifolds, numbered after the parts'
+    smoothing groups: :math:`u` round the crease, :math:`v` across the collar's section."""
+    from .blend import fitting_collars
+
+    solids = []
+    for number, collar in enumerate(fitting_collars(spec, parts)):
+        vertices, faces = collar.mesh()
+        columns, count = collar.polygons.shape[:2]
+        j, i = np.meshgrid(np.arange(columns + 1), np.arange(count + 1), indexing="ij")
+        source = (j % columns) * count + i % count
+        properties = np.column_stack(
+            [vertices[source.reshape(-1)], (j / columns).reshape(-1), (i / count).reshape(-1)]
+        )
+        fj, fi = np.divmod(faces, count)
+        step_j = (fj.max(axis=1, keepdims=True) - fj > 1) & (fj == 0)  # across the seam
+        step_i = (fi.max(axis=1, keepdims=True) - fi > 1) & (fi == 0)
+        copies = (fj + step_j * columns) * (count + 1) + fi + step_i * count
+        ids = np.full(len(faces), GROUP_STRIDE * (len(parts) + number), dtype=np.int64)
+        solids.append(property_solid(properties, copies, source.reshape(-1), ids))
+    return solids
 
 
 def part_solid(
@@ -275,6 +298,8 @@ def build_parts(
         )
         for index, part in enumerate(built)
     ]
+    if spec.blended:
+        solids.extend(collar_solids(spec, built))
     bores = []
     for part_spec, part in zip(spec.parts, built, strict=True):
         if (bore := part_bore(part_spec, part)) is not None:

@@ -214,7 +214,7 @@ RUN_FORMS = ("path", "steps", "bend", "parts")
 _SHARED_KEYS = ("name", "units", "segments", "samples", "seam", "bias", "wall")
 _PATH_KEYS = (*_SHARED_KEYS, "path", "closed")
 _STEPS_KEYS = (*_SHARED_KEYS, "start", "steps", "bend")
-_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall")
+_PARTS_KEYS = ("name", "units", "parts", "segments", "samples", "bias", "wall", "blend")
 _INHERITED = ("segments", "samples", "bias", "wall")
 _PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples")
 _START_KEYS = ("center", "direction", "radius", "diameter")
@@ -243,6 +243,10 @@ def parse_run_form(
             units=fields.lookup(top, "units", "units", "mm"),
             parts=_parts(top),
             source=source,
+            blend=fields.lookup(top, "blend", "blend", 0.0),
+            part_blends=tuple(
+                item.get("blend") if isinstance(item, Mapping) else None for item in top["parts"]
+            ),
         )
     return _run(data, default_name, source)
 
@@ -363,7 +367,8 @@ def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
         for key in ("units", "parts"):
             if key in item:
                 raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
-        merged = {**shared, **item, "units": units}
+        own = {key: value for key, value in item.items() if key != "blend"}
+        merged = {**shared, **own, "units": units}
         with fields.within(here):
             if is_run_form(merged):
                 parts.append(_run(merged, f"part-{index + 1}", None))

@@ -398,12 +398,20 @@ class PartsSpec:
     parts : tuple of Spec or RunSpec
         Each already carries the top-level ``segments``, ``samples``, ``bias`` and ``wall`` unless
         it overrides them; names distinct (case-insensitively).
+    blend : float
+        Radius of the rolling-ball fillet where parts meet (``docs/blends.md``); 0, the
+        default, is the plain union. Not on a hollow fitting.
+    part_blends : tuple of (float or None)
+        Per part (or shorter: the rest ``None``), a radius overriding ``blend`` for the creases
+        that part makes with the others.
     """
 
     name: str
     parts: tuple[Spec | RunSpec, ...]
     units: str = "mm"
     source: str | None = None
+    blend: float = 0.0
+    part_blends: tuple[float | None, ...] = ()
 
     def __post_init__(self) -> None:
         fields.store(
@@ -423,10 +431,34 @@ class PartsSpec:
             if part.name.lower() in seen:
                 raise SpecError(f"parts[{index}].name", f"repeats the name {part.name!r}")
             seen.add(part.name.lower())
+        fields.store(
+            self,
+            blend=fields.number(self.blend, "blend", minimum=0.0),
+            part_blends=tuple(
+                fields.optional_number(value, f"parts[{index}].blend", minimum=0.0)
+                for index, value in enumerate(self.part_blends)
+            ),
+        )
+        if len(self.part_blends) > len(self.parts):
+            raise SpecError("parts", "has fewer parts than part_blends")
+        if self.blended and self.hollow:
+            field = "blend" if self.blend else f"parts[{self._first_blend}].blend"
+            raise SpecError(
+                field, "is not available on a hollow fitting yet (blend solid parts, no wall)"
+            )
 
     @property
     def hollow(self) -> bool:
         return any(part.hollow for part in self.parts)
+
+    @property
+    def blended(self) -> bool:
+        """Whether any crease is blended (a radius above 0 anywhere)."""
+        return self.blend > 0 or any(value for value in self.part_blends)
+
+    @property
+    def _first_blend(self) -> int:
+        return next(index for index, value in enumerate(self.part_blends) if value)
 
 
 AnySpec = Spec | RunSpec | PartsSpec

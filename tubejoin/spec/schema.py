@@ -356,11 +356,18 @@ def _steps_form() -> dict[str, Any]:
 
 
 def _parts_form() -> dict[str, Any]:
+    blend = {
+        "type": "number",
+        "minimum": 0,
+        "description": "Rolling-ball fillet radius where parts meet (0: a sharp union).",
+    }
+
     def part(form: dict[str, Any]) -> dict[str, Any]:
         properties = {k: v for k, v in form["properties"].items() if k != "units"}
-        return {**form, "properties": properties}
+        return {**form, "properties": {**properties, "blend": blend}}
 
     properties = {k: v for k, v in _shared_properties().items() if k != "seam"}
+    properties["blend"] = blend
     return {
         "type": "object",
         "additionalProperties": False,

@@ -1,0 +1,193 @@
+"""Blended fittings against an independent rolling-ball construction (tests/rolling_ball.py):
+fillet vertices on the ball envelope, no crease left across the blend, the volume between the
+sharp union's and the union plus the region the balls sweep; refusals name the largest radius."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from rolling_ball import (
+    arc_angles,
+    ball_centres,
+    cubic_arc_error,
+    curve_length,
+    cylinder_distance,
+    envelope_distance,
+)
+
+import tubejoin
+from tubejoin.errors import SpecError
+from tubejoin.spec import parse_spec
+
+SEGMENTS = 64
+BALL = 3.0
+STEP = 360.0 / SEGMENTS
+
+
+def _main(radius=10.0, length=50.0):
+    return {
+        "name": "main",
+        "path": [
+            {"center": [-length, 0, 0], "tangent": [1, 0, 0], "radius": radius},
+            {"center": [length, 0, 0], "tangent": [1, 0, 0], "radius": radius},
+        ],
+    }
+
+
+def _branch(direction, radius, length=40.0):
+    return {
+        "name": "branch",
+        "start": {"center": [0, 0, 0], "direction": direction, "radius": radius},
+        "steps": [{"straight": length}],
+    }
+
+
+# name: (parts, B's axis, B's radius, s range along B of the crease)
+FITTINGS = {
+    "reducing tee": ([_main(), _branch([0, 0, 1], 6.0)], [0, 0, 1], 6.0, (0, 40)),
+    "wye 45": ([_main(length=60), _branch([1, 1, 0], 8.0, 50)], [1, 1, 0], 8.0, (0, 50)),
+    "cross": (
+        [
+            _main(),
+            {
+                "name": "cross-run",
+                "path": [
+                    {"center": [0, -50, 0], "tangent": [0, 1, 0], "radius": 8},
+                    {"center": [0, 50, 0], "tangent": [0, 1, 0], "radius": 8},
+                ],
+            },
+        ],
+        [0, 1, 0],
+        8.0,
+        (-50, 50),
+    ),
+}
+
+
+def fitting(parts, blend=None, **extra):
+    data = {"name": "blended", "parts": parts, "segments": SEGMENTS, "samples": 8, **extra}
+    if blend is not None:
+        data["blend"] = blend
+    return parse_spec(data)
+
+
+@pytest.fixture(scope="module", params=sorted(FITTINGS))
+def built(request):
+    parts, axis, radius, s_range = FITTINGS[request.param]
+    sharp = tubejoin.build(fitting(parts))
+    blended = tubejoin.build(fitting(parts, BALL))
+    origin = [0, 0, 0]
+    centres = ball_centres(origin, [1, 0, 0], 10.0, origin, axis, radius, BALL, s_range=s_range)
+    return sharp, blended, centres, axis, radius
+
+
+def _fillet_vertices(blended, axis, radius):
+    v = blended.vertices.astype(np.float64)
+    off_a = cylinder_distance(v, [0, 0, 0], [1, 0, 0], 10.0)
+    off_b = cylinder_distance(v, [0, 0, 0], axis, radius)
+    return v[(off_a > 1e-4) & (off_b > 1e-4)]
+
+
+def test_blended_fitting_passes_its_check(built):
+    sharp, blended, *_ = built
+    assert blended.report.passed, blended.report.failures
+    assert blended.report.genus == sharp.report.genus
+    assert blended.report.bodies == 1
+
+
+def test_fillet_vertices_lie_on_the_ball_envelope(built):
+    """Bound: the standard cubic arc's radial error at the crease's largest arc angle (computed
+    here: 2.7e-4 R at the tees' 90°, 3.1e-3 R at the wye's 135°), plus float32 storage; with
+    R = 3 that is below the thinner tube's chordal error r (1 - cos(pi/64)) (0.0096 at r = 8)."""
+    _, blended, centres, axis, radius = built
+    fillet = _fillet_vertices(blended, axis, radius)
+    assert len(fillet) > 4 * SEGMENTS
+    distance = envelope_distance(fillet, centres, BALL)
+    bound = cubic_arc_error(arc_angles(centres, [1, 0, 0], [0, 0, 0], axis).max()) * BALL
+    assert np.abs(distance).max() <= bound + 1e-5
+    assert bound < radius * (1 - math.cos(math.pi / SEGMENTS))
+
+
+def test_no_crease_left_across_the_blend(built):
+    _, blended, centres, *_ = built
+    v, f = blended.vertices.astype(np.float64), blended.faces
+    corners = v[f]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    area = np.linalg.norm(normals, axis=1)
+    near = envelope_distance(corners.mean(axis=1), centres, BALL) < 0.5 * BALL
+    normals = normals / np.maximum(area, 1e-300)[:, None]
+    edges = np.sort(np.stack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], 1).reshape(-1, 2), axis=1)
+    face = np.repeat(np.arange(len(f)), 3)
+    order = np.lexsort(edges.T[::-1])
+    first, second = face[order[0::2]], face[order[1::2]]
+    assert (edges[order[0::2]] == edges[order[1::2]]).all()
+    keep = near[first] & near[second]
+    cosine = np.clip(np.einsum("kc,kc->k", normals[first[keep]], normals[second[keep]]), -1, 1)
+    assert keep.sum() > 1000
+    assert np.degrees(np.arccos(cosine)).max() <= 2 * STEP
+
+
+def test_volume_lies_between_the_sharp_union_and_the_swept_balls(built):
+    sharp, blended, centres, *_ = built
+    swept = math.pi * BALL**2 * curve_length(centres)
+    assert sharp.report.volume < blended.report.volume < sharp.report.volume + swept
+
+
+def _ports(parts):
+    """``(centre, unit normal)`` of every open end of the test fittings' parts."""
+    for part in parts:
+        if "path" in part:
+            ends = [part["path"][0], part["path"][-1]]
+            for end in ends:
+                yield np.array(end["center"], float), np.array(end["tangent"], float)
+        else:
+            normal = np.array(part["start"]["direction"], float)
+            normal /= np.linalg.norm(normal)
+            yield np.array(part["start"]["center"]) + part["steps"][0]["straight"] * normal, normal
+
+
+def test_ports_keep_their_rings(built, request):
+    """Every vertex of the sharp union on a port's face (its ring, and its cap's centre where
+    it has one) is in the blended one, and no other."""
+    sharp, blended = (mesh.vertices.astype(np.float64) for mesh in built[:2])
+    for centre, normal in _ports(FITTINGS[request.node.callspec.params["built"]][0]):
+        on = [v[np.abs((v - centre) @ normal) < 1e-4] for v in (sharp, blended)]
+        assert len(on[0]) >= SEGMENTS
+        assert np.array_equal(*(np.sort(points, axis=0) for points in on))
+
+
+def test_blend_zero_is_the_sharp_union_byte_for_byte():
+    parts = FITTINGS["reducing tee"][0]
+    sharp = tubejoin.build(fitting(parts)).encode("stl")
+    assert tubejoin.build(fitting(parts, 0)).encode("stl") == sharp
+
+
+def test_a_part_blend_overrides_the_fittings():
+    parts = FITTINGS["reducing tee"][0]
+    own = [parts[0], {**parts[1], "blend": BALL}]
+    assert tubejoin.build(fitting(own, 1.0)).encode("stl") == tubejoin.build(
+        fitting(parts, BALL)
+    ).encode("stl")
+
+
+def test_an_equal_tee_is_refused_in_one_line():
+    with pytest.raises(SpecError, match=r"^blend: parts 'main' and 'branch': .*no blend fits$"):
+        tubejoin.build(fitting([_main(), _branch([0, 1, 0], 10.0)], BALL))
+
+
+def test_a_short_branch_is_refused_with_the_largest_radius_that_fits():
+    parts = [_main(), _branch([0, 0, 1], 6.0, length=14.0)]
+    with pytest.raises(SpecError, match="reach the end of a part") as raised:
+        tubejoin.build(fitting(parts, 6.0))
+    best = float(str(raised.value).rsplit(" ", 1)[1])
+    assert 0 < best < 6.0
+    assert tubejoin.build(fitting(parts, 0.98 * best)).report.passed
+    with pytest.raises(SpecError):
+        tubejoin.build(fitting(parts, 1.02 * best))
+
+
+def test_a_hollow_fitting_refuses_blend():
+    with pytest.raises(SpecError, match=r"^blend: is not available on a hollow fitting"):
+        fitting(FITTINGS["cross"][0], BALL, wall=1.0)

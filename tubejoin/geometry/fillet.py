@@ -1,0 +1,390 @@
+r"""The rolling-ball fillet between two tubes of circular section.
+
+A ball of radius :math:`R` touching two tubes :math:`A` and :math:`B` has its centre :math:`c` on
+both tubes offset outward by :math:`R`: at distance :math:`r_A + R` from :math:`A`'s axis and
+:math:`r_B + R` from :math:`B`'s. The centres form the *ball-centre curve* :math:`\Gamma`, the
+intersection of the two offset surfaces. Each tube is described by its rings (an
+:class:`Axis`): the centre curve is the polyline of the ring centres, the radius interpolated
+linearly along it.
+
+:math:`\Gamma` is found column by column round :math:`B`: column :math:`j` is the line of
+ring vertex :math:`j` along :math:`B`, pushed out by :math:`R`,
+
+.. math:: c_j(s) = C(s) + (r(s) + R)\,u_j(s),
+
+(:math:`C, r, u_j` interpolated between rings), and its ball centres are the roots of
+:math:`g_j(s) = \operatorname{dist}_A(c_j(s)) - R`, with :math:`\operatorname{dist}_A` the
+distance from :math:`A`'s surface (:func:`surface_distance`): bracketed between rings by a
+sign change, refined by bisection. The :math:`\ell`-th root of every column is loop
+:math:`\ell` of the crease (one round a tee's branch, two round a cross's thinner run).
+
+At each ball centre the contact points are its projections on the tubes,
+:math:`P_A = c - R\,n_A` and :math:`P_B = c - R\,n_B`, with :math:`n_A` the unit vector from
+:math:`A`'s axis to :math:`c` and :math:`n_B = u_j`. Both lie on the ball's great circle
+perpendicular to :math:`\Gamma` (:math:`\Gamma' \perp n_A, n_B`), which is where the ball
+touches the envelope; the fillet's cross-section is its shorter arc, of angle
+:math:`\gamma = \angle(n_A, n_B)`. That arc is made as **one biased hermite**
+(:func:`fillet_slices`): from :math:`P_A` to :math:`P_B`, its tangents along the surfaces,
+
+.. math:: t_A = \widehat{n_B - (n_A\cdot n_B)\,n_A}, \qquad
+          t_B = \widehat{n_A - (n_A\cdot n_B)\,n_B}
+
+(each pointing away from the crease), :math:`m_0 = -\beta\,t_A`, :math:`m_1 = \beta\,t_B`, with
+the ``arc`` bias of :mod:`.bias`, :math:`\beta = d\,2\tan(\gamma/4)/\sin(\gamma/2) =
+4R\tan(\gamma/4)`: the standard cubic approximation of a circular arc, whose largest radial
+error is :math:`2.7\times10^{-4}R` at :math:`\gamma = 90°` and :math:`3.1\times10^{-3}R` at
+:math:`135°` (:func:`arc_error`); the ``linear`` bias, :math:`\beta = d`, is off by
+:math:`4.3\times10^{-2}R` and :math:`0.19R`, which is why ``arc`` is used.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..typed import FloatArray, IntArray
+from .bias import arc_bias
+from .hermite import hermite_points
+
+BISECTIONS = 48
+"""Bisection steps of each ball centre: the bracket (one ring interval) shrinks by
+:math:`2^{-48}`, below float64's resolution of any coordinate."""
+
+
+@dataclass(frozen=True, eq=False)
+class Axis:
+    """A tube of circular rings.
+
+    Attributes
+    ----------
+    centres : (k, 3) float
+        Ring centres, in order along the tube.
+    radii : (k,) float
+    directions : (k, n, 3) float
+        Unit vectors from each centre to the ring's vertices (column ``j`` is vertex ``j``).
+    closed : bool
+        A closed loop: the last ring is followed by the first.
+    """
+
+    centres: FloatArray
+    radii: FloatArray
+    directions: FloatArray
+    closed: bool = False
+
+    @property
+    def lengths(self) -> FloatArray:
+        """``(k,)`` arc length of each ring centre from the first."""
+        steps = np.linalg.norm(np.diff(self.centres, axis=0), axis=1)
+        return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def axis_of_rings(rings: list[FloatArray], *, closed: bool = False) -> Axis:
+    """An :class:`Axis` from rings ``(n, 3)`` of equally spaced vertices on circles: centre the
+    vertices' mean, radius their mean distance from it."""
+    points = np.stack(rings)
+    centres = points.mean(axis=1)
+    offsets = points - centres[:, None, :]
+    distance = np.linalg.norm(offsets, axis=2)
+    return Axis(centres, distance.mean(axis=1), offsets / distance[..., None], closed)
+
+
+def _segments(axis: Axis) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    centres, radii = axis.centres, axis.radii
+    if axis.closed:
+        centres = np.vstack([centres, centres[:1]])
+        radii = np.concatenate([radii, radii[:1]])
+    return centres[:-1], centres[1:] - centres[:-1], radii[:-1], radii[1:] - radii[:-1]
+
+
+def surface_distance(points: FloatArray, axis: Axis) -> tuple[FloatArray, FloatArray, FloatArray]:
+    r"""Signed distance of points from a tube's surface, and where on its axis they are nearest.
+
+    For each axis segment :math:`i` (from :math:`C_i` along :math:`D_i`), the foot
+    :math:`f = \operatorname{clip}((p - C_i)\cdot D_i / |D_i|^2, 0, 1)` and the distance
+    :math:`|p - C_i - f D_i| - (r_i + f\,\Delta r_i)`; the least over the segments.
+
+    Parameters
+    ----------
+    points : (..., 3) float
+    axis : Axis
+
+    Returns
+    -------
+    distance : (...) float
+        Positive outside the tube.
+    foot : (..., 3) float
+        The nearest point of the axis.
+    place : (...) float
+        Where the foot is, in rings from the first (segment index plus ``f``).
+    """
+    points = np.asarray(points, dtype=np.float64)
+    flat = points.reshape(-1, 3)
+    starts, steps, radii, slopes = _segments(axis)
+    relative = flat[:, None, :] - starts[None]
+    fraction = np.clip(
+        np.einsum("nkc,kc->nk", relative, steps) / np.einsum("kc,kc->k", steps, steps), 0, 1
+    )
+    feet = starts[None] + fraction[..., None] * steps[None]
+    distance = np.linalg.norm(flat[:, None, :] - feet, axis=2) - (radii + fraction * slopes)
+    best = np.argmin(distance, axis=1)
+    rows = np.arange(len(flat))
+    shape = points.shape[:-1]
+    return (
+        distance[rows, best].reshape(shape),
+        feet[rows, best].reshape(*shape, 3),
+        (best + fraction[rows, best]).reshape(shape),
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Crease:
+    """The ball-centre curve of one crease loop and its contacts, one row per column of ``B``.
+
+    Attributes
+    ----------
+    centres : (m, 3) float
+        Ball centres :math:`c_j`, in the order of :math:`B`'s ring vertices (a closed loop).
+    normal_a, normal_b : (m, 3) float
+        Unit outward normals :math:`n_A, n_B` of the tubes at the contact points.
+    place_a, place_b : (m,) float
+        Where the contacts are along each axis, in rings from its first.
+    radius : float
+        The ball's radius :math:`R`.
+    inward : (m,) int
+        Which way along ``B`` (``-1`` or ``+1`` rings) leads into ``A``.
+    """
+
+    centres: FloatArray
+    normal_a: FloatArray
+    normal_b: FloatArray
+    place_a: FloatArray
+    place_b: FloatArray
+    radius: float
+    inward: IntArray
+
+    @property
+    def contact_a(self) -> FloatArray:
+        """``(m, 3)`` :math:`P_A = c - R n_A`."""
+        return self.centres - self.radius * self.normal_a
+
+    @property
+    def contact_b(self) -> FloatArray:
+        """``(m, 3)`` :math:`P_B = c - R n_B`."""
+        return self.centres - self.radius * self.normal_b
+
+    @property
+    def angle(self) -> FloatArray:
+        r"""``(m,)`` :math:`\gamma = \angle(n_A, n_B)`, the arc's angle (radians)."""
+        cross = np.linalg.norm(np.cross(self.normal_a, self.normal_b), axis=1)
+        return np.arctan2(cross, np.einsum("mc,mc->m", self.normal_a, self.normal_b))
+
+
+def fine_axis(b: Axis, radius: float) -> Axis:
+    """``b`` refined (:func:`refined`) to rings a quarter of the ball's radius apart (at most a
+    quarter of the tube's radius, at least a fortieth)."""
+    thinnest = float(b.radii.min())
+    return refined(b, 0.25 * min(max(radius, 0.1 * thinnest), thinnest))
+
+
+def inner_points(a: Axis, b: Axis, crease: Crease, depth: float) -> FloatArray | None:
+    r"""``(m, 3)`` points deep inside both tubes, one per column: on column :math:`j`'s line
+    half way out from ``b``'s axis, :math:`C(s) + \tfrac12 r(s)\,u_j(s)`, at the ring nearest
+    the crease on the inward side that lies at least ``depth`` inside ``a``; ``None`` when a
+    column has none."""
+    points = b.centres[:, None] + 0.5 * b.radii[:, None, None] * b.directions
+    deep = surface_distance(points, a)[0] < -depth  # (k, m)
+    rings = np.arange(len(b.centres))[:, None]
+    ahead = (rings - crease.place_b[None]) * crease.inward[None]
+    score = np.where(deep & (ahead >= 0), ahead, np.inf)
+    best = np.argmin(score, axis=0)
+    columns = np.arange(points.shape[1])
+    if not np.isfinite(score[best, columns]).all():
+        return None
+    return points[best, columns]
+
+
+def _turn(vectors: FloatArray) -> FloatArray:
+    """``(m,)`` angle between each unit vector of ``(m, 3)`` and the next (cyclically)."""
+    after = np.roll(vectors, -1, axis=0)
+    cross = np.linalg.norm(np.cross(vectors, after), axis=1)
+    return np.arctan2(cross, np.einsum("mc,mc->m", vectors, after))
+
+
+def column_places(loops: list[Crease], turn: float) -> FloatArray:
+    r"""Columns round ``B`` (in ring vertices, fractional) so that neither tube's normal turns by
+    more than ``turn`` between neighbours on any loop: interval :math:`j` of the loops' own
+    columns is cut into :math:`\lceil \max(\Delta n_A, \Delta n_B) / \text{turn} \rceil`.
+
+    Returns
+    -------
+    (m',) float
+        Increasing, in :math:`[0, m)`.
+    """
+    turns = np.max([np.maximum(_turn(c.normal_a), _turn(c.normal_b)) for c in loops], axis=0)
+    pieces = np.maximum(1, np.ceil(turns / turn).astype(np.int64))
+    start = np.repeat(np.arange(len(pieces)), pieces)
+    return start + np.concatenate([np.arange(p) / p for p in pieces.tolist()])
+
+
+def with_columns(axis: Axis, places: FloatArray) -> Axis:
+    """``axis`` with its ring directions at fractional vertex ``places`` (linear between
+    neighbouring vertices, normalised): the same circles, other columns."""
+    low = np.floor(places).astype(np.int64)
+    high = (low + 1) % axis.directions.shape[1]
+    f = (places - low)[None, :, None]
+    directions = axis.directions[:, low] * (1 - f) + axis.directions[:, high] * f
+    directions /= np.linalg.norm(directions, axis=2, keepdims=True)
+    return Axis(axis.centres, axis.radii, directions, axis.closed)
+
+
+def refined(axis: Axis, step: float) -> Axis:
+    """``axis`` with rings interpolated between its own, at most ``step`` apart (centres and
+    radii linearly, directions linearly then normalised): the same polyline, finer brackets."""
+    centres = axis.centres if not axis.closed else np.vstack([axis.centres, axis.centres[:1]])
+    lengths = np.linalg.norm(np.diff(centres, axis=0), axis=1)
+    pieces = np.maximum(1, np.ceil(lengths / step).astype(np.int64))
+    ring = np.repeat(np.arange(len(pieces)), pieces)
+    fraction = np.concatenate([np.arange(p) / p for p in pieces.tolist()])
+    if not axis.closed:
+        ring, fraction = np.append(ring, len(pieces) - 1), np.append(fraction, 1.0)
+    after = (ring + 1) % len(axis.centres)
+    f = fraction[:, None]
+    directions = axis.directions[ring] * (1 - f[..., None]) + axis.directions[after] * f[..., None]
+    return Axis(
+        axis.centres[ring] * (1 - f) + axis.centres[after] * f,
+        axis.radii[ring] * (1 - fraction) + axis.radii[after] * fraction,
+        directions / np.linalg.norm(directions, axis=2, keepdims=True),
+        axis.closed,
+    )
+
+
+def _column_point(
+    b: Axis, ring: IntArray, fraction: FloatArray, offset: float
+) -> tuple[FloatArray, FloatArray]:
+    """Points :math:`C + (r + R) u` of columns at ``ring + fraction`` along ``b``, and ``u``.
+    ``ring (p,)``, ``fraction (p, m)`` → ``(p, m, 3)`` each."""
+    after = (ring + 1) % len(b.centres)
+    f = fraction[..., None]
+    centre = b.centres[ring][:, None] * (1 - f) + b.centres[after][:, None] * f
+    radius = b.radii[ring][:, None] * (1 - fraction) + b.radii[after][:, None] * fraction
+    column = np.arange(b.directions.shape[1])
+    u = b.directions[ring][:, column] * (1 - f) + b.directions[after][:, column] * f
+    u /= np.linalg.norm(u, axis=-1, keepdims=True)
+    return centre + (radius + offset)[..., None] * u, u
+
+
+def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
+    """The crease loops where tube ``b`` leaves tube ``a``, for a ball of ``radius`` (``b``
+    with rings close enough to bracket every crossing: :func:`fine_axis`).
+
+    Returns
+    -------
+    list of Crease, or str
+        The loops, ordered along ``b`` (none when the tubes do not meet), or why the ball cannot
+        roll: a column of ``b`` that crosses ``a``'s offset surface a different number of times
+        than the others (one that stays inside it all along: ``b`` ends before the ball).
+    """
+    rings = len(b.centres)
+    intervals = rings if b.closed else rings - 1
+    starts = np.arange(intervals)
+    points, _ = _column_point(b, starts, np.zeros((intervals, b.directions.shape[1])), radius)
+    if not b.closed:
+        last, _ = _column_point(b, np.array([rings - 2]), np.ones((1, points.shape[1])), radius)
+        points = np.concatenate([points, last])
+    else:
+        points = np.concatenate([points, points[:1]])
+    g = surface_distance(points, a)[0] - radius  # (intervals + 1, m)
+    crossing = (g[:-1] < 0) != (g[1:] < 0)  # (intervals, m)
+    counts = crossing.sum(axis=0)
+    if counts.max() == 0:
+        return []
+    if counts.min() != counts.max():
+        if ((counts == 0) & (g < 0).all(axis=0)).any():
+            return "the blend would reach the end of a part"
+        return (
+            "the crease is not one closed loop round the thinner part "
+            "(equal radii, or tubes nearly tangent)"
+        )
+    loops = []
+    for ell in range(int(counts[0])):
+        ring = np.argmax(np.cumsum(crossing, axis=0) > ell, axis=0)  # (m,) interval of root ell
+        low, high = np.zeros(len(ring)), np.ones(len(ring))
+        sign = g[ring, np.arange(len(ring))] < 0
+        for _ in range(BISECTIONS):
+            middle = 0.5 * (low + high)
+            centre = _diagonal(b, ring, middle, radius)[0]
+            below = (surface_distance(centre, a)[0] - radius < 0) == sign
+            low, high = np.where(below, middle, low), np.where(below, high, middle)
+        centre, u = _diagonal(b, ring, 0.5 * (low + high), radius)
+        _, foot, place_a = surface_distance(centre, a)
+        away = centre - foot
+        normal_a = away / np.linalg.norm(away, axis=1, keepdims=True)
+        place_b = ring + 0.5 * (low + high)
+        loops.append(Crease(centre, normal_a, u, place_a, place_b, radius, np.where(sign, -1, 1)))
+    return loops
+
+
+def _diagonal(
+    b: Axis, ring: IntArray, fraction: FloatArray, radius: float
+) -> tuple[FloatArray, FloatArray]:
+    """Column ``j``'s point at ``ring[j] + fraction[j]``: ``(m, 3)`` centres and ``u``."""
+    after = (ring + 1) % len(b.centres)
+    column = np.arange(len(ring))
+    f = fraction[:, None]
+    centre = b.centres[ring] * (1 - f) + b.centres[after] * f
+    r = b.radii[ring] * (1 - fraction) + b.radii[after] * fraction
+    u = b.directions[ring, column] * (1 - f) + b.directions[after, column] * f
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    return centre + (r + radius)[:, None] * u, u
+
+
+def surface_tangents(crease: Crease) -> tuple[FloatArray, FloatArray]:
+    r"""``(m, 3)`` unit :math:`t_A, t_B`: along each surface, in the plane of the normals, away
+    from the crease (module docstring)."""
+    a, b = crease.normal_a, crease.normal_b
+    cosine = np.einsum("mc,mc->m", a, b)[:, None]
+    t_a, t_b = b - cosine * a, a - cosine * b
+    return (
+        t_a / np.linalg.norm(t_a, axis=1, keepdims=True),
+        t_b / np.linalg.norm(t_b, axis=1, keepdims=True),
+    )
+
+
+def fillet_slices(crease: Crease, rows: int) -> FloatArray:
+    r"""The fillet's hermite slices, ``rows + 1`` points each from :math:`P_A` to :math:`P_B`.
+
+    :math:`m_0 = -\beta t_A`, :math:`m_1 = \beta t_B`, :math:`\beta` the ``arc`` bias of the
+    chord :math:`|P_B - P_A|` and the angle :math:`\gamma` between the travel directions
+    :math:`-t_A` and :math:`t_B` (which is :math:`\angle(n_A, n_B)`).
+
+    Returns
+    -------
+    (m, rows + 1, 3) float
+    """
+    t_a, t_b = surface_tangents(crease)
+    p0, p1 = crease.contact_a, crease.contact_b
+    chord = np.linalg.norm(p1 - p0, axis=1)
+    bias = arc_biases(chord, crease.angle)[:, None]
+    points = hermite_points(p0, -t_a * bias, p1, t_b * bias, np.linspace(0.0, 1.0, rows + 1))
+    return points.transpose(1, 0, 2)
+
+
+def arc_biases(chord: FloatArray, angle: FloatArray) -> FloatArray:
+    r""":func:`~.bias.arc_bias` slice by slice, :math:`\beta_k = d_k\,2\tan(\gamma_k/4) /
+    \sin(\gamma_k/2)` (:math:`d_k` as :math:`\gamma_k \to 0`). ``(m,)`` each → ``(m,)``."""
+    angle = np.asarray(angle, dtype=np.float64)
+    small = angle < 1e-8
+    safe = np.where(small, 1.0, angle)
+    return np.asarray(chord) * np.where(small, 1.0, 2.0 * np.tan(safe / 4.0) / np.sin(safe / 2.0))
+
+
+def arc_error(angle: float, bias: str = "arc", samples: int = 2001) -> float:
+    r"""Largest radial error, over :math:`R`, of one hermite slice for an arc of ``angle``
+    (radians) under ``bias`` (``"arc"`` or ``"linear"``): the measure that picked ``arc``."""
+    p0, p1 = np.array([[1.0, 0, 0]]), np.array([[np.cos(angle), np.sin(angle), 0]])
+    chord = float(np.linalg.norm(p1 - p0))
+    beta = arc_bias(chord, angle) if bias == "arc" else chord
+    m0, m1 = np.array([[0, beta, 0]]), beta * np.array([[-np.sin(angle), np.cos(angle), 0]])
+    points = hermite_points(p0, m0, p1, m1, np.linspace(0, 1, samples))
+    return float(np.abs(np.linalg.norm(points.reshape(-1, 3), axis=1) - 1).max())

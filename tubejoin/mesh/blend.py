@@ -1,0 +1,301 @@
+r"""Blends: a rolling-ball fillet where two parts of a fitting meet, added to the union as collars.
+
+For every pair of parts with a blend radius :math:`R > 0` whose tubes meet, the crease loops
+and their fillet slices come from :mod:`tubejoin.geometry.fillet` (one biased hermite per
+column of the thinner part, ``B``). Each loop becomes a closed *collar* solid, a torus: its
+cross-section is the fillet slice :math:`P_A \to P_B`, then
+
+- a *skirt* on each side: :math:`S = P + e\,t - d\,n`, one ring step :math:`e = 2\pi r/N`
+  further along the surface and :math:`d = 2\delta + e^2/(2r)` inside it, with
+  :math:`\delta = r(1 - \cos(\pi/N))` the tube's chordal error, so that the skirt's far edge is
+  inside the tube's faceted mesh while its near edge is the contact point;
+- the closure, inside the tubes: :math:`C_B = P_B - h\,n_B`, then :math:`C_Q` inside both
+  (:func:`~tubejoin.geometry.fillet.inner_points`: half way out from ``B``'s axis, at the ring
+  nearest the crease that is at least :math:`h` inside ``A``), then :math:`C_A = P_A - h\,n_A`,
+  with :math:`h = 0.3\min(r_A, r_B)`.
+
+The fitting is the union of the parts and the collars (one manifold3d boolean, as for the parts).
+What is left of a collar is its fillet band and the thin strips of its skirts between the contact
+curves and the tubes' facets: the fillet meets each tube at an angle of at most the skirt's slope
+:math:`d/e \approx 0.75` of the ring's angular step plus the facets' own
+:math:`\pi/N`. A pair whose ball cannot roll — a column crossing the crease more than once,
+nearly tangent tubes, a closure outside the tubes (a crease tighter than the ball), slices
+that fold, a collar reaching a part's end or another collar — is refused with the largest radius
+that would fit (:func:`largest_fitting`, bisection on :func:`collar_problem`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import SpecError
+from ..geometry.fillet import (
+    Axis,
+    Crease,
+    axis_of_rings,
+    column_places,
+    crease_loops,
+    fillet_slices,
+    fine_axis,
+    inner_points,
+    surface_distance,
+    surface_tangents,
+    with_columns,
+)
+from ..spec.run import PartsSpec
+from ..typed import FloatArray, IntArray
+from .joint import Joint
+from .run import Run, run_layout
+
+DEPTH = 0.3
+"""The closure's depth :math:`h` inside the tubes, in units of the thinner tube's radius."""
+
+TANGENT_ANGLE = np.radians(2.0)
+r"""Tubes meeting at less than this (:math:`\gamma`, or :math:`\pi - \gamma`) are too nearly
+tangent for a ball to roll between them."""
+
+COLUMN_TURN = 0.8
+"""Most the tubes' normals may turn between neighbouring columns of a fillet, in ring angular
+steps: columns are added round ``B`` where the crease turns faster
+(:func:`~tubejoin.geometry.fillet.column_places`)."""
+
+BISECTION_STEPS = 24
+"""Steps of the bisection for the largest radius that fits (:math:`2^{-24}` of the asked one)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Collar:
+    """One crease loop's collar solid.
+
+    Attributes
+    ----------
+    names : (str, str)
+        The parts ``A`` and ``B`` (the ball is rolled round ``B``).
+    crease : Crease
+    slices : (m, q + 1, 3) float
+        The fillet's hermite slices, :math:`P_A` to :math:`P_B`.
+    polygons : (m, q + 6, 3) float
+        Each column's closed cross-section: the slice, :math:`S_B, C_B, C_Q, C_A, S_A`.
+    """
+
+    names: tuple[str, str]
+    crease: Crease
+    slices: FloatArray
+    polygons: FloatArray
+
+    def mesh(self) -> tuple[FloatArray, IntArray]:
+        """Vertices ``(m (q + 6), 3)`` and outward faces of the closed torus."""
+        columns, count = self.polygons.shape[:2]
+        vertices = self.polygons.reshape(-1, 3)
+        j, i = np.meshgrid(np.arange(columns), np.arange(count), indexing="ij")
+        a = j * count + i
+        b = ((j + 1) % columns) * count + i
+        c = ((j + 1) % columns) * count + (i + 1) % count
+        d = j * count + (i + 1) % count
+        faces = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)]).reshape(-1, 3)
+        corners = vertices[faces]
+        volume = np.einsum("mc,mc->m", corners[:, 0], np.cross(corners[:, 1], corners[:, 2]))
+        return vertices, faces if volume.sum() > 0 else faces[:, ::-1]
+
+
+def part_axis(part: Joint | Run) -> Axis:
+    """The rings of a part's solid as an :class:`~tubejoin.geometry.fillet.Axis`."""
+    if isinstance(part, Joint):
+        assert part.layout is not None
+        layout = part.layout.tube
+    else:
+        layout = run_layout(replace(part.spec, wall=None), part.chain, part.frames)
+    rows = layout.outer_tube[0]
+    if layout.closed:
+        return axis_of_rings(rows[:-1], closed=True)
+    return axis_of_rings(rows)
+
+
+def _chordal(axis: Axis) -> tuple[float, float, float]:
+    """Radius :math:`r`, skirt length :math:`e` and depth :math:`d` of a tube."""
+    radius = float(axis.radii.mean())
+    count = axis.directions.shape[1]
+    sagitta = radius * (1 - np.cos(np.pi / count))
+    step = 2 * np.pi * radius / count
+    return radius, step, 2 * sagitta + step**2 / (2 * radius)
+
+
+def _collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Collar] | str:
+    r_a, e_a, d_a = _chordal(a)
+    r_b, e_b, d_b = _chordal(b)
+    depth = DEPTH * min(r_a, r_b)
+    angle_step = 2 * np.pi / min(a.directions.shape[1], b.directions.shape[1])
+    loops = crease_loops(a, b, radius)
+    if isinstance(loops, str) or not loops:
+        return loops
+    b = with_columns(b, column_places(loops, COLUMN_TURN * angle_step))
+    loops = crease_loops(a, b, radius)
+    if isinstance(loops, str):
+        return loops
+    collars = []
+    for crease in loops:
+        gamma = crease.angle
+        if gamma.min() < TANGENT_ANGLE or gamma.max() > np.pi - TANGENT_ANGLE:
+            return "the parts are nearly tangent where they meet"
+        rows = max(2, int(np.ceil(gamma.max() / angle_step)))
+        slices = fillet_slices(crease, rows)
+        t_a, t_b = surface_tangents(crease)
+        n_a, n_b = crease.normal_a, crease.normal_b
+        p_a, p_b = crease.contact_a, crease.contact_b
+        below = inner_points(a, b, crease, depth + 2 * d_a)
+        if below is None:
+            return "the crease is tighter than the ball"
+        closure = [
+            p_b + e_b * t_b - d_b * n_b,
+            p_b - depth * n_b,
+            below,
+            p_a - depth * n_a,
+            p_a + e_a * t_a - d_a * n_a,
+        ]
+        polygons = np.concatenate([slices, np.stack(closure, axis=1)], axis=1)
+        collars.append(Collar(names, crease, slices, polygons))
+    return collars
+
+
+def _ends_problem(points: FloatArray, axis: Axis, margin: float) -> bool:
+    """Whether any of ``points (k, 3)`` is nearest an open axis within ``margin`` of its ends."""
+    if axis.closed:
+        return False
+    place = surface_distance(points, axis)[2]
+    lengths = axis.lengths
+    along = np.interp(place, np.arange(len(lengths)), lengths)
+    return bool((along < margin).any() or (along > lengths[-1] - margin).any())
+
+
+def collar_problem(collars: list[Collar] | str, a: Axis, b: Axis) -> str | None:
+    """Why the collars of one pair cannot be made, or ``None``."""
+    if isinstance(collars, str):
+        return collars
+    _, e_a, d_a = _chordal(a)
+    _, e_b, d_b = _chordal(b)
+    for collar in collars:
+        skirt_b, inner_b, below, inner_a, skirt_a = np.moveaxis(collar.polygons[:, -5:], 1, 0)
+        if _ends_problem(np.vstack([skirt_a, collar.slices[:, 0]]), a, e_a) or _ends_problem(
+            np.vstack([skirt_b, collar.slices[:, -1]]), b, e_b
+        ):
+            return "the blend would reach the end of a part"
+        inside_a = surface_distance(np.vstack([inner_a, below]), a)[0]
+        inside_b = surface_distance(np.vstack([inner_b, below]), b)[0]
+        if inside_a.max() > -2 * d_a or inside_b.max() > -2 * d_b:
+            return "the crease is tighter than the ball"
+        along = np.roll(collar.slices, -1, axis=0) - collar.slices
+        heading = np.roll(collar.crease.centres, -1, axis=0) - collar.crease.centres
+        if (np.einsum("mqc,mc->mq", along, heading) <= 0).any():
+            return "the crease is tighter than the ball (the fillet folds)"
+    return None
+
+
+def collars_apart(collars: list[Collar]) -> bool:
+    """Whether no two collars' fillet bands and skirts come within a skirt's length."""
+    bands = [
+        np.vstack([c.slices.reshape(-1, 3), c.polygons[:, [-5, -1]].reshape(-1, 3)])
+        for c in collars
+    ]
+    for first in range(len(bands)):
+        for second in range(first + 1, len(bands)):
+            gap = np.linalg.norm(bands[first][:, None] - bands[second][None], axis=2).min()
+            spacing = np.linalg.norm(np.diff(collars[first].slices, axis=0), axis=2).max()
+            if gap < spacing:
+                return False
+    return True
+
+
+def pair_collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Collar] | str:
+    """The collars of one pair, ``b`` the thinner tube, or why the ball cannot roll."""
+    b = fine_axis(b, radius)
+    collars = _collars(a, b, radius, names)
+    problem = collar_problem(collars, a, b)
+    if problem is not None:
+        return problem
+    assert not isinstance(collars, str)
+    if not collars_apart(collars):
+        return "the blend would reach another blend"
+    return collars
+
+
+def largest_fitting(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> float:
+    """The largest radius below ``radius`` for which :func:`pair_collars` succeeds (bisection;
+    0 when none is found)."""
+    low, high = 0.0, radius
+    for _ in range(BISECTION_STEPS):
+        middle = 0.5 * (low + high)
+        if isinstance(pair_collars(a, b, middle, names), str):
+            high = middle
+        else:
+            low = middle
+    return low
+
+
+def pair_radius(spec: PartsSpec, first: int, second: int) -> tuple[float, str]:
+    """The blend radius of the crease between parts ``first`` and ``second``, and the field
+    that sets it: a part's own ``blend`` (the smaller of the two when both give one), else the
+    fitting's."""
+    own = [
+        (spec.part_blends[index], f"parts[{index}].blend")
+        for index in (first, second)
+        if index < len(spec.part_blends) and spec.part_blends[index] is not None
+    ]
+    if own:
+        value, field = min(own)
+        return float(value), field
+    return float(spec.blend), "blend"
+
+
+def _circular(axis: Axis) -> bool:
+    return bool(np.ptp(axis.radii) <= 1e-9 * axis.radii.max())
+
+
+def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Collar]:
+    """Every collar of a blended fitting.
+
+    Raises
+    ------
+    SpecError
+        For a pair whose ball cannot roll, naming the parts and the largest radius that fits.
+    """
+    axes = [part_axis(part) for part in parts]
+    collars: list[Collar] = []
+    for first in range(len(parts)):
+        for second in range(first + 1, len(parts)):
+            radius, field = pair_radius(spec, first, second)
+            if radius <= 0:
+                continue
+            names = (parts[first].name, parts[second].name)
+            order = sorted((first, second), key=lambda k: -float(axes[k].radii.mean()))
+            attempts = [(order[0], order[1]), (order[1], order[0])]
+            reasons = []
+            for outer, inner in attempts:
+                if axes[inner].closed:
+                    continue
+                pair = (parts[outer].name, parts[inner].name)
+                found = pair_collars(axes[outer], axes[inner], radius, pair)
+                if not isinstance(found, str):
+                    break
+                reasons.append(found)
+            else:
+                found = reasons[0] if reasons else "the ball rolls round no open part"
+            if not isinstance(found, str):
+                collars.extend(found)
+                continue
+            outer, inner = order
+            if not crease_loops(axes[outer], fine_axis(axes[inner], 0.0), 1e-9 * radius):
+                continue  # the parts do not meet: no crease
+            outer, inner = order
+            best = largest_fitting(axes[outer], axes[inner], radius, names)
+            fits = f"the largest blend that fits is {best:.4g}" if best > 0 else "no blend fits"
+            raise SpecError(
+                field,
+                f"parts {names[0]!r} and {names[1]!r}: a ball of radius {radius:g} cannot roll "
+                f"along their crease ({found}); {fits}",
+                spec.source,
+            )
+    if not collars_apart(collars):
+        raise SpecError("blend", "two blends would overlap; make them smaller", spec.source)
+    return collars
