@@ -98,7 +98,28 @@ def main() -> int:
         save(name, image)
     save("bridge", bridge_before_after())
     save("runs", runs_sheet())
+    save("blends", blends_sheet())
     return 0
+
+
+BLENDS = {"tee-blended": "tee", "wye-blended": "wye"}
+"""Blended fittings (docs/blends.md), each drawn sharp (``blend: 0``) beside blended."""
+
+
+def blends_sheet() -> np.ndarray:
+    """Each fitting of :data:`BLENDS` as the plain union, then blended, two to a row."""
+    rows = []
+    for name, title in BLENDS.items():
+        data = yaml.safe_load((SAMPLES / f"{name}.yaml").read_text())
+        sharp = tubejoin.build(parse_spec({**data, "blend": 0}, source=f"{name}.yaml"))
+        panels = [
+            render_joint(sharp, size=RUN_PANEL, view="iso", title=f"{title}: blend 0 (sharp)"),
+            render_joint(
+                joint(name), size=RUN_PANEL, view="iso", title=f"{name}: blend {data['blend']}"
+            ),
+        ]
+        rows.append(np.concatenate(panels, axis=1))
+    return np.concatenate(rows, axis=0)
 
 
 def runs_sheet() -> np.ndarray:

@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import math
 
+import manifold3d
 import numpy as np
 import pytest
+from reference import bend_between, cylinder_between
 from rolling_ball import (
     arc_angles,
     ball_centres,
@@ -191,3 +193,41 @@ def test_a_short_branch_is_refused_with_the_largest_radius_that_fits():
 def test_a_hollow_fitting_refuses_blend():
     with pytest.raises(SpecError, match=r"^blend: is not available on a hollow fitting"):
         fitting(FITTINGS["cross"][0], BALL, wall=1.0)
+
+
+def test_blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls():
+    """The samples' volumes: above manifold3d's union of the (64-sided) cylinders and torus
+    section, below it plus the tube of radius R about the ball-centre curve; genus 0."""
+    n, s = SEGMENTS, math.sqrt(0.5)
+    bend_start = np.array([40 * s, 40 * s, 0])
+    bend_end = bend_start + 40 * np.array([s, -s, 0]) * (1 - s) + 40 * np.array([s, s, 0]) * s
+    samples = {
+        "tee-blended": (
+            [
+                cylinder_between([-60, 0, 0], [60, 0, 0], 10, n),
+                cylinder_between([0] * 3, [0, 50, 0], 8, n),
+            ],
+            [0, 1, 0],
+            8.0,
+        ),
+        "wye-blended": (
+            [
+                cylinder_between([-60, 0, 0], [100, 0, 0], 10, n),
+                cylinder_between([0] * 3, bend_start, 8, n),
+                bend_between(bend_start, [s, s, 0], [s, -s, 0], 40, 45, 8),
+                cylinder_between(bend_end, bend_end + np.array([30.0, 0, 0]), 8, n),
+            ],
+            [1, 1, 0],
+            8.0,
+        ),
+    }
+    for name, (solids, axis, radius) in samples.items():
+        built = tubejoin.build(tubejoin.load_spec(f"samples/{name}.yaml"))
+        assert built.report.passed, (name, built.report.failures)
+        assert built.report.genus == 0
+        sharp = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).volume()
+        centres = ball_centres(
+            [0] * 3, [1, 0, 0], 10.0, [0] * 3, axis, radius, BALL, s_range=(0, 40)
+        )
+        swept = math.pi * BALL**2 * curve_length(centres)
+        assert sharp < built.report.volume < sharp + swept, name

@@ -93,6 +93,7 @@ ROUND_ENDED_SAMPLES = [
 """Joint samples with a circle at both ends: their mesh is the reference's own polyhedron."""
 
 RUNS, BATCH = "test_runs.py::test_", "test_batch.py::test_"
+BLENDS = "test_blends.py::test_"
 OTHER_SAMPLES = {
     # every sample that is not a joint, and the test asserting its volume and genus against an
     # independent expectation (continuous volumes, manifold3d unions of primitives)
@@ -103,6 +104,10 @@ OTHER_SAMPLES = {
     "cross.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
     "wye-45.yaml": RUNS + "samples_of_fittings_match_manifold3d_unions",
     "batch.yaml": BATCH + "sample_fittings_file",
+    "tee-blended.yaml": BLENDS
+    + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
+    "wye-blended.yaml": BLENDS
+    + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
     "stubs.ply": "test_samples.py::"
     "test_stubs_sample_bridges_to_two_prisms_and_the_reference_elbow",
 }

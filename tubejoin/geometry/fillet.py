@@ -15,8 +15,9 @@ ring vertex :math:`j` along :math:`B`, pushed out by :math:`R`,
 (:math:`C, r, u_j` interpolated between rings), and its ball centres are the roots of
 :math:`g_j(s) = \operatorname{dist}_A(c_j(s)) - R`, with :math:`\operatorname{dist}_A` the
 distance from :math:`A`'s surface (:func:`surface_distance`): bracketed between rings by a
-sign change, refined by bisection. The :math:`\ell`-th root of every column is loop
-:math:`\ell` of the crease (one round a tee's branch, two round a cross's thinner run).
+sign change, refined by bisection and a last secant step. The :math:`\ell`-th root of every
+column is loop :math:`\ell` of the crease (one round a tee's branch, two round a cross's
+thinner run).
 
 At each ball centre the contact points are its projections on the tubes,
 :math:`P_A = c - R\,n_A` and :math:`P_B = c - R\,n_B`, with :math:`n_A` the unit vector from
@@ -47,9 +48,10 @@ from ..typed import FloatArray, IntArray
 from .bias import arc_bias
 from .hermite import hermite_points
 
-BISECTIONS = 48
-"""Bisection steps of each ball centre: the bracket (one ring interval) shrinks by
-:math:`2^{-48}`, below float64's resolution of any coordinate."""
+BISECTIONS = 20
+"""Bisection steps of each ball centre, then one secant step: the bracket (one ring interval,
+a quarter of the ball's radius) shrinks by :math:`2^{-20}`, and the secant on a smooth
+:math:`g` squares that relative error, below float64's resolution of any coordinate."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -259,21 +261,6 @@ def refined(axis: Axis, step: float) -> Axis:
     )
 
 
-def _column_point(
-    b: Axis, ring: IntArray, fraction: FloatArray, offset: float
-) -> tuple[FloatArray, FloatArray]:
-    """Points :math:`C + (r + R) u` of columns at ``ring + fraction`` along ``b``, and ``u``.
-    ``ring (p,)``, ``fraction (p, m)`` → ``(p, m, 3)`` each."""
-    after = (ring + 1) % len(b.centres)
-    f = fraction[..., None]
-    centre = b.centres[ring][:, None] * (1 - f) + b.centres[after][:, None] * f
-    radius = b.radii[ring][:, None] * (1 - fraction) + b.radii[after][:, None] * fraction
-    column = np.arange(b.directions.shape[1])
-    u = b.directions[ring][:, column] * (1 - f) + b.directions[after][:, column] * f
-    u /= np.linalg.norm(u, axis=-1, keepdims=True)
-    return centre + (radius + offset)[..., None] * u, u
-
-
 def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
     """The crease loops where tube ``b`` leaves tube ``a``, for a ball of ``radius`` (``b``
     with rings close enough to bracket every crossing: :func:`fine_axis`).
@@ -285,14 +272,8 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
         roll: a column of ``b`` that crosses ``a``'s offset surface a different number of times
         than the others (one that stays inside it all along: ``b`` ends before the ball).
     """
-    rings = len(b.centres)
-    intervals = rings if b.closed else rings - 1
-    starts = np.arange(intervals)
-    points, _ = _column_point(b, starts, np.zeros((intervals, b.directions.shape[1])), radius)
-    if not b.closed:
-        last, _ = _column_point(b, np.array([rings - 2]), np.ones((1, points.shape[1])), radius)
-        points = np.concatenate([points, last])
-    else:
+    points = b.centres[:, None] + (b.radii[:, None, None] + radius) * b.directions
+    if b.closed:
         points = np.concatenate([points, points[:1]])
     g = surface_distance(points, a)[0] - radius  # (intervals + 1, m)
     crossing = (g[:-1] < 0) != (g[1:] < 0)  # (intervals, m)
@@ -306,31 +287,48 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
             "the crease is not one closed loop round the thinner part "
             "(equal radii, or tubes nearly tangent)"
         )
+    loops_count, columns = int(counts[0]), len(counts)
+    cumulative = np.cumsum(crossing, axis=0)
+    ring = np.concatenate([np.argmax(cumulative > ell, axis=0) for ell in range(loops_count)])
+    column = np.tile(np.arange(columns), loops_count)
+    low, high = np.zeros(len(ring)), np.ones(len(ring))
+    g_low, g_high = g[ring, column], g[ring + 1, column]
+    for _ in range(BISECTIONS):
+        middle = 0.5 * (low + high)
+        value = surface_distance(_diagonal(b, ring, column, middle, radius)[0], a)[0] - radius
+        lower = (value < 0) == (g_low < 0)
+        low, g_low = np.where(lower, middle, low), np.where(lower, value, g_low)
+        high, g_high = np.where(lower, high, middle), np.where(lower, g_high, value)
+    fraction = low - g_low * (high - low) / np.where(g_high != g_low, g_high - g_low, 1.0)
+    centre, u = _diagonal(b, ring, column, np.clip(fraction, low, high), radius)
+    _, foot, place_a = surface_distance(centre, a)
+    away = centre - foot
+    normal_a = away / np.linalg.norm(away, axis=1, keepdims=True)
+    inward = np.where(g[ring, column] < 0, -1, 1)
+    place_b = ring + fraction
     loops = []
-    for ell in range(int(counts[0])):
-        ring = np.argmax(np.cumsum(crossing, axis=0) > ell, axis=0)  # (m,) interval of root ell
-        low, high = np.zeros(len(ring)), np.ones(len(ring))
-        sign = g[ring, np.arange(len(ring))] < 0
-        for _ in range(BISECTIONS):
-            middle = 0.5 * (low + high)
-            centre = _diagonal(b, ring, middle, radius)[0]
-            below = (surface_distance(centre, a)[0] - radius < 0) == sign
-            low, high = np.where(below, middle, low), np.where(below, high, middle)
-        centre, u = _diagonal(b, ring, 0.5 * (low + high), radius)
-        _, foot, place_a = surface_distance(centre, a)
-        away = centre - foot
-        normal_a = away / np.linalg.norm(away, axis=1, keepdims=True)
-        place_b = ring + 0.5 * (low + high)
-        loops.append(Crease(centre, normal_a, u, place_a, place_b, radius, np.where(sign, -1, 1)))
+    for ell in range(loops_count):
+        mine = slice(ell * columns, (ell + 1) * columns)
+        loops.append(
+            Crease(
+                centre[mine],
+                normal_a[mine],
+                u[mine],
+                place_a[mine],
+                place_b[mine],
+                radius,
+                inward[mine],
+            )
+        )
     return loops
 
 
 def _diagonal(
-    b: Axis, ring: IntArray, fraction: FloatArray, radius: float
+    b: Axis, ring: IntArray, column: IntArray, fraction: FloatArray, radius: float
 ) -> tuple[FloatArray, FloatArray]:
-    """Column ``j``'s point at ``ring[j] + fraction[j]``: ``(m, 3)`` centres and ``u``."""
+    """Points :math:`C + (r + R) u` of ``column`` at ``ring + fraction`` along ``b``:
+    ``(p,)`` each → ``(p, 3)`` points and their ``u``."""
     after = (ring + 1) % len(b.centres)
-    column = np.arange(len(ring))
     f = fraction[:, None]
     centre = b.centres[ring] * (1 - f) + b.centres[after] * f
     r = b.radii[ring] * (1 - fraction) + b.radii[after] * fraction
