@@ -231,3 +231,13 @@ def test_blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls():
         )
         swept = math.pi * BALL**2 * curve_length(centres)
         assert sharp < built.report.volume < sharp + swept, name
+
+
+def test_a_square_part_is_refused():
+    square = {"shape": "rectangle", "width": 8, "height": 8}
+    parts = [
+        _main(),
+        {**_branch([0, 0, 1], 6.0), "steps": [{"reduce": {"length": 30, "profile": square}}]},
+    ]
+    with pytest.raises(SpecError, match="can only blend round tubes: part 'branch'"):
+        tubejoin.build(fitting(parts, BALL))

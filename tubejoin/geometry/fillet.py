@@ -284,8 +284,8 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
         if ((counts == 0) & (g < 0).all(axis=0)).any():
             return "the blend would reach the end of a part"
         return (
-            "the crease is not one closed loop round the thinner part "
-            "(equal radii, or tubes nearly tangent)"
+            "the crease is not one closed loop round the thinner part: "
+            "equal radii or tangent tubes"
         )
     loops_count, columns = int(counts[0]), len(counts)
     cumulative = np.cumsum(crossing, axis=0)

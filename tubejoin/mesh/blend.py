@@ -2,8 +2,10 @@ r"""Blends: a rolling-ball fillet where two parts of a fitting meet, added to th
 
 For every pair of parts with a blend radius :math:`R > 0` whose tubes meet, the crease loops
 and their fillet slices come from :mod:`tubejoin.geometry.fillet` (one biased hermite per
-column of the thinner part, ``B``). Each loop becomes a closed *collar* solid, a torus: its
-cross-section is the fillet slice :math:`P_A \to P_B`, then
+column of the thinner part, ``B``; the columns half way between ``B``'s vertex lines, so that
+no contact point lies on an edge of ``B``'s mesh, which the boolean would meet edge on). Each
+loop becomes a closed *collar* solid, a torus: its cross-section is the fillet slice
+:math:`P_A \to P_B`, then
 
 - a *skirt* on each side: :math:`S = P + e\,t - d\,n`, one ring step :math:`e = 2\pi r/N`
   further along the surface and :math:`d = 2\delta + e^2/(2r)` inside it, with
@@ -48,6 +50,7 @@ from ..spec.run import PartsSpec
 from ..typed import FloatArray, IntArray
 from .joint import Joint
 from .run import Run, run_layout
+from .tube import TubeLayout
 
 DEPTH = 0.3
 """The closure's depth :math:`h` inside the tubes, in units of the thinner tube's radius."""
@@ -60,6 +63,10 @@ COLUMN_TURN = 0.8
 """Most the tubes' normals may turn between neighbouring columns of a fillet, in ring angular
 steps: columns are added round ``B`` where the crease turns faster
 (:func:`~tubejoin.geometry.fillet.column_places`)."""
+
+ROUND = 1e-3
+"""How far a blended part's ring vertices may be from one radius, relative to it: a bend's
+hermite rows are circles to a few parts in a million, a square's corners 40 % off."""
 
 BISECTION_STEPS = 24
 """Steps of the bisection for the largest radius that fits (:math:`2^{-24}` of the asked one)."""
@@ -100,13 +107,16 @@ class Collar:
         return vertices, faces if volume.sum() > 0 else faces[:, ::-1]
 
 
-def part_axis(part: Joint | Run) -> Axis:
-    """The rings of a part's solid as an :class:`~tubejoin.geometry.fillet.Axis`."""
+def _layout(part: Joint | Run) -> TubeLayout:
     if isinstance(part, Joint):
         assert part.layout is not None
-        layout = part.layout.tube
-    else:
-        layout = run_layout(replace(part.spec, wall=None), part.chain, part.frames)
+        return part.layout.tube
+    return run_layout(replace(part.spec, wall=None), part.chain, part.frames)
+
+
+def part_axis(part: Joint | Run) -> Axis:
+    """The rings of a part's solid as an :class:`~tubejoin.geometry.fillet.Axis`."""
+    layout = _layout(part)
     rows = layout.outer_tube[0]
     if layout.closed:
         return axis_of_rings(rows[:-1], closed=True)
@@ -127,6 +137,7 @@ def _collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Co
     r_b, e_b, d_b = _chordal(b)
     depth = DEPTH * min(r_a, r_b)
     angle_step = 2 * np.pi / min(a.directions.shape[1], b.directions.shape[1])
+    b = with_columns(b, np.arange(b.directions.shape[1]) + 0.5)  # off B's own vertex lines
     loops = crease_loops(a, b, radius)
     if isinstance(loops, str) or not loops:
         return loops
@@ -248,8 +259,13 @@ def pair_radius(spec: PartsSpec, first: int, second: int) -> tuple[float, str]:
     return float(spec.blend), "blend"
 
 
-def _circular(axis: Axis) -> bool:
-    return bool(np.ptp(axis.radii) <= 1e-9 * axis.radii.max())
+def _unround(part: Joint | Run, axis: Axis) -> str | None:
+    """Why a part cannot be blended (not a circle of one radius all along), or ``None``."""
+    points = np.stack(_layout(part).outer_tube[0])
+    spread = np.ptp(np.linalg.norm(points - points.mean(axis=1, keepdims=True), axis=2))
+    if spread > ROUND * axis.radii.max():
+        return f"part {part.name!r} is not a tube of one circular section"
+    return None
 
 
 def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Collar]:
@@ -268,6 +284,9 @@ def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Col
             if radius <= 0:
                 continue
             names = (parts[first].name, parts[second].name)
+            for index in (first, second):
+                if (problem := _unround(parts[index], axes[index])) is not None:
+                    raise SpecError(field, f"can only blend round tubes: {problem}", spec.source)
             order = sorted((first, second), key=lambda k: -float(axes[k].radii.mean()))
             attempts = [(order[0], order[1]), (order[1], order[0])]
             reasons = []

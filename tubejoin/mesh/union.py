@@ -170,6 +170,8 @@ def sliver_repairs(union: UnionMesh) -> Iterator[UnionMesh]:
         )
     except ValueError:
         return
+    if not hasattr(solid, "simplify"):  # manifold3d 3.1 has none: no candidates, the check stands
+        return
     for tolerance in SLIVER_TOLERANCES:
         repaired = unpack(solid.simplify(tolerance * spacing))
         if len(repaired.faces):
