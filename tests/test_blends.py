@@ -241,3 +241,9 @@ def test_a_square_part_is_refused():
     ]
     with pytest.raises(SpecError, match="can only blend round tubes: part 'branch'"):
         tubejoin.build(fitting(parts, BALL))
+
+
+def test_a_part_blend_that_cannot_roll_is_named_by_its_field():
+    parts = [_main(), {**_branch([0, 0, 1], 6.0, length=14.0), "blend": 6.0}]
+    with pytest.raises(SpecError, match=r"^parts\[1\]\.blend: parts 'main' and 'branch'"):
+        tubejoin.build(fitting(parts))
