@@ -75,21 +75,34 @@ def fitting(parts, blend=None, **extra):
     return parse_spec(data)
 
 
-@pytest.fixture(scope="module", params=sorted(FITTINGS))
+WALL = 1.5
+CASES = [(name, wall) for name in sorted(FITTINGS) for wall in (None, WALL)]
+
+
+@pytest.fixture(
+    scope="module", params=CASES, ids=[f"{n}, {'hollow' if w else 'solid'}" for n, w in CASES]
+)
 def built(request):
-    parts, axis, radius, s_range = FITTINGS[request.param]
-    sharp = tubejoin.build(fitting(parts))
-    blended = tubejoin.build(fitting(parts, BALL))
+    name, wall = request.param
+    parts, axis, radius, s_range = FITTINGS[name]
+    extra = {"wall": wall} if wall else {}
+    sharp = tubejoin.build(fitting(parts, **extra))
+    blended = tubejoin.build(fitting(parts, BALL, **extra))
     origin = [0, 0, 0]
     centres = ball_centres(origin, [1, 0, 0], 10.0, origin, axis, radius, BALL, s_range=s_range)
-    return sharp, blended, centres, axis, radius
+    return sharp, blended, centres, axis, radius, wall or 0.0
 
 
-def _fillet_vertices(blended, axis, radius):
+def _fillet_vertices(blended, centres, axis, radius, wall):
+    """Vertices near the balls (not a port cap's centre) on none of the tubes' surfaces (outer
+    and bore cylinders), nor on their facets (more than twice the chordal error
+    r (1 - cos(pi/64)) = 0.012 off each)."""
     v = blended.vertices.astype(np.float64)
-    off_a = cylinder_distance(v, [0, 0, 0], [1, 0, 0], 10.0)
-    off_b = cylinder_distance(v, [0, 0, 0], axis, radius)
-    return v[(off_a > 1e-4) & (off_b > 1e-4)]
+    keep = envelope_distance(v, centres, BALL + wall) < BALL
+    for less in {0.0, wall}:
+        for axis_, r in (([1, 0, 0], 10.0), (axis, radius)):
+            keep &= np.abs(cylinder_distance(v, [0, 0, 0], axis_, r - less)) > 0.025
+    return v[keep]
 
 
 def test_blended_fitting_passes_its_check(built):
@@ -102,23 +115,31 @@ def test_blended_fitting_passes_its_check(built):
 def test_fillet_vertices_lie_on_the_ball_envelope(built):
     """Bound: the standard cubic arc's radial error at the crease's largest arc angle (computed
     here: 2.7e-4 R at the tees' 90°, 3.1e-3 R at the wye's 135°), plus float32 storage; with
-    R = 3 that is below the thinner tube's chordal error r (1 - cos(pi/64)) (0.0096 at r = 8)."""
-    _, blended, centres, axis, radius = built
-    fillet = _fillet_vertices(blended, axis, radius)
-    assert len(fillet) > 4 * SEGMENTS
-    distance = envelope_distance(fillet, centres, BALL)
-    bound = cubic_arc_error(arc_angles(centres, [1, 0, 0], [0, 0, 0], axis).max()) * BALL
-    assert np.abs(distance).max() <= bound + 1e-5
-    assert bound < radius * (1 - math.cos(math.pi / SEGMENTS))
+    R = 3 that is below the thinner tube's chordal error r (1 - cos(pi/64)) (0.0096 at r = 8).
+    A bore's fillet is the envelope of balls of radius R + w about the same centres, so the
+    wall is w thick through the junction."""
+    _, blended, centres, axis, radius, wall = built
+    error = cubic_arc_error(arc_angles(centres, [1, 0, 0], [0, 0, 0], axis).max())
+    assert error * BALL < radius * (1 - math.cos(math.pi / SEGMENTS))
+    fillet = _fillet_vertices(blended, centres, axis, radius, wall)
+    outer = envelope_distance(fillet, centres, BALL)
+    on_outer = np.abs(outer) <= error * BALL + 1e-5
+    assert on_outer.sum() > 4 * SEGMENTS
+    if wall:
+        bore = envelope_distance(fillet[~on_outer], centres, BALL + wall)
+        assert np.abs(bore).max() <= error * (BALL + wall) + 1e-5
+        assert len(bore) > 4 * SEGMENTS
+    else:
+        assert on_outer.all()
 
 
 def test_no_crease_left_across_the_blend(built):
-    _, blended, centres, *_ = built
+    _, blended, centres, *_, wall = built
     v, f = blended.vertices.astype(np.float64), blended.faces
     corners = v[f]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     area = np.linalg.norm(normals, axis=1)
-    near = envelope_distance(corners.mean(axis=1), centres, BALL) < 0.5 * BALL
+    near = envelope_distance(corners.mean(axis=1), centres, BALL) < 0.5 * BALL + wall
     normals = normals / np.maximum(area, 1e-300)[:, None]
     edges = np.sort(np.stack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], 1).reshape(-1, 2), axis=1)
     face = np.repeat(np.arange(len(f)), 3)
@@ -132,9 +153,12 @@ def test_no_crease_left_across_the_blend(built):
 
 
 def test_volume_lies_between_the_sharp_union_and_the_swept_balls(built):
-    sharp, blended, centres, *_ = built
-    swept = math.pi * BALL**2 * curve_length(centres)
-    assert sharp.report.volume < blended.report.volume < sharp.report.volume + swept
+    """Solid: above the sharp union, below it plus the tube of radius R about the ball-centre
+    curve. Hollow: the bore's balls (R + w) take away at most their own tube's volume."""
+    sharp, blended, centres, *_, wall = built
+    length = curve_length(centres)
+    low = sharp.report.volume - (math.pi * (BALL + wall) ** 2 * length if wall else 0.0)
+    assert low < blended.report.volume < sharp.report.volume + math.pi * BALL**2 * length
 
 
 def _ports(parts):
@@ -151,13 +175,15 @@ def _ports(parts):
 
 
 def test_ports_keep_their_rings(built, request):
-    """Every vertex of the sharp union on a port's face (its ring, and its cap's centre where
-    it has one) is in the blended one, and no other."""
+    """Every vertex of the sharp union on a port's face (its rings, and its cap's centre where
+    it has one) is in the blended one, and no other, to 1e-12 (a zero coordinate comes out of
+    the boolean as up to 1e-17)."""
     sharp, blended = (mesh.vertices.astype(np.float64) for mesh in built[:2])
-    for centre, normal in _ports(FITTINGS[request.node.callspec.params["built"]][0]):
+    for centre, normal in _ports(FITTINGS[request.node.callspec.params["built"][0]][0]):
         on = [v[np.abs((v - centre) @ normal) < 1e-4] for v in (sharp, blended)]
         assert len(on[0]) >= SEGMENTS
-        assert np.array_equal(*(np.sort(points, axis=0) for points in on))
+        first, second = (p[np.lexsort(p.round(9).T)] for p in on)
+        assert np.allclose(first, second, rtol=0, atol=1e-12)
 
 
 def test_blend_zero_is_the_sharp_union_byte_for_byte():
@@ -188,11 +214,6 @@ def test_a_short_branch_is_refused_with_the_largest_radius_that_fits():
     assert tubejoin.build(fitting(parts, 0.98 * best)).report.passed
     with pytest.raises(SpecError):
         tubejoin.build(fitting(parts, 1.02 * best))
-
-
-def test_a_hollow_fitting_refuses_blend():
-    with pytest.raises(SpecError, match=r"^blend: is not available on a hollow fitting"):
-        fitting(FITTINGS["cross"][0], BALL, wall=1.0)
 
 
 def test_blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls():

@@ -16,7 +16,9 @@ loop becomes a closed *collar* solid, a torus: its cross-section is the fillet s
   nearest the crease that is at least :math:`h` inside ``A``), then :math:`C_A = P_A - h\,n_A`,
   with :math:`h = 0.3\min(r_A, r_B)`.
 
-The fitting is the union of the parts and the collars (one manifold3d boolean, as for the parts).
+The fitting is the union of the parts and the collars (one manifold3d boolean, as for the parts);
+a hollow fitting's bores get collars of their own, with a ball of radius :math:`R + w`
+(:func:`crease_collars`), subtracted with the bores.
 What is left of a collar is its fillet band and the thin strips of its skirts between the contact
 curves and the tubes' facets: the fillet meets each tube at an angle of at most the skirt's slope
 :math:`d/e \approx 0.75` of the ring's angular step plus the facets' own
@@ -28,6 +30,7 @@ that would fit (:func:`largest_fitting`, bisection on :func:`collar_problem`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -116,7 +119,11 @@ def _layout(part: Joint | Run) -> TubeLayout:
 
 def part_axis(part: Joint | Run) -> Axis:
     """The rings of a part's solid as an :class:`~tubejoin.geometry.fillet.Axis`."""
-    layout = _layout(part)
+    return layout_axis(_layout(part))
+
+
+def layout_axis(layout: TubeLayout) -> Axis:
+    """The rings of a layout's outer surface (a bore's: its inner wall, lengthened)."""
     rows = layout.outer_tube[0]
     if layout.closed:
         return axis_of_rings(rows[:-1], closed=True)
@@ -204,15 +211,21 @@ def collar_problem(collars: list[Collar] | str, a: Axis, b: Axis) -> str | None:
 
 
 def collars_apart(collars: list[Collar]) -> bool:
-    """Whether no two collars' fillet bands and skirts come within a skirt's length."""
-    bands = [
-        np.vstack([c.slices.reshape(-1, 3), c.polygons[:, [-5, -1]].reshape(-1, 3)])
-        for c in collars
-    ]
-    for first in range(len(bands)):
-        for second in range(first + 1, len(bands)):
-            gap = np.linalg.norm(bands[first][:, None] - bands[second][None], axis=2).min()
-            spacing = np.linalg.norm(np.diff(collars[first].slices, axis=0), axis=2).max()
+    """Whether no two collars come within one column spacing of each other, measured on their
+    outlines: the skirts' far edges, the contact curves and the fillets' middle rows."""
+    outlines = []
+    for collar in collars:
+        middle = collar.slices.shape[1] // 2
+        rows = [
+            collar.polygons[:, -5],
+            collar.polygons[:, -1],
+            *collar.slices[:, [0, middle, -1]].transpose(1, 0, 2),
+        ]
+        outlines.append(np.vstack(rows))
+    for first in range(len(outlines)):
+        spacing = np.linalg.norm(np.diff(collars[first].slices, axis=0), axis=2).max()
+        for second in range(first + 1, len(outlines)):
+            gap = np.linalg.norm(outlines[first][:, None] - outlines[second][None], axis=2).min()
             if gap < spacing:
                 return False
     return True
@@ -231,13 +244,40 @@ def pair_collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> lis
     return collars
 
 
-def largest_fitting(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> float:
-    """The largest radius below ``radius`` for which :func:`pair_collars` succeeds (bisection;
-    0 when none is found)."""
+Surfaces = tuple[Axis, Axis, Axis | None, Axis | None, float]
+"""One crease's two tubes ``A, B``, their bores (``None`` unless both parts are hollow), and the
+wall: the bores' crease is blended with :math:`R + w`."""
+
+
+def crease_collars(
+    surfaces: Surfaces, radius: float, names: tuple[str, str]
+) -> tuple[list[Collar], list[Collar]] | str:
+    r"""The collars of one crease, outside and in the bore, or why the ball cannot roll.
+
+    The bore's ball has radius :math:`R + w`: its centres are those of the outer ball
+    (:math:`(r - w) + (R + w) = r + R`), so the bore's fillet is the outer one offset inward by
+    :math:`w`, and the wall stays :math:`w` thick through the junction (for parts of one wall;
+    with two walls, :math:`w` is the thinner).
+    """
+    a, b, bore_a, bore_b, wall = surfaces
+    outer = pair_collars(a, b, radius, names)
+    if isinstance(outer, str):
+        return outer
+    if bore_a is None or bore_b is None:
+        return outer, []
+    inner = pair_collars(bore_a, bore_b, radius + wall, names)
+    if isinstance(inner, str):
+        return f"in the bore, with a ball of radius {radius + wall:g}: {inner}"
+    return outer, inner
+
+
+def largest_fitting(surfaces: Surfaces, radius: float, names: tuple[str, str]) -> float:
+    """The largest radius below ``radius`` for which :func:`crease_collars` succeeds
+    (bisection; 0 when none is found)."""
     low, high = 0.0, radius
     for _ in range(BISECTION_STEPS):
         middle = 0.5 * (low + high)
-        if isinstance(pair_collars(a, b, middle, names), str):
+        if isinstance(crease_collars(surfaces, middle, names), str):
             high = middle
         else:
             low = middle
@@ -268,8 +308,21 @@ def _unround(part: Joint | Run, axis: Axis) -> str | None:
     return None
 
 
-def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Collar]:
-    """Every collar of a blended fitting.
+def fitting_collars(
+    spec: PartsSpec,
+    parts: tuple[Joint | Run, ...],
+    bores: Sequence[TubeLayout | None] = (),
+    walls: Sequence[float | None] = (),
+) -> tuple[list[Collar], list[Collar]]:
+    """Every collar of a blended fitting: outside, and in the bores of hollow parts.
+
+    Parameters
+    ----------
+    spec : PartsSpec
+    parts : tuple of Joint or Run
+        The parts' solids.
+    bores, walls : sequence, optional
+        Per part, its bore's layout and its wall (``None`` for a solid part).
 
     Raises
     ------
@@ -277,7 +330,10 @@ def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Col
         For a pair whose ball cannot roll, naming the parts and the largest radius that fits.
     """
     axes = [part_axis(part) for part in parts]
-    collars: list[Collar] = []
+    bore_axes = [None if bore is None else layout_axis(bore) for bore in bores]
+    bore_axes += [None] * (len(parts) - len(bore_axes))
+    outside: list[Collar] = []
+    inside: list[Collar] = []
     for first in range(len(parts)):
         for second in range(first + 1, len(parts)):
             radius, field = pair_radius(spec, first, second)
@@ -287,27 +343,32 @@ def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Col
             for index in (first, second):
                 if (problem := _unround(parts[index], axes[index])) is not None:
                     raise SpecError(field, f"can only blend round tubes: {problem}", spec.source)
+            given = [walls[k] for k in (first, second) if walls and walls[k]]
+            wall = float(min(given)) if len(given) == 2 else 0.0
+
+            def surfaces(outer: int, inner: int, wall: float = wall) -> Surfaces:
+                return (axes[outer], axes[inner], bore_axes[outer], bore_axes[inner], wall)
+
             order = sorted((first, second), key=lambda k: -float(axes[k].radii.mean()))
-            attempts = [(order[0], order[1]), (order[1], order[0])]
             reasons = []
-            for outer, inner in attempts:
+            for outer, inner in [(order[0], order[1]), (order[1], order[0])]:
                 if axes[inner].closed:
                     continue
                 pair = (parts[outer].name, parts[inner].name)
-                found = pair_collars(axes[outer], axes[inner], radius, pair)
+                found = crease_collars(surfaces(outer, inner), radius, pair)
                 if not isinstance(found, str):
                     break
                 reasons.append(found)
             else:
                 found = reasons[0] if reasons else "the ball rolls round no open part"
             if not isinstance(found, str):
-                collars.extend(found)
+                outside.extend(found[0])
+                inside.extend(found[1])
                 continue
             outer, inner = order
             if not crease_loops(axes[outer], fine_axis(axes[inner], 0.0), 1e-9 * radius):
                 continue  # the parts do not meet: no crease
-            outer, inner = order
-            best = largest_fitting(axes[outer], axes[inner], radius, names)
+            best = largest_fitting(surfaces(outer, inner), radius, names)
             fits = f"the largest blend that fits is {best:.4g}" if best > 0 else "no blend fits"
             raise SpecError(
                 field,
@@ -315,6 +376,6 @@ def fitting_collars(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Col
                 f"along their crease ({found}); {fits}",
                 spec.source,
             )
-    if not collars_apart(collars):
+    if not (collars_apart(outside) and collars_apart(inside)):
         raise SpecError("blend", "two blends would overlap; make them smaller", spec.source)
-    return collars
+    return outside, inside

@@ -116,27 +116,31 @@ class Assembly(BuiltMesh):
         return max(CREASE_DEGREES, 1.5 * max(turns, default=0.0))
 
 
-def collar_solids(spec: PartsSpec, parts: tuple[Joint | Run, ...]) -> list[Any]:
-    """The blend collars (:mod:`.blend`) as textured manifolds, numbered after the parts'
-    smoothing groups: :math:`u` round the crease, :math:`v` across the collar's section."""
-    from .blend import fitting_collars
+def collar_solid(collar: Any, group: int) -> Any:
+    """A blend collar (:mod:`.blend`) as a textured manifold, its faces numbered ``group``:
+    :math:`u` round the crease, :math:`v` across the collar's section."""
+    vertices, faces = collar.mesh()
+    columns, count = collar.polygons.shape[:2]
+    j, i = np.meshgrid(np.arange(columns + 1), np.arange(count + 1), indexing="ij")
+    source = (j % columns) * count + i % count
+    properties = np.column_stack(
+        [vertices[source.reshape(-1)], (j / columns).reshape(-1), (i / count).reshape(-1)]
+    )
+    fj, fi = np.divmod(faces, count)
+    step_j = (fj.max(axis=1, keepdims=True) - fj > 1) & (fj == 0)  # across the seam
+    step_i = (fi.max(axis=1, keepdims=True) - fi > 1) & (fi == 0)
+    copies = (fj + step_j * columns) * (count + 1) + fi + step_i * count
+    ids = np.full(len(faces), group, dtype=np.int64)
+    return property_solid(properties, copies, source.reshape(-1), ids)
 
-    solids = []
-    for number, collar in enumerate(fitting_collars(spec, parts)):
-        vertices, faces = collar.mesh()
-        columns, count = collar.polygons.shape[:2]
-        j, i = np.meshgrid(np.arange(columns + 1), np.arange(count + 1), indexing="ij")
-        source = (j % columns) * count + i % count
-        properties = np.column_stack(
-            [vertices[source.reshape(-1)], (j / columns).reshape(-1), (i / count).reshape(-1)]
-        )
-        fj, fi = np.divmod(faces, count)
-        step_j = (fj.max(axis=1, keepdims=True) - fj > 1) & (fj == 0)  # across the seam
-        step_i = (fi.max(axis=1, keepdims=True) - fi > 1) & (fi == 0)
-        copies = (fj + step_j * columns) * (count + 1) + fi + step_i * count
-        ids = np.full(len(faces), GROUP_STRIDE * (len(parts) + number), dtype=np.int64)
-        solids.append(property_solid(properties, copies, source.reshape(-1), ids))
-    return solids
+
+def part_wall(spec: Spec | RunSpec) -> float | None:
+    """The wall a part's bore is cut with (a joint's thinner end's), ``None`` for a solid."""
+    if not spec.hollow:
+        return None
+    if isinstance(spec, Spec):
+        return min(wall for wall in (spec.wall_at("start"), spec.wall_at("end")) if wall)
+    return spec.wall
 
 
 def part_solid(
@@ -298,13 +302,22 @@ def build_parts(
         )
         for index, part in enumerate(built)
     ]
-    if spec.blended:
-        solids.extend(collar_solids(spec, built))
+    layouts = [
+        part_bore(part_spec, part) for part_spec, part in zip(spec.parts, built, strict=True)
+    ]
     bores = []
-    for part_spec, part in zip(spec.parts, built, strict=True):
-        if (bore := part_bore(part_spec, part)) is not None:
+    for bore in layouts:
+        if bore is not None:
             vertices, faces, groups = bore.mesh()
             bores.append(textured_solid(vertices, faces, groups, bore.texture()))
+    if spec.blended:
+        from .blend import fitting_collars
+
+        walls = [part_wall(part_spec) for part_spec in spec.parts]
+        outside, inside = fitting_collars(spec, built, layouts, walls)
+        group = GROUP_STRIDE * len(built)
+        solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
+        bores.extend(collar_solid(c, group + len(outside) + k) for k, c in enumerate(inside))
     union = union_mesh(solids, bores)
     if len(union.vertices) > max_vertices:
         raise SpecError(

@@ -400,7 +400,7 @@ class PartsSpec:
         it overrides them; names distinct (case-insensitively).
     blend : float
         Radius of the rolling-ball fillet where parts meet (``docs/blends.md``); 0, the
-        default, is the plain union. Not on a hollow fitting.
+        default, is the plain union. The bores' creases are blended with ``blend + wall``.
     part_blends : tuple of (float or None)
         Per part (or shorter: the rest ``None``), a radius overriding ``blend`` for the creases
         that part makes with the others.
@@ -441,11 +441,6 @@ class PartsSpec:
         )
         if len(self.part_blends) > len(self.parts):
             raise SpecError("parts", "has fewer parts than part_blends")
-        if self.blended and self.hollow:
-            field = "blend" if self.blend else f"parts[{self._first_blend}].blend"
-            raise SpecError(
-                field, "is not available on a hollow fitting yet (blend solid parts, no wall)"
-            )
 
     @property
     def hollow(self) -> bool:
@@ -455,10 +450,6 @@ class PartsSpec:
     def blended(self) -> bool:
         """Whether any crease is blended (a radius above 0 anywhere)."""
         return self.blend > 0 or any(value for value in self.part_blends)
-
-    @property
-    def _first_blend(self) -> int:
-        return next(index for index, value in enumerate(self.part_blends) if value)
 
 
 AnySpec = Spec | RunSpec | PartsSpec
