@@ -102,7 +102,7 @@ def main() -> int:
     return 0
 
 
-BLENDS = {"tee-blended": "tee", "wye-blended": "wye"}
+BLENDS = {"tee-blended": "tee", "wye-blended": "wye", "handrail-post": "handrail-post"}
 """Blended fittings (docs/blends.md), each drawn sharp (``blend: 0``) beside blended."""
 
 

@@ -5,6 +5,7 @@ sharp union's and the union plus the region the balls sweep; refusals name the l
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import manifold3d
 import numpy as np
@@ -268,3 +269,29 @@ def test_a_part_blend_that_cannot_roll_is_named_by_its_field():
     parts = [_main(), {**_branch([0, 0, 1], 6.0, length=14.0), "blend": 6.0}]
     with pytest.raises(SpecError, match=r"^parts\[1\]\.blend: parts 'main' and 'branch'"):
         tubejoin.build(fitting(parts))
+
+
+def test_handrail_post_sample_adds_at_most_the_swept_balls_to_its_sharp_union():
+    """A closed loop blended to a post: genus 1; the sharp union's volume is manifold3d's union
+    of the loop's cylinders and half tori with the post (to 2e-3, their 256-sided bends), and
+    blending adds between 0 and the tube of radius R about the ball-centre curve."""
+    spec = tubejoin.load_spec("samples/handrail-post.yaml")
+    built, sharp = tubejoin.build(spec), tubejoin.build(replace(spec, blend=0.0))
+    assert built.report.passed, built.report.failures
+    assert built.report.genus == sharp.report.genus == 1
+    n = SEGMENTS
+    solids = [
+        cylinder_between([0, 0, 0], [300, 0, 0], 15, n),
+        cylinder_between([300, 120, 0], [0, 120, 0], 15, n),
+        bend_between([300, 0, 0], [1, 0, 0], [0, 1, 0], 60, 180, 15),
+        bend_between([0, 120, 0], [-1, 0, 0], [0, -1, 0], 60, 180, 15),
+        cylinder_between([150, 0, -200], [150, 0, 0], 12, n),
+    ]
+    union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).volume()
+    assert sharp.report.volume == pytest.approx(union, rel=2e-3)
+    ball = spec.blend
+    centres = ball_centres(
+        [0, 0, 0], [1, 0, 0], 15.0, [150, 0, -200], [0, 0, 1], 12.0, ball, s_range=(0, 200)
+    )
+    added = built.report.volume - sharp.report.volume
+    assert 0 < added < math.pi * ball**2 * curve_length(centres)

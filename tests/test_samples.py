@@ -106,6 +106,8 @@ OTHER_SAMPLES = {
     "batch.yaml": BATCH + "sample_fittings_file",
     "tee-blended.yaml": BLENDS
     + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
+    "handrail-post.yaml": BLENDS
+    + "handrail_post_sample_adds_at_most_the_swept_balls_to_its_sharp_union",
     "wye-blended.yaml": BLENDS
     + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
     "stubs.ply": "test_samples.py::"
