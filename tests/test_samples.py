@@ -103,6 +103,7 @@ ROUND_ENDED_SAMPLES = [
 """Joint samples with a circle at both ends: their mesh is the reference's own polyhedron."""
 
 RUNS, BATCH = "test_runs.py::test_", "test_batch.py::test_"
+BLENDS = "test_blends.py::test_"
 OTHER_SAMPLES = {
     # every sample that is not a joint, and the test asserting its volume and genus against an
     # independent expectation (continuous volumes, manifold3d unions of primitives)
@@ -115,6 +116,12 @@ OTHER_SAMPLES = {
     "batch.yaml": BATCH + "sample_fittings_file",
     "aquarium-6mm-tee.yaml": "test_adapters.py::"
     "test_aquarium_tee_sample_matches_a_manifold3d_union_of_revolved_profiles",
+    "tee-blended.yaml": BLENDS
+    + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
+    "handrail-post.yaml": BLENDS
+    + "handrail_post_sample_adds_at_most_the_swept_balls_to_its_sharp_union",
+    "wye-blended.yaml": BLENDS
+    + "blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls",
     "stubs.ply": "test_samples.py::"
     "test_stubs_sample_bridges_to_two_prisms_and_the_reference_elbow",
 }

@@ -41,7 +41,7 @@ from .layout import joint_layout
 from .output import BuiltMesh
 from .run import Run, build_run, run_layout
 from .tube import TubeLayout
-from .union import sliver_repairs, textured_solid, union_mesh
+from .union import property_solid, sliver_repairs, textured_solid, union_mesh
 
 BORE_MARGIN = 0.5
 """How far a bore reaches past an open end, in wall thicknesses."""
@@ -122,6 +122,33 @@ class Assembly(BuiltMesh):
 
         turns = [largest_smooth_angle(p.vertices, p.faces, p.groups) for p in self.parts]
         return max(CREASE_DEGREES, 1.5 * max(turns, default=0.0))
+
+
+def collar_solid(collar: Any, group: int) -> Any:
+    """A blend collar (:mod:`.blend`) as a textured manifold, its faces numbered ``group``:
+    :math:`u` round the crease, :math:`v` across the collar's section."""
+    vertices, faces = collar.mesh()
+    columns, count = collar.polygons.shape[:2]
+    j, i = np.meshgrid(np.arange(columns + 1), np.arange(count + 1), indexing="ij")
+    source = (j % columns) * count + i % count
+    properties = np.column_stack(
+        [vertices[source.reshape(-1)], (j / columns).reshape(-1), (i / count).reshape(-1)]
+    )
+    fj, fi = np.divmod(faces, count)
+    step_j = (fj.max(axis=1, keepdims=True) - fj > 1) & (fj == 0)  # across the seam
+    step_i = (fi.max(axis=1, keepdims=True) - fi > 1) & (fi == 0)
+    copies = (fj + step_j * columns) * (count + 1) + fi + step_i * count
+    ids = np.full(len(faces), group, dtype=np.int64)
+    return property_solid(properties, copies, source.reshape(-1), ids)
+
+
+def part_wall(spec: Spec | RunSpec) -> float | None:
+    """The wall a part's bore is cut with (a joint's thinner end's), ``None`` for a solid."""
+    if not spec.hollow:
+        return None
+    if isinstance(spec, Spec):
+        return min(wall for wall in (spec.wall_at("start"), spec.wall_at("end")) if wall)
+    return spec.wall
 
 
 def part_solid(
@@ -237,8 +264,10 @@ def locate_union_faces(names: Sequence[str], ids: IntArray, which: ArrayLike) ->
     for number, bore in sorted(set(zip(part.tolist(), in_bore.tolist(), strict=True))):
         mine = which[(part == number) & (in_bore == bore)]
         listed = ", ".join(str(int(i)) for i in mine[:5]) + (" …" if len(mine) > 5 else "")
-        name = names[number] if number < len(names) else str(number)
-        texts.append(f"part {name}, {'bore' if bore else 'outside'}: faces {listed}")
+        if number >= len(names):  # a blend's collar (mesh/blend.py)
+            texts.append(f"blend fillet: faces {listed}")
+            continue
+        texts.append(f"part {names[number]}, {'bore' if bore else 'outside'}: faces {listed}")
     return "; ".join(texts)
 
 
@@ -314,12 +343,23 @@ def build_parts(
         )
         for index, part in enumerate(built)
     ]
+    layouts = [
+        part_bore(part_spec, part) for part_spec, part in zip(spec.parts, built, strict=True)
+    ]
     bores = []
-    for index, (part_spec, part) in enumerate(zip(spec.parts, built, strict=True)):
-        if (bore := part_bore(part_spec, part)) is not None:
+    for index, bore in enumerate(layouts):
+        if bore is not None:
             vertices, faces, groups = bore.mesh()
             ids = groups + GROUP_STRIDE * index + BORE_GROUPS
             bores.append(textured_solid(vertices, faces, groups, bore.texture(), face_ids=ids))
+    if spec.blended:
+        from .blend import fitting_collars
+
+        walls = [part_wall(part_spec) for part_spec in spec.parts]
+        outside, inside = fitting_collars(spec, built, layouts, walls)
+        group = GROUP_STRIDE * len(built)
+        solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
+        bores.extend(collar_solid(c, group + len(outside) + k) for k, c in enumerate(inside))
     union = union_mesh(solids, bores)
     if len(union.vertices) > max_vertices:
         raise SpecError(

@@ -251,6 +251,7 @@ _PARTS_KEYS = (
     "wall",
     "tolerance",
     "min_wall",
+    "blend",
 )
 _INHERITED = ("segments", "samples", "bias", "wall", "tolerance")
 _PORT_KEYS = ("center", "tangent", "radius", "diameter", "profile", "bias", "samples", "tolerance")
@@ -280,6 +281,10 @@ def parse_run_form(
             units=fields.lookup(top, "units", "units", "mm"),
             parts=_parts(top),
             source=source,
+            blend=fields.lookup(top, "blend", "blend", 0.0),
+            part_blends=tuple(
+                item.get("blend") if isinstance(item, Mapping) else None for item in top["parts"]
+            ),
         )
     return _run(data, default_name, source)
 
@@ -407,7 +412,8 @@ def _parts(top: Mapping[str, Any]) -> tuple[Spec | RunSpec, ...]:
         for key in ("units", "parts"):
             if key in item:
                 raise SpecError(f"{here}.{key}", f"is set once for the whole fitting ({key})")
-        merged = {**shared, **item, "units": units}
+        own = {key: value for key, value in item.items() if key != "blend"}
+        merged = {**shared, **own, "units": units}
         if not is_run_form(merged) and top.get("min_wall") is not None:
             merged.setdefault("min_wall", top["min_wall"])  # a joint part's printability
         with fields.within(here):
