@@ -136,3 +136,17 @@ def test_long_sleeved_thin_joint_builds_and_passes():
     joint = build(parse_spec(data, default_name="sleeved"))
     assert joint.report.passed, joint.report.failures
     assert joint.report.intersections == 0
+
+
+def test_star_test_about_a_corner_proves_an_l_shaped_window():
+    """An L-shaped loop (as a window beside a rim projects) is not star-shaped about its mean
+    vertex, which lies outside it, but is about a point in its inner corner; a point outside
+    the loop, or on it, proves nothing."""
+    from tubejoin.checks.windows import _star_about
+
+    loop = np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], dtype=float)[None]
+    ahead, skip = np.roll(loop, -1, axis=1), np.zeros((1, 6), dtype=bool)
+    assert not _star_about(loop, ahead, skip)[0]
+    assert _star_about(loop, ahead, skip, np.array([[0.5, 0.5]]))[0]
+    assert not _star_about(loop, ahead, skip, np.array([[2.0, 2.0]]))[0]
+    assert not _star_about(loop, ahead, skip, np.array([[1.0, 1.0]]))[0]

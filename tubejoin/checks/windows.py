@@ -2,8 +2,11 @@ r"""The near field of the structured certificate: windows of 2 × 2 patches prov
 
 A window is proved one-to-one onto a plane when its patches' normal cones share a direction
 :math:`v` with :math:`n \cdot v > 0` (:data:`CONE_MARGIN` short of 90°) and its boundary,
-projected along :math:`v`, is star-shaped about its mean point and winds once (else a simple
-anticlockwise polygon, :func:`_simple`). Fans around a collapsed row's vertex, whose sectors
+projected along :math:`v`, is star-shaped about its mean point and winds once, or about the
+vertex its four patches share (a window beside a hollow tube's rim, whose projection bends round
+that corner), else a simple anticlockwise polygon (:func:`_simple`). Any centre serves: a
+closed polygon whose every edge turns strictly anticlockwise about a point and which winds once
+round it is simple. Fans around a collapsed row's vertex, whose sectors
 far apart lie in no common window, are proved by their own sweep test (:func:`unproven_fans`).
 See :mod:`~tubejoin.checks.structured` for the argument.
 """
@@ -147,9 +150,11 @@ def _boundary(patches: Patches, r: IntArray, c: IntArray) -> tuple[IntArray, Boo
 _LOOPS: dict[tuple, tuple] = {}
 
 
-def _loops(patches: Patches) -> tuple[Grid, IntArray, IntArray, BoolArray]:
-    """Every window's boundary: vertex ids, each one's successor, and the entries to skip
-    (padding, repeats of a collapsed row) — layout only, cached per grid and patch bounds."""
+def _loops(patches: Patches) -> tuple[Grid, IntArray, IntArray, BoolArray, IntArray]:
+    """Every window's boundary: vertex ids, each one's successor, the entries to skip
+    (padding, repeats of a collapsed row), and the vertex its four patches share (its middle;
+    on the boundary of a window one patch tall) — layout only, cached per grid and patch
+    bounds."""
     key = (id(patches.grid), patches.row_bounds.tobytes(), patches.column_bounds.tobytes())
     known = _LOOPS.get(key)
     if known is not None and known[0] is patches.grid:
@@ -160,17 +165,21 @@ def _loops(patches: Patches) -> tuple[Grid, IntArray, IntArray, BoolArray]:
     last = (~pad).sum(axis=1) - 1
     following[np.arange(len(ids)), last] = ids[:, 0]  # close each loop
     skip = pad | (ids == following)
+    rows, columns = patches.grid.vertices.shape
+    middle = patches.grid.vertices[
+        patches.row_bounds[r + 1] % rows, patches.column_bounds[c + 1] % columns
+    ]
     if len(_LOOPS) > 32:
         _LOOPS.clear()
-    _LOOPS[key] = (patches.grid, ids, following, skip)
+    _LOOPS[key] = (patches.grid, ids, following, skip, middle)
     return _LOOPS[key]
 
 
 def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatArray) -> BoolArray:
-    """Windows ``index`` whose boundary, projected along ``direction``, is star-shaped and
-    winds once (else simple, :func:`_simple`)."""
-    _, ids, following, skip = loops
-    ids, following, skip = ids[index], following[index], skip[index]
+    """Windows ``index`` whose boundary, projected along ``direction``, is star-shaped about its
+    mean or its middle vertex and winds once (else simple, :func:`_simple`)."""
+    _, ids, following, skip, middle = loops
+    ids, following, skip, middle = ids[index], following[index], skip[index], middle[index]
     reference = np.where(np.abs(direction[:, :1]) < 0.6, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
     e1 = np.cross(direction, reference)
     e1 /= np.sqrt((e1 * e1).sum(axis=1))[:, None]
@@ -181,18 +190,27 @@ def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatA
     def plane(which: IntArray) -> FloatArray:
         return (vertices[which] - origin) @ basis
 
-    xy = plane(ids)
-    ok = _star_about(xy, plane(following), skip)
+    xy, ahead = plane(ids), plane(following)
+    ok = _star_about(xy, ahead, skip)
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        center = (vertices[middle[bad]][:, None, :] - origin[bad]) @ basis[bad]
+        ok[bad] = _star_about(xy[bad], ahead[bad], skip[bad], center[:, 0])
     if not ok.all():
         bad = np.flatnonzero(~ok)
         ok[bad] = _simple(xy[bad], skip[bad])
     return ok
 
 
-def _star_about(xy: FloatArray, following: FloatArray, skip: BoolArray) -> BoolArray:
-    """Loops (points ``xy`` and their successors) star-shaped about their mean, winding once."""
-    weight = (~skip).astype(float)
-    center = (xy * weight[..., None]).sum(axis=1) / weight.sum(axis=1)[:, None]
+def _star_about(
+    xy: FloatArray, following: FloatArray, skip: BoolArray, center: FloatArray | None = None
+) -> BoolArray:
+    """Loops (points ``xy`` and their successors) star-shaped about ``center`` ``(W, 2)``
+    (default: their mean), winding once; a centre closer to a boundary point than
+    :data:`CENTRE_GAP` of the window's size proves nothing."""
+    if center is None:
+        weight = (~skip).astype(float)
+        center = (xy * weight[..., None]).sum(axis=1) / weight.sum(axis=1)[:, None]
     a = xy - center[:, None, :]
     b = following - center[:, None, :]
     cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
