@@ -113,7 +113,7 @@ def _pool_lost(error: BaseException) -> Loss | None:
 
 
 @contextlib.contextmanager
-def process_pool(jobs: int) -> Iterator[Workers]:
+def process_pool(jobs: int, *, start: bool = False) -> Iterator[Workers]:
     """``jobs`` spawned processes, each importing the heavy modules once, at most ``2 * jobs``
     chunks in flight. A process that dies breaks the pool: its chunk's joints are ``error`` and
     no more chunks are submitted.
@@ -122,19 +122,30 @@ def process_pool(jobs: int) -> Iterator[Workers]:
     ----------
     jobs : int
         The number of worker processes.
+    start : bool
+        Spawn them at once, not at the first chunk: they import while the caller goes on (plans
+        the batch). When no chunk was submitted by the time the pool closes, the workers are
+        ended rather than waited for.
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
-        yield Workers(
-            pool,
-            parallel=jobs,
-            in_flight=2 * jobs,
-            lost=_pool_lost,
-            abort=lambda: _kill_workers(pool),
-        )
+        for _ in range(jobs if start else 0):  # each call spawns a worker while none is idle
+            pool.submit(int)
+        try:
+            yield Workers(
+                pool,
+                parallel=jobs,
+                in_flight=2 * jobs,
+                lost=_pool_lost,
+                abort=lambda: _kill_workers(pool),
+            )
+        finally:
+            # the pool numbers its calls (private; when it is missing, close as usual)
+            if start and getattr(pool, "_queue_count", jobs + 1) <= jobs:
+                _kill_workers(pool)
 
 
 def _start_worker() -> None:

@@ -182,10 +182,13 @@ def batch_command(
             raise click.BadParameter(message, param_hint="-j")
         outdir = outdir.absolute()  # workers run in other folders
         cluster = {"scheduler": scheduler}
-    with stopping_on_signals() as stop:
+    pool_jobs = (jobs or default_jobs()) if scheduler is None else 1
+    with stopping_on_signals() as stop, _local_pool(pool_jobs) as started:
         items = plan(inputs, outdir, formats, shard=shard)
         outdir.mkdir(parents=True, exist_ok=True)
-        workers = None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
+        workers = started or (
+            None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
+        )
         jobs = jobs or default_jobs()
 
         progress: Any = contextlib.nullcontext()
@@ -263,6 +266,17 @@ def _finish(
     else:
         click.echo(summary.line())
     return data
+
+
+def _local_pool(jobs: int) -> contextlib.AbstractContextManager[Any]:
+    """The ``jobs`` worker processes of a local batch, spawned before it is planned so that
+    they import while the specs are read (:func:`~tubejoin.batch.process_pool` ``start=True``);
+    ``None`` for one job (built in this process; a cluster's batch passes 1)."""
+    if jobs <= 1:
+        return contextlib.nullcontext()
+    from ..batch import process_pool
+
+    return process_pool(jobs, start=True)
 
 
 def _cluster_opener(
