@@ -131,6 +131,52 @@ def oriented_boxes(
     return frame, center, half
 
 
+def apart_along_axes(
+    cut: list[Patches], nodes: IntArray, axis: FloatArray, i: IntArray, j: IntArray, pad: float
+) -> BoolArray:
+    r"""Patch pairs ``(i, j)`` whose vertices, projected on the cone axis of either patch, fill
+    intervals more than ``2 pad`` apart: every face of a patch lies in the convex hull of its
+    vertices, so those pairs are apart.
+
+    The oriented boxes of :func:`separated` are loose across a hollow tube's wall: an outer and
+    an inner patch a column apart touch one plane through the tube's axis, and no box face
+    parts them, while on the outer patch's axis :math:`a` the outer wall is at
+    :math:`\ge R \cos(\phi/2)` and the inner one at :math:`\le r \cos(\phi/2)` (:math:`\phi`
+    a patch column's angle). The projections' rounding (a few ulps of the coordinates) is far
+    below ``pad``.
+
+    Parameters
+    ----------
+    cut : list of Patches
+    nodes : (p, 5) int
+        Every patch as a block ``(grid, r0, r1, c0, c1)``.
+    axis : (p, 3) float
+        Unit cone axes (zero where a patch has none: such a pair is never apart here).
+    i, j : (k,) int
+        The pairs.
+    pad : float
+
+    Returns
+    -------
+    (k,) bool
+    """
+    used = np.zeros(len(nodes), dtype=bool)
+    used[i] = used[j] = True
+    need = np.flatnonzero(used)
+    where = np.zeros(len(nodes), dtype=np.int64)
+    where[need] = np.arange(len(need))
+    points = _node_points(cut, nodes[need])  # (n, P, 3), padded by repeating a vertex
+    first, second = points[where[i]], points[where[j]]
+    apart = np.zeros(len(i), dtype=bool)
+    for direction in (axis[i], axis[j]):
+        a = np.einsum("kpc,kc->kp", first, direction)
+        b = np.einsum("kpc,kc->kp", second, direction)
+        apart |= (a.max(axis=1) + 2 * pad < b.min(axis=1)) | (
+            b.max(axis=1) + 2 * pad < a.min(axis=1)
+        )
+    return apart
+
+
 def _split(nodes: IntArray) -> IntArray:
     """Each block's 2 × 2 (or 2 × 1, 1 × 2, 1 × 1) children ``(n, 4, 5)``; empty ones have
     ``r1 == r0``."""

@@ -29,8 +29,9 @@ quad grids of vertex and face ids, checked once per grid object.
    (:func:`~.windows.unproven_fans`), or its faces are left uncleared.
 2. Farther patch pairs (and pairs of patches of different grids) are apart if their axis-aligned
    boxes are (:func:`~.broad.box_pairs`), or else their oriented boxes (axes: cone axis, along the
-   rows, their cross product; 15-axis separating-axis test). The face pairs of the rest are tested
-   exactly.
+   rows, their cross product; 15-axis separating-axis test), or else their vertices projected on
+   either cone axis (:func:`~.far.apart_along_axes`: across a hollow tube's wall). The face pairs
+   of the rest are tested exactly.
 
 The faces of every window that fails (1) become *uncleared*: they are tested exactly with every
 face whose box they touch. Margins (cone :data:`~.windows.CONE_MARGIN`, star
@@ -48,7 +49,15 @@ import numpy as np
 
 from ..typed import BoolArray, FloatArray, IntArray
 from .broad import box_pairs
-from .far import ALL_PAIRS_PATCHES, are_far, far_candidates, oriented_boxes, refine, separated
+from .far import (
+    ALL_PAIRS_PATCHES,
+    apart_along_axes,
+    are_far,
+    far_candidates,
+    oriented_boxes,
+    refine,
+    separated,
+)
 from .patches import Patches, cones_and_boxes, cut_patches, patch_coordinates, patch_quads
 from .structure import Grid, MeshStructure, verify
 from .windows import failed_windows, unproven_fans
@@ -159,6 +168,9 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     frame, center, half = oriented_boxes(cut, nodes, axis, need, pad)
     apart = separated(frame[i], half[i], center[i], frame[j], half[j], center[j])
     i, j = i[~apart], j[~apart]
+    if len(i):
+        apart = apart_along_axes(cut, nodes, axis, i, j, pad)
+        i, j = i[~apart], j[~apart]
     if len(i):
         refine(certificate._pairs, certificate.uncleared, cut, nodes[i], nodes[j], pad)
     return certificate
