@@ -248,6 +248,45 @@ def wall(command: list[str], **kwargs: Any) -> float:
     return time.perf_counter() - started
 
 
+def wall_and_cpu(command: list[str]) -> dict:
+    """Wall seconds of ``command`` and the CPU seconds (user + system) of it and the processes
+    it waited for: on a shared machine the CPU time is what other users do not change."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    seconds = wall(command)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {"seconds": seconds, "cpu": cpu}
+
+
+def first_output(command: list[str], folder: Path, suffix: str = ".stl") -> float:
+    """Seconds from starting ``command`` to the first ``*suffix`` file in ``folder`` (polled
+    every 5 ms); the command is then run to its end."""
+    started = time.perf_counter()
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = None
+    while process.poll() is None:
+        if (
+            first is None
+            and folder.is_dir()
+            and any(name.endswith(suffix) for name in os.listdir(folder))
+        ):
+            first = time.perf_counter() - started
+        time.sleep(0.005)
+    assert process.returncode == 0, command
+    return first if first is not None else time.perf_counter() - started
+
+
+def compile_package() -> None:
+    """Byte-compile tubejoin's sources as an install does: with ``PYTHONDONTWRITEBYTECODE`` set
+    (as in some shells and CI) an editable install would otherwise compile every module again
+    in every process, which a user of the installed package never pays."""
+    import compileall
+
+    import tubejoin
+
+    compileall.compile_dir(Path(tubejoin.__file__).parent, quiet=1)
+
+
 def median_of(repeat: int, measure: Any) -> dict:
     runs = [measure() for _ in range(repeat)]
     keys = runs[0].keys() if isinstance(runs[0], dict) else ["seconds"]
@@ -300,6 +339,7 @@ def main() -> None:
     beside = Path(sys.executable).with_name("tubejoin")  # the console script of this environment
     tubejoin_cli = str(beside) if beside.exists() else shutil.which("tubejoin") or "tubejoin"
     rows: list[tuple[str, str, str]] = []
+    compile_package()
 
     with tempfile.TemporaryDirectory() as temporary:
         workdir = Path(temporary)
@@ -392,7 +432,7 @@ def main() -> None:
 
         # 2. many small joints
         specs = _prepare_small(workdir, count)
-        batch = {}
+        batch, batch_cpu = {}, {}
         for jobs, flags in (
             (1, ()),
             (2, ()),
@@ -401,12 +441,14 @@ def main() -> None:
         ):
             out = workdir / f"batch-j{jobs}{''.join(flags)}"
 
-            def run_batch(out: Path = out, jobs: int = jobs, flags: tuple = flags) -> float:
+            def run_batch(out: Path = out, jobs: int = jobs, flags: tuple = flags) -> dict:
                 shutil.rmtree(out, ignore_errors=True)
                 command = [tubejoin_cli, "batch", str(specs), "-o", str(out), "-j", str(jobs)]
-                return wall([*command, *flags])
+                return wall_and_cpu([*command, *flags])
 
-            batch[jobs, bool(flags)] = median_of(batch_repeat, run_batch)["seconds"]
+            measured = median_of(batch_repeat, run_batch)
+            batch[jobs, bool(flags)] = measured["seconds"]
+            batch_cpu[jobs, bool(flags)] = measured["cpu"]
         identical = all(
             (workdir / "batch-j1" / p.name).read_bytes() == p.read_bytes()
             for p in (workdir / "batch-j2").iterdir()
@@ -433,9 +475,46 @@ def main() -> None:
                     f"{count / two:.0f} joints/s",
                     f"/ -j 1 = {one / two:.2f}× (target ≥ 1.8×)",
                 ),
+                (
+                    "    CPU time, all processes, -j 1 / -j 2",
+                    f"{batch_cpu[1, unchecked]:.2f} s / {batch_cpu[2, unchecked]:.2f} s",
+                    f"{1000 * batch_cpu[1, unchecked] / count:.1f} ms per joint at -j 1",
+                ),
             ]
         rows.append(
             ("  Python loop: sweep_polygon + check + STL", f"{count / loop:.0f} joints/s", "")
+        )
+
+        # 2b. the first joint of a batch of 300 at -j 2, against one build in a fresh process
+        many = _prepare_small(workdir, 300, "specs-300")
+        first_out = workdir / "batch-first"
+
+        def first_joint() -> float:
+            shutil.rmtree(first_out, ignore_errors=True)
+            command = [tubejoin_cli, "batch", str(many), "-o", str(first_out), "-j", "2"]
+            return first_output(command, first_out)
+
+        first = median_of(batch_repeat, first_joint)["seconds"]
+        one_spec = many / "j00000.yaml"
+        alone = median_of(
+            batch_repeat,
+            lambda: wall(
+                [
+                    tubejoin_cli,
+                    "build",
+                    str(one_spec),
+                    "-o",
+                    str(workdir / "one.stl"),
+                    "--overwrite",
+                ]
+            ),
+        )["seconds"]
+        rows.append(
+            (
+                "first finished joint of tubejoin batch (300 specs, -j 2)",
+                f"{first:.2f} s",
+                f"one tubejoin build alone {alone:.2f} s (target ≤ 1 s + one joint's time)",
+            )
         )
 
         # 3. start-up
@@ -492,10 +571,10 @@ def _prepare_large(workdir: Path, segments: int, samples: int) -> None:
     np.save(workdir / "large-faces.npy", joint.faces.astype(np.uint64))
 
 
-def _prepare_small(workdir: Path, count: int) -> Path:
+def _prepare_small(workdir: Path, count: int, name: str = "specs") -> Path:
     import yaml
 
-    folder = workdir / "specs"
+    folder = workdir / name
     folder.mkdir()
     for index in range(count):
         data = elbow(64, 32, name=f"j{index:05d}", angle=30 + 120 * index / max(count - 1, 1))
@@ -508,7 +587,8 @@ def _markdown(rows: list[tuple[str, str, str]], repeat: int, quick: bool) -> str
         f"Machine: {machine()}",
         "",
         f"Median of {repeat} runs{' (quick sizes)' if quick else ''}, "
-        f"{time.strftime('%Y-%m-%d')}.",
+        f"{time.strftime('%Y-%m-%d')}; load average "
+        f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} at the end.",
         "",
         "| measurement | result | ratio |",
         "|---|---|---|",
