@@ -69,13 +69,17 @@ def unproven_fans(vertices: FloatArray, grid: Grid) -> IntArray:
             turn = orient2d(center, first, last).astype(np.int64)
             sense = turn[0]
             good = bool(sense != 0 and (turn == sense).all())
-            if good:
-                start = np.broadcast_to(first[0], first.shape)
-                inside = (orient2d(center, first, start) * sense >= 0) & (
-                    orient2d(center, start, last) * sense >= 0
+            end = len(ring) - 1 if grid.periodic_columns else len(ring)
+            if good and end > 1:
+                # only sectors 1 … end - 1 are asked (sector 0 starts on the ray, a closed
+                # fan's last ends on it: their exact zeros would send them to the slow path)
+                inner, ahead_of = first[1:end], last[1:end]
+                start = np.broadcast_to(first[0], inner.shape)
+                middle = center[1:end]
+                inside = (orient2d(middle, inner, start) * sense >= 0) & (
+                    orient2d(middle, start, ahead_of) * sense >= 0
                 )
-                end = len(ring) - 1 if grid.periodic_columns else len(ring)
-                good = not inside[1:end].any()
+                good = not inside.any()
             if not good:
                 fan = quads[quad_row]
                 failed.append(fan[fan >= 0])
