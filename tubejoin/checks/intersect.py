@@ -24,6 +24,7 @@ smooth surface, and most separated pairs. Pairs it cannot prove go on to the exa
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable, Iterator
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -83,25 +84,50 @@ def self_intersections(
     if len(faces) < 2:
         return np.zeros((0, 2), dtype=np.int64)
     tests = TriangleTests(vertices, faces)
-    if structure is None:
-        pieces = box_pairs(tests.lower, tests.upper, chunk=chunk)
-    else:
-        from .structured import certify
-
-        certificate = certify(vertices, faces, structure)
-        pieces = certificate.far_pairs(chunk)
-        if certificate.uncleared.any():
-            uncleared = box_pairs(
-                tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk
-            )
-            pieces = itertools.chain(pieces, uncleared)
     if limit is None:
+        pieces = _candidates(tests, vertices, faces, structure, chunk)
         return _sorted_unique([tests.intersecting(pairs) for pairs in pieces], len(faces))
+    found = _limited(tests, _candidates(tests, vertices, faces, structure, chunk), limit)
+    if len(found) >= limit and structure is not None:
+        # stopped at the limit: count as before the certificate's extra proofs (which only
+        # drop pairs that are apart, but move where a limited search stops), so that "at
+        # least N pairs" stays the number it was
+        plain = _candidates(tests, vertices, faces, structure, chunk, extra=False)
+        found = _limited(tests, plain, limit)
+    return found
+
+
+def _candidates(
+    tests: TriangleTests,
+    vertices: FloatArray,
+    faces: IntArray,
+    structure: MeshStructure | None,
+    chunk: int,
+    *,
+    extra: bool = True,
+) -> Iterator[IntArray]:
+    """The candidate pairs, in pieces: every box-overlapping pair without a structure; else
+    the certificate's far pairs, then the pairs of its uncleared faces."""
+    if structure is None:
+        return box_pairs(tests.lower, tests.upper, chunk=chunk)
+    from .structured import certify
+
+    certificate = certify(vertices, faces, structure, extra=extra)
+    pieces = certificate.far_pairs(chunk)
+    if certificate.uncleared.any():
+        uncleared = box_pairs(tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk)
+        pieces = itertools.chain(pieces, uncleared)
+    return pieces
+
+
+def _limited(tests: TriangleTests, pieces: Iterable[IntArray], limit: int) -> IntArray:
+    """The pairs found in ``pieces`` up to the piece of :data:`LIMITED_PIECE` that reaches
+    ``limit``."""
     found = np.zeros((0, 2), dtype=np.int64)
     for piece in pieces:
         for start in range(0, len(piece), LIMITED_PIECE):
             hits = tests.intersecting(piece[start : start + LIMITED_PIECE])
-            found = _sorted_unique([found, hits], len(faces))
+            found = _sorted_unique([found, hits], len(tests.faces))
             if len(found) >= limit:
                 return found
     return found

@@ -76,10 +76,13 @@ class Certificate:
     ----------
     uncleared : (m,) bool
         Faces to test exactly against every face whose box they touch.
+    extra : bool
+        Whether :func:`certify` used its ``extra`` proofs.
     """
 
     uncleared: BoolArray
     _pairs: list[IntArray] = field(default_factory=list)
+    extra: bool = True
 
     def far_pairs(self, chunk: int) -> Iterator[IntArray]:
         """Face pairs of far blocks that no box separates, in pieces of at most ``chunk``."""
@@ -88,7 +91,9 @@ class Certificate:
                 yield pairs[start : start + chunk]
 
 
-def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> Certificate:
+def certify(
+    vertices: FloatArray, faces: IntArray, structure: MeshStructure, *, extra: bool = True
+) -> Certificate:
     """Prove what can be proved of ``structure``'s grids; the rest is left for the exact test.
 
     Parameters
@@ -96,6 +101,11 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     vertices : (n, 3) float
     faces : (m, 3) int
     structure : MeshStructure
+    extra : bool
+        Also the proofs that clear more (the star test about a window's middle vertex, far
+        pairs parted on a cone axis). Off, the candidates left, and their order, are those
+        of the certificate before them, on which the counts of a search with a ``limit``
+        (:func:`~.intersect.self_intersections`: "at least N pairs") were published.
 
     Returns
     -------
@@ -118,7 +128,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
         uncleared[declared] = False
         uncleared[unproven_fans(vertices, grid)] = True
         axis, cos_theta, lower, upper = cones_and_boxes(patches)
-        failed = failed_windows(vertices, patches, axis, cos_theta)
+        failed = failed_windows(vertices, patches, axis, cos_theta, middle=extra)
         if failed.any():
             rp, cp = patches.shape
             quads = np.repeat(
@@ -130,7 +140,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
             uncleared[sent[sent >= 0]] = True
         cut.append(patches)
         parts.append((axis, lower - pad, upper + pad, failed, *patch_coordinates(patches)))
-    certificate = Certificate(uncleared)
+    certificate = Certificate(uncleared, extra=extra)
     if not cut:
         return certificate
     axis, lower, upper, failed, row, column, rows, columns, apex = (
@@ -168,7 +178,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     frame, center, half = oriented_boxes(cut, nodes, axis, need, pad)
     apart = separated(frame[i], half[i], center[i], frame[j], half[j], center[j])
     i, j = i[~apart], j[~apart]
-    if len(i):
+    if extra and len(i):
         apart = apart_along_axes(cut, nodes, axis, i, j, pad)
         i, j = i[~apart], j[~apart]
     if len(i):

@@ -97,9 +97,15 @@ def _windows(patches: Patches) -> tuple[IntArray, IntArray]:
 
 
 def failed_windows(
-    vertices: FloatArray, patches: Patches, axis: FloatArray, cos_theta: FloatArray
+    vertices: FloatArray,
+    patches: Patches,
+    axis: FloatArray,
+    cos_theta: FloatArray,
+    *,
+    middle: bool = True,
 ) -> BoolArray:
-    """Per patch: whether it belongs to a window that is not proved embedded."""
+    """Per patch: whether it belongs to a window that is not proved embedded (``middle``:
+    trying the star test about the window's middle vertex too)."""
     rp, cp = patches.shape
     r, c = _windows(patches)
     r1 = (r + 1) % rp if rp > 1 else r
@@ -117,7 +123,7 @@ def failed_windows(
     ok = (length > 0) & (ct > 0).all(axis=1) & (spread < np.pi / 2 - CONE_MARGIN).all(axis=1)
     index = np.flatnonzero(ok)
     if len(index):
-        ok[index] = _star(vertices, _loops(patches), index, direction[index])
+        ok[index] = _star(vertices, _loops(patches), index, direction[index], middle)
     failed = np.zeros(rp * cp, dtype=bool)
     failed[members[~ok].ravel()] = True
     return failed
@@ -179,7 +185,13 @@ def _loops(patches: Patches) -> tuple[Grid, IntArray, IntArray, BoolArray, IntAr
     return _LOOPS[key]
 
 
-def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatArray) -> BoolArray:
+def _star(
+    vertices: FloatArray,
+    loops: tuple,
+    index: IntArray,
+    direction: FloatArray,
+    middle_too: bool = True,
+) -> BoolArray:
     """Windows ``index`` whose boundary, projected along ``direction``, is star-shaped about its
     mean or its middle vertex and winds once (else simple, :func:`_simple`)."""
     _, ids, following, skip, middle = loops
@@ -196,7 +208,7 @@ def _star(vertices: FloatArray, loops: tuple, index: IntArray, direction: FloatA
 
     xy, ahead = plane(ids), plane(following)
     ok = _star_about(xy, ahead, skip)
-    if not ok.all():
+    if middle_too and not ok.all():
         bad = np.flatnonzero(~ok)
         center = (vertices[middle[bad]][:, None, :] - origin[bad]) @ basis[bad]
         ok[bad] = _star_about(xy[bad], ahead[bad], skip[bad], center[:, 0])
