@@ -8,7 +8,8 @@ way of running a batch is one function opening a :class:`Workers`:
 ``in_process()``
     Each chunk runs in the calling process as it is submitted (``-j 1``).
 ``process_pool(jobs)``
-    ``jobs`` spawned worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`).
+    ``jobs`` worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`), forked from a
+    fork server that imported the heavy modules once.
 ``dask_workers(scheduler, outdir)``
     The workers of a Dask cluster (:mod:`~.cluster`, ``tubejoin[dask]``).
 """
@@ -112,27 +113,58 @@ def _pool_lost(error: BaseException) -> Loss | None:
     return None
 
 
+WORKER_MODULES = (
+    "tubejoin.batch.task",
+    "tubejoin.checks.intersect",
+    "tubejoin.checks.structured",
+    "tubejoin.exchange.gltf",
+    "tubejoin.exchange.stl",
+    "tubejoin.mesh.build",
+    "tubejoin.mesh.joint",
+)
+"""What a worker imports before its first joint (:func:`~.task._warm_up`): the fork server
+imports them once, and every worker forked from it starts with them."""
+
+
+def _context() -> Any:
+    """The way worker processes start: forked from a fork server that imported
+    :data:`WORKER_MODULES` once (a worker is ready in milliseconds, and N workers cost one
+    import, not N), else (no fork server on this platform) spawned, each importing them."""
+    import multiprocessing
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_MODULES))
+    return context
+
+
 @contextlib.contextmanager
 def process_pool(jobs: int, *, start: bool = False) -> Iterator[Workers]:
-    """``jobs`` spawned processes, each importing the heavy modules once, at most ``2 * jobs``
-    chunks in flight. A process that dies breaks the pool: its chunk's joints are ``error`` and
-    no more chunks are submitted.
+    """``jobs`` worker processes, at most ``2 * jobs`` chunks in flight. A process that dies
+    breaks the pool: its chunk's joints are ``error`` and no more chunks are submitted.
 
     Parameters
     ----------
     jobs : int
         The number of worker processes.
     start : bool
-        Spawn them at once, not at the first chunk: they import while the caller goes on (plans
-        the batch). When no chunk was submitted by the time the pool closes, the workers are
-        ended rather than waited for.
+        Start importing what the workers need at once, not at the first chunk, so that it
+        happens while the caller goes on (plans the batch): the fork server (which forks the
+        workers at the first chunk), or where there is none the spawned workers themselves
+        (which are ended rather than waited for when no chunk was submitted).
     """
-    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    context = multiprocessing.get_context("spawn")
+    context = _context()
+    forked = context.get_start_method() == "forkserver"
+    if start and forked:
+        from multiprocessing import forkserver
+
+        forkserver.ensure_running()
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
-        for _ in range(jobs if start else 0):  # each call spawns a worker while none is idle
+        spawned = start and not forked
+        for _ in range(jobs if spawned else 0):  # each call spawns a worker while none is idle
             pool.submit(int)
         try:
             yield Workers(
@@ -144,7 +176,7 @@ def process_pool(jobs: int, *, start: bool = False) -> Iterator[Workers]:
             )
         finally:
             # the pool numbers its calls (private; when it is missing, close as usual)
-            if start and getattr(pool, "_queue_count", jobs + 1) <= jobs:
+            if spawned and getattr(pool, "_queue_count", jobs + 1) <= jobs:
                 _kill_workers(pool)
 
 

@@ -178,8 +178,12 @@ def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:
 
 def _warm_up() -> None:
     """Import the heavy modules (numpy, manifold3d, the exporters) and a joint's builder and
-    self-intersection test once per worker process, before its first joint (the imports
-    inside :func:`~tubejoin.mesh.build.build` alone take 30 ms)."""
-    from ..checks import intersect, structured  # noqa: F401
-    from ..exchange import gltf, stl  # noqa: F401
-    from ..mesh import build, joint  # noqa: F401  (the geometry stages and the checker)
+    self-intersection test (:data:`~.executors.WORKER_MODULES`) once per worker process, before
+    its first joint (the imports inside :func:`~tubejoin.mesh.build.build` alone take 30 ms);
+    a worker forked from the fork server has them already."""
+    import importlib
+
+    from .executors import WORKER_MODULES
+
+    for name in WORKER_MODULES:
+        importlib.import_module(name)
