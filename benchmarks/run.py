@@ -11,6 +11,7 @@ The table is printed as Markdown with the machine's description and written to
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -248,11 +249,33 @@ def wall(command: list[str], **kwargs: Any) -> float:
     return time.perf_counter() - started
 
 
+def _adopt_orphans() -> None:
+    """Make this process the reaper of its descendants' orphans (Linux ``PR_SET_CHILD_SUBREAPER``),
+    so that :func:`wall_and_cpu` can wait for a fork server its command left behind and count
+    its CPU time (and that of the workers it forked)."""
+    import ctypes
+
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
+
+
+def _reap_orphans() -> None:
+    """Wait for every child this process adopted (they end once their parent has)."""
+    while True:
+        try:
+            os.waitpid(-1, 0)
+        except ChildProcessError:
+            return
+
+
 def wall_and_cpu(command: list[str]) -> dict:
-    """Wall seconds of ``command`` and the CPU seconds (user + system) of it and the processes
-    it waited for: on a shared machine the CPU time is what other users do not change."""
+    """Wall seconds of ``command`` and the CPU seconds (user + system) of it and every process
+    it started, a fork server and its workers too: on a shared machine the CPU time is what
+    other users do not change."""
+    _adopt_orphans()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     seconds = wall(command)
+    _reap_orphans()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return {"seconds": seconds, "cpu": cpu}
