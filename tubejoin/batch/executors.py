@@ -113,24 +113,13 @@ def _pool_lost(error: BaseException) -> Loss | None:
     return None
 
 
-WORKER_MODULES = (
-    "tubejoin.batch.task",
-    "tubejoin.checks.intersect",
-    "tubejoin.checks.structured",
-    "tubejoin.exchange.gltf",
-    "tubejoin.exchange.stl",
-    "tubejoin.mesh.build",
-    "tubejoin.mesh.joint",
-)
-"""What a worker imports before its first joint (:func:`~.task._warm_up`): the fork server
-imports them once, and every worker forked from it starts with them."""
-
-
 def _context() -> Any:
     """The way worker processes start: forked from a fork server that imported
-    :data:`WORKER_MODULES` once (a worker is ready in milliseconds, and N workers cost one
+    :data:`~.task.WORKER_MODULES` once (a worker is ready in milliseconds, and N workers cost one
     import, not N), else (no fork server on this platform) spawned, each importing them."""
     import multiprocessing
+
+    from .task import WORKER_MODULES
 
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")

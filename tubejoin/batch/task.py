@@ -176,14 +176,25 @@ def _write_outputs(task: Task, encoded: list[tuple[str, bytes]]) -> str:
     return message
 
 
+WORKER_MODULES = (
+    "tubejoin.batch.task",
+    "tubejoin.checks.intersect",
+    "tubejoin.checks.structured",
+    "tubejoin.exchange.gltf",
+    "tubejoin.exchange.stl",
+    "tubejoin.mesh.build",
+    "tubejoin.mesh.joint",
+)
+"""What a worker imports before its first joint (:func:`_warm_up`): the fork server
+imports them once, and every worker forked from it starts with them."""
+
+
 def _warm_up() -> None:
     """Import the heavy modules (numpy, manifold3d, the exporters) and a joint's builder and
-    self-intersection test (:data:`~.executors.WORKER_MODULES`) once per worker process, before
+    self-intersection test (:data:`WORKER_MODULES`) once per worker process, before
     its first joint (the imports inside :func:`~tubejoin.mesh.build.build` alone take 30 ms);
     a worker forked from the fork server has them already."""
     import importlib
-
-    from .executors import WORKER_MODULES
 
     for name in WORKER_MODULES:
         importlib.import_module(name)
