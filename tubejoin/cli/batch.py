@@ -186,7 +186,8 @@ def batch_command(
     with stopping_on_signals() as stop, _local_pool(pool_jobs) as started:
         items = plan(inputs, outdir, formats, shard=shard)
         outdir.mkdir(parents=True, exist_ok=True)
-        workers = started or (
+        # one joint is built in this process, as run() does with fewer tasks than jobs
+        workers = (started if len(items) > 1 else None) or (
             None if scheduler is None else _cluster_opener(scheduler, outdir, jobs, cluster)
         )
         jobs = jobs or default_jobs()
