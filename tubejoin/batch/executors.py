@@ -8,7 +8,8 @@ way of running a batch is one function opening a :class:`Workers`:
 ``in_process()``
     Each chunk runs in the calling process as it is submitted (``-j 1``).
 ``process_pool(jobs)``
-    ``jobs`` spawned worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`).
+    ``jobs`` worker processes (:class:`~concurrent.futures.ProcessPoolExecutor`), forked from a
+    fork server that imported the heavy modules once.
 ``dask_workers(scheduler, outdir)``
     The workers of a Dask cluster (:mod:`~.cluster`, ``tubejoin[dask]``).
 """
@@ -112,29 +113,60 @@ def _pool_lost(error: BaseException) -> Loss | None:
     return None
 
 
+def _context() -> Any:
+    """The way worker processes start: forked from a fork server that imported
+    :data:`~.task.WORKER_MODULES` once (a worker is ready in milliseconds, and N workers cost one
+    import, not N), else (no fork server on this platform) spawned, each importing them."""
+    import multiprocessing
+
+    from .task import WORKER_MODULES
+
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_MODULES))
+    return context
+
+
 @contextlib.contextmanager
-def process_pool(jobs: int) -> Iterator[Workers]:
-    """``jobs`` spawned processes, each importing the heavy modules once, at most ``2 * jobs``
-    chunks in flight. A process that dies breaks the pool: its chunk's joints are ``error`` and
-    no more chunks are submitted.
+def process_pool(jobs: int, *, start: bool = False) -> Iterator[Workers]:
+    """``jobs`` worker processes, at most ``2 * jobs`` chunks in flight. A process that dies
+    breaks the pool: its chunk's joints are ``error`` and no more chunks are submitted.
 
     Parameters
     ----------
     jobs : int
         The number of worker processes.
+    start : bool
+        Start importing what the workers need at once, not at the first chunk, so that it
+        happens while the caller goes on (plans the batch): the fork server (which forks the
+        workers at the first chunk), or where there is none the spawned workers themselves
+        (which are ended rather than waited for when no chunk was submitted).
     """
-    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    context = multiprocessing.get_context("spawn")
+    context = _context()
+    forked = context.get_start_method() == "forkserver"
+    if start and forked:
+        from multiprocessing import forkserver
+
+        forkserver.ensure_running()
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker) as pool:
-        yield Workers(
-            pool,
-            parallel=jobs,
-            in_flight=2 * jobs,
-            lost=_pool_lost,
-            abort=lambda: _kill_workers(pool),
-        )
+        spawned = start and not forked
+        for _ in range(jobs if spawned else 0):  # each call spawns a worker while none is idle
+            pool.submit(int)
+        try:
+            yield Workers(
+                pool,
+                parallel=jobs,
+                in_flight=2 * jobs,
+                lost=_pool_lost,
+                abort=lambda: _kill_workers(pool),
+            )
+        finally:
+            # the pool numbers its calls (private; when it is missing, close as usual)
+            if spawned and getattr(pool, "_queue_count", jobs + 1) <= jobs:
+                _kill_workers(pool)
 
 
 def _start_worker() -> None:

@@ -29,8 +29,9 @@ quad grids of vertex and face ids, checked once per grid object.
    (:func:`~.windows.unproven_fans`), or its faces are left uncleared.
 2. Farther patch pairs (and pairs of patches of different grids) are apart if their axis-aligned
    boxes are (:func:`~.broad.box_pairs`), or else their oriented boxes (axes: cone axis, along the
-   rows, their cross product; 15-axis separating-axis test). The face pairs of the rest are tested
-   exactly.
+   rows, their cross product; 15-axis separating-axis test), or else their vertices projected on
+   either cone axis (:func:`~.far.apart_along_axes`: across a hollow tube's wall). The face pairs
+   of the rest are tested exactly.
 
 The faces of every window that fails (1) become *uncleared*: they are tested exactly with every
 face whose box they touch. Margins (cone :data:`~.windows.CONE_MARGIN`, star
@@ -48,7 +49,15 @@ import numpy as np
 
 from ..typed import BoolArray, FloatArray, IntArray
 from .broad import box_pairs
-from .far import ALL_PAIRS_PATCHES, are_far, far_candidates, oriented_boxes, refine, separated
+from .far import (
+    ALL_PAIRS_PATCHES,
+    apart_along_axes,
+    are_far,
+    far_candidates,
+    oriented_boxes,
+    refine,
+    separated,
+)
 from .patches import Patches, cones_and_boxes, cut_patches, patch_coordinates, patch_quads
 from .structure import Grid, MeshStructure, verify
 from .windows import failed_windows, unproven_fans
@@ -67,10 +76,13 @@ class Certificate:
     ----------
     uncleared : (m,) bool
         Faces to test exactly against every face whose box they touch.
+    extra : bool
+        Whether :func:`certify` used its ``extra`` proofs.
     """
 
     uncleared: BoolArray
     _pairs: list[IntArray] = field(default_factory=list)
+    extra: bool = True
 
     def far_pairs(self, chunk: int) -> Iterator[IntArray]:
         """Face pairs of far blocks that no box separates, in pieces of at most ``chunk``."""
@@ -79,7 +91,9 @@ class Certificate:
                 yield pairs[start : start + chunk]
 
 
-def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> Certificate:
+def certify(
+    vertices: FloatArray, faces: IntArray, structure: MeshStructure, *, extra: bool = True
+) -> Certificate:
     """Prove what can be proved of ``structure``'s grids; the rest is left for the exact test.
 
     Parameters
@@ -87,6 +101,11 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     vertices : (n, 3) float
     faces : (m, 3) int
     structure : MeshStructure
+    extra : bool
+        Also the proofs that clear more (the star test about a window's middle vertex, far
+        pairs parted on a cone axis). Off, the candidates left, and their order, are those
+        of the certificate before them, on which the counts of a search with a ``limit``
+        (:func:`~.intersect.self_intersections`: "at least N pairs") were published.
 
     Returns
     -------
@@ -109,7 +128,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
         uncleared[declared] = False
         uncleared[unproven_fans(vertices, grid)] = True
         axis, cos_theta, lower, upper = cones_and_boxes(patches)
-        failed = failed_windows(vertices, patches, axis, cos_theta)
+        failed = failed_windows(vertices, patches, axis, cos_theta, middle=extra)
         if failed.any():
             rp, cp = patches.shape
             quads = np.repeat(
@@ -121,7 +140,7 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
             uncleared[sent[sent >= 0]] = True
         cut.append(patches)
         parts.append((axis, lower - pad, upper + pad, failed, *patch_coordinates(patches)))
-    certificate = Certificate(uncleared)
+    certificate = Certificate(uncleared, extra=extra)
     if not cut:
         return certificate
     axis, lower, upper, failed, row, column, rows, columns, apex = (
@@ -159,6 +178,9 @@ def certify(vertices: FloatArray, faces: IntArray, structure: MeshStructure) -> 
     frame, center, half = oriented_boxes(cut, nodes, axis, need, pad)
     apart = separated(frame[i], half[i], center[i], frame[j], half[j], center[j])
     i, j = i[~apart], j[~apart]
+    if extra and len(i):
+        apart = apart_along_axes(cut, nodes, axis, i, j, pad)
+        i, j = i[~apart], j[~apart]
     if len(i):
         refine(certificate._pairs, certificate.uncleared, cut, nodes[i], nodes[j], pad)
     return certificate
