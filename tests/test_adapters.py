@@ -24,6 +24,7 @@ from reference import circle_curve, polygon_factor, section_volume
 import tubejoin
 from tubejoin.cli import main
 from tubejoin.errors import SpecError
+from tubejoin.spec import parse_spec
 
 SAMPLES = Path(__file__).parent.parent / "samples"
 FITTED_SAMPLES = ("vacuum-35-to-32", "hose-barb-19", "pvc-socket-reducer")
@@ -445,3 +446,25 @@ def test_preview_section_cuts_away_half_through_the_axis(tmp_path: Path) -> None
     result = CliRunner().invoke(main, [*command, "--size", "64x48"])
     assert result.exit_code == 0, result.output
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_fit_on_one_end_keeps_the_other_ends_extend(tmp_path: Path) -> None:
+    """A socket at the start and a plain end with ``extend: 10``: the plain end's sleeve is in the
+    mesh (it reaches z = 70), in every format (the OBJ's texture layout counts its rows)."""
+    spec = parse_spec(
+        {
+            "start": {"center": [0, 0, 0], "direction": [0, 0, 1], "fit": {"socket": 35}},
+            "end": {"center": [0, 0, 60], "direction": [0, 0, -1], "radius": 15, "extend": 10},
+            "wall": 2,
+            "segments": 32,
+            "samples": 8,
+        }
+    )
+    joint = tubejoin.build(spec)
+    assert joint.report.passed, joint.report.failures
+    stored = joint.vertices.astype(np.float32)
+    assert float(stored[:, 2].max()) == pytest.approx(70.0, abs=1e-5)
+    assert float(stored[:, 2].min()) == pytest.approx(-1.5 * 35, abs=1e-5)  # the socket's mouth
+    for fmt in ("obj", "glb", "stl"):
+        joint.export(tmp_path / f"joint.{fmt}")
+    assert joint.report.volume == pytest.approx(joint.report.expected_volume, rel=1e-5)

@@ -186,6 +186,18 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
         "text.json": ("not json", "text.json: not a JSON report"),
         "list.json": ("[1, 2]", "list.json: joints: missing: not a batch report"),
         "nameless.json": ('{"joints": [{}]}', "nameless.json: joints[0].name: missing"),
+        "text-count.json": (
+            '{"joints": [{"name": "a", "triangles": "many"}]}',
+            "text-count.json: joints[0].triangles: must be a number, got str",
+        ),
+        "outputs.json": (
+            '{"joints": [{"name": "a", "outputs": "a.stl"}]}',
+            "outputs.json: joints[0].outputs: must be a list of paths",
+        ),
+        "summary.json": (
+            '{"joints": [], "summary": {"seconds": [1]}}',
+            "summary.json: summary.seconds: must be a number, got list",
+        ),
     }
     for name, (text, message) in cases.items():
         path = tmp_path / name
@@ -217,3 +229,26 @@ def test_a_mesh_over_the_limit_is_shown_by_its_picture_only(built: Path, tmp_pat
     page = (tmp_path / "small" / "index.html").read_text()
     assert page.count("data-mesh=") == 1 and urls(page) == []
     assert len(list((tmp_path / "small" / "catalogue").iterdir())) == 1
+
+
+def test_a_smaller_catalogue_leaves_no_stale_mesh_scripts(built: Path, tmp_path: Path) -> None:
+    """A page rebuilt into the same folder from a report of fewer joints removes the mesh
+    scripts the old page had and the new one does not use."""
+    from tubejoin.batch.catalogue import write_catalogue
+
+    report = json.loads((built / "report.json").read_text())
+    folder = tmp_path / "page"
+    write_catalogue(report, folder, report_folder=built)
+    before = sorted(p.name for p in (folder / "catalogue").glob("mesh-*.js"))
+    assert len(before) > 1
+    write_catalogue({**report, "joints": report["joints"][:1]}, folder, report_folder=built)
+    after = sorted(p.name for p in (folder / "catalogue").glob("mesh-*.js"))
+    assert len(after) <= 1 and set(after) <= set(before)
+
+
+def test_a_spec_cannot_end_or_change_the_pages_script() -> None:
+    from tubejoin.preview.page import inline_json
+
+    text = inline_json({"spec": "# <!-- <script> </script> -->"})
+    assert "<" not in text
+    assert json.loads(text) == {"spec": "# <!-- <script> </script> -->"}

@@ -275,7 +275,8 @@ def write_catalogue(
     Returns
     -------
     Path
-        The ``index.html`` written. Every file is written atomically, the page last.
+        The ``index.html`` written. Every file is written atomically, the page last; mesh
+        scripts of an earlier page that this one does not use are removed after it.
     """
     page_folder = Path(folder).resolve()
     (page_folder / CATALOGUE_ASSETS).mkdir(parents=True, exist_ok=True)
@@ -285,4 +286,8 @@ def write_catalogue(
     page = catalogue_page(report, assets)
     index = page_folder / "index.html"
     write_atomic(index, page.encode("utf-8"), overwrite=True)
+    written = {f"{key}.js" for key in assets.meshes.values() if key}
+    for stale in (page_folder / CATALOGUE_ASSETS).glob("mesh-*.js"):
+        if stale.name not in written:  # a previous, larger catalogue's
+            stale.unlink()
     return index

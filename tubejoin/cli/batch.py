@@ -226,7 +226,7 @@ def batch_command(
             "outdir": str(outdir),
         }
         data = _finish(results, summary, extra, report_path, as_json)
-        if catalogue:
+        if catalogue and stop.signum is None:  # an interrupted batch keeps the last good page
             from ..batch.catalogue import write_catalogue
 
             write_catalogue(data, outdir)

@@ -34,7 +34,31 @@ def read_report(path: Path) -> dict:
     for index, joint in enumerate(data["joints"]):
         if not isinstance(joint, dict) or not isinstance(joint.get("name"), str):
             raise SpecError(f"joints[{index}].name", "missing", os.fspath(path))
+        for key in NUMBERS:
+            _number_or_none(joint.get(key), f"joints[{index}].{key}", path)
+        outputs = joint.get("outputs")
+        if outputs is not None and not (
+            isinstance(outputs, list) and all(isinstance(o, str) for o in outputs)
+        ):
+            raise SpecError(f"joints[{index}].outputs", "must be a list of paths", os.fspath(path))
+    summary = data.get("summary")
+    if summary is not None and not isinstance(summary, dict):
+        raise SpecError("summary", "must be a mapping", os.fspath(path))
+    for key in ("joints", "triangles", "seconds"):
+        _number_or_none((summary or {}).get(key), f"summary.{key}", path)
     return data
+
+
+NUMBERS = ("triangles", "volume", "genus")
+"""A report entry's fields the catalogue shows as numbers."""
+
+
+def _number_or_none(value: object, field: str, path: Path) -> None:
+    """Refuse a report value the catalogue would show as a number but cannot."""
+    from ..errors import SpecError
+
+    if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
+        raise SpecError(field, f"must be a number, got {type(value).__name__}", os.fspath(path))
 
 
 @click.command("catalogue")

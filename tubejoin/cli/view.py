@@ -73,7 +73,7 @@ def view_command(
         if joint.report is not None and not joint.report.passed:
             failures = "; ".join(joint.report.failures)
             click.echo(f"warning: this joint fails its check: {failures}", err=True)
-        text = None if os.fspath(source) == "-" else source.read_text(encoding="utf-8")
+        text = source.read_text(encoding="utf-8")
         payload = mesh_payload(
             joint.vertices,
             joint.faces,

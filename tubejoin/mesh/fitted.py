@@ -121,6 +121,8 @@ def fitted_tube_rows(
     end: FloatArray | None,
     *,
     margin: float = 0.0,
+    start_extend: float = 0.0,
+    end_extend: float = 0.0,
 ) -> tuple[list[FloatArray], TubeShape]:
     """Rows and shape of a tube through ``segments`` with fitted sleeves at its ends.
 
@@ -130,8 +132,10 @@ def fitted_tube_rows(
     start, end : (m, 2) float or None
         The sleeve polylines (mouth to ring) of this surface at each end.
     margin : float
-        A last row this far past each mouth, of the mouth's radius (a fitting's bore); at an
-        end without a sleeve, its ring moved this far along the tube.
+        A last row this far past each mouth, of the mouth's radius (a fitting's bore).
+    start_extend, end_extend : float
+        At an end without a sleeve, its ring repeated this far along the tube (its ``extend``,
+        as :func:`~.segment.tube_rows` lays it out; a bore's includes its margin).
 
     Returns
     -------
@@ -146,14 +150,14 @@ def fitted_tube_rows(
         if margin > 0:
             start = np.concatenate([[start[0] + [margin, 0.0]], start])
         before = sleeve_rows(first, start, at_start=True)
-    elif margin > 0:
-        before = [rows[0] - first.tangent * margin]
+    elif start_extend > 0:
+        before = [rows[0] - first.tangent * start_extend]
     if end is not None:
         if margin > 0:
             end = np.concatenate([[end[0] + [margin, 0.0]], end])
         after = sleeve_rows(last, end, at_start=False)
-    elif margin > 0:
-        after = [rows[-1] + last.tangent * margin]
+    elif end_extend > 0:
+        after = [rows[-1] + last.tangent * end_extend]
     sizes = [len(row) for row in before] + list(shape.sizes) + [len(row) for row in after]
     staircases = (IDENTITY,) * len(before) + shape.staircases + (IDENTITY,) * len(after)
     return [*before, *rows, *after], TubeShape(tuple(sizes), staircases)

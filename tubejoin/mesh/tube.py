@@ -102,7 +102,13 @@ class TubeLayout:
         """Rows and shape of the outer surface (:func:`~.segment.tube_rows`)."""
         if self.fitted is not None:
             profiles = self.fitted.profiles("outer")
-            return fitted_tube_rows(self.outer, *profiles, margin=self.bore_margin)
+            return fitted_tube_rows(
+                self.outer,
+                *profiles,
+                margin=self.bore_margin,
+                start_extend=self.start_extend,
+                end_extend=self.end_extend,
+            )
         return tube_rows(self.outer, start_extend=self.start_extend, end_extend=self.end_extend)
 
     @cached_property
@@ -111,7 +117,12 @@ class TubeLayout:
         if self.inner is None:
             return None
         if self.fitted is not None:
-            return fitted_tube_rows(self.inner, *self.fitted.profiles("inner"))
+            return fitted_tube_rows(
+                self.inner,
+                *self.fitted.profiles("inner"),
+                start_extend=self.start_extend,
+                end_extend=self.end_extend,
+            )
         return tube_rows(self.inner, start_extend=self.start_extend, end_extend=self.end_extend)
 
     def mesh(self) -> tuple[FloatArray, IntArray, IntArray]:
@@ -152,7 +163,10 @@ class TubeLayout:
             if self.fitted is not None:  # rows as fitted_tube_rows lays them out
                 sleeves = self.fitted.lengthened(margin)
                 fits = self.fitted.profiles("outer")
-                extends = tuple(0.0 if fit is not None else margin for fit in fits)
+                extends = tuple(
+                    0.0 if fit is not None else extend
+                    for fit, extend in zip(fits, extends, strict=True)
+                )
             solid = surface_texture(
                 list(self.outer), start_extend=extends[0], end_extend=extends[1], sleeves=sleeves
             )

@@ -102,8 +102,9 @@ def mesh_payload(
 
 
 def inline_json(data: Any) -> str:
-    """``data`` as JSON safe inside a ``<script>`` element (no ``</`` to end it early)."""
-    return json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    """``data`` as JSON safe inside a ``<script>`` element in any tokenizer state: every ``<``
+    written as ``\\u003c``, so neither ``</script`` nor ``<!--`` can end or change it."""
+    return json.dumps(data, separators=(",", ":")).replace("<", "\\u003c")
 
 
 def inline_script(name: str, *, run: bool = True) -> str:
