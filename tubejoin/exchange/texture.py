@@ -342,7 +342,3 @@ def texture_coordinates(
         origin, axes = np.asarray(plane[0]), np.asarray(plane[1:])
         uv[which] = (vertices[source[which]] - origin) @ axes.T / tile[which, None]
     return uv
-
-
-shade = split_for_shading
-"""The old name of :func:`split_for_shading`, kept for importers."""

@@ -47,10 +47,12 @@ def tube_shape(tube: Tube) -> TubeShape:
     return TubeShape.of([start, *[tube.slices] * (samples - 2), end], staircases)
 
 
-def ring_fractions(points: FloatArray) -> FloatArray:
-    """``(n,)`` arc-length fraction of each vertex of a closed ring ``(n, 3)`` from vertex 0."""
+def ring_fractions(points: FloatArray) -> tuple[FloatArray, float]:
+    """``(n,)`` arc-length fraction of each vertex of a closed ring ``(n, 3)`` from vertex 0,
+    and the ring's perimeter."""
     edges = np.linalg.norm(np.roll(points, -1, axis=0) - points, axis=1)
-    return np.concatenate([[0.0], np.cumsum(edges)[:-1]]) / edges.sum()
+    perimeter = float(edges.sum())
+    return np.concatenate([[0.0], np.cumsum(edges)[:-1]]) / perimeter, perimeter
 
 
 def tube_texture(vertices: FloatArray, tube: Tube, index: IntArray) -> TextureLayout:
@@ -59,7 +61,10 @@ def tube_texture(vertices: FloatArray, tube: Tube, index: IntArray) -> TextureLa
     points = vertices[index]
     start_count, end_count = len(tube.start.ring), len(tube.end.ring)
     start_points, end_points = points[:start_count], points[len(points) - end_count :]
-    start_around, end_around = ring_fractions(start_points), ring_fractions(end_points)
+    (start_around, start_perimeter), (end_around, end_perimeter) = (
+        ring_fractions(start_points),
+        ring_fractions(end_points),
+    )
     samples, slices = tube.spec.samples, tube.slices
     first, last = start_around[tube.pairs[:, 0]], end_around[tube.pairs[:, 1]]
     turn = (last - first + 0.5) % 1.0 - 0.5
@@ -82,20 +87,8 @@ def tube_texture(vertices: FloatArray, tube: Tube, index: IntArray) -> TextureLa
     )
     if tube.inward:
         around = (-around) % 1.0
-    return TextureLayout(
-        around=around, along=along, tile=np.array([tube_tile(start_points, end_points)])
-    )
-
-
-def tube_tile(start_points: FloatArray, end_points: FloatArray) -> float:
-    """The mean perimeter of a tube's two loops: the length one texture unit spans."""
-    return float(
-        sum(
-            np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1).sum()
-            for p in (start_points, end_points)
-        )
-        / 2.0
-    )
+    tile = (start_perimeter + end_perimeter) / 2.0  # the loops' mean perimeter
+    return TextureLayout(around=around, along=along, tile=np.array([tile]))
 
 
 def plane_texture(vertices: FloatArray, faces: IntArray, tile: float) -> FloatArray:
