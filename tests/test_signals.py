@@ -3,6 +3,7 @@ Ctrl-C in any command, and a reader that closes the pipe early."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -124,6 +125,25 @@ def test_a_second_signal_exits_at_once(tmp_path: Path) -> None:
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
     assert time.monotonic() - sent < 10
+    assert_clean(out)
+
+
+def test_signals_while_the_program_exits_leave_its_exit_status(tmp_path: Path) -> None:
+    """A stop signal every few milliseconds from the first until the process is gone: those
+    that arrive while the interpreter exits (its default handlers back in place) must not turn
+    exit 130 into "killed by SIGINT"."""
+    process, out = start_batch(tmp_path, 2)
+    wait_for_first_output(out, process)
+    sent = 0
+    while process.poll() is None and sent < 5000:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(process.pid, signal.SIGINT)
+        sent += 1
+        time.sleep(0.002)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr
+    assert sent >= 2
+    assert stderr.strip().splitlines()[-1] == "tubejoin: interrupted"
     assert_clean(out)
 
 

@@ -7,9 +7,9 @@ ends it as an interrupt does later, with exit 130 and no traceback: nothing has 
 import sys
 
 try:
-    from .cli import main
+    from .cli import entry_point
 except KeyboardInterrupt:
     sys.stderr.write("tubejoin: interrupted\n")
     sys.exit(130)
 
-main(prog_name="tubejoin")
+entry_point()

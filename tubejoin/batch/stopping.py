@@ -13,6 +13,7 @@ from __future__ import annotations
 import _thread
 import signal
 import threading
+import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from types import FrameType
@@ -40,6 +41,7 @@ class StopRequest:
         self._event = threading.Event()
         self.signum: int | None = None
         self._timer: threading.Timer | None = None
+        self._quiet_until = -float("inf")  # a time.monotonic() value
 
     def set(self, signum: int | None = None) -> None:
         """Ask the batch to stop (``signum``: the signal that asked)."""
@@ -59,9 +61,20 @@ class StopRequest:
         return "stop requested" if self.signum is None else signal.Signals(self.signum).name
 
     def settle(self) -> None:
-        """The work is over: no grace period runs out any more."""
+        """The work is over: no grace period runs out any more; if the batch stopped on
+        request, more requests are let go for a while (only its report is left to write)."""
         if self._timer is not None:
             self._timer.cancel()
+        if self.is_set():
+            self.quiet(GRACE_SECONDS)
+
+    def quiet(self, seconds: float) -> None:
+        """Let further stop signals go for ``seconds``: the batch is already stopping."""
+        self._quiet_until = max(self._quiet_until, time.monotonic() + seconds)
+
+    def is_quiet(self) -> bool:
+        """Whether stop signals are let go now (see :meth:`quiet`)."""
+        return time.monotonic() < self._quiet_until
 
 
 @contextmanager
@@ -72,7 +85,12 @@ def stopping_on_signals(
 
     The first signal sets the request and starts a ``grace``-second timer; a second signal, or
     the timer running out before :meth:`StopRequest.settle`, raises
-    :class:`~tubejoin.errors.Interrupted` in the main thread. A signal that was ignored when the
+    :class:`~tubejoin.errors.Interrupted` in the main thread. For ``grace`` seconds after that,
+    or after a stopped batch was settled (:meth:`StopRequest.settle`), further signals are let
+    go: the joints are being cancelled or have stopped, and what remains (removing temporary
+    files, the report: milliseconds) is what a rerun needs; a key held down or a supervisor
+    that signals twice would otherwise lose the report. Past that time a signal interrupts
+    again, so a clean-up that hangs can still be stopped. A signal that was ignored when the
     block was entered (``nohup``, a background job of a non-interactive shell) stays ignored.
     Outside the main thread no handler is installed (the request can still be set by hand).
     The previous handlers are restored on exit.
@@ -80,7 +98,10 @@ def stopping_on_signals(
     stop = StopRequest()
 
     def handle(signum: int, frame: FrameType | None) -> None:
+        if stop.is_quiet():
+            return
         if stop.is_set():
+            stop.quiet(grace)
             raise Interrupted(stop.signum or signum)
         stop.set(signum)
         stop._timer = threading.Timer(grace, _thread.interrupt_main, (signum,))

@@ -6,6 +6,8 @@ Only click is imported here; numpy, trimesh and manifold3d are imported inside t
 
 from __future__ import annotations
 
+import signal
+
 import click
 
 from .._version import __version__
@@ -44,3 +46,22 @@ main.add_command(schema_command)
 main.add_command(preview_command)
 main.add_command(validate_command)
 main.add_command(view_command)
+
+
+def entry_point() -> None:
+    """The ``tubejoin`` program (the console script and ``python -m tubejoin``): :data:`main`.
+
+    Once the command ends on a signal (exit 130 or 143: its temporary files removed, its report
+    written), a further SIGINT or SIGTERM is ignored while the interpreter exits. A second
+    Ctrl-C typed as a batch finishes stopping would otherwise arrive after Python has put the
+    default handlers back and end the process as killed by SIGINT, an exit status that
+    contradicts the report it already wrote. (Only the program does this: :data:`main` called
+    in a process, as click's test runner does, leaves that process's handlers alone.)
+    """
+    try:
+        main(prog_name="tubejoin")
+    except SystemExit as leaving:
+        if leaving.code in (128 + signal.SIGINT, 128 + signal.SIGTERM):
+            for number in (signal.SIGINT, signal.SIGTERM):
+                signal.signal(number, signal.SIG_IGN)
+        raise
