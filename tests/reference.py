@@ -420,3 +420,58 @@ def disc_distance(points, centre, normal, radius: float) -> np.ndarray:
     off = p @ n
     rho = np.linalg.norm(p - off[:, None] * n, axis=1)
     return np.hypot(off, np.maximum(rho - radius, 0.0))
+
+
+# --- the continuous arc-length correspondence of a straight transition ------------------------
+
+
+def straight_transition(start: Curve, end: Curve, length: float):
+    """The intended surface of a straight joint along +z from ``start`` (at z = 0) to ``end``
+    (at z = ``length``), both curves parametrised by arc-length fraction from the seam (+x):
+    the point at fraction s of one profile joins the point at the same fraction of the other
+    by the linear-bias hermite, m0 = m1 = z · |B(s) − A(s)|. Returns ``surface(s, t)``,
+    (m,), (m,) → (m, 3)."""
+
+    def surface(s, t):
+        s, t = np.asarray(s, dtype=float), np.asarray(t, dtype=float)[:, None]
+        a = np.concatenate([start(s), np.zeros((len(s), 1))], axis=1)
+        b = np.concatenate([end(s), np.full((len(s), 1), float(length))], axis=1)
+        m = np.zeros_like(a)
+        m[:, 2] = np.linalg.norm(b - a, axis=1)
+        return (
+            (2 * t**3 - 3 * t**2 + 1) * a
+            + (t**3 - 2 * t**2 + t) * m
+            + (-2 * t**3 + 3 * t**2) * b
+            + (t**3 - t**2) * m
+        )
+
+    return surface
+
+
+def distance_to_surface(surface, points, s, t, iterations: int = 40) -> np.ndarray:
+    """Distance from ``points`` (m, 3) to ``surface(s, t)`` (s cyclic, t in [0, 1]) by
+    Gauss–Newton with central differences from the guesses ``s``, ``t`` (m,): the smallest
+    distance met, an upper bound of the true one (and equal to it once converged)."""
+    points = np.asarray(points, dtype=float)
+    s, t = np.asarray(s, dtype=float).copy(), np.clip(np.asarray(t, dtype=float), 0, 1)
+    best = np.full(len(points), np.inf)
+    h = 1e-7
+    for _ in range(iterations):
+        here = surface(s, t)
+        residual = here - points
+        best = np.minimum(best, np.linalg.norm(residual, axis=1))
+        d_s = (surface(s + h, t) - surface(s - h, t)) / (2 * h)
+        t_lo, t_hi = np.clip(t - h, 0, 1), np.clip(t + h, 0, 1)
+        d_t = (surface(s, t_hi) - surface(s, t_lo)) / (t_hi - t_lo)[:, None]
+        a11 = np.einsum("ij,ij->i", d_s, d_s)
+        a12 = np.einsum("ij,ij->i", d_s, d_t)
+        a22 = np.einsum("ij,ij->i", d_t, d_t)
+        g1 = np.einsum("ij,ij->i", d_s, residual)
+        g2 = np.einsum("ij,ij->i", d_t, residual)
+        det = a11 * a22 - a12**2
+        det = np.where(np.abs(det) < 1e-300, 1e-300, det)
+        step_s = -(a22 * g1 - a12 * g2) / det
+        step_t = -(a11 * g2 - a12 * g1) / det
+        s = np.mod(s + np.clip(step_s, -0.01, 0.01), 1.0)
+        t = np.clip(t + np.clip(step_t, -0.1, 0.1), 0.0, 1.0)
+    return np.minimum(best, np.linalg.norm(surface(s, t) - points, axis=1))

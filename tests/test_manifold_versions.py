@@ -13,7 +13,7 @@ import trimesh
 from click.testing import CliRunner
 from conftest import box, build_data
 
-from tubejoin.checks import check
+from tubejoin.checks import as_stored, check
 from tubejoin.cli import main
 from tubejoin.mesh.loft import polygon_cap_faces
 
@@ -88,4 +88,6 @@ def test_a_triangle_end_with_a_vertex_on_a_side_builds_a_closed_solid() -> None:
     mesh = trimesh.Trimesh(joint.vertices, joint.faces, process=False)
     assert mesh.is_watertight and mesh.is_winding_consistent
     assert mesh.volume > 0
-    assert joint.report.volume == pytest.approx(mesh.volume, rel=1e-9)
+    # the check measures the mesh as written (float32 coordinates)
+    stored = trimesh.Trimesh(as_stored(joint.vertices), joint.faces, process=False)
+    assert joint.report.volume == pytest.approx(stored.volume, rel=1e-9)

@@ -697,10 +697,11 @@ def test_a_reduce_to_a_profile_continues_as_that_prism() -> None:
     area = 16 * 12 - (4 - math.pi) * 2**2
     assert long.report.volume - short.report.volume == pytest.approx(area * 20, rel=2e-3)
     # the last ring is the 16 × 12 rectangle, in the plane across the final travel direction +x
-    # the end ring comes last before the start cap's centre (the end's profile cap is
-    # triangulated: no centre of its own)
-    last = long.vertices[-97:-1]
-    assert np.ptp(last[:, 0]) < 1e-9
+    # (every ring of the run is sampled at the union of the circle's and the rectangle's
+    # arc-length fractions: 96 of each, some shared)
+    x = long.vertices[:, 0]
+    last = long.vertices[x > x.max() - 1e-9]
+    assert 96 < len(last) < 2 * 96
     assert sorted(np.ptp(last[:, 1:], axis=0)) == pytest.approx([12, 16], abs=1e-9)
 
 

@@ -11,6 +11,7 @@ import pytest
 from conftest import wall_probes
 
 import tubejoin
+from tubejoin.geometry.profiles import sampling
 from tubejoin.mesh.loft import TubeShape, strip_faces, tube_faces
 from tubejoin.mesh.segment import loft_rings
 from tubejoin.spec import parse_spec
@@ -214,9 +215,20 @@ def test_16_to_24_circles_make_24_to_40_slices_and_a_watertight_solid(pairing: s
     }
     joint = joint_of(data)
     slices = len(joint.layout.outer.pairs)
-    assert 24 <= slices <= 40
     assert joint.report.status == "NoError" and joint.report.genus == 0
     assert joint.report.bodies == 1
+    if pairing == "arclength":
+        # both rings at the union of the fractions k/16 and k/24: 32 one-to-one slices, each
+        # ring still its own polygon (the 16-gon's other 16 vertices on its sides)
+        assert slices == 32
+        assert np.array_equal(joint.layout.outer.pairs, np.stack([np.arange(32)] * 2, axis=1))
+        start = joint.vertices[:32]
+        radii = np.linalg.norm(start[:, [0, 1]], axis=1)
+        assert np.count_nonzero(np.isclose(radii, 10, atol=1e-12)) == 16  # its own vertices
+        assert shoelace(start[:, :2]) == pytest.approx(8 * 100 * np.sin(2 * np.pi / 16))
+        assert len(joint.vertices) == 24 * 32  # 24 rows; flat caps triangulated, no centre
+        return
+    assert 24 <= slices <= 40
     np.testing.assert_allclose(np.linalg.norm(joint.vertices[:16, [0, 1]], axis=1), 10)
     assert len(joint.vertices) == 16 + 22 * slices + 24 + 2
 
@@ -258,9 +270,16 @@ def test_hollow_joint_of_each_profile_has_genus_1_and_its_wall_offset_inward(nam
     assert joint.report.genus == 1 and joint.report.bodies == 1
     layout = joint.layout
     inner_ring = layout.inner.end.vertices
-    # the inner end ring: same vertex count, on the end plane, each vertex `wall` inside
-    assert len(inner_ring) == len(layout.outer.end.vertices) == 40
+    # the inner end ring: its own 40 vertices (and, sampled at the circle's fractions too, more
+    # on the sides between them), on the end plane, each own vertex `wall` inside
+    assert layout.inner.end.segments == layout.outer.end.segments == 40
+    assert len(inner_ring) == len(layout.inner.start.vertices) >= 40
     np.testing.assert_allclose(inner_ring[:, 2], 50.0, atol=1e-12)
+    own = sampling(layout.inner.end.outline, 40).points
+    assert shoelace(inner_ring[:, :2]) == pytest.approx(shoelace(own), rel=1e-12)
+    kept = np.linalg.norm(inner_ring[:, None, :2] - own[None], axis=2).min(axis=1) < 1e-9
+    assert kept.sum() == 40
+    inner_ring = inner_ring[kept]
     distance = distance_to_outline(name, inner_ring[:, :2])
     if name == "points":
         # the L's reflex corner (4, 0) is mitred: its inner vertex (2.5, 1.5) is w·√2 from it
@@ -395,5 +414,7 @@ def test_sections_from_python_value_objects() -> None:
     spec = Spec("oval", TubeEnd((0, 0, 0), (0, 0, 1), 10), end, segments=32, samples=4)
     joint = tubejoin.build(spec)
     assert joint.report.passed and joint.layout.end_segments == 32
+    # the ellipse's ring also carries the circle's fractions (k/32), on its own polygon
+    assert len(joint.layout.outer.end.vertices) > 32
     with pytest.raises(tubejoin.SpecError, match="radius: is required"):
         TubeEnd((0, 0, 0), (0, 0, 1))

@@ -30,7 +30,9 @@ The cost rules (:data:`RULES`), for start vertex :math:`i` and end vertex :math:
 ``arclength`` (default)
     :math:`c_{ij} = \min(\lvert s_i - s_j\rvert,\, 1 - \lvert s_i - s_j\rvert)`, the cyclic
     difference of the arc-length fractions from the seam. Equal counts on equal shapes give
-    :math:`c_{ii} = 0` and the identity pairing exactly.
+    :math:`c_{ii} = 0` and the identity pairing exactly. (The builders sample both rings at the
+    union of their fractions first, :func:`tubejoin.mesh.sections.matched_sections`, so this
+    staircase is the identity there; it pairs the rings as they are with ``keys``.)
 ``normal``
     :math:`c_{ij} = \max\bigl(0,\ \angle(n_i, n_j) - \sigma_i - \sigma_j\bigr)
     + 10^{-6} c^{\text{arclength}}_{ij}`: the angle between the outward profile normals, each in

@@ -28,7 +28,7 @@ from ..typed import FloatArray
 from .chain import Chain, split_arcs
 from .pairing import pair_sections
 from .rings import JointFrame, segment_frame
-from .sections import Section, place_section
+from .sections import Section, matched_sections, place_section
 from .segment import Segment
 
 
@@ -132,7 +132,9 @@ def _ring_order(chain: Chain) -> list[int]:
 def chain_sections(
     chain: Chain, frames: ChainFrames, segments: int, *, inset: float = 0.0
 ) -> list[Section]:
-    """The section of every ring, a closed chain's arrival ring last.
+    """The section of every ring, a closed chain's arrival ring last; an open chain's
+    resampled at one shared set of arc-length fractions (:func:`~.sections.matched_sections`),
+    so that every segment's slices follow the continuous ``arclength`` correspondence.
 
     Parameters
     ----------
@@ -157,10 +159,13 @@ def chain_sections(
             return Circle(float(chain.radii[i] - inset))
         return offset(given, inset) if inset else given
 
-    return [
+    sections = [
         place_section(outline(i), segments, chain.centers[i], chain.tangents[i], frames.seams[row])
         for row, i in enumerate(_ring_order(chain))
     ]
+    # an open chain's rings share their arc-length fractions (a closed loop's frame shift
+    # turns its rings by whole vertices, which only rings of equal fractions allow)
+    return sections if chain.closed else matched_sections(sections)
 
 
 def chain_segments(

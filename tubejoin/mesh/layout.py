@@ -26,7 +26,7 @@ from .chain_layout import split_joint_segments
 from .fitted import Sleeves, fitted_sleeves
 from .pairing import pair_sections, rim_staircase
 from .rings import JointFrame
-from .sections import Section, place_section
+from .sections import Section, matched_sections, place_section
 from .segment import Segment
 from .tube import TubeLayout
 from .volume import swept_volume
@@ -71,11 +71,13 @@ class JointLayout:
 
     @property
     def start_segments(self) -> int:
-        return self.outer.start.count
+        """The start ring's own vertex count (:attr:`~.sections.Section.segments`)."""
+        return self.outer.start.segments
 
     @property
     def end_segments(self) -> int:
-        return self.outer.end.count
+        """The end ring's own vertex count (:attr:`~.sections.Section.segments`)."""
+        return self.outer.end.segments
 
     @property
     def samples(self) -> int:
@@ -204,6 +206,8 @@ def joint_layout(
 
     def segment(inner: bool) -> Segment:
         start, end = (end_section(spec, frame, key, counts[key], inner=inner) for key in counts)
+        if spec.pairing == "arclength" and not spec.keys and sleeves is None:
+            start, end = matched_sections([start, end])
         pairs = pair_sections(start, end, spec.pairing, spec.keys)
         return Segment(start, end, pairs, frame.bias, samples)
 
@@ -213,8 +217,8 @@ def joint_layout(
         split = split_joint_segments(frame, whole.start, whole.end, samples, spec.tolerance)
         return () if split is None else tuple(split)
 
+    sleeves = fitted_sleeves(spec)  # revolved about circle rings of their own counts
     outer = segment(inner=False)
-    sleeves = fitted_sleeves(spec)
     if not spec.hollow:
         return JointLayout(
             outer,

@@ -2,7 +2,10 @@ r"""Resolution by tolerance: vertex counts from a distance bound, checked by mea
 
 The mesh approximates a *smooth surface* :math:`S(\sigma, t)`: between two consecutive slices the
 slice's two ends move along the exact start and end profiles, and at every :math:`\sigma` the
-surface is the biased hermite between them under the joint's bias rule
+surface is the biased hermite between them under the joint's bias rule. Under ``arclength``
+pairing the rings share their arc-length fractions (:func:`~.sections.matched_sections`), so the
+slices are one to one, both ends are at one fraction for every :math:`\sigma`, and the surface
+is that of the continuous correspondence, the same for every count
 (:func:`tubejoin.geometry.tolerance.staircase_surface`); for ``arc`` slices lying on one circle the
 slice is that circle, so a bend between equal circles is measured against the exact torus. Mesh
 vertices lie on it by construction (an ``arc`` cubic's within its error,
@@ -40,12 +43,12 @@ The joint is then built and measured; while the deviation is over :math:`\vareps
 count of each direction whose own edges are over :math:`\varepsilon/2` (or, when none is, every
 free count: the two errors add inside the quads) is raised by
 :math:`1.05\sqrt{\text{error}/\text{target}}` (chord errors fall with the square of the count).
-The deviation need not fall every round (the staircase changes with the counts: a round may
-rise before the next one meets the tolerance), but once a free count has doubled since the
-lowest deviation so far without lowering it (:func:`stalled`), what is left is not a chord
-error that finer counts reduce, and the refinement stops with a :class:`SpecError` naming the
-deviation reached (a 97-vertex triangle lofted to a 3-point one keeps 0.64 inside its fan
-triangles at any ``samples``).
+The deviation need not fall every round (under ``normal`` or ``distance`` pairing the staircase
+changes with the counts: a round may rise before the next one meets the tolerance), but once a
+free count has doubled since the lowest deviation so far without lowering it (:func:`stalled`),
+what is left is not a chord error that finer counts reduce, and the refinement stops with a
+:class:`SpecError` naming the deviation reached (a 97-vertex triangle lofted to a 3-point one
+through ``keys`` keeps 0.64 inside its fan triangles at any ``samples``).
 """
 
 from __future__ import annotations

@@ -162,9 +162,13 @@ def run_frames(spec: RunSpec, chain: Chain) -> ChainFrames:
 
 def run_vertex_count(spec: RunSpec, chain: Chain) -> int:
     """Vertices of the run's mesh, before it is built (for profile sections an upper bound:
-    a staircase row has at most twice the ring's vertices)."""
+    a staircase row has at most twice the ring's vertices, and an open chain's rings, sampled
+    at the union of every ring's fractions, at most ``segments`` per distinct profile)."""
     if chain.outlines is not None:
-        return 2 * (2 if spec.hollow else 1) * chain.rows * spec.segments + 2
+        profiles = {outline for outline in chain.outlines if outline is not None}
+        shapes = len(profiles) + any(outline is None for outline in chain.outlines)
+        per_row = spec.segments * max(2, shapes)
+        return (2 if spec.hollow else 1) * chain.rows * per_row + 2
     if chain.closed:
         return chain.rows * spec.segments
     return (2 if spec.hollow else 1) * chain.rows * spec.segments + (0 if spec.hollow else 2)

@@ -13,7 +13,8 @@ build byte-identically.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
@@ -45,6 +46,12 @@ class Section:
     radius : float or None
         Set for a circle: its vertices are placed as :func:`ring_points` places them and its
         cap is a centre fan.
+    samples : ProfileSamples or None
+        The ring given vertex by vertex (:func:`matched_sections`), instead of the profile's own
+        placement of ``count`` vertices.
+    own_count : int or None
+        With ``samples``: the vertex count of the section's own placement, which the ring
+        keeps (:attr:`segments`).
 
     The sampling (:attr:`profile`) is made when first asked for: a circle's ring, cap and
     area need none of it.
@@ -56,12 +63,22 @@ class Section:
     tangent: FloatArray
     seam: FloatArray
     radius: float | None = None
+    samples: ProfileSamples | None = None
+    own_count: int | None = None
+
+    @property
+    def segments(self) -> int:
+        """The vertex count the spec (or its tolerance) gave this ring; :attr:`count` is larger
+        when the ring also carries another ring's fractions (:func:`matched_sections`)."""
+        return self.count if self.own_count is None else self.own_count
 
     @cached_property
     def profile(self) -> ProfileSamples:
         """The ring's vertices in the ring frame :math:`(u, v)` — counter-clockwise, vertex 0 on
         the seam ray — with their outward normals, corner spreads and arc-length fractions
-        (:func:`tubejoin.geometry.profiles.sampling`)."""
+        (:func:`tubejoin.geometry.profiles.sampling`, or :attr:`samples`)."""
+        if self.samples is not None:
+            return self.samples
         from ..geometry.profiles import sampling
 
         return sampling(self.outline, self.count)
@@ -120,3 +137,47 @@ def place_section(
         seam=np.asarray(seam, dtype=np.float64),
         radius=float(outline.radius) if isinstance(outline, Circle) else None,
     )
+
+
+def matched_sections(sections: Sequence[Section]) -> list[Section]:
+    r"""The sections resampled at one shared set of arc-length fractions, so that slices of the
+    ``arclength`` pairing are one to one and follow its continuous correspondence
+    (:func:`tubejoin.geometry.profiles.matched_samplings`): ring vertex :math:`k` of every
+    section is the point at fraction :math:`F_k` of its profile, :math:`F` the union of the
+    sections' own fractions.
+
+    Sections that already share their fractions (equal circles, equal profiles with equal
+    counts) are returned as they are; so is a section whose own ring is the shared one (a
+    circle keeps its historical ring). A resampled section has ``N = len(F)`` vertices and is
+    no longer a ``circle`` (its cap is the triangulated polygon).
+    """
+    sections = list(sections)
+    if len(sections) < 2:
+        return sections
+    first = sections[0]
+    if all(
+        section.count == first.count
+        and (
+            (section.circle and first.circle) or np.array_equal(section.fractions, first.fractions)
+        )
+        for section in sections[1:]
+    ):
+        return sections
+    from ..geometry.profiles import matched_samplings
+
+    rings = matched_samplings([section.profile for section in sections])
+    matched = []
+    for section, ring in zip(sections, rings, strict=True):
+        if len(ring.fractions) == section.count and np.array_equal(ring.points, section.points):
+            matched.append(section)
+        else:
+            matched.append(
+                replace(
+                    section,
+                    count=len(ring.fractions),
+                    radius=None,
+                    samples=ring,
+                    own_count=section.segments,
+                )
+            )
+    return matched

@@ -359,8 +359,10 @@ class Spec:
 
     def vertex_bound(self, start_segments: int, end_segments: int, samples: int) -> int:
         """The most vertices a joint with these counts can have: exact for the identity
-        pairing (:meth:`identity_pairing`), otherwise with every interior row holding
-        :math:`n_0 + n_1` slices, the most a staircase has."""
+        pairing (:meth:`identity_pairing`); under ``arclength`` without keys every row of
+        :math:`n_0 + n_1` vertices, the most two rings sampled at the union of their fractions
+        have (:func:`tubejoin.mesh.sections.matched_sections`); otherwise with every interior
+        row holding :math:`n_0 + n_1` slices, the most a staircase has."""
         surfaces = 2 if self.hollow else 1
         fans = 0 if self.hollow else 2
         n0, n1 = start_segments, end_segments
@@ -369,6 +371,9 @@ class Spec:
         fitted = n0 * sleeve_rows(self.start, hollow) + n1 * sleeve_rows(self.end, hollow)
         if self.identity_pairing(n0, n1):
             return surfaces * (samples + sum(sleeves)) * n0 + fans + fitted
+        if self.pairing == "arclength" and not self.keys:
+            rows = sleeve_rows(self.start, hollow) + sleeve_rows(self.end, hollow)
+            return (surfaces * (samples + sum(sleeves)) + rows) * (n0 + n1) + fans
         interior = max(samples - 2, 0) * (n0 + n1)
         rings = n0 * (1 + sleeves[0]) + n1 * (1 + sleeves[1])
         return surfaces * (interior + rings) + fans + fitted

@@ -24,7 +24,8 @@ for bit.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -251,3 +252,82 @@ def to_ring(
     u = np.asarray(seam, dtype=np.float64)
     v = np.cross(np.asarray(tangent, dtype=np.float64), u)
     return np.asarray(center, dtype=np.float64) + points[:, 0, None] * u + points[:, 1, None] * v
+
+
+MATCH_TOLERANCE = 1e-9
+"""Arc-length fractions closer than this are one point of a matched correspondence."""
+
+
+def matched_samplings(samplings: Sequence[ProfileSamples]) -> list[ProfileSamples]:
+    r"""Rings of several profiles at one shared set of arc-length fractions.
+
+    The continuous ``arclength`` correspondence joins the point at fraction :math:`s` of one
+    ring to the point at the same fraction of the next. Sampling every ring at the union
+    :math:`F` of all the rings' own fractions (:func:`sampling`) makes every ring's vertex
+    :math:`k` its point at :math:`F_k`: the slices are one to one and each is a curve of that
+    correspondence, whatever the counts.
+
+    Each ring stays its own polygon: it keeps every one of its vertices, and a fraction it does
+    not have gets a vertex on its side between its vertices :math:`i` and :math:`i + 1` around
+    it, :math:`P = (1 - w) P_i + w P_{i+1}` with :math:`w = (s - s_i)/(s_{i+1} - s_i)` (its
+    normal the side's, no corner). So a 16-gon stays the 16-gon the user asked for, an end ring
+    still meets its sleeve, and the ring's distance from its exact profile is its own
+    sampling's; the surface converges to the exact correspondence as the counts grow.
+
+    Fractions within :data:`MATCH_TOLERANCE` of each other (cyclically) are one; a group's
+    fraction is a sharp corner's when it holds one.
+
+    Parameters
+    ----------
+    samplings : sequence of ProfileSamples
+        Each ring's own sampling, ``(n_i,)`` fractions increasing in :math:`[0, 1)`.
+
+    Returns
+    -------
+    list of ProfileSamples
+        Each with ``N = len(F)`` vertices and ``fractions`` :math:`F`, vertex 0 at the smallest
+        fraction (the seam's, 0, whenever a ring has its seam point).
+    """
+    fractions = np.concatenate([ring.fractions for ring in samplings])
+    fractions = np.where(fractions > 1.0 - MATCH_TOLERANCE, fractions - 1.0, fractions)
+    corners = np.concatenate([ring.corners for ring in samplings])
+    owner = np.repeat(np.arange(len(samplings)), [len(ring.fractions) for ring in samplings])
+    own_index = np.concatenate([np.arange(len(ring.fractions)) for ring in samplings])
+    order = np.argsort(fractions, kind="stable")
+    sorted_fractions = fractions[order]
+    is_start = np.concatenate([[True], np.diff(sorted_fractions) > MATCH_TOLERANCE])
+    starts = np.flatnonzero(is_start)
+    group = np.cumsum(is_start) - 1
+    # the group's fraction: its first corner's, else its first member's
+    position = np.arange(len(order))
+    key = np.where(corners[order], position, position + len(order))
+    chosen = np.minimum.reduceat(key, starts) % len(order)
+    shared = sorted_fractions[chosen]
+    shared = np.where(shared < 0.0, 0.0, shared)
+    rings = []
+    for index, ring in enumerate(samplings):
+        count = len(ring.fractions)
+        mine = owner[order] == index
+        take = np.full(len(shared), -1)
+        take[group[mine]] = own_index[order][mine]
+        have = take >= 0
+        if have.all() and len(shared) == count:
+            rings.append(replace(ring, fractions=shared))
+            continue
+        # the side each missing fraction falls on, and how far along it
+        own = ring.fractions
+        own = np.where(own > 1.0 - MATCH_TOLERANCE, own - 1.0, own)
+        raw = np.searchsorted(own, shared, side="right") - 1  # -1: before the first vertex
+        side, after = np.mod(raw, count), np.mod(raw + 1, count)
+        low = np.where(raw < 0, own[-1] - 1.0, own[side])
+        high = np.where(raw == count - 1, own[0] + 1.0, own[after])
+        weight = ((shared - low) / (high - low))[:, None]
+        points = (1.0 - weight) * ring.points[side] + weight * ring.points[after]
+        chord = ring.points[after] - ring.points[side]
+        normals = np.stack([chord[:, 1], -chord[:, 0]], axis=1)
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        spread, flags = np.zeros(len(shared)), np.zeros(len(shared), dtype=bool)
+        points[have], normals[have] = ring.points[take[have]], ring.normals[take[have]]
+        spread[have], flags[have] = ring.normal_spread[take[have]], ring.corners[take[have]]
+        rings.append(ProfileSamples(points, normals, spread, shared, flags))
+    return rings
