@@ -295,3 +295,57 @@ def test_handrail_post_sample_adds_at_most_the_swept_balls_to_its_sharp_union():
     )
     added = built.report.volume - sharp.report.volume
     assert 0 < added < math.pi * ball**2 * curve_length(centres)
+
+
+def _thin_branch_tee(ball: float, branch: float, **extra):
+    return parse_spec(
+        {
+            "name": "thin-branch",
+            "parts": [_main(), _branch([0, 1, 0], branch, 50.0)],
+            "blend": ball,
+            **extra,
+        }
+    )
+
+
+def _fillet_probes(joint, centres, ball: float, branch: float) -> np.ndarray:
+    """Centroids and edge midpoints of the faces whose vertices are all near the ball envelope
+    and off both tubes' cylinders (the fillet's own faces)."""
+    v = joint.vertices.astype(np.float64)
+    keep = np.abs(envelope_distance(v, centres, ball)) < 1.0
+    for axis, radius in (([1, 0, 0], 10.0), ([0, 1, 0], branch)):
+        keep &= np.abs(cylinder_distance(v, [0, 0, 0], axis, radius)) > 0.05
+    faces = joint.faces[keep[joint.faces].all(axis=1)]
+    corners = v[faces]
+    edges = [corners[:, [k, (k + 1) % 3]].mean(axis=1) for k in range(3)]
+    return np.concatenate([corners.mean(axis=1), *edges])
+
+
+@pytest.mark.parametrize("tolerance", [0.05, 0.01])
+def test_a_tolerance_sets_the_fillets_resolution(tolerance: float) -> None:
+    """A ball of radius 6 on a branch of radius 2: following the tubes' rings alone, the
+    fillet's faces were 0.071 and 0.012 from the envelope at these tolerances; with the
+    fillet's rows and columns chosen for the tolerance every centroid and edge midpoint is
+    within it (less the cubic's own arc error, 2.7e-4 R = 0.0016 at this 90° crease)."""
+    ball, branch = 6.0, 2.0
+    joint = tubejoin.build(_thin_branch_tee(ball, branch, tolerance=tolerance))
+    assert joint.report.passed, joint.report.failures
+    centres = ball_centres(
+        [0, 0, 0], [1, 0, 0], 10.0, [0, 0, 0], [0, 1, 0], branch, ball, s_range=(0, 50)
+    )
+    probes = _fillet_probes(joint, centres, ball, branch)
+    assert len(probes) > 1000
+    distance = np.abs(envelope_distance(probes, centres, ball))
+    assert distance.max() <= tolerance
+    assert distance.max() > 0.2 * tolerance  # not wildly finer than asked
+
+
+def test_a_ball_larger_than_the_branch_passes_the_volume_check() -> None:
+    """The union's volume is at most the parts' and the collars' together: a ball of radius
+    12 on a branch of radius 3 adds more than the parts overlap (the band without the collars
+    refused this valid fitting)."""
+    sharp = tubejoin.build(_thin_branch_tee(0.0, 3.0, segments=64, samples=8))
+    joint = tubejoin.build(_thin_branch_tee(12.0, 3.0, segments=64, samples=8))
+    assert joint.report.passed, joint.report.failures
+    parts = [part.report.volume for part in joint.parts]
+    assert joint.report.volume > sum(parts) > sharp.report.volume

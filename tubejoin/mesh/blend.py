@@ -49,7 +49,8 @@ from ..geometry.fillet import (
     surface_tangents,
     with_columns,
 )
-from ..spec.run import PartsSpec
+from ..spec import Spec
+from ..spec.run import PartsSpec, RunSpec
 from ..typed import FloatArray, IntArray
 from .joint import Joint
 from .run import Run, run_layout
@@ -139,16 +140,45 @@ def _chordal(axis: Axis) -> tuple[float, float, float]:
     return radius, step, 2 * sagitta + step**2 / (2 * radius)
 
 
-def _collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Collar] | str:
+def chord_angle(radius: float, sagitta: float) -> float:
+    r"""The largest angle whose chord on a circle of ``radius`` stays within ``sagitta`` of
+    its arc, :math:`2 \arccos(1 - e/\rho)` (:math:`\pi` once :math:`e \ge \rho`)."""
+    return float(2.0 * np.arccos(max(-1.0, 1.0 - sagitta / radius))) if radius > 0 else np.pi
+
+
+def fillet_steps(
+    angle_step: float, radius: float, thinner: float, tolerance: float | None
+) -> tuple[float, float]:
+    r"""The largest angle between neighbouring rows of a fillet slice (along the ball's arc)
+    and between neighbouring columns (round the crease).
+
+    Without a tolerance both follow the tubes' rings: the ring angular step
+    :math:`\Delta = 2\pi/N` between rows, :data:`COLUMN_TURN` of it between columns. With a
+    tolerance :math:`\varepsilon` each direction also keeps its chords within
+    :math:`\varepsilon/2` (the two add inside a quad, as for the tubes,
+    :mod:`~.resolution`): rows :func:`chord_angle` of the ball's radius :math:`R`, columns of
+    :math:`r_B + R`, the farthest the fillet gets from the thinner tube's axis.
+    """
+    rows, columns = angle_step, COLUMN_TURN * angle_step
+    if tolerance is not None:
+        rows = min(rows, chord_angle(radius, tolerance / 2))
+        columns = min(columns, chord_angle(thinner + radius, tolerance / 2))
+    return rows, columns
+
+
+def _collars(
+    a: Axis, b: Axis, radius: float, names: tuple[str, str], tolerance: float | None = None
+) -> list[Collar] | str:
     r_a, e_a, d_a = _chordal(a)
     r_b, e_b, d_b = _chordal(b)
     depth = DEPTH * min(r_a, r_b)
     angle_step = 2 * np.pi / min(a.directions.shape[1], b.directions.shape[1])
+    row_step, column_turn = fillet_steps(angle_step, radius, r_b, tolerance)
     b = with_columns(b, np.arange(b.directions.shape[1]) + 0.5)  # off B's own vertex lines
     loops = crease_loops(a, b, radius)
     if isinstance(loops, str) or not loops:
         return loops
-    b = with_columns(b, column_places(loops, COLUMN_TURN * angle_step))
+    b = with_columns(b, column_places(loops, column_turn))
     loops = crease_loops(a, b, radius)
     if isinstance(loops, str):
         return loops
@@ -157,7 +187,7 @@ def _collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Co
         gamma = crease.angle
         if gamma.min() < TANGENT_ANGLE or gamma.max() > np.pi - TANGENT_ANGLE:
             return "the parts are nearly tangent where they meet"
-        rows = max(2, int(np.ceil(gamma.max() / angle_step)))
+        rows = max(2, int(np.ceil(gamma.max() / row_step)))
         slices = fillet_slices(crease, rows)
         t_a, t_b = surface_tangents(crease)
         n_a, n_b = crease.normal_a, crease.normal_b
@@ -231,10 +261,13 @@ def collars_apart(collars: list[Collar]) -> bool:
     return True
 
 
-def pair_collars(a: Axis, b: Axis, radius: float, names: tuple[str, str]) -> list[Collar] | str:
-    """The collars of one pair, ``b`` the thinner tube, or why the ball cannot roll."""
+def pair_collars(
+    a: Axis, b: Axis, radius: float, names: tuple[str, str], tolerance: float | None = None
+) -> list[Collar] | str:
+    """The collars of one pair, ``b`` the thinner tube, or why the ball cannot roll
+    (``tolerance``: see :func:`fillet_steps`)."""
     b = fine_axis(b, radius)
-    collars = _collars(a, b, radius, names)
+    collars = _collars(a, b, radius, names, tolerance)
     problem = collar_problem(collars, a, b)
     if problem is not None:
         return problem
@@ -250,7 +283,7 @@ wall: the bores' crease is blended with :math:`R + w`."""
 
 
 def crease_collars(
-    surfaces: Surfaces, radius: float, names: tuple[str, str]
+    surfaces: Surfaces, radius: float, names: tuple[str, str], tolerance: float | None = None
 ) -> tuple[list[Collar], list[Collar]] | str:
     r"""The collars of one crease, outside and in the bore, or why the ball cannot roll.
 
@@ -260,24 +293,26 @@ def crease_collars(
     with two walls, :math:`w` is the thinner).
     """
     a, b, bore_a, bore_b, wall = surfaces
-    outer = pair_collars(a, b, radius, names)
+    outer = pair_collars(a, b, radius, names, tolerance)
     if isinstance(outer, str):
         return outer
     if bore_a is None or bore_b is None:
         return outer, []
-    inner = pair_collars(bore_a, bore_b, radius + wall, names)
+    inner = pair_collars(bore_a, bore_b, radius + wall, names, tolerance)
     if isinstance(inner, str):
         return f"in the bore, with a ball of radius {radius + wall:g}: {inner}"
     return outer, inner
 
 
-def largest_fitting(surfaces: Surfaces, radius: float, names: tuple[str, str]) -> float:
+def largest_fitting(
+    surfaces: Surfaces, radius: float, names: tuple[str, str], tolerance: float | None = None
+) -> float:
     """The largest radius below ``radius`` for which :func:`crease_collars` succeeds
     (bisection; 0 when none is found)."""
     low, high = 0.0, radius
     for _ in range(BISECTION_STEPS):
         middle = 0.5 * (low + high)
-        if isinstance(crease_collars(surfaces, middle, names), str):
+        if isinstance(crease_collars(surfaces, middle, names, tolerance), str):
             high = middle
         else:
             low = middle
@@ -297,6 +332,14 @@ def pair_radius(spec: PartsSpec, first: int, second: int) -> tuple[float, str]:
         value, field = min(own)
         return float(value), field
     return float(spec.blend), "blend"
+
+
+def part_tolerance(spec: Spec | RunSpec) -> float | None:
+    """The smallest tolerance a part's spec asks for anywhere (a run's steps or ports may give
+    their own), or ``None``."""
+    given = spec.tolerances() if isinstance(spec, RunSpec) else (spec.tolerance,)
+    asked = [value for value in given if value is not None]
+    return min(asked) if asked else None
 
 
 def _unround(part: Joint | Run, axis: Axis) -> str | None:
@@ -345,6 +388,8 @@ def fitting_collars(
                     raise SpecError(field, f"can only blend round tubes: {problem}", spec.source)
             given = [walls[k] for k in (first, second) if walls and walls[k]]
             wall = float(min(given)) if len(given) == 2 else 0.0
+            asked = [t for k in (first, second) if (t := part_tolerance(spec.parts[k]))]
+            tolerance = min(asked) if asked else None
 
             def surfaces(outer: int, inner: int, wall: float = wall) -> Surfaces:
                 return (axes[outer], axes[inner], bore_axes[outer], bore_axes[inner], wall)
@@ -355,7 +400,7 @@ def fitting_collars(
                 if axes[inner].closed:
                     continue
                 pair = (parts[outer].name, parts[inner].name)
-                found = crease_collars(surfaces(outer, inner), radius, pair)
+                found = crease_collars(surfaces(outer, inner), radius, pair, tolerance)
                 if not isinstance(found, str):
                     break
                 reasons.append(found)
@@ -368,7 +413,7 @@ def fitting_collars(
             outer, inner = order
             if not crease_loops(axes[outer], fine_axis(axes[inner], 0.0), 1e-9 * radius):
                 continue  # the parts do not meet: no crease
-            best = largest_fitting(surfaces(outer, inner), radius, names)
+            best = largest_fitting(surfaces(outer, inner), radius, names, tolerance)
             fits = f"the largest blend that fits is {best:.4g}" if best > 0 else "no blend fits"
             raise SpecError(
                 field,

@@ -271,15 +271,27 @@ def locate_union_faces(names: Sequence[str], ids: IntArray, which: ArrayLike) ->
     return "; ".join(texts)
 
 
-def _volume_failures(volume: float, part_volumes: list[float], hollow: bool) -> list[str]:
-    total = sum(part_volumes)
+def _volume_failures(
+    volume: float, part_volumes: list[float], hollow: bool, blends: float = 0.0
+) -> list[str]:
+    """The union's volume against its band: at least the largest part's (a solid fitting), at
+    most the sum of the parts' and of the blends' collars (``blends``, which only add)."""
+    total = sum(part_volumes) + blends
     low = 0.0 if hollow else max(part_volumes)
     if low * (1 - 1e-6) <= volume <= total * (1 + 1e-6):
         return []
+    added = " and blends'" if blends else ""
     return [
         f"union volume {volume:.6g} is outside {low:.6g}–{total:.6g} (the largest part's to the "
-        "sum of all parts')"
+        f"sum of all parts'{added})"
     ]
+
+
+def solid_volume(vertices: FloatArray, faces: IntArray) -> float:
+    r"""The volume a closed, outward-wound triangle mesh encloses, by the divergence theorem:
+    :math:`\tfrac16 \sum_f a_f \cdot (b_f \times c_f)`."""
+    a, b, c = np.moveaxis(np.asarray(vertices, dtype=np.float64)[faces], 1, 0)
+    return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
 
 
 def build_parts(
@@ -352,11 +364,13 @@ def build_parts(
             vertices, faces, groups = bore.mesh()
             ids = groups + GROUP_STRIDE * index + BORE_GROUPS
             bores.append(textured_solid(vertices, faces, groups, bore.texture(), face_ids=ids))
+    blends = 0.0
     if spec.blended:
         from .blend import fitting_collars
 
         walls = [part_wall(part_spec) for part_spec in spec.parts]
         outside, inside = fitting_collars(spec, built, layouts, walls)
+        blends = sum(solid_volume(*collar.mesh()) for collar in outside)
         group = GROUP_STRIDE * len(built)
         solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
         bores.extend(collar_solid(c, group + len(outside) + k) for k, c in enumerate(inside))
@@ -393,7 +407,7 @@ def build_parts(
                     break
         if report.status == "NoError":
             volumes = [part.report.volume for part in built if part.report is not None]
-            extra = _volume_failures(report.volume, volumes, bool(bores))
+            extra = _volume_failures(report.volume, volumes, bool(bores), blends)
             report = replace(report, failures=[*report.failures, *extra])
     groups = np.unique(union.ids, return_inverse=True)[1].astype(np.int64)
     return finish(union.vertices, union.faces, groups, report, union.uv)
