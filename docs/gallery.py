@@ -119,6 +119,14 @@ def main() -> int:
     save("runs", runs_sheet())
     save("adapters", adapters_sheet())
     save("blends", blends_sheet())
+    slices = render_joint(
+        joint("tee-blended"),
+        size=SIZE,
+        view="iso",
+        show_splines=True,
+        title="tee-blended with --show-splines: the fillet's hermite slices",
+    )
+    save("blend-slices", slices)
     return 0
 
 

@@ -343,3 +343,30 @@ def test_a_bridged_mesh_draws_its_tubes_construction(tmp_path) -> None:
     overlay = built_overlay(bridged)
     assert len(overlay.loops) == 2 * len(bridged.tubes)  # each tube's two end loops
     assert overlay.curves
+
+
+def test_a_blended_fitting_draws_its_fillet_slices() -> None:
+    """--show-splines on a blended tee: beyond each part's construction, evenly chosen fillet
+    slices coloured by the radius of the circle through each one's ends and middle (the ball's,
+    3, to the cubic's arc error), and the two contact curves; the sharp tee draws none."""
+    from tubejoin.preview import built_overlay
+
+    data = _yaml(SAMPLES / "tee-blended.yaml")
+    blended = tubejoin.build(tubejoin.parse_spec(data))
+    sharp = tubejoin.build(tubejoin.parse_spec({**data, "blend": 0}))
+    (fillet,) = blended.fillets
+    drawn, plain = built_overlay(blended), built_overlay(sharp)
+    assert sharp.fillets == ()
+    extra = len(drawn.curves) - len(plain.curves)
+    assert 0 < extra <= 48 and len(fillet) % extra == 0  # every k-th slice, evenly round
+    radii = drawn.curve_values[len(plain.curves) :]
+    np.testing.assert_allclose(radii, 3.0, rtol=1e-3)
+    assert len(drawn.loops) == len(plain.loops) + 2
+    np.testing.assert_array_equal(drawn.loops[-2], fillet[:, 0])
+    np.testing.assert_array_equal(drawn.loops[-1], fillet[:, -1])
+
+
+def _yaml(path: Path) -> dict:
+    import yaml
+
+    return yaml.safe_load(path.read_text())

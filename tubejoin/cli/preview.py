@@ -65,8 +65,8 @@ class SizeType(click.ParamType):
     "--show-splines",
     is_flag=True,
     help="Draw the construction over the joint: slice splines, end rings, centre curve and end "
-    "tangents, coloured by bias length. For a mesh with open ends: the bridge `tubejoin bridge` "
-    "would build, over the original mesh.",
+    "tangents, coloured by bias length; a blended fitting's fillet slices too. For a mesh with "
+    "open ends: the bridge `tubejoin bridge` would build, over the original mesh.",
 )
 @click.option(
     "--section",

@@ -74,6 +74,10 @@ class Assembly(BuiltMesh):
     uv : (m, 3, 2) float or None
         Texture coordinates of each face's corners: the parts' own, carried through the union
         and interpolated on the faces it cuts (:mod:`.union`); ``None`` for a failed fitting.
+    fillets : tuple of (c, q, 3) float
+        A blended fitting's fillet slices, one array per crease loop (outside, then in the
+        bores): ``c`` columns round the crease, each the ``q`` points of its hermite from the
+        contact on the thicker tube to the contact on the thinner one (:mod:`.blend`).
     """
 
     spec: PartsSpec
@@ -85,6 +89,7 @@ class Assembly(BuiltMesh):
     seconds: float
     ports: int
     uv: FloatArray | None = None
+    fillets: tuple[FloatArray, ...] = ()
 
     @property
     def part_count(self) -> int:
@@ -330,11 +335,13 @@ def build_parts(
     exposed = exposed_ends(built)
     ports = int(sum(ends.sum() for ends in exposed))
 
+    fillets: tuple[FloatArray, ...] = ()
+
     def finish(
         vertices: Any, faces: Any, groups: Any, report: CheckReport | None, uv: Any = None
     ) -> Assembly:
         seconds = time.perf_counter() - started
-        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports, uv)
+        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports, uv, fillets)
 
     for part in built:
         if part.report is not None and not part.report.passed:
@@ -371,6 +378,7 @@ def build_parts(
         walls = [part_wall(part_spec) for part_spec in spec.parts]
         outside, inside = fitting_collars(spec, built, layouts, walls)
         blends = sum(solid_volume(*collar.mesh()) for collar in outside)
+        fillets = tuple(collar.slices for collar in (*outside, *inside))
         group = GROUP_STRIDE * len(built)
         solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
         bores.extend(collar_solid(c, group + len(outside) + k) for k, c in enumerate(inside))

@@ -211,8 +211,25 @@ def _overlay_table() -> dict[type, Callable[[Any], Overlay]]:
 
 
 def parts_overlay(assembly: Assembly) -> Overlay:
-    """Every part's overlay of a fitting laid together."""
-    return combine_overlays([built_overlay(part) for part in assembly.parts])
+    """Every part's overlay of a fitting laid together, and its fillets' slices
+    (:func:`fillet_overlay`)."""
+    parts = [built_overlay(part) for part in assembly.parts]
+    return combine_overlays([*parts, *(fillet_overlay(f) for f in assembly.fillets)])
+
+
+def fillet_overlay(slices: FloatArray, *, max_splines: int = 2 * MAX_SPLINES) -> Overlay:
+    r"""A blend's fillet: every ``k``-th of its hermite slices (``slices``, ``(c, q, 3)``, see
+    :attr:`~tubejoin.mesh.parts.Assembly.fillets`), evenly round the crease, with the two
+    contact curves drawn as loops. Each slice is coloured by the radius of the circle through
+    its two ends and its middle point, :math:`\lvert ab\rvert \lvert bc\rvert \lvert
+    ca\rvert / (2 \lvert ab \times ac\rvert)`: the ball's radius, to the cubic's arc error."""
+    slices = np.asarray(slices, dtype=np.float64)
+    chosen = slices[:: _even_step(len(slices), max_splines)]
+    a, b, c = chosen[:, 0], chosen[:, chosen.shape[1] // 2], chosen[:, -1]
+    sides = [np.linalg.norm(q - p, axis=1) for p, q in ((a, b), (b, c), (c, a))]
+    twice_area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    radii = sides[0] * sides[1] * sides[2] / np.maximum(2.0 * twice_area, 1e-300)
+    return Overlay(curves=list(chosen), curve_values=radii, loops=[slices[:, 0], slices[:, -1]])
 
 
 def combine_overlays(overlays: Sequence[Overlay]) -> Overlay:
