@@ -358,7 +358,7 @@ def test_a_blended_fitting_draws_its_fillet_slices() -> None:
     drawn, plain = built_overlay(blended), built_overlay(sharp)
     assert sharp.fillets == ()
     extra = len(drawn.curves) - len(plain.curves)
-    assert 0 < extra <= 48 and len(fillet) % extra == 0  # every k-th slice, evenly round
+    assert 24 <= extra <= 48  # evenly round the crease
     radii = drawn.curve_values[len(plain.curves) :]
     np.testing.assert_allclose(radii, 3.0, rtol=1e-3)
     assert len(drawn.loops) == len(plain.loops) + 2

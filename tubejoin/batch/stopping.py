@@ -42,6 +42,7 @@ class StopRequest:
         self.signum: int | None = None
         self._timer: threading.Timer | None = None
         self._quiet_until = -float("inf")  # a time.monotonic() value
+        self.grace = GRACE_SECONDS
 
     def set(self, signum: int | None = None) -> None:
         """Ask the batch to stop (``signum``: the signal that asked)."""
@@ -66,7 +67,7 @@ class StopRequest:
         if self._timer is not None:
             self._timer.cancel()
         if self.is_set():
-            self.quiet(GRACE_SECONDS)
+            self.quiet(self.grace)
 
     def quiet(self, seconds: float) -> None:
         """Let further stop signals go for ``seconds``: the batch is already stopping."""
@@ -96,12 +97,15 @@ def stopping_on_signals(
     The previous handlers are restored on exit.
     """
     stop = StopRequest()
+    stop.grace = grace
 
     def handle(signum: int, frame: FrameType | None) -> None:
         if stop.is_quiet():
             return
         if stop.is_set():
             stop.quiet(grace)
+            if stop._timer is not None:
+                stop._timer.cancel()  # the cancel is under way: the grace period is over
             raise Interrupted(stop.signum or signum)
         stop.set(signum)
         stop._timer = threading.Timer(grace, _thread.interrupt_main, (signum,))

@@ -6,7 +6,11 @@ Only click is imported here; numpy, trimesh and manifold3d are imported inside t
 
 from __future__ import annotations
 
+import contextlib
+import os
 import signal
+import sys
+import threading
 
 import click
 
@@ -48,6 +52,10 @@ main.add_command(validate_command)
 main.add_command(view_command)
 
 
+EXIT_SECONDS = 10.0
+"""How long an interrupted program may take to exit before it ends at once, with its code."""
+
+
 def entry_point() -> None:
     """The ``tubejoin`` program (the console script and ``python -m tubejoin``): :data:`main`.
 
@@ -55,13 +63,35 @@ def entry_point() -> None:
     written), a further SIGINT or SIGTERM is ignored while the interpreter exits. A second
     Ctrl-C typed as a batch finishes stopping would otherwise arrive after Python has put the
     default handlers back and end the process as killed by SIGINT, an exit status that
-    contradicts the report it already wrote. (Only the program does this: :data:`main` called
-    in a process, as click's test runner does, leaves that process's handlers alone.)
+    contradicts the report it already wrote. So that an exit that hangs (a worker that does
+    not end) cannot then only be killed, the process ends with its code after
+    :data:`EXIT_SECONDS` whatever it waits for. (Only the program does this: :data:`main`
+    called in a process, as click's test runner does, leaves that process's handlers alone.)
     """
     try:
         main(prog_name="tubejoin")
+    except KeyboardInterrupt:  # between the command's handlers and click's exit
+        sys.stderr.write("tubejoin: interrupted\n")
+        _leaving(128 + signal.SIGINT)
+        raise SystemExit(128 + signal.SIGINT) from None
     except SystemExit as leaving:
         if leaving.code in (128 + signal.SIGINT, 128 + signal.SIGTERM):
-            for number in (signal.SIGINT, signal.SIGTERM):
-                signal.signal(number, signal.SIG_IGN)
+            _leaving(int(leaving.code))
         raise
+
+
+def _leaving(code: int) -> None:
+    """Ignore stop signals from now on, and end the process with ``code`` if it has not exited
+    within :data:`EXIT_SECONDS`."""
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.SIG_IGN)
+
+    def end() -> None:
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(Exception):
+                stream.flush()
+        os._exit(code)
+
+    watchdog = threading.Timer(EXIT_SECONDS, end)
+    watchdog.daemon = True
+    watchdog.start()

@@ -147,7 +147,7 @@ def chord_angle(radius: float, sagitta: float) -> float:
 
 
 def fillet_steps(
-    angle_step: float, radius: float, thinner: float, tolerance: float | None
+    angle_step: float, radius: float, reach: float, tolerance: float | None
 ) -> tuple[float, float]:
     r"""The largest angle between neighbouring rows of a fillet slice (along the ball's arc)
     and between neighbouring columns (round the crease).
@@ -157,13 +157,22 @@ def fillet_steps(
     tolerance :math:`\varepsilon` each direction also keeps its chords within
     :math:`\varepsilon/2` (the two add inside a quad, as for the tubes,
     :mod:`~.resolution`): rows :func:`chord_angle` of the ball's radius :math:`R`, columns of
-    :math:`r_B + R`, the farthest the fillet gets from the thinner tube's axis.
+    ``reach``, the farthest the fillet gets from the thinner tube's axis (:func:`fillet_reach`).
     """
     rows, columns = angle_step, COLUMN_TURN * angle_step
     if tolerance is not None:
         rows = min(rows, chord_angle(radius, tolerance / 2))
-        columns = min(columns, chord_angle(thinner + radius, tolerance / 2))
+        columns = min(columns, chord_angle(reach, tolerance / 2))
     return rows, columns
+
+
+def fillet_reach(thinner: float, radius: float, angles: FloatArray) -> float:
+    r"""The farthest a fillet gets from the thinner tube's axis,
+    :math:`r_B + R\,\max(1, 1 - \cos\gamma_{\max})` (``angles``: the crease's angles
+    :math:`\gamma`): the ball's centre is :math:`r_B + R` from it, and past a right angle the
+    contact on ``A`` lies farther out (the 45° wye's acute side, :math:`\gamma = 135°`:
+    :math:`8 + 3 \cdot 1.71 = 13.1`, as measured on its mesh)."""
+    return thinner + radius * max(1.0, 1.0 - float(np.cos(np.max(angles))))
 
 
 def _collars(
@@ -173,11 +182,12 @@ def _collars(
     r_b, e_b, d_b = _chordal(b)
     depth = DEPTH * min(r_a, r_b)
     angle_step = 2 * np.pi / min(a.directions.shape[1], b.directions.shape[1])
-    row_step, column_turn = fillet_steps(angle_step, radius, r_b, tolerance)
     b = with_columns(b, np.arange(b.directions.shape[1]) + 0.5)  # off B's own vertex lines
     loops = crease_loops(a, b, radius)
     if isinstance(loops, str) or not loops:
         return loops
+    reach = fillet_reach(r_b, radius, np.concatenate([crease.angle for crease in loops]))
+    row_step, column_turn = fillet_steps(angle_step, radius, reach, tolerance)
     b = with_columns(b, column_places(loops, column_turn))
     loops = crease_loops(a, b, radius)
     if isinstance(loops, str):

@@ -9,10 +9,11 @@ is that of the continuous correspondence, the same for every count
 (:func:`tubejoin.geometry.tolerance.staircase_surface`); for ``arc`` slices lying on one circle the
 slice is that circle, so a bend between equal circles is measured against the exact torus. Mesh
 vertices lie on it by construction (an ``arc`` cubic's within its error,
-:mod:`tubejoin.geometry.arcs`). A joint lofted from pieces is measured piece by piece
-(:func:`tube_deviation`). The **deviation** (:func:`deviation`) is the largest distance from it
-over every wall quad's edge midpoints (along the ring, along the slice and across) and both
-triangles' centroids: from each point, Gauss–Newton steps
+:mod:`tubejoin.geometry.arcs`), except a ring's vertices at another ring's fractions, which are
+on its own polygon's sides, within its chord error of the profile. A joint lofted from pieces
+is measured piece by piece (:func:`tube_deviation`). The **deviation** (:func:`deviation`) is
+the largest distance from it over every wall quad's edge midpoints (along the ring, along the
+slice and across) and both triangles' centroids: from each point, Gauss–Newton steps
 (:func:`~tubejoin.geometry.tolerance.surface_distance`) start at the surface point of the same
 parameters (the corners' parameters combined as the point combines the corners) and move to the
 nearest one. Stopping at the start would give an upper bound, but a staircase's fan triangles lie
@@ -282,6 +283,7 @@ def resolve(
             counts[key] = max(
                 segments_for_tolerance(outline, tolerance / 2.0), spec.fewest_segments(end)
             )
+    counts = shared_circle_counts(spec, counts, free)
     if free["samples"]:
         rings = joint_layout(spec, frame, **{**counts, "samples": 2})
         segments = [rings.outer] + ([rings.inner] if rings.inner is not None else [])
@@ -306,13 +308,33 @@ def resolve(
         more = raised(counts, free, measured, tolerance)
         if more is None:  # the counts given explicitly limit the deviation
             return layout, measured
-        counts = more
+        counts = shared_circle_counts(spec, more, free)
     raise SpecError(
         "tolerance",
         f"{spec.tolerance:g} not met after {MAX_ROUNDS} refinements (deviation "
         f"{measured.maximum:.4g}); give larger counts or a larger tolerance",
         spec.source,
     )
+
+
+def shared_circle_counts(
+    spec: Spec, counts: dict[str, int], free: dict[str, bool]
+) -> dict[str, int]:
+    """Two circle ends whose counts the tolerance chooses get the larger of the two: under
+    ``arclength`` pairing (without keys) their rings then share their fractions and pair one to
+    one, where two counts would give each ring the other's fractions too
+    (:func:`~.sections.matched_sections`), up to their sum (a reducer from radius 10 to 6 at
+    ``tolerance: 0.05``: 45 and 35 vertices made rings of 75)."""
+    keys = ("start_segments", "end_segments")
+    if (
+        spec.pairing != "arclength"
+        or spec.keys
+        or not (spec.start.circle and spec.end.circle)
+        or not all(free[key] for key in keys)
+    ):
+        return counts
+    larger = max(counts[key] for key in keys)
+    return {**counts, **dict.fromkeys(keys, larger)}
 
 
 def estimated_samples(segment: Segment, tolerance: float) -> int:
@@ -366,6 +388,8 @@ def raised(
         "end_segments": measured.end_ring,
         "samples": measured.along,
     }
+    if any(not free[key] and error > tolerance for key, error in errors.items()):
+        return None  # a given count alone is over the whole tolerance
     over = {key for key, error in errors.items() if free[key] and error > target}
     if not over:
         if any(not free[key] and error > target for key, error in errors.items()):

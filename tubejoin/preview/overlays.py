@@ -76,9 +76,9 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
     ----------
     joint : Joint
     max_splines : int
-        Every ``k``-th slice spline is drawn, ``k`` the smallest divisor of the number of slices
-        (``segments`` for two circles of one count; the staircase's length otherwise) with
-        ``slices / k <= max_splines``, so the drawn slices are evenly spaced.
+        At most this many slice splines are drawn, evenly round (:func:`_evenly`: every
+        ``k``-th, ``k`` the smallest divisor of the number of slices with ``slices / k <=
+        max_splines``, unless that leaves too few).
 
     Returns
     -------
@@ -97,10 +97,10 @@ def construction_overlay(joint: Joint, *, max_splines: int = MAX_SPLINES) -> Ove
     else:
         outer = joint.layout.outer
     start, end = outer.ends
-    step = _even_step(outer.slices, max_splines)
+    drawn = _evenly(outer.slices, max_splines)
     return slices_overlay(
-        start[::step],
-        end[::step],
+        start[drawn],
+        end[drawn],
         frame,
         rings=[outer.start.vertices, outer.end.vertices],
         samples=max(outer.samples, 48),
@@ -224,7 +224,7 @@ def fillet_overlay(slices: FloatArray, *, max_splines: int = 2 * MAX_SPLINES) ->
     its two ends and its middle point, :math:`\lvert ab\rvert \lvert bc\rvert \lvert
     ca\rvert / (2 \lvert ab \times ac\rvert)`: the ball's radius, to the cubic's arc error."""
     slices = np.asarray(slices, dtype=np.float64)
-    chosen = slices[:: _even_step(len(slices), max_splines)]
+    chosen = slices[_evenly(len(slices), max_splines)]
     a, b, c = chosen[:, 0], chosen[:, chosen.shape[1] // 2], chosen[:, -1]
     sides = [np.linalg.norm(q - p, axis=1) for p, q in ((a, b), (b, c), (c, a))]
     twice_area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
@@ -291,9 +291,13 @@ def bridge_overlay(
     return combine_overlays(overlays)
 
 
-def _even_step(count: int, most: int) -> int:
-    """The smallest divisor ``k`` of ``count`` with ``count / k <= most``."""
+def _evenly(count: int, most: int) -> np.ndarray:
+    r"""Indices of at most ``most`` of ``count`` items, evenly round: every ``k``-th, ``k`` the
+    smallest divisor of ``count`` with ``count / k <= most``, unless that leaves fewer than
+    half of ``most`` (a prime count), then :math:`\lfloor i\,\text{count}/\text{most}\rfloor`."""
     step = max(1, -(-count // most))
     while count % step:
         step += 1
-    return step
+    if 2 * (count // step) >= min(most, count):
+        return np.arange(0, count, step)
+    return np.unique((np.arange(most) * count) // most)
