@@ -143,8 +143,8 @@ def matched_sections(sections: Sequence[Section]) -> list[Section]:
     r"""The sections resampled at one shared set of arc-length fractions, so that slices of the
     ``arclength`` pairing are one to one and follow its continuous correspondence
     (:func:`tubejoin.geometry.profiles.matched_samplings`): ring vertex :math:`k` of every
-    section is the point at fraction :math:`F_k` of its profile, :math:`F` the union of the
-    sections' own fractions.
+    section is its point at fraction :math:`F_k`, :math:`F` the union of the sections' own
+    fractions (a fraction it lacks on its own polygon's side, so its polygon is unchanged).
 
     Sections that already share their fractions (equal circles, equal profiles with equal
     counts) are returned as they are; so is a section whose own ring is the shared one (a
