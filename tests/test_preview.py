@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from conftest import sample_data
 
 import tubejoin
 from tubejoin.cli import main
@@ -351,7 +352,7 @@ def test_a_blended_fitting_draws_its_fillet_slices() -> None:
     3, to the cubic's arc error), and the two contact curves; the sharp tee draws none."""
     from tubejoin.preview import built_overlay
 
-    data = _yaml(SAMPLES / "tee-blended.yaml")
+    data = sample_data("tee-blended")
     blended = tubejoin.build(tubejoin.parse_spec(data))
     sharp = tubejoin.build(tubejoin.parse_spec({**data, "blend": 0}))
     (fillet,) = blended.fillets
@@ -364,9 +365,3 @@ def test_a_blended_fitting_draws_its_fillet_slices() -> None:
     assert len(drawn.loops) == len(plain.loops) + 2
     np.testing.assert_array_equal(drawn.loops[-2], fillet[:, 0])
     np.testing.assert_array_equal(drawn.loops[-1], fillet[:, -1])
-
-
-def _yaml(path: Path) -> dict:
-    import yaml
-
-    return yaml.safe_load(path.read_text())

@@ -141,6 +141,15 @@ def bend_pieces(theta: float, radius: float, tolerance: float) -> int:
     return max(1, quarter, needed)
 
 
+def chord_step(radius: ArrayLike, tolerance: float) -> FloatArray:
+    r"""The largest angle step :math:`h` whose chord stays within ``tolerance`` of a circle of
+    ``radius``: :math:`2\arccos(1 - \varepsilon/\rho)` from the sagitta
+    :math:`\rho(1 - \cos(h/2)) \le \varepsilon`, :math:`\pi` once :math:`\varepsilon \ge
+    \rho`. ``radius``: any shape; the result has its shape."""
+    radius = np.asarray(radius, dtype=np.float64)
+    return 2.0 * np.arccos(np.clip(1.0 - tolerance / np.maximum(radius, tolerance), -1.0, 1.0))
+
+
 def arc_intervals(theta: ArrayLike, radius: ArrayLike, tolerance: float) -> int:
     r"""Equal-angle steps along circular slices for a chord error within ``tolerance``: the
     largest over the slices of :math:`\lceil \theta / (2\arccos(1 - \varepsilon/\rho)) \rceil`
@@ -158,8 +167,7 @@ def arc_intervals(theta: ArrayLike, radius: ArrayLike, tolerance: float) -> int:
     int
     """
     theta = np.asarray(theta, dtype=np.float64)
-    radius = np.asarray(radius, dtype=np.float64)
-    step = 2.0 * np.arccos(np.clip(1.0 - tolerance / np.maximum(radius, tolerance), -1.0, 1.0))
+    step = chord_step(radius, tolerance)
     return max(1, math.ceil(float(np.max(theta / step, initial=0.0)) - 1e-9))
 
 

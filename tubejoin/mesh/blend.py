@@ -32,10 +32,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
 from ..errors import SpecError
+from ..geometry.arcs import chord_step
 from ..geometry.fillet import (
     Axis,
     Crease,
@@ -96,8 +98,10 @@ class Collar:
     slices: FloatArray
     polygons: FloatArray
 
-    def mesh(self) -> tuple[FloatArray, IntArray]:
-        """Vertices ``(m (q + 6), 3)`` and outward faces of the closed torus."""
+    @cached_property
+    def _closed(self) -> tuple[FloatArray, IntArray, float]:
+        """The torus's vertices, outward faces and enclosed volume, by the divergence theorem
+        :math:`\tfrac16 \\sum_f a_f \\cdot (b_f \times c_f)` (whose sign picks the winding)."""
         columns, count = self.polygons.shape[:2]
         vertices = self.polygons.reshape(-1, 3)
         j, i = np.meshgrid(np.arange(columns), np.arange(count), indexing="ij")
@@ -107,8 +111,20 @@ class Collar:
         d = j * count + (i + 1) % count
         faces = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)]).reshape(-1, 3)
         corners = vertices[faces]
-        volume = np.einsum("mc,mc->m", corners[:, 0], np.cross(corners[:, 1], corners[:, 2]))
-        return vertices, faces if volume.sum() > 0 else faces[:, ::-1]
+        signed = float(
+            np.einsum("mc,mc->", corners[:, 0], np.cross(corners[:, 1], corners[:, 2])) / 6.0
+        )
+        return vertices, faces if signed > 0 else faces[:, ::-1], abs(signed)
+
+    def mesh(self) -> tuple[FloatArray, IntArray]:
+        """Vertices ``(m (q + 6), 3)`` and outward faces of the closed torus."""
+        vertices, faces, _ = self._closed
+        return vertices, faces
+
+    @property
+    def volume(self) -> float:
+        """The volume the collar encloses."""
+        return self._closed[2]
 
 
 def _layout(part: Joint | Run) -> TubeLayout:
@@ -140,12 +156,6 @@ def _chordal(axis: Axis) -> tuple[float, float, float]:
     return radius, step, 2 * sagitta + step**2 / (2 * radius)
 
 
-def chord_angle(radius: float, sagitta: float) -> float:
-    r"""The largest angle whose chord on a circle of ``radius`` stays within ``sagitta`` of
-    its arc, :math:`2 \arccos(1 - e/\rho)` (:math:`\pi` once :math:`e \ge \rho`)."""
-    return float(2.0 * np.arccos(max(-1.0, 1.0 - sagitta / radius))) if radius > 0 else np.pi
-
-
 def fillet_steps(
     angle_step: float, radius: float, reach: float, tolerance: float | None
 ) -> tuple[float, float]:
@@ -156,13 +166,14 @@ def fillet_steps(
     :math:`\Delta = 2\pi/N` between rows, :data:`COLUMN_TURN` of it between columns. With a
     tolerance :math:`\varepsilon` each direction also keeps its chords within
     :math:`\varepsilon/2` (the two add inside a quad, as for the tubes,
-    :mod:`~.resolution`): rows :func:`chord_angle` of the ball's radius :math:`R`, columns of
+    :mod:`~.resolution`): rows :func:`~tubejoin.geometry.arcs.chord_step` of the ball's radius
+    :math:`R`, columns of
     ``reach``, the farthest the fillet gets from the thinner tube's axis (:func:`fillet_reach`).
     """
     rows, columns = angle_step, COLUMN_TURN * angle_step
     if tolerance is not None:
-        rows = min(rows, chord_angle(radius, tolerance / 2))
-        columns = min(columns, chord_angle(reach, tolerance / 2))
+        rows = min(rows, float(chord_step(radius, tolerance / 2)))
+        columns = min(columns, float(chord_step(reach, tolerance / 2)))
     return rows, columns
 
 

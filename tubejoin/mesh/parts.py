@@ -292,13 +292,6 @@ def _volume_failures(
     ]
 
 
-def solid_volume(vertices: FloatArray, faces: IntArray) -> float:
-    r"""The volume a closed, outward-wound triangle mesh encloses, by the divergence theorem:
-    :math:`\tfrac16 \sum_f a_f \cdot (b_f \times c_f)`."""
-    a, b, c = np.moveaxis(np.asarray(vertices, dtype=np.float64)[faces], 1, 0)
-    return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
-
-
 def build_parts(
     spec: PartsSpec,
     *,
@@ -377,7 +370,7 @@ def build_parts(
 
         walls = [part_wall(part_spec) for part_spec in spec.parts]
         outside, inside = fitting_collars(spec, built, layouts, walls)
-        blends = sum(solid_volume(*collar.mesh()) for collar in outside)
+        blends = sum(collar.volume for collar in outside)
         fillets = tuple(collar.slices for collar in (*outside, *inside))
         group = GROUP_STRIDE * len(built)
         solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
