@@ -1,6 +1,6 @@
 # A tee blended: a radius-8 branch on a radius-10 main run, solid, its crease rounded by a
-# rolling ball of radius 3 (docs/blends.md). An equal tee cannot be blended: its tubes are
-# tangent at the sides, where no ball rolls.
+# rolling ball of radius 3 (docs/blends.md). An equal tee blends too: its fillet comes in two
+# pieces, ending beside the main tube where the tubes touch.
 name: tee-blended
 parts:
   - name: main

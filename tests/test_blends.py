@@ -49,6 +49,7 @@ def _branch(direction, radius, length=40.0):
 
 # name: (parts, B's axis, B's radius, s range along B of the crease)
 FITTINGS = {
+    "equal tee": ([_main(), _branch([0, 0, 1], 10.0)], [0, 0, 1], 10.0, (0, 40)),
     "reducing tee": ([_main(), _branch([0, 0, 1], 6.0)], [0, 0, 1], 6.0, (0, 40)),
     "wye 45": ([_main(length=60), _branch([1, 1, 0], 8.0, 50)], [1, 1, 0], 8.0, (0, 50)),
     "cross": (
@@ -201,9 +202,52 @@ def test_a_part_blend_overrides_the_fittings():
     ).encode("stl")
 
 
-def test_an_equal_tee_is_refused_in_one_line():
-    with pytest.raises(SpecError, match=r"^blend: parts 'main' and 'branch': .*no blend fits$"):
-        tubejoin.build(fitting([_main(), _branch([0, 1, 0], 10.0)], BALL))
+def test_an_equal_tees_fillet_ends_where_the_tubes_touch():
+    """Round an equal tee's branch the crease angle falls to 0 at the two points where the
+    tubes touch (beside the main tube, where the branch's first ring meets it, here
+    (0, ±10, 0)): the fillet is two pieces, one each side of the branch, ending close to them
+    where the angle falls below a quarter of the ring's angular step; their end sections lie
+    under the facets of one tube or the other (deeper than its chordal error), so no end face
+    shows."""
+    from tubejoin.mesh.blend import FLAT, fitting_collars
+
+    parts = [_main(), _branch([0, 0, 1], 10.0)]
+    outside, inside = fitting_collars(fitting(parts, BALL), tubejoin.build(fitting(parts)).parts)
+    assert not inside and len(outside) == 2
+    step = 2 * math.pi / SEGMENTS
+    touching = np.array([[0.0, 10.0, 0.0], [0.0, -10.0, 0.0]])
+    chordal = 10.0 * (1 - math.cos(math.pi / SEGMENTS))
+    sides = []
+    for collar in outside:
+        assert not collar.closed
+        angle = collar.crease.angle
+        assert angle.min() >= FLAT * step
+        assert angle[[0, -1]].max() < 2 * FLAT * step
+        assert math.degrees(angle.max()) == pytest.approx(90.0, abs=0.5)  # x = ±z, the front
+        ends = collar.crease.contact_a[[0, -1]]
+        gap = np.linalg.norm(ends[:, None] - touching[None], axis=2)
+        assert gap.min(axis=1).max() < 0.5 and set(gap.argmin(axis=1)) == {0, 1}
+        sides.append(np.sign(collar.crease.contact_a[:, 0].mean()))
+        sunk = collar.polygons[[0, -1]].reshape(-1, 3)
+        inside_main = 10.0 - np.hypot(sunk[:, 1], sunk[:, 2])
+        inside_branch = np.where(sunk[:, 2] > 0, 10.0 - np.hypot(sunk[:, 0], sunk[:, 1]), -1)
+        assert np.maximum(inside_main, inside_branch).min() > chordal
+    assert sorted(sides) == [-1, 1]
+
+
+def test_a_hollow_tees_branch_bore_stays_inside_the_main_bore_below_the_branch():
+    """A bore is lengthened past its part's ports only: an equal tee's branch bore, starting on
+    the main tube's axis, used to reach half a wall past it and cut a notch 0.062 deep into the
+    main bore's wall beside the two points where the bores touch."""
+    wall = 2.0
+    built = tubejoin.build(fitting([_main(), _branch([0, 0, 1], 10.0)], wall=wall))
+    assert built.report.passed
+    v = built.vertices.astype(np.float64)
+    below = v[v[:, 2] < -1e-9]  # under the branch's start plane: the main tube alone
+    radial = np.hypot(below[:, 1], below[:, 2])
+    bore = radial[radial < 10.0 - wall / 2]
+    assert len(bore) >= SEGMENTS // 2
+    assert bore.max() <= 10.0 - wall + 1e-5
 
 
 def test_a_short_branch_is_refused_with_the_largest_radius_that_fits():

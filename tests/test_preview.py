@@ -365,3 +365,18 @@ def test_a_blended_fitting_draws_its_fillet_slices() -> None:
     assert len(drawn.loops) == len(plain.loops) + 2
     np.testing.assert_array_equal(drawn.loops[-2], fillet[:, 0])
     np.testing.assert_array_equal(drawn.loops[-1], fillet[:, -1])
+
+
+def test_an_equal_tees_fillet_pieces_draw_their_contact_curves_open() -> None:
+    """An equal tee's fillet is two pieces ending where the tubes touch: each contact curve is
+    drawn out and back along itself, never closed by a chord across the main tube."""
+    from tubejoin.preview import built_overlay
+
+    data = sample_data("tee-blended")
+    data["parts"][1]["start"]["radius"] = 10
+    blended = tubejoin.build(tubejoin.parse_spec(data))
+    assert blended.fillets_closed == (False, False)
+    drawn = built_overlay(blended)
+    for fillet, loops in zip(blended.fillets, (drawn.loops[-4:-2], drawn.loops[-2:]), strict=True):
+        for contact, loop in zip((fillet[:, 0], fillet[:, -1]), loops, strict=True):
+            np.testing.assert_array_equal(loop, np.concatenate([contact, contact[::-1]]))

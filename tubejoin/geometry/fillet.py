@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..typed import FloatArray, IntArray
+from ..typed import BoolArray, FloatArray, IntArray
 from .bias import arc_bias
 from .hermite import hermite_points
 
@@ -181,6 +181,34 @@ class Crease:
         cross = np.linalg.norm(np.cross(self.normal_a, self.normal_b), axis=1)
         return np.arctan2(cross, np.einsum("mc,mc->m", self.normal_a, self.normal_b))
 
+    def taken(self, columns: IntArray) -> Crease:
+        """The crease at ``columns`` only (indices, in order): a piece of the loop."""
+        return Crease(
+            self.centres[columns],
+            self.normal_a[columns],
+            self.normal_b[columns],
+            self.place_a[columns],
+            self.place_b[columns],
+            self.radius,
+            self.inward[columns],
+        )
+
+
+def loop_pieces(sharp: BoolArray, joined: BoolArray) -> list[IntArray]:
+    """The pieces of a closed loop of columns: maximal runs of ``sharp`` ``(m,)`` columns, a
+    column and the next (cyclically) in one run only where ``joined`` ``(m,)`` says so; each
+    the indices of one run, in order round the loop (a run may wrap past the last column);
+    ``[]`` when no column is ``sharp``."""
+    link = sharp & np.roll(sharp, -1) & joined  # column j runs on into j + 1
+    if not sharp.any():
+        return []
+    if link.all():
+        return [np.arange(len(sharp))]
+    start = (int(np.flatnonzero(~link)[-1]) + 1) % len(sharp)  # a run starts after a break
+    order = (start + np.arange(len(sharp))) % len(sharp)
+    runs = np.split(order, np.flatnonzero(~link[order][:-1]) + 1)
+    return [run for run in runs if sharp[run[0]]]
+
 
 def fine_axis(b: Axis, radius: float) -> Axis:
     """``b`` refined (:func:`refined`) to rings a quarter of the ball's radius apart (at most a
@@ -213,10 +241,13 @@ def _turn(vectors: FloatArray) -> FloatArray:
     return np.arctan2(cross, np.einsum("mc,mc->m", vectors, after))
 
 
-def column_places(loops: list[Crease], turn: float) -> FloatArray:
+def column_places(loops: list[Crease], turn: float, least: IntArray | None = None) -> FloatArray:
     r"""Columns round ``B`` (in ring vertices, fractional) so that neither tube's normal turns by
     more than ``turn`` between neighbours on any loop: interval :math:`j` of the loops' own
-    columns is cut into :math:`\lceil \max(\Delta n_A, \Delta n_B) / \text{turn} \rceil`.
+    columns is cut into :math:`\lceil \max(\Delta n_A, \Delta n_B) / \text{turn} \rceil`,
+    and into at least ``least[j]`` (``(m,)``, optional: where two tubes touch, the crease
+    angle falls to 0 inside one interval, as :math:`\sqrt2\,|\varphi - \varphi_0|` round an
+    equal tee's branch).
 
     Returns
     -------
@@ -225,6 +256,8 @@ def column_places(loops: list[Crease], turn: float) -> FloatArray:
     """
     turns = np.max([np.maximum(_turn(c.normal_a), _turn(c.normal_b)) for c in loops], axis=0)
     pieces = np.maximum(1, np.ceil(turns / turn).astype(np.int64))
+    if least is not None:
+        pieces = np.maximum(pieces, least)
     start = np.repeat(np.arange(len(pieces)), pieces)
     return start + np.concatenate([np.arange(p) / p for p in pieces.tolist()])
 
@@ -261,6 +294,25 @@ def refined(axis: Axis, step: float) -> Axis:
     )
 
 
+def _crossings(a: Axis, b: Axis, radius: float) -> tuple[FloatArray, BoolArray]:
+    """:math:`g_j` at ``b``'s rings ``(k (+ 1 closed), m)`` and where it changes sign between
+    them ``(intervals, m)``."""
+    points = b.centres[:, None] + (b.radii[:, None, None] + radius) * b.directions
+    if b.closed:
+        points = np.concatenate([points, points[:1]])
+    g = surface_distance(points, a)[0] - radius
+    return g, (g[:-1] < 0) != (g[1:] < 0)
+
+
+def usual_columns(a: Axis, b: Axis, radius: float) -> BoolArray:
+    """``(m,)`` which columns of ``b`` cross the crease as often as most columns do (where two
+    tubes of one radius touch, a column may only graze it, or cross it twice where a bore
+    lengthened past its part's end pokes out)."""
+    counts = _crossings(a, b, radius)[1].sum(axis=0)
+    values, seen = np.unique(counts, return_counts=True)
+    return counts == values[np.argmax(seen)]
+
+
 def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
     """The crease loops where tube ``b`` leaves tube ``a``, for a ball of ``radius`` (``b``
     with rings close enough to bracket every crossing: :func:`fine_axis`).
@@ -272,11 +324,7 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
         roll: a column of ``b`` that crosses ``a``'s offset surface a different number of times
         than the others (one that stays inside it all along: ``b`` ends before the ball).
     """
-    points = b.centres[:, None] + (b.radii[:, None, None] + radius) * b.directions
-    if b.closed:
-        points = np.concatenate([points, points[:1]])
-    g = surface_distance(points, a)[0] - radius  # (intervals + 1, m)
-    crossing = (g[:-1] < 0) != (g[1:] < 0)  # (intervals, m)
+    g, crossing = _crossings(a, b, radius)
     counts = crossing.sum(axis=0)
     if counts.max() == 0:
         return []

@@ -75,9 +75,13 @@ class Assembly(BuiltMesh):
         Texture coordinates of each face's corners: the parts' own, carried through the union
         and interpolated on the faces it cuts (:mod:`.union`); ``None`` for a failed fitting.
     fillets : tuple of (c, q, 3) float
-        A blended fitting's fillet slices, one array per crease loop (outside, then in the
-        bores): ``c`` columns round the crease, each the ``q`` points of its hermite from the
-        contact on the thicker tube to the contact on the thinner one (:mod:`.blend`).
+        A blended fitting's fillet slices, one array per crease loop or piece of one (outside,
+        then in the bores): ``c`` columns round the crease, each the ``q`` points of its
+        hermite from the contact on the thicker tube to the contact on the thinner one
+        (:mod:`.blend`).
+    fillets_closed : tuple of bool
+        Per fillet, whether it goes all round its crease (else it is a piece ending where the
+        tubes touch).
     """
 
     spec: PartsSpec
@@ -90,6 +94,7 @@ class Assembly(BuiltMesh):
     ports: int
     uv: FloatArray | None = None
     fillets: tuple[FloatArray, ...] = ()
+    fillets_closed: tuple[bool, ...] = ()
 
     @property
     def part_count(self) -> int:
@@ -177,9 +182,14 @@ def part_solid(
     return build_run(replace(spec, wall=None), **options)
 
 
-def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> TubeLayout | None:
+def part_bore(
+    spec: Spec | RunSpec, part: Joint | Run, exposed: tuple[bool, bool] = (True, True)
+) -> TubeLayout | None:
     """The bore of a part with a wall: the inner surface of the same counts and pieces as the
-    part's solid (an ``arc`` past 90° split alike), lengthened past both ends, capped as its
+    part's solid (an ``arc`` past 90° split alike), lengthened past its ``exposed`` ends (its
+    ports: its bore then opens cleanly through the cap) and not past an end inside another
+    part (a branch starting on the main tube's axis, whose bore would otherwise poke through
+    a main bore of its own radius beside the two points where they touch), capped as its
     sections are (:meth:`~.tube.TubeLayout.bore`)."""
     if not spec.hollow:
         return None
@@ -194,10 +204,15 @@ def part_bore(spec: Spec | RunSpec, part: Joint | Run) -> TubeLayout | None:
             end_segments=solid.end_segments,
             samples=solid.samples,
         )
-        return layout.tube.bore(BORE_MARGIN * min(walls))
+        return layout.tube.bore(BORE_MARGIN * min(walls), exposed)
     assert isinstance(spec, RunSpec) and spec.wall is not None
     resolved = replace(spec, segments=part.spec.segments)  # a tolerance may have chosen it
-    return run_layout(resolved, part.chain, part.frames).bore(BORE_MARGIN * spec.wall)
+    return run_layout(resolved, part.chain, part.frames).bore(BORE_MARGIN * spec.wall, exposed)
+
+
+def _end_pair(exposed: np.ndarray) -> tuple[bool, bool]:
+    """``exposed_ends``' row for a part as (start, end) (a closed loop has none: both)."""
+    return (bool(exposed[0]), bool(exposed[1])) if len(exposed) == 2 else (True, True)
 
 
 def part_ends(part: Joint | Run) -> FloatArray:
@@ -329,12 +344,15 @@ def build_parts(
     ports = int(sum(ends.sum() for ends in exposed))
 
     fillets: tuple[FloatArray, ...] = ()
+    closed: tuple[bool, ...] = ()
 
     def finish(
         vertices: Any, faces: Any, groups: Any, report: CheckReport | None, uv: Any = None
     ) -> Assembly:
         seconds = time.perf_counter() - started
-        return Assembly(spec, built, vertices, faces, groups, report, seconds, ports, uv, fillets)
+        return Assembly(
+            spec, built, vertices, faces, groups, report, seconds, ports, uv, fillets, closed
+        )
 
     for part in built:
         if part.report is not None and not part.report.passed:
@@ -356,7 +374,8 @@ def build_parts(
         for index, part in enumerate(built)
     ]
     layouts = [
-        part_bore(part_spec, part) for part_spec, part in zip(spec.parts, built, strict=True)
+        part_bore(part_spec, part, _end_pair(ends))
+        for part_spec, part, ends in zip(spec.parts, built, exposed, strict=True)
     ]
     bores = []
     for index, bore in enumerate(layouts):
@@ -372,6 +391,7 @@ def build_parts(
         outside, inside = fitting_collars(spec, built, layouts, walls)
         blends = sum(collar.volume for collar in outside)
         fillets = tuple(collar.slices for collar in (*outside, *inside))
+        closed = tuple(collar.closed for collar in (*outside, *inside))
         group = GROUP_STRIDE * len(built)
         solids.extend(collar_solid(c, group + k) for k, c in enumerate(outside))
         bores.extend(collar_solid(c, group + len(outside) + k) for k, c in enumerate(inside))

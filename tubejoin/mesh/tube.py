@@ -76,6 +76,8 @@ class TubeLayout:
     bore_margin : float
         For a bore (:meth:`bore`), how far its sleeves reach past the tube's: its
         :meth:`texture` is the inner wall's, seen from inside the fitting.
+    bore_ends : (bool, bool)
+        For a bore, whether its start and its end reach past the tube's by ``bore_margin``.
     """
 
     outer: tuple[Segment, ...]
@@ -88,6 +90,7 @@ class TubeLayout:
     names: tuple[str, ...] | None = None
     fitted: Sleeves | None = None
     bore_margin: float = 0.0
+    bore_ends: tuple[bool, bool] = (True, True)
 
     @property
     def hollow(self) -> bool:
@@ -170,7 +173,7 @@ class TubeLayout:
             solid = surface_texture(
                 list(self.outer), start_extend=extends[0], end_extend=extends[1], sleeves=sleeves
             )
-            return bore_texture(solid, margin)
+            return bore_texture(solid, margin * self.bore_ends[0])
         return surface_texture(
             list(self.outer),
             None if self.inner is None else list(self.inner),
@@ -191,17 +194,21 @@ class TubeLayout:
             total += swept_volume(surfaces, frame)
         return total
 
-    def bore(self, margin: float) -> TubeLayout:
+    def bore(self, margin: float, ends: tuple[bool, bool] = (True, True)) -> TubeLayout:
         """The inner surface as a capped solid tube, its sleeves lengthened by ``margin`` past
-        both ends (a fitting's bore): its :meth:`mesh` is the solid, its :meth:`texture` the
-        coordinates of the fitting's inner wall."""
+        its ends (a fitting's bore; ``ends``: which of start and end, both for fitted
+        sleeves): its :meth:`mesh` is the solid, its :meth:`texture` the coordinates of the
+        fitting's inner wall."""
         assert self.inner is not None, "a solid tube has no bore"
+        if self.fitted is not None:
+            ends = (True, True)
         return TubeLayout(
             self.inner,
-            start_extend=self.start_extend + margin,
-            end_extend=self.end_extend + margin,
+            start_extend=self.start_extend + margin * ends[0],
+            end_extend=self.end_extend + margin * ends[1],
             fitted=None if self.fitted is None else self.fitted.of_bore(),
             bore_margin=margin,
+            bore_ends=ends,
         )
 
     def wall_faces(self) -> list[tuple[str, IntArray, IntArray]]:

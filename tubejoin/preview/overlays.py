@@ -214,13 +214,18 @@ def parts_overlay(assembly: Assembly) -> Overlay:
     """Every part's overlay of a fitting laid together, and its fillets' slices
     (:func:`fillet_overlay`)."""
     parts = [built_overlay(part) for part in assembly.parts]
-    return combine_overlays([*parts, *(fillet_overlay(f) for f in assembly.fillets)])
+    closed = assembly.fillets_closed or (True,) * len(assembly.fillets)
+    fillets = [fillet_overlay(f, closed=c) for f, c in zip(assembly.fillets, closed, strict=True)]
+    return combine_overlays([*parts, *fillets])
 
 
-def fillet_overlay(slices: FloatArray, *, max_splines: int = 2 * MAX_SPLINES) -> Overlay:
+def fillet_overlay(
+    slices: FloatArray, *, max_splines: int = 2 * MAX_SPLINES, closed: bool = True
+) -> Overlay:
     r"""A blend's fillet: every ``k``-th of its hermite slices (``slices``, ``(c, q, 3)``, see
     :attr:`~tubejoin.mesh.parts.Assembly.fillets`), evenly round the crease, with the two
-    contact curves drawn as loops. Each slice is coloured by the radius of the circle through
+    contact curves drawn as loops (a piece's, not ``closed``, out and back along itself).
+    Each slice is coloured by the radius of the circle through
     its two ends and its middle point, :math:`\lvert ab\rvert \lvert bc\rvert \lvert
     ca\rvert / (2 \lvert ab \times ac\rvert)`: the ball's radius, to the cubic's arc error."""
     slices = np.asarray(slices, dtype=np.float64)
@@ -229,7 +234,10 @@ def fillet_overlay(slices: FloatArray, *, max_splines: int = 2 * MAX_SPLINES) ->
     sides = [np.linalg.norm(q - p, axis=1) for p, q in ((a, b), (b, c), (c, a))]
     twice_area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
     radii = sides[0] * sides[1] * sides[2] / np.maximum(2.0 * twice_area, 1e-300)
-    return Overlay(curves=list(chosen), curve_values=radii, loops=[slices[:, 0], slices[:, -1]])
+    contacts = [slices[:, 0], slices[:, -1]]
+    if not closed:
+        contacts = [np.concatenate([curve, curve[::-1]]) for curve in contacts]
+    return Overlay(curves=list(chosen), curve_values=radii, loops=contacts)
 
 
 def combine_overlays(overlays: Sequence[Overlay]) -> Overlay:
