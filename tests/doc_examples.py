@@ -4,8 +4,10 @@ block's printed lines with what its commands print.
 The conventions (docs/index.md, "Examples are tests"):
 
 - A fenced ```` ```yaml ```` block is a whole spec file (a joint, a run, a fitting, a
-  multi-document or fittings file): it is read, built and checked. A block whose last non-blank
-  line before the fence is ``<!-- fragment -->`` is a piece of a spec: it is only parsed as YAML.
+  multi-document or fittings file): it is read, built and checked, and every joint's check must
+  pass (a failure is shown by a console block running ``tubejoin build``, its error printed). A
+  block whose last non-blank line before the fence is ``<!-- fragment -->`` is a piece of a
+  spec: it is only parsed as YAML.
 - A ```` ```console ```` block holds ``$ command`` lines, each followed by the lines it prints
   (standard output and standard error together). The commands of one page run in order in one
   temporary folder holding a copy of ``samples/``; a leading ``pip install ... &&`` is dropped

@@ -32,6 +32,24 @@ def folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return tmp_path
 
 
+def spec_problems(text: str, folder: Path, name: str = "block") -> list[str]:
+    """What is wrong with a spec file's text: each joint that does not validate, and each that
+    builds to a mesh failing its check (its failures, joined); empty for a good example."""
+    path = folder / f"{name}.yaml"
+    path.write_text(text, encoding="utf-8")
+    problems = []
+    for item in file_items(path, folder / "out", ["stl"]):
+        if item.error:
+            problems.append(item.error)
+            continue
+        assert item.spec is not None
+        report = tubejoin.build(item.spec).report
+        assert report is not None
+        if report.volume <= 0 or not report.passed:
+            problems.append(f"{item.name}: check failed: " + "; ".join(report.failures))
+    return problems
+
+
 @pytest.mark.parametrize("page", PAGES, ids=_ids)
 def test_every_yaml_block_is_a_spec_that_builds_and_passes_its_check(
     page: Path, folder: Path
@@ -41,14 +59,25 @@ def test_every_yaml_block_is_a_spec_that_builds_and_passes_its_check(
         if block.fragment:
             yaml.safe_load(block.text)
             continue
-        path = folder / f"block-{number}.yaml"
-        path.write_text(block.text, encoding="utf-8")
-        items = file_items(path, folder / "out", ["stl"])
-        assert [item.error for item in items if item.error] == [], where
-        for item in items:
-            assert item.spec is not None
-            joint = tubejoin.build(item.spec)
-            assert joint.report.volume > 0, where
+        problems = spec_problems(block.text, folder, f"block-{number}")
+        assert problems == [], f"{where}: " + "\n".join(problems)
+
+
+FOLDED_ELBOW = """\
+name: folded
+start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}
+end: {center: [40, 0, 40], direction: [1, 0, 0], radius: 10}
+segments: 64
+samples: 32
+"""
+
+
+def test_a_spec_whose_mesh_fails_its_check_is_a_problem(folder: Path) -> None:
+    # the end direction reversed folds the elbow back through itself: it validates and builds,
+    # and only the check says it is wrong, which is what the yaml test must not let through
+    (problem,) = spec_problems(FOLDED_ELBOW, folder)
+    assert problem.startswith("folded: check failed: ")
+    assert "hint: end.direction points away from the start ring" in problem
 
 
 def _environment() -> dict[str, str]:
