@@ -13,6 +13,10 @@ The conventions (docs/index.md, "Examples are tests"):
   temporary folder holding a copy of ``samples/``; a leading ``pip install ... &&`` is dropped
   (the test runs where the package is installed). A command line ending in ``\\`` continues on
   the next line.
+- A command's exit status is checked too: a command fails (exits non-zero) when a line it
+  shows is an error or a verdict other than ok — ``tubejoin: error: ...`` (build, bridge, any
+  refused command), ``<file>: FAILED: ...`` (check) or ``<joint> (<file>): invalid: ...`` (also
+  ``failed:``, ``error:``; batch, validate) — and every other command exits 0.
 - Printed lines are compared line by line: the text exactly, each number to the digits the page
   shows (``0.00974`` matches a printed ``0.0097412``, not ``0.0099``; ``18,799`` needs the
   printed thousands separator; ``1.8799e-05`` needs the printed exponent), timings (a number
@@ -37,6 +41,7 @@ _FENCE = re.compile(r"^```(\S*)\s*$")
 _NUMBER = re.compile(r"(?<![\w.])-?\d[\d,]*(?:\.\d+)?(?:e[-+]?\d+)?(?![\w])")
 _TIMING = re.compile(r"(?<![\w.])\d[\d,]*(?:\.\d+)? s\b")
 _PIP = re.compile(r"^pip install \S+(?: \S+)* && ")
+_FAILURE = re.compile(r"^(?:tubejoin: error: |\S.*?: (?:FAILED|invalid|failed|error): )")
 
 
 def pages() -> list[Path]:
@@ -83,6 +88,13 @@ class Command:
     command: str
     expected: list[str]
     line: int
+
+    @property
+    def fails(self) -> bool:
+        """Whether the command should exit non-zero: a line it shows is an error or a verdict
+        other than ok (``tubejoin: error:``, ``FAILED:``, ``invalid:``, ``failed:``,
+        ``error:``)."""
+        return any(_FAILURE.match(line) for line in self.expected)
 
 
 def commands(block: Block) -> list[Command]:

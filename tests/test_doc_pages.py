@@ -12,7 +12,15 @@ import sys
 from pathlib import Path
 
 import pytest
-from doc_examples import ROOT, blocks, commands, line_matches, output_matches, pages
+from doc_examples import (
+    ROOT,
+    Command,
+    blocks,
+    commands,
+    line_matches,
+    output_matches,
+    pages,
+)
 
 README = ROOT / "README.md"
 DOCS = ROOT / "docs"
@@ -126,3 +134,20 @@ def test_an_ellipsis_line_stands_for_any_lines() -> None:
     assert output_matches(["a", "..."], ["a"])
     assert not output_matches(["a", "...", "z"], ["a", "b"])
     assert not output_matches(["a"], ["a", "b"])
+
+
+@pytest.mark.parametrize(
+    ("shown", "fails"),
+    [
+        (["tubejoin: error: elbow.stl: exists (use --overwrite to replace it)"], True),
+        (["samples/stubs.ply: FAILED: manifold3d status NotManifold"], True),
+        (["bad (specs/bad.yaml): invalid: start.radius: must be > 0, got -1", "batch: 8"], True),
+        (["elbow.stl: ok: 4,096 triangles, volume 18,799 (no units), 1 body, genus 0"], False),
+        (["hose-barb-19 (samples/hose-barb-19.yaml): ok"], False),
+        (["elbow.stl: 4,096 triangles, 2,050 vertices, volume 18,799 mm³"], False),
+        (["warning: thinnest wall 1 mm is under min_wall 1.5 mm", "hose.stl: ..."], False),
+        ([], False),
+    ],
+)
+def test_a_command_showing_an_error_or_failed_verdict_must_fail(shown, fails) -> None:
+    assert Command("tubejoin ...", shown, 1).fails is fails

@@ -1,6 +1,11 @@
 """Every example of README.md and docs/*.md runs as the page shows it (tests/doc_examples.py
-holds the conventions): specs are built and checked, console commands print the lines shown,
-Python blocks run."""
+holds the conventions): specs are built and pass their check, console commands print the lines
+shown and exit as they show, Python blocks run.
+
+Exit status: a console command whose shown lines hold an error or a verdict other than ok
+(``tubejoin: error: ...``, ``<file>: FAILED: ...``, ``<joint> (<file>): invalid|failed|error:
+...``) must exit non-zero; every other command must exit 0 (:attr:`doc_examples.Command.fails`).
+"""
 
 from __future__ import annotations
 
@@ -105,10 +110,15 @@ def test_every_console_command_prints_the_lines_shown(page: Path, folder: Path) 
                 timeout=300,
             )
             printed = [line.rstrip() for line in ran.stdout.rstrip("\n").split("\n") if ran.stdout]
+            where = f"{_ids(page)}:{command.line}: $ {command.command}\n"
             assert output_matches(command.expected, printed), (
-                f"{_ids(page)}:{command.line}: $ {command.command}\n"
-                "shown:\n  " + "\n  ".join(command.expected) + "\n"
+                where + "shown:\n  " + "\n  ".join(command.expected) + "\n"
                 "printed:\n  " + "\n  ".join(printed)
+            )
+            assert (ran.returncode != 0) == command.fails, (
+                where
+                + f"exit status {ran.returncode}, but the page shows "
+                + ("a failure" if command.fails else "no error or failed verdict")
             )
 
 
