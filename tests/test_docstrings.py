@@ -1,17 +1,23 @@
-"""Every public function documents its parameters in a numpydoc ``Parameters`` section, and
-docs/api.md names every public name.
+"""Every public function and method documents its parameters in a numpydoc ``Parameters``
+section, and docs/api.md names every public name.
 
 Public: the names in ``__all__`` of ``tubejoin`` and of each subpackage that declares an
 ``__all__`` (``tubejoin.spec``, ``checks``, ``exchange``, ``batch``, ``preview``); a subpackage
-without one (``geometry``, ``mesh``, ``cli``) is internal.
+without one (``geometry``, ``mesh``, ``cli``) is internal. A public class's public methods are
+those not starting with ``_`` that a class of tubejoin defines (its own or a tubejoin base's,
+such as ``BuiltMesh.export`` on ``Joint``), not those it inherits from ``object``, dataclasses,
+``Enum``, ``Exception`` or another library; a dataclass field holding a callable is an
+attribute (documented under ``Attributes``), not a method.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import inspect
 import pkgutil
 import re
+from dataclasses import is_dataclass
 from types import ModuleType
 
 import pytest
@@ -44,6 +50,31 @@ def public_functions() -> list[tuple[str, object]]:
     return found
 
 
+def public_methods() -> list[tuple[str, object]]:
+    """``(name, method)`` of every public method of every public class (each class once, under
+    the first public name it is found by): plain, class and static methods."""
+    found, seen = [], set()
+    for module in public_modules():
+        for name in module.__all__:
+            value = getattr(module, name)
+            if not inspect.isclass(value) or value in seen:
+                continue
+            seen.add(value)
+            fields = {f.name for f in dataclasses.fields(value)} if is_dataclass(value) else set()
+            taken: set[str] = set()
+            for klass in value.__mro__:
+                if not klass.__module__.startswith("tubejoin"):
+                    continue
+                for attribute, raw in vars(klass).items():
+                    if attribute.startswith("_") or attribute in taken | fields:
+                        continue
+                    taken.add(attribute)
+                    function = getattr(raw, "__func__", raw)
+                    if inspect.isfunction(function):
+                        found.append((f"{module.__name__}.{name}.{attribute}", raw))
+    return found
+
+
 def documented_parameters(docstring: str) -> set[str] | None:
     """The names a numpydoc ``Parameters`` section lists (``None`` without one): each entry is
     a line at the section's own indentation, ``name : type`` or ``a, b : type``."""
@@ -61,9 +92,16 @@ def documented_parameters(docstring: str) -> set[str] | None:
     return None
 
 
-def _signature_names(function: object) -> list[str]:
+def _signature_names(function: object, *, method: bool = False) -> list[str]:
+    """The parameter names of a function or, with ``method``, of a class's attribute (a plain,
+    class or static method), its ``self`` or ``cls`` left out."""
     names = []
-    for parameter in inspect.signature(function).parameters.values():
+    parameters = list(
+        inspect.signature(getattr(function, "__func__", function)).parameters.values()
+    )
+    if method and not isinstance(function, staticmethod):
+        parameters = parameters[1:]
+    for parameter in parameters:
         prefix = {parameter.VAR_POSITIONAL: "*", parameter.VAR_KEYWORD: "**"}.get(
             parameter.kind, ""
         )
@@ -80,15 +118,36 @@ def test_the_public_subpackages_are_found() -> None:
 FUNCTIONS = public_functions()
 
 
-@pytest.mark.parametrize(("name", "function"), FUNCTIONS, ids=[name for name, _ in FUNCTIONS])
-def test_every_public_function_documents_its_parameters(name: str, function: object) -> None:
-    parameters = _signature_names(function)
+def _undocumented(name: str, parameters: list[str], docstring: str) -> None:
     if not parameters:
         return
-    documented = documented_parameters(inspect.getdoc(function) or "")
+    documented = documented_parameters(docstring)
     assert documented is not None, f"{name}: no numpydoc Parameters section"
     missing = [p for p in parameters if p not in documented and p.lstrip("*") not in documented]
     assert missing == [], f"{name}: parameters not documented: {missing}"
+
+
+@pytest.mark.parametrize(("name", "function"), FUNCTIONS, ids=[name for name, _ in FUNCTIONS])
+def test_every_public_function_documents_its_parameters(name: str, function: object) -> None:
+    _undocumented(name, _signature_names(function), inspect.getdoc(function) or "")
+
+
+METHODS = public_methods()
+
+
+@pytest.mark.parametrize(("name", "method"), METHODS, ids=[name for name, _ in METHODS])
+def test_every_public_method_documents_its_parameters(name: str, method: object) -> None:
+    function = getattr(method, "__func__", method)
+    _undocumented(name, _signature_names(method, method=True), inspect.getdoc(function) or "")
+
+
+def test_the_public_methods_are_found() -> None:
+    names = {name for name, _ in METHODS}
+    assert {"tubejoin.Joint.export", "tubejoin.Spec.vertex_bound"} <= names
+    assert "tubejoin.batch.InProcessExecutor.submit" in names
+    assert not any(name.rpartition(".")[2].startswith("_") for name in names)
+    assert "tubejoin.batch.Workers.lost" not in names  # a field, in Attributes
+    assert "tubejoin.BuildResult.get" not in names  # Mapping's, not tubejoin's
 
 
 def test_the_parser_reads_numpydoc_entries() -> None:

@@ -68,7 +68,17 @@ class SpecError(TubejoinError, ValueError):
         return ": ".join([*parts, self.message])
 
     def with_source(self, source: str) -> SpecError:
-        """Return the same error, attributed to ``source``."""
+        """Return the same error, attributed to ``source``.
+
+        Parameters
+        ----------
+        source : str
+            Where the spec came from: a file name, ``<stdin>``, ``file.yaml#2``.
+
+        Returns
+        -------
+        SpecError
+        """
         return SpecError(self.field, self.message, source)
 
 

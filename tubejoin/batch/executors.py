@@ -90,6 +90,20 @@ class InProcessExecutor(Executor):
     """
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
+        """Call ``fn(*args, **kwargs)`` now and return its finished future.
+
+        Parameters
+        ----------
+        fn : callable
+            The call to run.
+        *args, **kwargs
+            Its arguments.
+
+        Returns
+        -------
+        concurrent.futures.Future
+            Done: its result, or the ``Exception`` the call raised.
+        """
         future: Future[Any] = Future()
         future.set_running_or_notify_cancel()
         try:

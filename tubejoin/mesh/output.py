@@ -75,6 +75,18 @@ class BuiltMesh:
 
         ``gltf_frame="raw"`` writes glTF without the root node that scales to metres and turns
         +Z up into +Y up (:mod:`tubejoin.exchange.gltf`).
+
+        Parameters
+        ----------
+        fmt : str
+            A key of :data:`tubejoin.exchange.EXPORTERS`.
+        gltf_frame : {"metres", "raw"}
+            For glTF (``glb``, ``gltf``): scale to metres with +Y up, or the spec's coordinates
+            as they are; ignored by the other formats.
+
+        Returns
+        -------
+        bytes
         """
         from ..exchange import TEXTURED_FORMATS, ExportOptions, Surface, encode, format_of
 
@@ -96,6 +108,18 @@ class BuiltMesh:
         gltf_frame: str = "metres",
     ) -> str:
         """Write the mesh atomically to ``path``, the format taken from its extension.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write.
+        fmt : str, optional
+            A key of :data:`tubejoin.exchange.EXPORTERS`, for a path without a known extension;
+            naming another format than a known extension's is an error.
+        overwrite : bool
+            Replace an existing file.
+        gltf_frame : {"metres", "raw"}
+            As for :meth:`encode`.
 
         Raises
         ------

@@ -308,7 +308,17 @@ class Spec:
     def fewest_segments(self, key: str) -> int:
         """The fewest vertices end ``key``'s ring can have: every pinned point of its profile
         and, when hollow, of its bore (:func:`~.section.section_outlines`; 3 for a circle), and a
-        vertex for every index of ``keys`` on that ring. A tolerance chooses no fewer."""
+        vertex for every index of ``keys`` on that ring. A tolerance chooses no fewer.
+
+        Parameters
+        ----------
+        key : {"start", "end"}
+            The end.
+
+        Returns
+        -------
+        int
+        """
         from ..geometry.profiles import minimum_segments
 
         tube_end = getattr(self, key)
@@ -323,15 +333,35 @@ class Spec:
         )
 
     def wall_at(self, key: str) -> float | None:
-        """The wall thickness at end ``key`` (``"start"`` or ``"end"``): its own, else the
-        top-level ``wall``; ``None`` for a solid joint."""
+        """The wall thickness at end ``key``: its own, else the top-level ``wall``; ``None`` for
+        a solid joint.
+
+        Parameters
+        ----------
+        key : {"start", "end"}
+            The end.
+
+        Returns
+        -------
+        float or None
+        """
         own = getattr(self, key).wall
         return self.wall if own is None else own
 
     def segments_at(self, key: str) -> int:
         """The vertex count of end ``key``'s ring when it is given: the end's own
         ``segments``, else the top-level ``segments`` (a tolerance may decide it instead, see
-        :func:`tubejoin.mesh.resolution.resolve`)."""
+        :func:`tubejoin.mesh.resolution.resolve`).
+
+        Parameters
+        ----------
+        key : {"start", "end"}
+            The end.
+
+        Returns
+        -------
+        int
+        """
         own = getattr(self, key).segments
         return self.segments if own is None else own
 
@@ -348,7 +378,17 @@ class Spec:
 
     def identity_pairing(self, start_segments: int, end_segments: int) -> bool:
         """Whether the slices pair ring vertex ``k`` with ring vertex ``k``: two circles of one
-        count under the ``arclength`` rule, without keys."""
+        count under the ``arclength`` rule, without keys.
+
+        Parameters
+        ----------
+        start_segments, end_segments : int
+            The vertex counts of the start and end rings.
+
+        Returns
+        -------
+        bool
+        """
         return (
             self.start.circle
             and self.end.circle
@@ -362,7 +402,19 @@ class Spec:
         pairing (:meth:`identity_pairing`); under ``arclength`` without keys every row of
         :math:`n_0 + n_1` vertices, the most two rings sampled at the union of their fractions
         have (:func:`tubejoin.mesh.sections.matched_sections`); otherwise with every interior
-        row holding :math:`n_0 + n_1` slices, the most a staircase has."""
+        row holding :math:`n_0 + n_1` slices, the most a staircase has.
+
+        Parameters
+        ----------
+        start_segments, end_segments : int
+            :math:`n_0, n_1`, the vertex counts of the start and end rings.
+        samples : int
+            Rings along the joint, both end rings included.
+
+        Returns
+        -------
+        int
+        """
         surfaces = 2 if self.hollow else 1
         fans = 0 if self.hollow else 2
         n0, n1 = start_segments, end_segments
