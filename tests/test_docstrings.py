@@ -7,7 +7,8 @@ without one (``geometry``, ``mesh``, ``cli``) is internal. A public class's publ
 those not starting with ``_`` that a class of tubejoin defines (its own or a tubejoin base's,
 such as ``BuiltMesh.export`` on ``Joint``), not those it inherits from ``object``, dataclasses,
 ``Enum``, ``Exception`` or another library; a dataclass field holding a callable is an
-attribute (documented under ``Attributes``), not a method.
+attribute (documented under ``Attributes``), not a method. A docstring's Sphinx reference to a
+full ``tubejoin.`` name (``:func:`tubejoin.mesh.layout...```) must name something that exists.
 """
 
 from __future__ import annotations
@@ -164,3 +165,48 @@ def test_the_api_page_names_every_public_name() -> None:
         assert f"### `{module.__name__}`" in page
         for name in module.__all__:
             assert f"| `{name}` |" in page, f"docs/api.md does not list {module.__name__}.{name}"
+
+
+_REFERENCE = re.compile(r":(?:func|meth|class|mod|data|attr|exc|obj):`~?(tubejoin(?:\.\w+)+)`")
+
+
+def _set_in_init(value: object, name: str) -> bool:
+    init = getattr(value, "__init__", None) if inspect.isclass(value) else None
+    if not inspect.isfunction(init) or not init.__module__.startswith("tubejoin"):
+        return False
+    try:
+        return f"self.{name} =" in inspect.getsource(init)
+    except OSError:  # a dataclass's generated __init__
+        return False
+
+
+def _resolves(target: str) -> bool:
+    """Whether a dotted name is a module of tubejoin and attributes under it (a dataclass
+    field, an annotated name or an attribute a class's ``__init__`` sets counting as one)."""
+    parts = target.split(".")
+    for split in range(len(parts), 0, -1):
+        try:
+            value: object = importlib.import_module(".".join(parts[:split]))
+        except ImportError:
+            continue
+        break
+    for part in parts[split:]:
+        if hasattr(value, part):
+            value = getattr(value, part)
+            continue
+        declared = {**getattr(value, "__dataclass_fields__", {}), **inspect.get_annotations(value)}
+        if part not in declared and not _set_in_init(value, part):
+            return False
+        value = None
+    return True
+
+
+def test_every_cross_reference_to_a_tubejoin_name_in_the_code_resolves() -> None:
+    # a docstring naming a function that was renamed or removed sends a reader nowhere
+    broken = []
+    for path in sorted((ROOT / "tubejoin").rglob("*.py")):
+        for target in _REFERENCE.findall(path.read_text(encoding="utf-8")):
+            if not _resolves(target):
+                broken.append(f"{path.relative_to(ROOT)}: {target}")
+    assert broken == []
+    assert not _resolves("tubejoin.mesh.joint.centreline_volume")

@@ -59,7 +59,7 @@ class CheckReport:
         The first (at most :data:`MAX_LISTED`) intersecting pairs, by face index.
     expected_volume : float or None
         An independent estimate of the volume, when the caller has one (a joint's centreline
-        estimate, see :func:`tubejoin.mesh.joint.centreline_volume`).
+        estimate, see :meth:`tubejoin.mesh.layout.JointLayout.volume`).
     body_genus : list of int
         Each body's genus, in manifold3d's ``decompose`` order.
     intersections_at_least : bool
