@@ -103,6 +103,9 @@ def test_loop_shape_and_list(tmp_path) -> None:
     assert "normal [-1.0000, 0.0000, 0.0000], radius 9.87165, circularity 0.9871" in lines[1]
     listed = json.loads(CliRunner().invoke(main, ["bridge", str(path), "--list", "--json"]).output)
     assert [entry["vertices"] for entry in listed] == [16, 16]
+    # spelled as the spec's key and every other JSON of the project spells it
+    assert listed[1]["center"] == pytest.approx([40, 0, 40], abs=1e-9)
+    assert "centre" not in listed[1]
 
 
 def test_euler_characteristic_of_stubs() -> None:
@@ -246,6 +249,7 @@ def test_double_ply_in_gives_double_ply_out_bit_for_bit(tmp_path) -> None:
     assert report["status"] == "ok" and report["genus"] == 0
     assert report["triangles_added"] == report["triangles"] - len(faces) > 0
     assert [tube["loops"] for tube in report["tubes"]] == [[0, 1]]
+    assert all("center" in loop and "centre" not in loop for loop in report["loops"])
     assert b"property double x" in out.read_bytes()[:400]
     back = trimesh.load(out, process=False)
     assert np.array_equal(np.asarray(back.vertices)[: len(vertices)], vertices)

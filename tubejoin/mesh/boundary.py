@@ -237,7 +237,7 @@ class LoopShape:
     def to_dict(self) -> dict[str, object]:
         """JSON-ready data."""
         return {
-            "centre": self.center.tolist(),
+            "center": self.center.tolist(),
             "normal": (self.normal + 0.0).tolist(),
             "radius": self.radius,
             "area": self.area,
