@@ -40,6 +40,23 @@ def test_dir_of_the_package_lists_exactly_the_documented_names() -> None:
     assert not {"Any", "annotations", "import_module", "TYPE_CHECKING"} & set(dir(tubejoin))
 
 
+@pytest.mark.parametrize("name", ["tubejoin.exchange", "tubejoin.mesh.bridge"])
+def test_dir_of_a_subpackage_with_all_lists_its_names(name: str) -> None:
+    module = importlib.import_module(name)
+    assert dir(module) == sorted(module.__all__)
+    assert all(getattr(module, public) is not None for public in module.__all__)
+
+
+def test_no_package_shows_its_typing_imports_in_dir() -> None:
+    import pkgutil
+
+    for info in pkgutil.walk_packages(tubejoin.__path__, "tubejoin."):
+        module = importlib.import_module(info.name) if info.ispkg else None
+        if module is not None and hasattr(module, "__all__"):
+            leaked = {"Any", "annotations", "TYPE_CHECKING"} & set(dir(module))
+            assert not leaked, f"dir({info.name}) shows {sorted(leaked)}"
+
+
 @pytest.mark.parametrize("name", sorted(DOCUMENTED))
 def test_each_documented_name_resolves(name: str) -> None:
     assert getattr(tubejoin, name) is not None

@@ -35,6 +35,13 @@ __all__ = [
     "write_atomic",
 ]
 
+
+def __dir__() -> list[str]:
+    """The documented names (:data:`__all__`), for ``dir()`` and completion: not the typing
+    and ``__future__`` names this module imports."""
+    return sorted(__all__)
+
+
 GLTF_FRAMES = ("metres", "raw")
 """How glTF files place the mesh: ``metres`` (default) puts a root node on it that scales the
 spec's units to metres and turns +Z up into glTF's +Y up; ``raw`` writes the numbers as given."""

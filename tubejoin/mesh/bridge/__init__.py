@@ -71,6 +71,12 @@ __all__ = [
 ]
 
 
+def __dir__() -> list[str]:
+    """The documented names (:data:`__all__`), for ``dir()`` and completion: not the typing
+    and ``__future__`` names this module imports."""
+    return sorted(__all__)
+
+
 def plan(
     vertices: ArrayLike,
     faces: ArrayLike,
