@@ -61,10 +61,9 @@ def test_the_first_set_up_command_can_be_run_again(tmp_path) -> None:
 
 
 def test_every_readme_and_docs_link_to_a_local_file_resolves() -> None:
-    later = {"adapters.md", "catalogue.md"}  # pages of features merged from other branches
     for page in pages():
         for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text(encoding="utf-8")):
-            if target.startswith(("http://", "https://")) or target in later:
+            if target.startswith(("http://", "https://")):
                 continue
             assert (page.parent / target).exists(), f"{page.name}: {target}"
 
