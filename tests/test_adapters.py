@@ -395,6 +395,36 @@ def test_build_reports_printability_warns_and_strict_refuses(tmp_path: Path) -> 
     assert not strict.exists()
 
 
+def test_batch_reports_printability_warns_and_strict_refuses(tmp_path: Path) -> None:
+    thin = tmp_path / "thin.yaml"  # the spec's own min_wall, over the 1 mm lip
+    thin.write_text(yaml.safe_dump(adapter(SOCKET, SPIGOT, name="thin", min_wall=1.5)))
+    plain = tmp_path / "plain.yaml"  # the default 0.8 mm, unless --min-wall
+    plain.write_text(yaml.safe_dump(adapter(SOCKET, SPIGOT, name="plain")))
+    runner = CliRunner()
+    report = tmp_path / "report.json"
+    args = ["batch", str(thin), str(plain), "-j", "1", "--report", str(report)]
+    result = runner.invoke(main, [*args, "-o", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    (line,) = result.stderr.splitlines()  # one warning, for the thin joint only
+    assert line.startswith(f"thin ({thin}): warning: thinnest wall 1 mm at [")
+    assert line.endswith("] is under min_wall 1.5 mm")
+    entries = {e["name"]: e for e in json.loads(report.read_text())["joints"]}
+    assert entries["thin"]["printability"]["min_wall"] == 1.5
+    assert entries["thin"]["printability"]["thinnest_wall"] == pytest.approx(1.0, abs=1e-5)
+    assert entries["thin"]["warnings"] == [result.stderr.split(": warning: ")[1].strip()]
+    assert entries["plain"]["printability"]["min_wall"] == 0.8
+    assert "warnings" not in entries["plain"]
+
+    out = tmp_path / "strict"
+    result = runner.invoke(main, [*args, "-o", str(out), "--min-wall", "1.2", "--strict"])
+    assert result.exit_code == 1
+    entries = {e["name"]: e for e in json.loads(report.read_text())["joints"]}
+    assert {e["status"] for e in entries.values()} == {"failed"}
+    assert "is under min_wall 1.2 mm" in entries["plain"]["message"]
+    assert entries["plain"]["printability"]["min_wall"] == 1.2
+    assert not list(out.iterdir())
+
+
 def test_plain_build_reports_no_printability(tmp_path: Path) -> None:
     result = CliRunner().invoke(
         main, ["build", str(SAMPLES / "elbow.yaml"), "-o", str(tmp_path / "e.stl"), "--json"]

@@ -59,12 +59,19 @@ class BuildOptions:
         Replaces each spec's ``volume_band``.
     gltf_frame : str
         How glTF outputs place the mesh (:data:`tubejoin.exchange.GLTF_FRAMES`).
+    min_wall : float or None
+        The thinnest printable wall in spec units, for every joint (``--min-wall``); ``None``:
+        each spec's own (:func:`tubejoin.mesh.printing.min_wall`).
+    strict : bool
+        A joint whose thinnest wall is under its ``min_wall`` fails instead of being a warning.
     """
 
     max_vertices: int = MAX_VERTICES
     self_check: bool = True
     volume_band: tuple[float, float] | str | None = None
     gltf_frame: str = "metres"
+    min_wall: float | None = None
+    strict: bool = False
 
 
 @dataclass(frozen=True)

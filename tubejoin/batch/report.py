@@ -13,7 +13,7 @@ def result(
     item: BatchItem | Task, status: Status, message: str = "", **values: Any
 ) -> BuildResult:
     """A report entry: ``name, source, status, message, outputs, triangles, volume, genus,
-    seconds``.
+    [printability], [warnings], seconds``.
 
     Parameters
     ----------
@@ -24,26 +24,43 @@ def result(
     message : str
         One line saying why.
     **values
-        The entry's other fields (``triangles``, ``volume``, ``genus``, ``seconds``, ...).
+        The entry's other fields (``triangles``, ``volume``, ``genus``, ``seconds``, ...);
+        ``printability`` (:func:`tubejoin.mesh.printing.judged`) and ``warnings`` (a list of
+        lines) only when given.
     """
     source = item.where if isinstance(item, BatchItem) else item.source
+    counts = {key: values.get(key) for key in ("triangles", "volume", "genus")}
+    counts |= {key: values[key] for key in OPTIONAL_COUNTS if key in values}
     return BuildResult(
         name=item.name,
         source=source,
         status=status,
         message=message,
         outputs=values.get("outputs", []),
-        counts={key: values.get(key) for key in ("triangles", "volume", "genus")},
+        counts=counts,
         seconds=values.get("seconds", 0.0),
     )
+
+
+OPTIONAL_COUNTS = ("printability", "warnings")
+"""Fields of a report entry present only when the joint has them."""
+
+
+def _where(entry: Mapping[str, Any]) -> str:
+    name, source = entry["name"], entry["source"]
+    return name if name == source else f"{name} ({source})"
 
 
 def problem_line(entry: Mapping[str, Any]) -> str:
     """One line for a joint's status: ``name (source): status: message``, the source left out
     when the joint is named by it (``x.yaml#2: invalid: …``)."""
-    name, source = entry["name"], entry["source"]
-    where = name if name == source else f"{name} ({source})"
-    return f"{where}: {entry['status']}: {entry['message']}"
+    return f"{_where(entry)}: {entry['status']}: {entry['message']}"
+
+
+def warning_lines(entry: Mapping[str, Any]) -> list[str]:
+    """One line for each of a joint's warnings: ``name (source): warning: message``, named as
+    :func:`problem_line` names it."""
+    return [f"{_where(entry)}: warning: {line}" for line in entry.get("warnings", ())]
 
 
 def report(results: Sequence[Mapping[str, Any]], summary: Summary, **extra: Any) -> dict[str, Any]:

@@ -70,6 +70,7 @@ def prepare_task(task: Task) -> Prepared | BuildResult:
         report entry when it is ``invalid``, ``failed`` or an ``error``.
     """
     from ..mesh.build import build
+    from ..mesh.printing import judged
 
     started = time.perf_counter()
     values: dict[str, Any] = {}
@@ -83,6 +84,10 @@ def prepare_task(task: Task) -> Prepared | BuildResult:
         report = joint.report
         assert report is not None
         values = {"triangles": report.triangles, "volume": report.volume, "genus": report.genus}
+        printable, report, warning = judged(
+            joint, report, task.options.min_wall, strict=task.options.strict
+        )
+        values |= printable | ({"warnings": [warning]} if warning is not None else {})
         if not report.passed:
             raise CheckFailed(report)
         encoded = [

@@ -16,9 +16,11 @@ from .options import (
     gltf_frame_option,
     json_option,
     max_vertices_option,
+    min_wall_option,
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    strict_option,
     volume_band_option,
 )
 
@@ -118,6 +120,8 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
 @max_vertices_option
 @no_self_check_option
 @volume_band_option
+@min_wall_option
+@strict_option
 @debug_option
 @reports_errors
 def batch_command(
@@ -137,6 +141,8 @@ def batch_command(
     max_vertices: int,
     no_self_check: bool,
     volume_band: tuple[float, float] | str | None,
+    min_wall: float | None,
+    strict: bool,
     debug: bool,
 ) -> None:
     """Build every joint in INPUT... into OUTDIR, in parallel.
@@ -207,6 +213,8 @@ def batch_command(
                         self_check=not no_self_check,
                         volume_band=volume_band,
                         gltf_frame=gltf_frame,
+                        min_wall=min_wall,
+                        strict=strict,
                     ),
                     on_result=None if bar is None else lambda _: bar.update(1),
                     workers=workers,
@@ -250,7 +258,7 @@ def _finish(
     from dataclasses import replace
 
     from ..batch import report
-    from ..batch.report import problem_line
+    from ..batch.report import problem_line, warning_lines
     from ..errors import for_command_line
     from ..exchange import write_atomic
 
@@ -258,6 +266,8 @@ def _finish(
     for entry in results:
         if entry.status.is_problem:
             click.echo(problem_line(entry), err=True)
+        for line in warning_lines(entry):
+            click.echo(line, err=True)
     data = report(results, summary, **extra)
     if report_path is not None:
         text = json.dumps(data, indent=2) + "\n"

@@ -20,9 +20,11 @@ from .options import (
     json_option,
     load_joint_spec,
     max_vertices_option,
+    min_wall_option,
     no_self_check_option,
     overwrite_option,
     reports_errors,
+    strict_option,
     volume_band_option,
 )
 
@@ -85,32 +87,17 @@ def measured_deviation(built: Any) -> float | None:
 
 
 def printability_of(
-    built: Any, spec: Any, report: Any, given: float | None, *, strict: bool
+    built: Any, report: Any, given: float | None, *, strict: bool
 ) -> tuple[dict[str, Any], Any]:
-    """``{"printability": …}`` for the result's counts (empty when not reported:
-    :func:`~tubejoin.mesh.printing.min_wall`) and the report, failed with ``strict`` when the
-    thinnest wall is under ``min_wall`` (else that is a warning on standard error)."""
-    from dataclasses import replace
+    """``{"printability": …}`` for the result's counts and the report, as
+    :func:`~tubejoin.mesh.printing.judged` gives them; a thin wall that is not an error is a
+    warning on standard error."""
+    from ..mesh.printing import judged
 
-    from ..mesh.printing import measure
-    from ..mesh.printing import min_wall as accepted_wall
-
-    floor = accepted_wall(spec, given)
-    if floor is None or not report.passed:
-        return {}, report
-    measured = measure(built)
-    data = {"printability": {**measured.to_dict(), "min_wall": floor}}
-    wall = measured.thinnest_wall
-    if wall is not None and wall < floor:
-        where = ", ".join(f"{x:.4g}" for x in measured.wall_at)
-        message = (
-            f"thinnest wall {wall:.3g} {spec.units} at [{where}] is under min_wall "
-            f"{floor:g} {spec.units}"
-        )
-        if strict:
-            return data, replace(report, failures=[*report.failures, message])
-        click.echo(f"warning: {spec.name}: {message}", err=True)
-    return data, report
+    printable, report, warning = judged(built, report, given, strict=strict)
+    if warning is not None:
+        click.echo(f"warning: {built.spec.name}: {warning}", err=True)
+    return printable, report
 
 
 def summary(result: Mapping[str, Any]) -> str:
@@ -210,17 +197,8 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
 @max_vertices_option
 @no_self_check_option
 @volume_band_option
-@click.option(
-    "--min-wall",
-    "min_wall",
-    type=click.FloatRange(min=0.0, min_open=True),
-    default=None,
-    metavar="LENGTH",
-    help="Thinnest printable wall in spec units; a thinner wall is a warning (an error with "
-    "--strict). Reports printability (thinnest wall, steepest overhang standing on the start "
-    "face), as does a spec with a fit or a min_wall. Default: the spec's min_wall, else 0.8 mm.",
-)
-@click.option("--strict", is_flag=True, help="A wall thinner than --min-wall is an error.")
+@min_wall_option
+@strict_option
 @debug_option
 @reports_errors
 def build_command(
@@ -264,7 +242,7 @@ def build_command(
     )
     report = joint.report
     assert report is not None
-    printable, report = printability_of(joint, joint_spec, report, min_wall, strict=strict)
+    printable, report = printability_of(joint, report, min_wall, strict=strict)
     result = BuildResult(
         name=joint.name,
         source=joint_spec.source or spec,

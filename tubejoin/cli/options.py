@@ -131,6 +131,24 @@ volume_band_option = click.option(
     "spec's volume_band, else 0.5,1.5); off skips that check, for a joint pinched on purpose.",
 )
 
+min_wall_option = click.option(
+    "--min-wall",
+    "min_wall",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    metavar="LENGTH",
+    help="Thinnest printable wall in spec units; a thinner wall is a warning (an error with "
+    "--strict). Reports printability (thinnest wall, steepest overhang standing on the start "
+    "face), as does a spec with a fit or a min_wall. Default: the spec's min_wall, else 0.8 mm.",
+)
+
+strict_option = click.option(
+    "--strict",
+    is_flag=True,
+    help="A wall thinner than --min-wall (or the spec's min_wall) is an error: the joint fails "
+    "and is not written.",
+)
+
 
 joint_option = click.option(
     "--joint",

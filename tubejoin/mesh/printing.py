@@ -8,11 +8,12 @@ when their spec has a ``fit`` or a ``min_wall``, or when asked for a ``min_wall`
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from ..checks import as_stored
+from ..checks import CheckReport, as_stored
 from ..checks.printability import Printability, printability
 from ..spec import Spec
 from ..spec.fit import MM_PER_UNIT
@@ -67,3 +68,50 @@ def min_wall(spec: Any, given: float | None = None) -> float | None:
 def measure(built: Any) -> Printability:
     """The printability of a built mesh as stored (float32), standing on its start face."""
     return printability(as_stored(built.vertices), built.faces, standing_up(built.spec))
+
+
+def judged(
+    built: Any, report: CheckReport, given: float | None = None, *, strict: bool = False
+) -> tuple[dict[str, Any], CheckReport, str | None]:
+    """A built mesh's printability against the thinnest wall accepted (:func:`min_wall`), as
+    ``build`` and each joint of a batch report it.
+
+    Parameters
+    ----------
+    built : Joint, Run or Assembly
+        The built mesh; its ``spec`` gives the stance, units and ``min_wall``.
+    report : CheckReport
+        Its check; a failed one is passed through unmeasured.
+    given : float or None
+        ``--min-wall``, in spec units.
+    strict : bool
+        A wall thinner than accepted fails the check instead of being a warning.
+
+    Returns
+    -------
+    counts : dict
+        ``{"printability": {thinnest_wall, wall_at, overhang, overhang_at, min_wall}}``; empty
+        when printability is not reported or the check failed.
+    report : CheckReport
+        ``report``, with the thin wall among its failures when ``strict``.
+    warning : str or None
+        ``thinnest wall … is under min_wall …`` when the wall is thinner than accepted and not
+        ``strict``; else ``None``.
+    """
+    spec = built.spec
+    floor = min_wall(spec, given)
+    if floor is None or not report.passed:
+        return {}, report, None
+    measured = measure(built)
+    counts = {"printability": {**measured.to_dict(), "min_wall": floor}}
+    wall = measured.thinnest_wall
+    if wall is None or wall >= floor:
+        return counts, report, None
+    where = ", ".join(f"{x:.4g}" for x in measured.wall_at)
+    message = (
+        f"thinnest wall {wall:.3g} {spec.units} at [{where}] is under min_wall "
+        f"{floor:g} {spec.units}"
+    )
+    if strict:
+        return counts, replace(report, failures=[*report.failures, message]), None
+    return counts, report, message
