@@ -163,6 +163,56 @@ def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     assert 'data-status="invalid"' in page and page.count("<tr data-name=") == 3
 
 
+def mesh_scripts(folder: Path) -> dict[str, dict]:
+    """The payload of each mesh script of a catalogue, by the mesh's name."""
+    payloads = {}
+    for path in sorted((folder / "catalogue").glob("mesh-*.js")):
+        text = path.read_text()
+        payload = json.loads(text[text.index(",") + 1 : text.rindex(")")])
+        payloads[payload["name"]] = payload
+    return payloads
+
+
+def test_the_3d_view_of_a_joint_from_a_spec_carries_its_ports_and_centre_curve(
+    built: Path,
+) -> None:
+    """As ``tubejoin view`` draws them: both end rings (radius 4 about z, at z = 0 and at the
+    joint's length) and the centre curve between them, for each joint of a multi-document file
+    (``file#index``)."""
+    payloads = mesh_scripts(built)
+    for name, length in (("short", 20), ("long", 40)):
+        loops = [np.reshape(loop, (-1, 3)) for loop in payloads[name]["loops"]]
+        (line,) = (np.reshape(line, (-1, 3)) for line in payloads[name]["lines"])
+        assert [float(loop[:, 2].mean()) for loop in loops] == pytest.approx([0, length])
+        for loop in loops:
+            np.testing.assert_allclose(np.hypot(loop[:, 0], loop[:, 1]), 4.0, rtol=1e-6)
+        np.testing.assert_allclose(line[[0, -1], 2], [0, length], atol=1e-9)
+
+
+def test_the_overlay_of_a_gltf_mesh_is_in_its_metres(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("one.yaml").write_text(straight("one"))
+    args = ["batch", "one.yaml", "-o", "out", "--format", "glb", "--catalogue"]
+    assert CliRunner().invoke(main, args).exit_code == 0
+    payload = mesh_scripts(tmp_path / "out")["one"]
+    assert payload["units"] == "m"
+    loop = np.reshape(payload["loops"][0], (-1, 3))
+    # 4 mm, to the payload's five decimals
+    np.testing.assert_allclose(np.hypot(loop[:, 0], loop[:, 1]), 0.004, atol=1e-5)
+    assert np.abs(loop[:, 2]).max() < 1e-5
+
+
+def test_no_overlay_where_the_spec_changed_since_the_batch(built: Path, tmp_path: Path) -> None:
+    from tubejoin.batch.catalogue import write_catalogue
+
+    report = json.loads((built / "report.json").read_text())
+    spec = built.parent / "specs" / "two.yaml"
+    spec.write_text(spec.read_text().replace("segments: 12", "segments: 16"))
+    write_catalogue(report, tmp_path / "page", report_folder=built)
+    payloads = mesh_scripts(tmp_path / "page")
+    assert payloads["short"]["loops"] == payloads["long"]["loops"] == []
+
+
 def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
     built: Path, tmp_path: Path, monkeypatch
 ) -> None:

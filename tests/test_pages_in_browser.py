@@ -188,6 +188,20 @@ def test_opening_a_joint_draws_it_and_dragging_orbits_it(driver: Any, batch: Pat
     np.testing.assert_array_equal(silhouette(screenshot(canvas)), shape)
 
 
+def test_an_opened_joint_toggles_its_ports_and_centre_curve(driver: Any, batch: Path) -> None:
+    from selenium.webdriver.common.by import By
+
+    visit(driver, batch / "index.html")
+    canvas = open_view(driver, "elbow-90")
+    labels = [b.text for b in driver.find_elements(By.CSS_SELECTOR, "#joint-view .toolbar button")]
+    assert "Ports and centre curve" in labels
+    toggle = driver.find_element(By.XPATH, "//button[text()='Ports and centre curve']")
+    shown = screenshot(canvas)
+    toggle.click()
+    assert toggle.get_attribute("aria-pressed") == "false"
+    assert np.abs(screenshot(canvas) - shown).max() > 0.2  # the red construction went away
+
+
 def test_a_failed_joint_shows_its_message_and_location(driver: Any, batch: Path) -> None:
     entries = {j["name"]: j for j in report(batch)["joints"]}
     visit(driver, batch / "index.html")

@@ -19,12 +19,17 @@ import html
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from urllib.parse import quote
 
 from ..exchange import write_atomic
 from ..results import STATUSES
+from ..spec import AnySpec
 from ..text import counted
+from .plan import file_items
+
+if TYPE_CHECKING:
+    from ..preview import Overlay
 
 CATALOGUE_ASSETS = "catalogue"
 """The folder beside ``index.html`` that holds the meshes' scripts."""
@@ -82,14 +87,49 @@ def _number(value: Any, digits: int) -> tuple[str, str]:
     return repr(float(value)), f"{value:,.{digits}f}"
 
 
-def _mesh_payload(path: Path, name: str) -> dict[str, Any]:
-    """The viewer's payload of one written mesh file, +Z up (:func:`~.exchange.load.z_up`)."""
+def _mesh_payload(path: Path, name: str, spec: AnySpec | None = None) -> dict[str, Any]:
+    """The viewer's payload of one written mesh file, +Z up (:func:`~.exchange.load.z_up`),
+    with the ports and centre curve of ``spec`` over it (:func:`_overlay`)."""
     from ..exchange.load import declared_units, load_mesh, z_up
     from ..preview.page import mesh_payload
 
     vertices, faces = load_mesh(path, keep_order=True)
     units = declared_units(path)
-    return mesh_payload(z_up(path, vertices), faces, name=name, units=units)
+    overlay = None if spec is None else _overlay(spec, units, len(faces))
+    return mesh_payload(z_up(path, vertices), faces, name=name, units=units, overlay=overlay)
+
+
+def _overlay(spec: AnySpec, units: str | None, triangles: int) -> Overlay | None:
+    """The construction ``tubejoin view`` draws over a joint (:func:`~.preview.built_overlay`:
+    its ports, end rings and centre curves), of ``spec`` rebuilt without its check, in the
+    mesh file's ``units`` (spec units when the file declares none: a glTF file's metres are
+    :math:`s_{spec} / s_{file}` times the spec's numbers, :data:`METRES_PER_UNIT`).
+
+    ``None`` when it cannot be drawn on the file: the spec no longer builds, or builds to
+    another number of triangles than ``triangles`` (it changed since the batch), or the file's
+    units are not known.
+    """
+    from ..errors import TubejoinError
+    from ..exchange.gltf import METRES_PER_UNIT
+    from ..mesh.build import build
+    from ..preview import Overlay, built_overlay
+
+    scale = 1.0
+    if units is not None and units != spec.units:
+        if units not in METRES_PER_UNIT:
+            return None
+        scale = METRES_PER_UNIT[spec.units] / METRES_PER_UNIT[units]
+    try:
+        built = build(spec, check_mesh=False)
+    except TubejoinError:
+        return None
+    if len(built.faces) != triangles:
+        return None
+    drawn = built_overlay(built)
+    return Overlay(
+        loops=[loop * scale for loop in drawn.loops],
+        dashed=[line * scale for line in drawn.dashed],
+    )
 
 
 class _Assets:
@@ -104,10 +144,29 @@ class _Assets:
         self.meshes: dict[Path, str] = {}
         self.specs: dict[str, str] = {}
         self.spec_keys: dict[Path, str] = {}
+        self.joints: dict[Path, dict[tuple[str, int | None], AnySpec]] = {}
 
-    def mesh(self, outputs: Iterable[str]) -> str | None:
+    def joint_spec(self, entry: Mapping[str, Any]) -> AnySpec | None:
+        """The validated spec of a report entry, read from its ``source`` as the batch read it
+        (:func:`~.plan.file_items`: a document or a fittings file's joint, defaults merged);
+        ``None`` when the file is gone or the joint is not in it or not valid."""
+        source = str(entry.get("source", ""))
+        path = _locate(_spec_file(source), self.search)
+        if path is None:
+            return None
+        if path not in self.joints:
+            items = file_items(path, self.page_folder, ())
+            self.joints[path] = {
+                (item.name, item.index): item.spec for item in items if item.spec is not None
+            }
+        _, sep, tail = source.rpartition("#")
+        index = int(tail) if sep and tail.isdigit() else None
+        return self.joints[path].get((str(entry.get("name", "")), index))
+
+    def mesh(self, outputs: Iterable[str], entry: Mapping[str, Any] | None = None) -> str | None:
         """The key of the script of the first mesh of ``outputs`` (:data:`MESH_ORDER`), written
-        when first asked for; ``None`` when there is none or it cannot be read."""
+        when first asked for, with the construction of ``entry``'s spec over it when it has one
+        (:func:`_overlay`); ``None`` when there is none or it cannot be read."""
         from ..exchange.load import MeshLoadError
         from ..preview.page import inline_json
 
@@ -117,7 +176,8 @@ class _Assets:
         if path is None or path in self.meshes:
             return None if path is None else self.meshes[path] or None
         try:
-            payload = inline_json(_mesh_payload(path, path.stem))
+            spec = None if entry is None else self.joint_spec(entry)
+            payload = inline_json(_mesh_payload(path, path.stem, spec))
         except MeshLoadError:
             self.meshes[path] = ""
             return None
@@ -156,7 +216,7 @@ def _row(entry: Mapping[str, Any], assets: _Assets) -> str:
     outputs = [str(o) for o in entry.get("outputs") or ()]
     problem = status in ("invalid", "failed", "error")
     located = f"{source}: {message}" if problem else ""
-    mesh = assets.mesh(outputs)
+    mesh = assets.mesh(outputs, entry)
     spec = assets.spec(source)
     picture = next((p for p in outputs if p.lower().endswith(".png")), None)
     picture_path = None if picture is None else _locate(picture, assets.search)
