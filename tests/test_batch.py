@@ -367,6 +367,9 @@ def test_usage_errors(tmp_path: Path) -> None:
     spec = write(tmp_path / "a.yaml", straight("a"))
     assert invoke(spec, "-o", tmp_path / "o", "--format", "stl,xyz").exit_code == 2
     assert "unknown format 'xyz'" in invoke(spec, "-o", tmp_path / "o", "--format", "xyz").stderr
+    result = invoke(spec, "-o", tmp_path / "o", "--format", "png")  # docs/catalogue.md says so
+    assert result.exit_code == 2
+    assert "unknown format 'png' (pictures come from --preview)" in result.stderr
     assert invoke(spec, "-o", spec).exit_code == 2  # OUTDIR is a file
     assert invoke(tmp_path / "missing.yaml", "-o", tmp_path / "o").exit_code == 2
     (tmp_path / "empty").mkdir()

@@ -45,13 +45,15 @@ class ShardType(click.ParamType):
 
 
 def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[str, ...]:
+    from ..batch import PREVIEW_FORMAT
     from ..exchange import EXPORTERS
 
     formats = tuple(dict.fromkeys(f.strip().lower() for f in value.split(",") if f.strip()))
     unknown = [f for f in formats if f not in EXPORTERS]
     if unknown or not formats:
+        hint = " (pictures come from --preview)" if PREVIEW_FORMAT in unknown else ""
         raise click.BadParameter(
-            f"unknown format {', '.join(map(repr, unknown)) or '(none)'}; "
+            f"unknown format {', '.join(map(repr, unknown)) or '(none)'}{hint}; "
             f"expected a comma-separated list of: {', '.join(EXPORTERS)}"
         )
     return formats
