@@ -7,10 +7,14 @@ failed, from Chrome's DevTools log, not from the page's own code.
 
 from __future__ import annotations
 
+import contextlib
+import http.server
 import io
 import json
 import os
 import shutil
+import threading
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -96,11 +100,35 @@ def logged(driver: Any) -> Visit:
     return visit
 
 
-def visit(driver: Any, path: Path) -> Visit:
-    """Load ``path`` as a ``file://`` URL (waits for the load event) and what it logged."""
+def visit(driver: Any, path: Path | str) -> Visit:
+    """Load ``path`` as a ``file://`` URL, or a URL as it is (waits for the load event), and
+    what it logged."""
     logged(driver)  # forget the last page's
-    driver.get(path.resolve().as_uri())
+    driver.get(path if isinstance(path, str) else path.resolve().as_uri())
     return logged(driver)
+
+
+@contextlib.contextmanager
+def served(folder: Path) -> Iterator[str]:
+    """``folder`` on a static web server (Python's ``http.server``, in a thread) on
+    127.0.0.1 at a free port: its base URL, ending in ``/``."""
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def __init__(self, *args: Any, **kwargs: Any) -> None:
+            super().__init__(*args, directory=os.fspath(folder), **kwargs)
+
+        def log_message(self, format: str, *args: Any) -> None:
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}/"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join()
 
 
 def screenshot(element: Any) -> np.ndarray:

@@ -38,9 +38,13 @@ def straight(name: str, length: float = 20) -> str:
     )
 
 
+NO_ICON = '<link rel="icon" href="data:,">'
+"""The empty inline icon each page has, so that a web server is not asked for /favicon.ico."""
+
+
 def urls(page: str) -> list[str]:
     """Every ``src``/``href`` attribute and CSS ``url()`` of a page's markup (the inline
-    scripts' text aside)."""
+    scripts' text aside), but for the empty icon :data:`NO_ICON`, which asks for nothing."""
     from lxml import html
 
     tree = html.fromstring(page)
@@ -48,7 +52,7 @@ def urls(page: str) -> list[str]:
         value
         for element in tree.iter()
         for key, value in element.items()
-        if key in ("src", "href")
+        if key in ("src", "href") and not (element.tag == "link" and value == "data:,")
     ]
     for style in tree.iter("style"):
         found += re.findall(r"url\(([^)]*)\)", style.text or "")
@@ -89,6 +93,7 @@ def test_view_writes_one_page_that_names_no_url(tmp_path: Path, monkeypatch) -> 
     assert opened == []  # -o: written, not opened
     text = page.read_text()
     assert urls(text) == []
+    assert NO_ICON in text.split("</head>")[0]
     assert "fetch(" not in text and "import(" not in text
     data = json.loads(re.search(r'id="mesh">(.*?)</script>', text, re.S).group(1))
     positions = np.frombuffer(base64.b64decode(data["positions"]), "<f4").reshape(-1, 3)
@@ -152,6 +157,7 @@ def built(tmp_path: Path, monkeypatch) -> Path:
 
 def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     page = (built / "index.html").read_text()
+    assert NO_ICON in page.split("</head>")[0]
     links = urls(page)
     assert sorted(links) == sorted(
         f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from browser import chromium, logged, screenshot, silhouette, visit
+from browser import chromium, logged, screenshot, served, silhouette, visit
 from click.testing import CliRunner
 
 from tubejoin.batch.catalogue import write_catalogue
@@ -97,6 +97,29 @@ def test_the_catalogue_loads_offline_and_cleanly(driver: Any, batch: Path) -> No
     assert seen.remote == []
     assert seen.requests[0].endswith("/index.html")
     assert visible_names(driver) == [joint["name"] for joint in report(batch)["joints"]]
+
+
+def test_the_pages_load_cleanly_from_a_web_server(
+    driver: Any, batch: Path, tmp_path: Path
+) -> None:
+    """As from ``file://``: no console error (a page without an icon logs the server's 404 for
+    /favicon.ico), no failed request, nothing but this server asked for."""
+    from selenium.webdriver.common.by import By
+
+    spec = Path(__file__).resolve().parent.parent / "samples" / "elbow.yaml"
+    result = CliRunner().invoke(main, ["view", str(spec), "-o", str(batch / "elbow.html")])
+    assert result.exit_code == 0, result.output
+    with served(batch) as base:
+        for page in ("index.html", "elbow.html"):
+            seen = visit(driver, base + page)
+            assert seen.errors == [] and seen.failures == [], page
+            assert seen.remote == [] and all(url.startswith(base) for url in seen.requests)
+        driver.get(base + "index.html")
+        open_view(driver, "elbow-90")
+        seen = logged(driver)
+        assert seen.errors == [] and seen.failures == [] and seen.remote == []
+        assert any(url.startswith(base + "catalogue/mesh-") for url in seen.requests)
+        assert driver.find_element(By.CSS_SELECTOR, "#joint-view canvas")
 
 
 def test_every_thumbnail_decodes(driver: Any, batch: Path) -> None:

@@ -262,7 +262,7 @@ def _summary_line(summary: Mapping[str, Any]) -> str:
 
 def catalogue_page(report: Mapping[str, Any], assets: _Assets) -> str:
     """The HTML of ``index.html`` for ``report`` (a batch's JSON report)."""
-    from ..preview.page import asset_text, inline_json, inline_script, three_version
+    from ..preview.page import NO_ICON, asset_text, inline_json, inline_script, three_version
 
     esc = html.escape
     summary = report.get("summary") or {}
@@ -283,7 +283,7 @@ def catalogue_page(report: Mapping[str, Any], assets: _Assets) -> str:
         "<!DOCTYPE html>\n"
         '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-        f"<title>{title}</title>\n<style>\n{asset_text('page.css')}\n</style>\n</head>\n<body>\n"
+        f"{NO_ICON}\n<title>{title}</title>\n<style>\n{asset_text('page.css')}\n</style>\n</head>\n<body>\n"
         f'<header><h1>{title}</h1><p class="summary" id="summary">'
         f"{esc(_summary_line(summary))}</p>"
         f'<span class="note">three.js {three_version()}</span></header>\n'

@@ -101,6 +101,11 @@ def mesh_payload(
     }
 
 
+NO_ICON = '<link rel="icon" href="data:,">'
+"""An empty inline icon: without one, a browser asks a web server for ``/favicon.ico`` and logs
+its 404 as a console error."""
+
+
 def inline_json(data: Any) -> str:
     """``data`` as JSON safe inside a ``<script>`` element in any tokenizer state: every ``<``
     written as ``\\u003c``, so neither ``</script`` nor ``<!--`` can end or change it."""
@@ -127,7 +132,7 @@ def viewer_page(payload: Mapping[str, Any], *, title: str | None = None) -> str:
         "<!DOCTYPE html>\n"
         '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-        f"<title>{heading}</title>\n"
+        f"{NO_ICON}\n<title>{heading}</title>\n"
         f"<style>\n{asset_text('page.css')}\n</style>\n</head>\n"
         '<body class="single">\n'
         f'<header><h1>{heading}</h1><span class="note">tubejoin viewer · three.js '
