@@ -248,6 +248,61 @@ def test_the_view_page_is_one_file_that_draws(driver: Any, tmp_path: Path) -> No
     assert "tee" in driver.find_element(By.ID, "spec").text
 
 
+def bounding_sphere_in_view(driver: Any) -> float:
+    """How much of the view's narrower field of view the mesh's bounding sphere fills: the
+    sine of its angular radius seen from the camera over that of half the field,
+    :math:`(r / d) / \\sin(\\min(\\varphi_v, \\varphi_h) / 2)`, with
+    :math:`\\tan(\\varphi_h / 2) = a \\tan(\\varphi_v / 2)` for the aspect ratio :math:`a`;
+    at most 1 where all of it is in view."""
+    return driver.execute_script(
+        """const view = window.tubejoinView, camera = view.camera, sphere = view.sphere;
+        const v = camera.fov * Math.PI / 180;
+        const h = 2 * Math.atan(Math.tan(v / 2) * camera.aspect);
+        const canvas = view.canvas;
+        if (Math.abs(camera.aspect - canvas.width / canvas.height) > 1e-6) return NaN;
+        const d = camera.position.distanceTo(sphere.center);
+        return (sphere.radius / d) / Math.sin(Math.min(v, h) / 2);"""
+    )
+
+
+def framed(pixels: np.ndarray) -> bool:
+    """The silhouette keeps off every edge of the picture."""
+    shape = silhouette(pixels)
+    return shape.any() and not (
+        shape[0].any() or shape[-1].any() or shape[:, 0].any() or shape[:, -1].any()
+    )
+
+
+def test_the_first_view_fits_a_tall_part_and_so_do_reset_and_resize(
+    driver: Any, tmp_path: Path
+) -> None:
+    """The camera stands back far enough for the bounding sphere to fit in the vertical and
+    the horizontal field of view, on opening, after a resize to a narrow window and on
+    reset (the hose adapter is 3.4 times as tall as it is wide)."""
+    from selenium.webdriver.common.by import By
+
+    spec = Path(__file__).resolve().parent.parent / "samples" / "hose-barb-19.yaml"
+    page = tmp_path / "hose.html"
+    result = CliRunner().invoke(main, ["view", str(spec), "-o", str(page)])
+    assert result.exit_code == 0, result.output
+    size = driver.get_window_size()
+    try:
+        visit(driver, page)
+        canvas = driver.find_element(By.CSS_SELECTOR, "#view canvas")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+        driver.set_window_size(500, 900)  # narrower than tall: the horizontal field binds
+        driver.execute_script("window.dispatchEvent(new Event('resize'))")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+        drag(driver, canvas, 120, 60)
+        driver.execute_script("window.tubejoinView.reset()")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+    finally:
+        driver.set_window_size(size["width"], size["height"])
+
+
 def test_a_thousand_joints_load_within_the_budget(
     driver: Any, batch: Path, tmp_path: Path
 ) -> None:

@@ -3,6 +3,9 @@
    Nothing is fetched: the mesh arrives as base64 typed arrays. */
 (function () {
   'use strict';
+  var FOV = 35;  /* vertical field of view, degrees */
+  var MARGIN = 1.05;  /* the first view stands this much farther back than the sphere's fit */
+  var LOOK = [1.6, -2.2, 1.4];  /* from the centre toward the camera of the first view */
 
   function decode(text, Type) {
     var bytes = Uint8Array.from(atob(text), function (c) { return c.charCodeAt(0); });
@@ -72,9 +75,18 @@
     geometry.computeBoundingSphere();
     var sphere = geometry.boundingSphere;
     var radius = Math.max(sphere.radius, 1e-9);
-    var camera = new T.PerspectiveCamera(35, width / height, radius / 100, radius * 100);
+    var camera = new T.PerspectiveCamera(FOV, width / height, radius / 100, radius * 100);
     camera.up.set(0, 0, 1);
-    camera.position.copy(sphere.center).add(new T.Vector3(1.6, -2.2, 1.4).multiplyScalar(radius * 0.9));
+    var look = new T.Vector3().fromArray(LOOK).normalize();
+    /* The distance at which the bounding sphere fills the narrower of the vertical field v and
+       the horizontal field h, tan(h/2) = aspect tan(v/2): r / sin(min(v, h)/2), with a margin. */
+    function fitting() {
+      var v = camera.fov * Math.PI / 180;
+      var h = 2 * Math.atan(Math.tan(v / 2) * camera.aspect);
+      return MARGIN * radius / Math.sin(Math.min(v, h) / 2);
+    }
+    var fitted = fitting();
+    camera.position.copy(sphere.center).addScaledVector(look, fitted);
     scene.add(camera);
     scene.add(new T.AmbientLight(0xffffff, 0.9));
     var head = new T.DirectionalLight(0xffffff, 1.6);
@@ -91,8 +103,16 @@
     controls.saveState();
     function draw() { renderer.render(scene, camera); }
     controls.addEventListener('change', draw);
+    /* The first view, framed for the canvas's present shape. */
+    function reset() {
+      controls.reset();
+      fitted = fitting();
+      camera.position.copy(sphere.center).addScaledVector(look, fitted);
+      controls.update();
+      draw();
+    }
 
-    button(bar, 'Reset view', null, function () { controls.reset(); draw(); });
+    button(bar, 'Reset view', null, reset);
     button(bar, 'Wireframe', false, function () { wire.visible = !wire.visible; draw(); return wire.visible; });
     if ((payload.loops || []).length + (payload.lines || []).length) {
       button(bar, 'Ports and centre curve', true, function () {
@@ -105,13 +125,20 @@
       renderer.setSize(w, h);
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
+      /* Keep the direction and the zoom relative to the fit: the distance scales with it. */
+      var now = fitting();
+      camera.position.sub(controls.target).multiplyScalar(now / fitted).add(controls.target);
+      fitted = now;
+      controls.update();
       draw();
     }
     window.addEventListener('resize', resize);
     resize();
     return {
       canvas: renderer.domElement,
-      reset: function () { controls.reset(); draw(); },
+      camera: camera,
+      sphere: sphere,
+      reset: reset,
       dispose: function () {
         window.removeEventListener('resize', resize);
         controls.dispose();
