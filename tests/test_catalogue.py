@@ -236,6 +236,19 @@ def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
     assert len(links) == 4 and all((page / link).resolve().is_file() for link in links)
 
 
+def test_catalogue_keeps_an_existing_page_unless_overwrite(built: Path) -> None:
+    index = built / "index.html"
+    index.write_text("mine")
+    args = ["catalogue", str(built / "report.json"), "-o", str(built)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2
+    assert result.output == f"tubejoin: error: {index}: exists (use --overwrite to replace it)\n"
+    assert index.read_text() == "mine"
+    result = CliRunner().invoke(main, [*args, "--overwrite"])
+    assert result.exit_code == 0, result.output
+    assert index.read_text().startswith("<!DOCTYPE html>")
+
+
 def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
     cases = {
         "missing.json": (None, "missing.json: no such file"),

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from .options import debug_option, reports_errors
+from .options import debug_option, overwrite_option, reports_errors
 
 
 def read_report(path: Path) -> dict:
@@ -70,24 +70,30 @@ def _number_or_none(value: object, field: str, path: Path) -> None:
     type=click.Path(file_okay=False, path_type=Path),
     help="Folder for index.html and its catalogue/ of meshes; created when missing.",
 )
+@overwrite_option
 @debug_option
 @reports_errors
-def catalogue_command(report_path: Path, outdir: Path, debug: bool) -> None:
+def catalogue_command(report_path: Path, outdir: Path, overwrite: bool, debug: bool) -> None:
     """Write OUTDIR/index.html, a page of every joint in the batch report REPORT.json, without
     building any joint again.
 
     The page shows each joint's preview picture (batch --preview), figures, source, failure
     and files; it filters, searches, sorts, and opens a joint in 3-D. It works offline and from
     file://. Relative paths in the report are looked up from the current folder, then from the
-    report's folder.
+    report's folder. An existing OUTDIR/index.html is kept unless --overwrite (exit 2, nothing
+    written).
     """
     import time
 
     from ..batch.catalogue import write_catalogue
+    from ..errors import OutputExists
     from ..text import counted
 
     started = time.perf_counter()
     report = read_report(report_path)
+    index = outdir / "index.html"
+    if not overwrite and index.exists():
+        raise OutputExists(os.fspath(index))
     meshes: list[Path] = []
     folder = report_path.parent
     write_catalogue(report, outdir, report_folder=folder, on_mesh=meshes.append)
