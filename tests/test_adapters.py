@@ -347,6 +347,10 @@ BAD = [
     ({"start": {"fit": {**SOCKET, "taper": 45}}}, "start.fit.taper: must be <= 30"),
     ({"start": {"fit": {**SOCKET, "depth": -1}}}, "start.fit.depth: must be >= 0"),
     ({"end": {"fit": {**SPIGOT, "barbs": {"count": 0, "height": 1, "length": 1}}}}, "barbs.count"),
+    (
+        {"end": {"fit": {**SPIGOT, "barbs": {"count": 3, "height": 12, "length": 3}}}},
+        "end.fit.barbs.height: 12 is more than the length 3: a ridge rising steeper than 45°",
+    ),
     ({"start": {"fit": {**SOCKET, "grip": 1}}}, "start.fit.grip: unknown key"),
     ({"min_wall": 0}, "min_wall: must be > 0"),
 ]

@@ -36,9 +36,17 @@ DEPTH = 1.5
 """Default depth, in pipe diameters."""
 
 
+MAX_BARB_SLOPE = 1.0
+"""Largest ``height / length`` of a barb: its rising side at most 45° from the spigot's axis. A
+steeper side is an overhang past 45° where it faces down (a spigot at the top of a part standing
+on its start face), which printers do not lay without support, and too steep a ramp to push a
+hose over."""
+
+
 @dataclass(frozen=True)
 class Barbs:
-    """``count`` sawtooth ridges of ``height`` rising over ``length`` toward the joint."""
+    """``count`` sawtooth ridges of ``height`` rising over ``length`` toward the joint, the
+    height at most :data:`MAX_BARB_SLOPE` times the length."""
 
     count: int
     height: float
@@ -51,6 +59,12 @@ class Barbs:
             height=fields.number(self.height, "height", exclusive_minimum=0.0),
             length=fields.number(self.length, "length", exclusive_minimum=0.0),
         )
+        if self.height > MAX_BARB_SLOPE * self.length:
+            raise SpecError(
+                "height",
+                f"{fields.fmt(self.height)} is more than the length {fields.fmt(self.length)}: "
+                "a ridge rising steeper than 45° can be neither printed nor pushed into a hose",
+            )
 
 
 @dataclass(frozen=True)
@@ -336,7 +350,11 @@ def fit_schema() -> dict[str, Any]:
                 "description": "A spigot's sawtooth ridges.",
                 "properties": {
                     "count": {"type": "integer", "minimum": 1},
-                    "height": {"type": "number", "exclusiveMinimum": 0},
+                    "height": {
+                        "type": "number",
+                        "exclusiveMinimum": 0,
+                        "description": "Rise of each ridge; at most its length (45°).",
+                    },
                     "length": {"type": "number", "exclusiveMinimum": 0},
                 },
             },
