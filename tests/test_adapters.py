@@ -332,7 +332,12 @@ def test_aquarium_tee_sample_matches_a_manifold3d_union_of_revolved_profiles() -
 
 
 BAD = [
-    ({"start": {"radius": 5}}, "start.fit: give fit or radius"),
+    ({"start": {"radius": 5}}, "start.fit: give fit or radius/diameter/profile, not both"),
+    ({"start": {"diameter": 10}}, "start.fit: give fit or radius/diameter/profile, not both"),
+    (
+        {"start": {"profile": {"shape": "rectangle", "width": 9, "height": 9}}},
+        "start.fit: give fit or radius/diameter/profile, not both",
+    ),
     ({"start": {"extend": 5}}, "start.fit: give fit or extend"),
     ({"wall": None}, "start.fit: needs a wall"),
     ({"start": {"fit": {**SOCKET, "stop": 2.5}}}, "start.fit.stop: 2.5 is wider than the wall"),

@@ -249,6 +249,14 @@ def test_catalogue_keeps_an_existing_page_unless_overwrite(built: Path) -> None:
     assert index.read_text().startswith("<!DOCTYPE html>")
 
 
+def test_the_summary_of_one_joint_is_singular() -> None:
+    from tubejoin.batch.catalogue import _summary_line
+
+    assert _summary_line({"joints": 1, "ok": 1, "triangles": 1, "seconds": 0.1}) == (
+        "1 joint: 1 ok; 1 triangle; 0.1 s"
+    )
+
+
 def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
     cases = {
         "missing.json": (None, "missing.json: no such file"),

@@ -138,3 +138,6 @@ def test_status_is_its_string() -> None:
     summary.counts[Status.FAILED] += 1
     assert summary.to_dict()["ok"] == 1 and not summary.passed
     assert summary.line().startswith("batch: 2 joints: 1 built, 0 skipped, 1 failed;")
+    one = Summary(joints=1, triangles=1)
+    one.counts[Status.OK] = 1
+    assert one.line() == "batch: 1 joint: 1 built, 0 skipped; 1 triangle; 0.0 s"

@@ -254,7 +254,7 @@ def _summary_line(summary: Mapping[str, Any]) -> str:
     seconds = summary.get("seconds")
     parts = [counted(joints, "joint") + (f": {counts}" if counts else "")]
     if triangles is not None:
-        parts.append(f"{int(triangles):,} triangles")
+        parts.append(counted(int(triangles), "triangle"))
     if seconds is not None:
         parts.append(f"{float(seconds):.1f} s")
     return "; ".join(parts)

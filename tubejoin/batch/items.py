@@ -8,6 +8,7 @@ from typing import Any
 from ..limits import MAX_VERTICES
 from ..results import PROBLEMS, STATUSES, Status
 from ..spec import AnySpec
+from ..text import counted
 
 
 @dataclass(frozen=True)
@@ -125,8 +126,8 @@ class Summary:
         parts += [f"{self.not_run} not run"] if self.not_run else []
         parts += [f"interrupted by {self.interrupted}"] if self.interrupted else []
         return (
-            f"batch: {self.joints} joints: {', '.join(parts)}; "
-            f"{self.triangles:,} triangles; {self.seconds:.1f} s"
+            f"batch: {counted(self.joints, 'joint')}: {', '.join(parts)}; "
+            f"{counted(self.triangles, 'triangle')}; {self.seconds:.1f} s"
         )
 
     def to_dict(self) -> dict[str, Any]:

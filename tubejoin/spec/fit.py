@@ -258,8 +258,8 @@ def fitted_end(tube_end: Any) -> Fit | None:
     if fit.wall is not None and tube_end.radius is not None:
         return fit  # resolved already (a copy of a resolved end)
     if tube_end.radius is not None or tube_end.profile is not None:
-        given = "radius" if tube_end.radius is not None else "profile"
-        raise SpecError("fit", f"give fit or {given} (or diameter), not both")
+        # a diameter is a radius by now: the section names what is exclusive with the fit
+        raise SpecError("fit", "give fit or radius/diameter/profile, not both")
     if tube_end.extend:
         raise SpecError("fit", "give fit or extend, not both (the fitted sleeve lies there)")
     return fit
