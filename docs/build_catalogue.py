@@ -29,10 +29,10 @@ ROOT = Path(__file__).resolve().parent.parent
 SITE = ROOT / "docs" / "catalogue"
 SHRINK = 4
 """Each side of a picture is divided by this (block means of the 1024×768 previews)."""
-MAX_MESH_BYTES = 120_000
-"""The samples' six larger meshes (adapter-32-25, arc-elbow, handrail, hollow-elbow, pipe-run,
-square-to-round: 150 to 470 kB each) show their picture only, which keeps the example at
-2.1 MB instead of 3.8 MB."""
+MAX_MESH_BYTES = 132_000
+"""The samples' larger meshes (their scripts, ports and centre curves included, over this many
+bytes: adapter-32-25, arc-elbow, handrail, hollow-elbow, pipe-run, square-to-round and others)
+show their picture only, which keeps the example at 2.7 MB; 22 of the 33 samples open in 3-D."""
 
 
 def shrunk(path: Path) -> bytes:
