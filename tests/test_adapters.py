@@ -332,7 +332,12 @@ def test_aquarium_tee_sample_matches_a_manifold3d_union_of_revolved_profiles() -
 
 
 BAD = [
-    ({"start": {"radius": 5}}, "start.fit: give fit or radius"),
+    ({"start": {"radius": 5}}, "start.fit: give fit or radius/diameter/profile, not both"),
+    ({"start": {"diameter": 10}}, "start.fit: give fit or radius/diameter/profile, not both"),
+    (
+        {"start": {"profile": {"shape": "rectangle", "width": 9, "height": 9}}},
+        "start.fit: give fit or radius/diameter/profile, not both",
+    ),
     ({"start": {"extend": 5}}, "start.fit: give fit or extend"),
     ({"wall": None}, "start.fit: needs a wall"),
     ({"start": {"fit": {**SOCKET, "stop": 2.5}}}, "start.fit.stop: 2.5 is wider than the wall"),
@@ -347,6 +352,10 @@ BAD = [
     ({"start": {"fit": {**SOCKET, "taper": 45}}}, "start.fit.taper: must be <= 30"),
     ({"start": {"fit": {**SOCKET, "depth": -1}}}, "start.fit.depth: must be >= 0"),
     ({"end": {"fit": {**SPIGOT, "barbs": {"count": 0, "height": 1, "length": 1}}}}, "barbs.count"),
+    (
+        {"end": {"fit": {**SPIGOT, "barbs": {"count": 3, "height": 12, "length": 3}}}},
+        "end.fit.barbs.height: 12 is more than the length 3: a ridge rising steeper than 45°",
+    ),
     ({"start": {"fit": {**SOCKET, "grip": 1}}}, "start.fit.grip: unknown key"),
     ({"min_wall": 0}, "min_wall: must be > 0"),
 ]
@@ -393,6 +402,36 @@ def test_build_reports_printability_warns_and_strict_refuses(tmp_path: Path) -> 
     assert result.exit_code == 1
     assert "is under min_wall 1.5 mm" in result.stderr
     assert not strict.exists()
+
+
+def test_batch_reports_printability_warns_and_strict_refuses(tmp_path: Path) -> None:
+    thin = tmp_path / "thin.yaml"  # the spec's own min_wall, over the 1 mm lip
+    thin.write_text(yaml.safe_dump(adapter(SOCKET, SPIGOT, name="thin", min_wall=1.5)))
+    plain = tmp_path / "plain.yaml"  # the default 0.8 mm, unless --min-wall
+    plain.write_text(yaml.safe_dump(adapter(SOCKET, SPIGOT, name="plain")))
+    runner = CliRunner()
+    report = tmp_path / "report.json"
+    args = ["batch", str(thin), str(plain), "-j", "1", "--report", str(report)]
+    result = runner.invoke(main, [*args, "-o", str(tmp_path / "out")])
+    assert result.exit_code == 0, result.output
+    (line,) = result.stderr.splitlines()  # one warning, for the thin joint only
+    assert line.startswith(f"thin ({thin}): warning: thinnest wall 1 mm at [")
+    assert line.endswith("] is under min_wall 1.5 mm")
+    entries = {e["name"]: e for e in json.loads(report.read_text())["joints"]}
+    assert entries["thin"]["printability"]["min_wall"] == 1.5
+    assert entries["thin"]["printability"]["thinnest_wall"] == pytest.approx(1.0, abs=1e-5)
+    assert entries["thin"]["warnings"] == [result.stderr.split(": warning: ")[1].strip()]
+    assert entries["plain"]["printability"]["min_wall"] == 0.8
+    assert "warnings" not in entries["plain"]
+
+    out = tmp_path / "strict"
+    result = runner.invoke(main, [*args, "-o", str(out), "--min-wall", "1.2", "--strict"])
+    assert result.exit_code == 1
+    entries = {e["name"]: e for e in json.loads(report.read_text())["joints"]}
+    assert {e["status"] for e in entries.values()} == {"failed"}
+    assert "is under min_wall 1.2 mm" in entries["plain"]["message"]
+    assert entries["plain"]["printability"]["min_wall"] == 1.2
+    assert not list(out.iterdir())
 
 
 def test_plain_build_reports_no_printability(tmp_path: Path) -> None:

@@ -38,9 +38,13 @@ def straight(name: str, length: float = 20) -> str:
     )
 
 
+NO_ICON = '<link rel="icon" href="data:,">'
+"""The empty inline icon each page has, so that a web server is not asked for /favicon.ico."""
+
+
 def urls(page: str) -> list[str]:
     """Every ``src``/``href`` attribute and CSS ``url()`` of a page's markup (the inline
-    scripts' text aside)."""
+    scripts' text aside), but for the empty icon :data:`NO_ICON`, which asks for nothing."""
     from lxml import html
 
     tree = html.fromstring(page)
@@ -48,7 +52,7 @@ def urls(page: str) -> list[str]:
         value
         for element in tree.iter()
         for key, value in element.items()
-        if key in ("src", "href")
+        if key in ("src", "href") and not (element.tag == "link" and value == "data:,")
     ]
     for style in tree.iter("style"):
         found += re.findall(r"url\(([^)]*)\)", style.text or "")
@@ -89,6 +93,7 @@ def test_view_writes_one_page_that_names_no_url(tmp_path: Path, monkeypatch) -> 
     assert opened == []  # -o: written, not opened
     text = page.read_text()
     assert urls(text) == []
+    assert NO_ICON in text.split("</head>")[0]
     assert "fetch(" not in text and "import(" not in text
     data = json.loads(re.search(r'id="mesh">(.*?)</script>', text, re.S).group(1))
     positions = np.frombuffer(base64.b64decode(data["positions"]), "<f4").reshape(-1, 3)
@@ -152,6 +157,7 @@ def built(tmp_path: Path, monkeypatch) -> Path:
 
 def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     page = (built / "index.html").read_text()
+    assert NO_ICON in page.split("</head>")[0]
     links = urls(page)
     assert sorted(links) == sorted(
         f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")
@@ -161,6 +167,56 @@ def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     assert meshes == ["mesh-0.js", "mesh-1.js"]
     assert "start.radius: must be &gt; 0, got -4" in page
     assert 'data-status="invalid"' in page and page.count("<tr data-name=") == 3
+
+
+def mesh_scripts(folder: Path) -> dict[str, dict]:
+    """The payload of each mesh script of a catalogue, by the mesh's name."""
+    payloads = {}
+    for path in sorted((folder / "catalogue").glob("mesh-*.js")):
+        text = path.read_text()
+        payload = json.loads(text[text.index(",") + 1 : text.rindex(")")])
+        payloads[payload["name"]] = payload
+    return payloads
+
+
+def test_the_3d_view_of_a_joint_from_a_spec_carries_its_ports_and_centre_curve(
+    built: Path,
+) -> None:
+    """As ``tubejoin view`` draws them: both end rings (radius 4 about z, at z = 0 and at the
+    joint's length) and the centre curve between them, for each joint of a multi-document file
+    (``file#index``)."""
+    payloads = mesh_scripts(built)
+    for name, length in (("short", 20), ("long", 40)):
+        loops = [np.reshape(loop, (-1, 3)) for loop in payloads[name]["loops"]]
+        (line,) = (np.reshape(line, (-1, 3)) for line in payloads[name]["lines"])
+        assert [float(loop[:, 2].mean()) for loop in loops] == pytest.approx([0, length])
+        for loop in loops:
+            np.testing.assert_allclose(np.hypot(loop[:, 0], loop[:, 1]), 4.0, rtol=1e-6)
+        np.testing.assert_allclose(line[[0, -1], 2], [0, length], atol=1e-9)
+
+
+def test_the_overlay_of_a_gltf_mesh_is_in_its_metres(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("one.yaml").write_text(straight("one"))
+    args = ["batch", "one.yaml", "-o", "out", "--format", "glb", "--catalogue"]
+    assert CliRunner().invoke(main, args).exit_code == 0
+    payload = mesh_scripts(tmp_path / "out")["one"]
+    assert payload["units"] == "m"
+    loop = np.reshape(payload["loops"][0], (-1, 3))
+    # 4 mm, to the payload's five decimals
+    np.testing.assert_allclose(np.hypot(loop[:, 0], loop[:, 1]), 0.004, atol=1e-5)
+    assert np.abs(loop[:, 2]).max() < 1e-5
+
+
+def test_no_overlay_where_the_spec_changed_since_the_batch(built: Path, tmp_path: Path) -> None:
+    from tubejoin.batch.catalogue import write_catalogue
+
+    report = json.loads((built / "report.json").read_text())
+    spec = built.parent / "specs" / "two.yaml"
+    spec.write_text(spec.read_text().replace("segments: 12", "segments: 16"))
+    write_catalogue(report, tmp_path / "page", report_folder=built)
+    payloads = mesh_scripts(tmp_path / "page")
+    assert payloads["short"]["loops"] == payloads["long"]["loops"] == []
 
 
 def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
@@ -178,6 +234,27 @@ def test_catalogue_rebuilds_the_page_from_the_report_elsewhere(
     )
     links = urls((page / "index.html").read_text())  # ...but beside the report
     assert len(links) == 4 and all((page / link).resolve().is_file() for link in links)
+
+
+def test_catalogue_keeps_an_existing_page_unless_overwrite(built: Path) -> None:
+    index = built / "index.html"
+    index.write_text("mine")
+    args = ["catalogue", str(built / "report.json"), "-o", str(built)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2
+    assert result.output == f"tubejoin: error: {index}: exists (use --overwrite to replace it)\n"
+    assert index.read_text() == "mine"
+    result = CliRunner().invoke(main, [*args, "--overwrite"])
+    assert result.exit_code == 0, result.output
+    assert index.read_text().startswith("<!DOCTYPE html>")
+
+
+def test_the_summary_of_one_joint_is_singular() -> None:
+    from tubejoin.batch.catalogue import _summary_line
+
+    assert _summary_line({"joints": 1, "ok": 1, "triangles": 1, "seconds": 0.1}) == (
+        "1 joint: 1 ok; 1 triangle; 0.1 s"
+    )
 
 
 def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:

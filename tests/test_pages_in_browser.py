@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from browser import chromium, logged, screenshot, silhouette, visit
+from browser import chromium, logged, screenshot, served, silhouette, visit
 from click.testing import CliRunner
 
 from tubejoin.batch.catalogue import write_catalogue
@@ -97,6 +97,29 @@ def test_the_catalogue_loads_offline_and_cleanly(driver: Any, batch: Path) -> No
     assert seen.remote == []
     assert seen.requests[0].endswith("/index.html")
     assert visible_names(driver) == [joint["name"] for joint in report(batch)["joints"]]
+
+
+def test_the_pages_load_cleanly_from_a_web_server(
+    driver: Any, batch: Path, tmp_path: Path
+) -> None:
+    """As from ``file://``: no console error (a page without an icon logs the server's 404 for
+    /favicon.ico), no failed request, nothing but this server asked for."""
+    from selenium.webdriver.common.by import By
+
+    spec = Path(__file__).resolve().parent.parent / "samples" / "elbow.yaml"
+    result = CliRunner().invoke(main, ["view", str(spec), "-o", str(batch / "elbow.html")])
+    assert result.exit_code == 0, result.output
+    with served(batch) as base:
+        for page in ("index.html", "elbow.html"):
+            seen = visit(driver, base + page)
+            assert seen.errors == [] and seen.failures == [], page
+            assert seen.remote == [] and all(url.startswith(base) for url in seen.requests)
+        driver.get(base + "index.html")
+        open_view(driver, "elbow-90")
+        seen = logged(driver)
+        assert seen.errors == [] and seen.failures == [] and seen.remote == []
+        assert any(url.startswith(base + "catalogue/mesh-") for url in seen.requests)
+        assert driver.find_element(By.CSS_SELECTOR, "#joint-view canvas")
 
 
 def test_every_thumbnail_decodes(driver: Any, batch: Path) -> None:
@@ -188,6 +211,20 @@ def test_opening_a_joint_draws_it_and_dragging_orbits_it(driver: Any, batch: Pat
     np.testing.assert_array_equal(silhouette(screenshot(canvas)), shape)
 
 
+def test_an_opened_joint_toggles_its_ports_and_centre_curve(driver: Any, batch: Path) -> None:
+    from selenium.webdriver.common.by import By
+
+    visit(driver, batch / "index.html")
+    canvas = open_view(driver, "elbow-90")
+    labels = [b.text for b in driver.find_elements(By.CSS_SELECTOR, "#joint-view .toolbar button")]
+    assert "Ports and centre curve" in labels
+    toggle = driver.find_element(By.XPATH, "//button[text()='Ports and centre curve']")
+    shown = screenshot(canvas)
+    toggle.click()
+    assert toggle.get_attribute("aria-pressed") == "false"
+    assert np.abs(screenshot(canvas) - shown).max() > 0.2  # the red construction went away
+
+
 def test_a_failed_joint_shows_its_message_and_location(driver: Any, batch: Path) -> None:
     entries = {j["name"]: j for j in report(batch)["joints"]}
     visit(driver, batch / "index.html")
@@ -209,6 +246,61 @@ def test_the_view_page_is_one_file_that_draws(driver: Any, tmp_path: Path) -> No
     pixels = screenshot(canvas)
     assert pixels.std() > 0.05 and 0.03 < silhouette(pixels).mean() < 0.8
     assert "tee" in driver.find_element(By.ID, "spec").text
+
+
+def bounding_sphere_in_view(driver: Any) -> float:
+    """How much of the view's narrower field of view the mesh's bounding sphere fills: the
+    sine of its angular radius seen from the camera over that of half the field,
+    :math:`(r / d) / \\sin(\\min(\\varphi_v, \\varphi_h) / 2)`, with
+    :math:`\\tan(\\varphi_h / 2) = a \\tan(\\varphi_v / 2)` for the aspect ratio :math:`a`;
+    at most 1 where all of it is in view."""
+    return driver.execute_script(
+        """const view = window.tubejoinView, camera = view.camera, sphere = view.sphere;
+        const v = camera.fov * Math.PI / 180;
+        const h = 2 * Math.atan(Math.tan(v / 2) * camera.aspect);
+        const canvas = view.canvas;
+        if (Math.abs(camera.aspect - canvas.width / canvas.height) > 1e-6) return NaN;
+        const d = camera.position.distanceTo(sphere.center);
+        return (sphere.radius / d) / Math.sin(Math.min(v, h) / 2);"""
+    )
+
+
+def framed(pixels: np.ndarray) -> bool:
+    """The silhouette keeps off every edge of the picture."""
+    shape = silhouette(pixels)
+    return shape.any() and not (
+        shape[0].any() or shape[-1].any() or shape[:, 0].any() or shape[:, -1].any()
+    )
+
+
+def test_the_first_view_fits_a_tall_part_and_so_do_reset_and_resize(
+    driver: Any, tmp_path: Path
+) -> None:
+    """The camera stands back far enough for the bounding sphere to fit in the vertical and
+    the horizontal field of view, on opening, after a resize to a narrow window and on
+    reset (the hose adapter is 3.4 times as tall as it is wide)."""
+    from selenium.webdriver.common.by import By
+
+    spec = Path(__file__).resolve().parent.parent / "samples" / "hose-barb-19.yaml"
+    page = tmp_path / "hose.html"
+    result = CliRunner().invoke(main, ["view", str(spec), "-o", str(page)])
+    assert result.exit_code == 0, result.output
+    size = driver.get_window_size()
+    try:
+        visit(driver, page)
+        canvas = driver.find_element(By.CSS_SELECTOR, "#view canvas")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+        driver.set_window_size(500, 900)  # narrower than tall: the horizontal field binds
+        driver.execute_script("window.dispatchEvent(new Event('resize'))")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+        drag(driver, canvas, 120, 60)
+        driver.execute_script("window.tubejoinView.reset()")
+        assert 0.85 < bounding_sphere_in_view(driver) <= 1.0
+        assert framed(screenshot(canvas))
+    finally:
+        driver.set_window_size(size["width"], size["height"])
 
 
 def test_a_thousand_joints_load_within_the_budget(

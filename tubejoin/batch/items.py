@@ -8,6 +8,7 @@ from typing import Any
 from ..limits import MAX_VERTICES
 from ..results import PROBLEMS, STATUSES, Status
 from ..spec import AnySpec
+from ..text import counted
 
 
 @dataclass(frozen=True)
@@ -59,12 +60,19 @@ class BuildOptions:
         Replaces each spec's ``volume_band``.
     gltf_frame : str
         How glTF outputs place the mesh (:data:`tubejoin.exchange.GLTF_FRAMES`).
+    min_wall : float or None
+        The thinnest printable wall in spec units, for every joint (``--min-wall``); ``None``:
+        each spec's own (:func:`tubejoin.mesh.printing.min_wall`).
+    strict : bool
+        A joint whose thinnest wall is under its ``min_wall`` fails instead of being a warning.
     """
 
     max_vertices: int = MAX_VERTICES
     self_check: bool = True
     volume_band: tuple[float, float] | str | None = None
     gltf_frame: str = "metres"
+    min_wall: float | None = None
+    strict: bool = False
 
 
 @dataclass(frozen=True)
@@ -118,8 +126,8 @@ class Summary:
         parts += [f"{self.not_run} not run"] if self.not_run else []
         parts += [f"interrupted by {self.interrupted}"] if self.interrupted else []
         return (
-            f"batch: {self.joints} joints: {', '.join(parts)}; "
-            f"{self.triangles:,} triangles; {self.seconds:.1f} s"
+            f"batch: {counted(self.joints, 'joint')}: {', '.join(parts)}; "
+            f"{counted(self.triangles, 'triangle')}; {self.seconds:.1f} s"
         )
 
     def to_dict(self) -> dict[str, Any]:
