@@ -487,6 +487,30 @@ def test_preview_section_cuts_away_half_through_the_axis(tmp_path: Path) -> None
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.parametrize("sample", ["tee", "handrail"])
+def test_preview_section_cuts_runs_and_fittings_through_their_first_port(sample: str) -> None:
+    """A run given by a ``path`` (here a closed loop) stands on its first port (centre, travel
+    tangent), as a fitting does on its first part's (both raised AttributeError): the cut keeps
+    the half behind the plane, a closed solid smaller than the whole."""
+    from tubejoin.mesh.printing import standing
+    from tubejoin.preview.section import cut_built
+
+    built = tubejoin.build(tubejoin.load_spec(SAMPLES / f"{sample}.yaml"))
+    first = built.spec.parts[0] if sample == "tee" else built.spec
+    origin, up = standing(built.spec)
+    np.testing.assert_array_equal(origin, first.ports[0].center)
+    np.testing.assert_array_equal(up, first.ports[0].tangent)
+    vertices, faces = cut_built(built, "front")
+    assert vertices[:, 1].min() >= -1e-6
+    half = manifold3d.Manifold(
+        manifold3d.Mesh(
+            vert_properties=vertices.astype(np.float32), tri_verts=faces.astype(np.uint32)
+        )
+    )
+    assert half.status() == manifold3d.Error.NoError
+    assert 0.2 * built.report.volume < half.volume() < 0.9 * built.report.volume
+
+
 def test_a_fit_on_one_end_keeps_the_other_ends_extend(tmp_path: Path) -> None:
     """A socket at the start and a plain end with ``extend: 10``: the plain end's sleeve is in the
     mesh (it reaches z = 70), in every format (the OBJ's texture layout counts its rows)."""

@@ -37,7 +37,7 @@ def standing(spec: Any) -> tuple[np.ndarray, np.ndarray]:
     start = getattr(first, "start", None)
     if start is not None:
         return np.asarray(start.center, float), np.asarray(start.direction, float)
-    port = first.path[0]
+    port = first.ports[0]  # a run given by a path
     return np.asarray(port.center, float), np.asarray(port.tangent, float)
 
 
