@@ -35,6 +35,7 @@ from ..typed import BoolArray, FloatArray, IntArray
 from .broad import CHUNK_PAIRS, box_pairs
 from .neighbours import beside_plane, corners_in, share_edge_fold, share_vertex_meet
 from .predicates import normals_and_minors, plane_sides
+from .proven import proven_clusters, remember
 from .triangles import meet, one_side, triangle_pairs_intersect
 
 if TYPE_CHECKING:
@@ -86,15 +87,23 @@ def self_intersections(
     tests = TriangleTests(vertices, faces)
     if limit is None:
         pieces = _candidates(tests, vertices, faces, structure, chunk)
-        return _sorted_unique([tests.intersecting(pairs) for pairs in pieces], len(faces))
-    found = _limited(tests, _candidates(tests, vertices, faces, structure, chunk), limit)
-    if len(found) >= limit and structure is not None:
-        # stopped at the limit: count as before the certificate's extra proofs (which only
-        # drop pairs that are apart, but move where a limited search stops), so that "at
-        # least N pairs" stays the number it was
-        plain = _candidates(tests, vertices, faces, structure, chunk, extra=False)
-        found = _limited(tests, plain, limit)
+        found = _sorted_unique([tests.intersecting(pairs) for pairs in pieces], len(faces))
+    else:
+        found = _limited(tests, _candidates(tests, vertices, faces, structure, chunk), limit)
+        if len(found) >= limit and structure is not None:
+            # stopped at the limit: count as before the certificate's extra proofs and the
+            # proven parts (which only drop pairs that are apart, but move where a limited
+            # search stops), so that "at least N pairs" stays the number it was
+            plain = _candidates(tests, vertices, faces, structure, chunk, extra=False)
+            found = _limited(tests, plain, limit)
+    if not len(found) and len(faces) <= REMEMBERED_FACES:
+        remember(vertices, faces)
     return found
+
+
+REMEMBERED_FACES = 1 << 18
+"""Largest mesh whose freedom from self-intersection :func:`self_intersections` remembers
+(:mod:`.proven`; hashing it costs at most a few milliseconds)."""
 
 
 def _candidates(
@@ -108,16 +117,33 @@ def _candidates(
 ) -> Iterator[IntArray]:
     """The candidate pairs, in pieces: every box-overlapping pair without a structure; else
     the certificate's far pairs, then the pairs of its uncleared faces."""
-    if structure is None:
+    if structure is None or not (structure.grids or (extra and structure.parts)):
         return box_pairs(tests.lower, tests.upper, chunk=chunk)
-    from .structured import certify
+    pieces: Iterator[IntArray]
+    if structure.grids:
+        from .structured import certify
 
-    certificate = certify(vertices, faces, structure, extra=extra)
-    pieces = certificate.far_pairs(chunk)
-    if certificate.uncleared.any():
-        uncleared = box_pairs(tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk)
-        pieces = itertools.chain(pieces, uncleared)
+        certificate = certify(vertices, faces, structure, extra=extra)
+        pieces = certificate.far_pairs(chunk)
+        if certificate.uncleared.any():
+            uncleared = box_pairs(
+                tests.lower, tests.upper, active=certificate.uncleared, chunk=chunk
+            )
+            pieces = itertools.chain(pieces, uncleared)
+    else:
+        pieces = box_pairs(tests.lower, tests.upper, chunk=chunk)
+    if extra and structure.parts:
+        clusters = proven_clusters(vertices, faces, structure.parts)
+        if (clusters >= 0).any():
+            pieces = _across(pieces, clusters)
     return pieces
+
+
+def _across(pieces: Iterable[IntArray], clusters: IntArray) -> Iterator[IntArray]:
+    """``pieces`` without the pairs of two faces of one proven part (:mod:`.proven`)."""
+    for pairs in pieces:
+        first, second = clusters[pairs[:, 0]], clusters[pairs[:, 1]]
+        yield pairs[(first < 0) | (first != second)]
 
 
 def _limited(tests: TriangleTests, pieces: Iterable[IntArray], limit: int) -> IntArray:

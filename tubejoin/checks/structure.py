@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..typed import IntArray
+from ..typed import FloatArray, IntArray
 
 __all__ = ["Grid", "MeshStructure", "verify"]
 
@@ -61,9 +61,19 @@ class Grid:
 
 @dataclass(frozen=True, eq=False)
 class MeshStructure:
-    """The grids a mesh is made of; faces in none of them are tested in general."""
+    """The grids a mesh is made of; faces in none of them are tested in general.
 
-    grids: tuple[Grid, ...]
+    Attributes
+    ----------
+    grids : tuple of Grid
+    parts : tuple of ((n, 3) float, (m, 3) int)
+        Meshes (stored vertices, faces) whose faces this mesh may keep unchanged, as a union
+        keeps its parts': two faces of one of them are not tested against each other if the
+        checker itself found it free of self-intersection (:mod:`.proven`).
+    """
+
+    grids: tuple[Grid, ...] = ()
+    parts: tuple[tuple[FloatArray, IntArray], ...] = ()
 
 
 _VERIFIED: dict[int, tuple[Grid, int, bool]] = {}

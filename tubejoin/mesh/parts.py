@@ -255,6 +255,16 @@ def fitting_genus(specs: tuple[Spec | RunSpec, ...], exposed: list[np.ndarray]) 
     return None if hollow_ports == 0 else loops + hollow_ports - 1
 
 
+def _union_structure(parts: tuple[Joint | Run, ...]) -> Any:
+    """What a union declares to its check: the parts its faces come from, each checked before
+    it (:mod:`~tubejoin.checks.proven`). Bores and collars are not: certifying them first costs
+    more than it saves (manifold3d merges a straight bore's coplanar facets, so few of its faces
+    survive unchanged)."""
+    from ..checks.structure import MeshStructure
+
+    return MeshStructure(parts=tuple((as_stored(part.vertices), part.faces) for part in parts))
+
+
 def _part_failure(name: str, report: CheckReport) -> CheckReport:
     return replace(report, failures=[f"part {name}: {failure}" for failure in report.failures])
 
@@ -413,6 +423,7 @@ def build_parts(
             expected_genus=genus,
             self_check=self_check,
             locate=partial(locate_union_faces, names, union.ids),
+            structure=_union_structure(built),
         )
         if report.intersections:
             for repaired in sliver_repairs(union):
