@@ -22,8 +22,12 @@ The conventions (docs/index.md, "Examples are tests"):
   printed thousands separator; ``1.8799e-05`` needs the printed exponent), timings (a number
   followed by `` s``) not at all, a word ``...`` stands for any one word (a count that depends
   on a dependency's version) and a line ``...`` for any number of lines.
-- A ```` ```python ```` block runs, the page's blocks in order in one namespace, in the same
-  folder; ``<!-- fragment -->`` before it only compiles it.
+- A ```` ```python ```` block runs in a fresh namespace (each block stands alone, as a reader
+  copies it), the page's blocks in order in one temporary folder holding a copy of
+  ``samples/``; ``<!-- fragment -->`` before it only compiles it. What it prints is compared
+  with its ``# prints: <line>`` comments, in order, by the console rules (numbers to the digits
+  shown, ``...``); a block without them must print nothing, so no output is shown that is not
+  checked.
 - Any other fence (``sh``, ``bash``, ``json``, none) is text, not run.
 """
 
@@ -41,6 +45,7 @@ _FENCE = re.compile(r"^```(\S*)\s*$")
 _NUMBER = re.compile(r"(?<![\w.])-?\d[\d,]*(?:\.\d+)?(?:e[-+]?\d+)?(?![\w])")
 _TIMING = re.compile(r"(?<![\w.])\d[\d,]*(?:\.\d+)? s\b")
 _PIP = re.compile(r"^pip install \S+(?: \S+)* && ")
+_PRINTS = re.compile(r"#\s*prints:\s?(.*)$")
 _FAILURE = re.compile(r"^(?:tubejoin: error: |\S.*?: (?:FAILED|invalid|failed|error): )")
 
 
@@ -176,3 +181,13 @@ def output_matches(expected: list[str], printed: list[str]) -> bool:
         and line_matches(expected[0], printed[0])
         and output_matches(expected[1:], printed[1:])
     )
+
+
+def printed_lines(block: Block) -> list[str]:
+    """The lines a python block shows it prints: its ``# prints: <line>`` comments, in order."""
+    found = []
+    for line in block.text.splitlines():
+        shown = _PRINTS.search(line)
+        if shown:
+            found.append(shown.group(1).rstrip())
+    return found

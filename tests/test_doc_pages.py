@@ -150,3 +150,11 @@ def test_an_ellipsis_line_stands_for_any_lines() -> None:
 )
 def test_a_command_showing_an_error_or_failed_verdict_must_fail(shown, fails) -> None:
     assert Command("tubejoin ...", shown, 1).fails is fails
+
+
+def test_a_python_block_shows_what_it_prints_in_prints_comments() -> None:
+    from doc_examples import Block, printed_lines
+
+    text = "x = 1\nprint(x)  # prints: 1\n# prints: a line, ... words\nprint('# not')\n"
+    assert printed_lines(Block("python", text, 1, False)) == ["1", "a line, ... words"]
+    assert printed_lines(Block("python", "print(2)  # 2\n", 1, False)) == []

@@ -1,6 +1,7 @@
 """Every example of README.md and docs/*.md runs as the page shows it (tests/doc_examples.py
 holds the conventions): specs are built and pass their check, console commands print the lines
-shown and exit as they show, Python blocks run.
+shown and exit as they show, Python blocks run and print the lines their ``# prints:``
+comments show.
 
 Exit status: a console command whose shown lines hold an error or a verdict other than ok
 (``tubejoin: error: ...``, ``<file>: FAILED: ...``, ``<joint> (<file>): invalid|failed|error:
@@ -9,6 +10,8 @@ Exit status: a console command whose shown lines hold an error or a verdict othe
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import shutil
 import subprocess
@@ -17,7 +20,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from doc_examples import ROOT, blocks, commands, output_matches, pages
+from doc_examples import ROOT, blocks, commands, output_matches, pages, printed_lines
 
 import tubejoin
 from tubejoin.batch import file_items
@@ -123,10 +126,19 @@ def test_every_console_command_prints_the_lines_shown(page: Path, folder: Path) 
 
 
 @pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_every_python_block_runs(page: Path, folder: Path) -> None:
-    namespace: dict[str, object] = {"__name__": "__doc_example__"}
+def test_every_python_block_runs_and_prints_the_lines_shown(page: Path, folder: Path) -> None:
     for block in (b for b in blocks(page) if b.language == "python"):
         where = f"{_ids(page)}:{block.line}"
         code = compile(block.text, where, "exec")
-        if not block.fragment:
+        if block.fragment:
+            continue
+        namespace: dict[str, object] = {"__name__": "__doc_example__"}
+        with contextlib.redirect_stdout(io.StringIO()) as captured:
             exec(code, namespace)
+        text = captured.getvalue()
+        printed = [line.rstrip() for line in text.rstrip("\n").split("\n")] if text else []
+        expected = printed_lines(block)
+        assert output_matches(expected, printed), (
+            where + ": shown (# prints:):\n  " + "\n  ".join(expected) + "\n"
+            "printed:\n  " + "\n  ".join(printed)
+        )
