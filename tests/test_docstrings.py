@@ -13,6 +13,7 @@ full ``tubejoin.`` name (``:func:`tubejoin.mesh.layout...```) must name somethin
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import importlib
 import inspect
@@ -22,7 +23,7 @@ from dataclasses import is_dataclass
 from types import ModuleType
 
 import pytest
-from doc_examples import ROOT
+from doc_examples import ROOT, blocks
 
 import tubejoin
 
@@ -165,6 +166,54 @@ def test_the_api_page_names_every_public_name() -> None:
         assert f"### `{module.__name__}`" in page
         for name in module.__all__:
             assert f"| `{name}` |" in page, f"docs/api.md does not list {module.__name__}.{name}"
+
+
+def api_table_names(page: str) -> dict[str, list[str]]:
+    """The names each ``### `module``` table of docs/api.md lists, by module."""
+    tables: dict[str, list[str]] = {}
+    module = None
+    for line in page.splitlines():
+        heading = re.match(r"### `(tubejoin[\w.]*)`$", line)
+        if heading:
+            module = heading.group(1)
+            tables.setdefault(module, [])
+        elif line.startswith("## "):
+            module = None
+        elif module and (row := re.match(r"\| `(\w+)` \|", line)):
+            tables[module].append(row.group(1))
+    return tables
+
+
+def example_identifiers(text: str) -> set[str]:
+    """Every identifier a piece of Python code uses: names, attributes and imported names (not
+    words in its comments or strings)."""
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Name):
+            found.add(node.id)
+        elif isinstance(node, ast.Attribute):
+            found.add(node.attr)
+        elif isinstance(node, ast.alias):
+            found |= {node.name.rpartition(".")[2], node.asname or node.name}
+    return found
+
+
+def test_every_public_name_is_used_in_a_runnable_example_of_the_api_page() -> None:
+    page = ROOT / "docs" / "api.md"
+    tables = api_table_names(page.read_text(encoding="utf-8"))
+    assert set(tables) == {module.__name__ for module in public_modules()}
+    used: set[str] = set()
+    for block in blocks(page):
+        if block.language == "python" and not block.fragment:
+            used |= example_identifiers(block.text)
+    unused = [f"{module}.{name}" for module, names in tables.items() for name in names]
+    unused = [name for name in unused if name.rpartition(".")[2] not in used]
+    assert unused == [], "no runnable example of docs/api.md uses " + ", ".join(unused)
+
+
+def test_the_identifiers_of_an_example_are_its_code_not_its_comments() -> None:
+    code = "import numpy as np\nfrom a.b import c\nx = np.d(c.e)  # f\ny = 'g'\n"
+    assert example_identifiers(code) == {"numpy", "np", "c", "x", "d", "e", "y"}
 
 
 _REFERENCE = re.compile(r":(?:func|meth|class|mod|data|attr|exc|obj):`~?(tubejoin(?:\.\w+)+)`")
