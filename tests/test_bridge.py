@@ -554,9 +554,50 @@ def test_failures_are_located_by_tube_rows_and_slices() -> None:
     along_5 = np.all((column == 5) | (column == 6), axis=1)
     chosen = block[along_5 & np.isin(strip, [2, 3])]
     assert len(chosen) == 4  # two triangles per quad, two strips
-    message = locate_bridge_faces(bridged.groups, bridged.tubes, [*chosen, 4, 3])
+    message = locate_bridge_faces(bridged.groups, bridged.tubes, [*chosen, 4, 3], bridged.layouts)
     assert message == "tube 0 (loops 0–1) rows 2–4, slices 5–5; original faces 3, 4"
     across_seam = block[np.all((column == 15) | (column == 0), axis=1) & (strip == 0)]
-    assert locate_bridge_faces(bridged.groups, bridged.tubes, across_seam) == (
+    assert locate_bridge_faces(bridged.groups, bridged.tubes, across_seam, bridged.layouts) == (
         "tube 0 (loops 0–1) rows 0–1, slices 15–15"
     )
+
+
+def test_each_bridged_tube_is_a_tube_layout_open_at_both_ends() -> None:
+    """A bridged tube is built as every form is, through one TubeLayout: its wall (no caps),
+    whose faces, mapped to the bridged mesh's vertices, are the tube's face block; whose grids
+    are the declared ones; whose ring rows are the input's own vertices; between bores, wound
+    inward and its texture mirrored."""
+    from tubejoin.checks.structure import verify
+    from tubejoin.mesh.bridge import bridge
+
+    mesh = placed(hollow_stub(), [0, 0, 0], [0, 0, 1])
+    other = placed(hollow_stub(), END_CENTRE, [-1, 0, 0])
+    vertices, faces = joined(mesh, other)
+    bridged = bridge(vertices, faces, samples=7)
+    assert bridged.report.passed
+    assert len(bridged.layouts) == 2 and {layout.inward for layout in bridged.layouts} == {
+        False,
+        True,
+    }
+    for number, (layout, index) in enumerate(zip(bridged.layouts, bridged.indices, strict=True)):
+        assert layout.open_ends
+        rows, tube_faces, _ = layout.mesh()
+        np.testing.assert_array_equal(
+            bridged.faces[bridged.groups == number + 1], index[tube_faces]
+        )
+        np.testing.assert_array_equal(bridged.vertices[index], rows)
+        tube = bridged.tubes[number]
+        np.testing.assert_array_equal(rows[: len(tube.start.ring)], vertices[tube.start.ring])
+        for grid in layout.structure().grids:
+            assert verify(grid, tube_faces)
+        around = layout.texture().around
+        first = np.linalg.norm(np.diff(rows[: len(tube.start.ring)], axis=0), axis=1)
+        fraction = (
+            first[0]
+            / np.linalg.norm(
+                np.roll(rows[: len(tube.start.ring)], -1, axis=0) - rows[: len(tube.start.ring)],
+                axis=1,
+            ).sum()
+        )
+        expected = (-fraction) % 1.0 if layout.inward else fraction
+        assert around[1] == pytest.approx(expected, abs=1e-12)

@@ -26,7 +26,8 @@ layout
     How one tube's mesh is made: its outer segments, the inner ones of a hollow tube, sleeves,
     rims and a closed loop's frame shift (:class:`.tube.TubeLayout`). It gives the mesh, the
     structure declared to the checker, the texture coordinates, the volume estimate, the
-    failure locator and the bore.
+    failure locator and the bore. Joints, runs, loops, a fitting's parts and bores, and each
+    bridged tube (open at both ends onto the input's loops) are each one layout.
 joint
     A start ring and an end ring joined by one segment (or an ``arc`` split into exact pieces,
     past 90° or as many as a tolerance needs):
@@ -44,7 +45,8 @@ fitting
     Parts united into one solid, minus their bores when hollow (:mod:`.parts`): a tee, a wye,
     a cross; its result is an ``Assembly``.
 bridge
-    Tubes between pairs of a mesh's open boundary loops, stitched into it (:mod:`.bridge`).
+    Tubes between pairs of a mesh's open boundary loops, each a layout of one segment between
+    the loops' own rings, stitched into it by vertex index (:mod:`.bridge`).
 
 The public entry is :func:`.build.build`, above every builder; shared pieces (pairing, volume,
 layout, loft) lie below them, so the imports form a DAG (``[tool.importlinter]``).

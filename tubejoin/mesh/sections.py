@@ -52,6 +52,9 @@ class Section:
     own_count : int or None
         With ``samples``: the vertex count of the section's own placement, which the ring
         keeps (:attr:`segments`).
+    given : (n, 3) float or None
+        The ring's vertices as another mesh has them (a bridged loop's, :func:`given_section`),
+        kept exactly; the section has no profile then.
 
     The sampling (:attr:`profile`) is made when first asked for: a circle's ring, cap and
     area need none of it.
@@ -65,6 +68,7 @@ class Section:
     radius: float | None = None
     samples: ProfileSamples | None = None
     own_count: int | None = None
+    given: FloatArray | None = None
 
     @property
     def segments(self) -> int:
@@ -107,6 +111,8 @@ class Section:
     @cached_property
     def vertices(self) -> FloatArray:
         """``(n, 3)`` ring vertices (see the module docstring)."""
+        if self.given is not None:
+            return self.given
         if self.radius is not None:
             return ring_points(self.center, self.tangent, self.seam, self.radius, self.count)
         from ..geometry.profiles import to_ring
@@ -120,6 +126,17 @@ def polygon_area(points: ArrayLike) -> float:
     points = np.asarray(points, dtype=np.float64)
     x, y = points[:, 0], points[:, 1]
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def given_section(ring: ArrayLike, tangent: ArrayLike) -> Section:
+    """A ring another mesh already has, ``(n, 3)``, vertex 0 its seam, travelled along the unit
+    ``tangent`` (a bridged loop's): its vertices are kept exactly."""
+    ring = np.asarray(ring, dtype=np.float64)
+    tangent = np.asarray(tangent, dtype=np.float64)
+    center = ring.mean(axis=0)
+    seam = ring[0] - center
+    seam = seam - (seam @ tangent) * tangent
+    return Section(None, len(ring), center, tangent, seam / np.linalg.norm(seam), given=ring)
 
 
 def place_section(

@@ -198,6 +198,15 @@ def hollow_structure(
     return MeshStructure(tuple(grids))
 
 
+def open_structure(shape: TubeShape, inward: bool) -> Any:
+    """The quad grids of a tube open at both ends (a bridged tube's wall,
+    :func:`shape_grids` in its own numbering; ``inward``: wound toward its axis)."""
+    from ..checks.structured import MeshStructure
+
+    count = int(sum(shape.sizes))
+    return MeshStructure(tuple(shape_grids(shape, np.arange(count), 0, reverse=inward)))
+
+
 def shape_grids(
     shape: TubeShape, vertex_index: IntArray, face_offset: int, *, reverse: bool = False
 ) -> list[Any]:

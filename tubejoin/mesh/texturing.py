@@ -230,3 +230,60 @@ def bore_texture(solid: TextureLayout, margin: float) -> TextureLayout:
     inner wall, :func:`surface_texture`), and ``along`` shifted back by the ``margin`` its
     sleeves reach past the part's, so :math:`v` runs with the part's outer wall."""
     return replace(solid, around=(-solid.around) % 1.0, along=solid.along - margin)
+
+
+def ring_fractions(points: FloatArray) -> tuple[FloatArray, float]:
+    """``(n,)`` arc-length fraction of each vertex of a closed ring ``(n, 3)`` from vertex 0,
+    and the ring's perimeter."""
+    edges = np.linalg.norm(np.roll(points, -1, axis=0) - points, axis=1)
+    perimeter = float(edges.sum())
+    return np.concatenate([[0.0], np.cumsum(edges)[:-1]]) / perimeter, perimeter
+
+
+def given_texture(segment: Segment, rows: list[FloatArray], inward: bool) -> TextureLayout:
+    r"""The texture of a tube between two given rings (a bridged tube, open at both ends:
+    :attr:`~.tube.TubeLayout.open_ends`), from its ``rows`` (start ring, interior rows of one
+    vertex per slice, end ring).
+
+    ``around`` of a ring vertex is its arc-length fraction round its ring from vertex 0 (the
+    seam), and slice :math:`k` of an interior row :math:`r` of :math:`S` takes
+
+    .. math:: a = a_{i_k} + \tfrac{r}{S - 1}\,\big((a_{j_k} - a_{i_k} + \tfrac12) \bmod 1 -
+       \tfrac12\big) \pmod 1,
+
+    its start and end vertices' fractions blended the short way round (a given ring's seam need
+    not face the other's); ``along`` is the arc length of the rows' centroids from the start
+    ring; one texture unit spans the mean of the two rings' perimeters, so texels are square.
+    Wound ``inward`` (between bores), ``around`` is mirrored, :math:`a \mapsto -a \bmod 1`, so
+    the texture is not mirrored seen from inside.
+    """
+    start_points, end_points = rows[0], rows[-1]
+    (start_around, start_perimeter), (end_around, end_perimeter) = (
+        ring_fractions(start_points),
+        ring_fractions(end_points),
+    )
+    samples, slices = segment.samples, segment.slices
+    first, last = start_around[segment.pairs[:, 0]], end_around[segment.pairs[:, 1]]
+    turn = (last - first + 0.5) % 1.0 - 0.5
+    steps = np.arange(1, samples - 1)[:, None] / (samples - 1)
+    interior = ((first + steps * turn) % 1.0).reshape(-1)
+    around = np.concatenate([start_around, interior, end_around])
+    inner = np.concatenate(rows[1:-1]) if samples > 2 else np.zeros((0, 3))
+    interior_points = inner.reshape(-1, slices, 3)
+    centroids = np.concatenate(
+        [start_points.mean(0)[None], interior_points.mean(1), end_points.mean(0)[None]]
+    )
+    row_along = np.concatenate(
+        [[0.0], np.cumsum(np.linalg.norm(np.diff(centroids, axis=0), axis=1))]
+    )
+    along = np.concatenate(
+        [
+            np.full(len(start_points), row_along[0]),
+            np.repeat(row_along[1:-1], slices),
+            np.full(len(end_points), row_along[-1]),
+        ]
+    )
+    if inward:
+        around = (-around) % 1.0
+    tile = (start_perimeter + end_perimeter) / 2.0  # the rings' mean perimeter
+    return TextureLayout(around=around, along=along, tile=np.array([tile]))

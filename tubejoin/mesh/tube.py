@@ -1,4 +1,5 @@
-r"""One tube layout for every lofted form: a joint, an open run and a closed loop.
+r"""One tube layout for every lofted form: a joint, an open run, a closed loop, a fitting's part
+and bore, and a bridged tube.
 
 A :class:`TubeLayout` is the outer surface's consecutive segments (:mod:`.segment`), optionally
 the inner surface's (a hollow tube), the sleeves, the rim staircases and, for a closed loop, the
@@ -17,7 +18,8 @@ once per build, and everything later stages ask of the mesh comes from it:
   fitting's part).
 
 Face blocks, in order: solid — wall, start cap, end cap; hollow — outer wall, inner wall,
-start rim, end rim (the smoothing groups ``0, 1, 2 [, 3]``); a closed loop — its wall alone.
+start rim, end rim (the smoothing groups ``0, 1, 2 [, 3]``); a closed loop, or a bridged tube
+(open at both ends onto another mesh's loops) — its wall alone.
 """
 
 from __future__ import annotations
@@ -37,8 +39,8 @@ from .loft import FAN, Cap, TubeShape, loft_hollow, loft_solid, tube_faces
 from .rings import JointFrame
 from .sections import Section
 from .segment import Segment, tube_rows
-from .structure import hollow_structure, loop_structure, solid_structure
-from .texturing import bore_texture, loop_texture, surface_texture
+from .structure import hollow_structure, loop_structure, open_structure, solid_structure
+from .texturing import bore_texture, given_texture, loop_texture, surface_texture
 from .volume import swept_volume
 
 
@@ -78,6 +80,11 @@ class TubeLayout:
         :meth:`texture` is the inner wall's, seen from inside the fitting.
     bore_ends : (bool, bool)
         For a bore, whether its start and its end reach past the tube's by ``bore_margin``.
+    open_ends : bool
+        A bridged tube (:mod:`.bridge`): its wall alone, its end rings another mesh's loops
+        (:func:`~.sections.given_section`), so no caps.
+    inward : bool
+        An open-ended tube wound toward its axis (between bores): its faces reversed.
     """
 
     outer: tuple[Segment, ...]
@@ -91,6 +98,8 @@ class TubeLayout:
     fitted: Sleeves | None = None
     bore_margin: float = 0.0
     bore_ends: tuple[bool, bool] = (True, True)
+    open_ends: bool = False
+    inward: bool = False
 
     @property
     def hollow(self) -> bool:
@@ -135,6 +144,10 @@ class TubeLayout:
         :attr:`closed_shift`.
         """
         rows, shape = self.outer_tube
+        if self.open_ends:
+            faces = np.array(tube_faces(shape)[0])
+            faces = faces[:, ::-1] if self.inward else faces
+            return np.concatenate(rows), faces, np.zeros(len(faces), dtype=np.int64)
         if self.closed_shift is not None:
             count = self.outer[0].start.count
             faces = loop_faces(tube_faces(shape)[0], len(rows), count, self.closed_shift)
@@ -148,6 +161,8 @@ class TubeLayout:
         """The quad grids the loft made (:mod:`.structure`): they only speed up the
         self-intersection test, which verifies them against the faces."""
         shape = self.outer_tube[1]
+        if self.open_ends:
+            return open_structure(shape, self.inward)
         if self.closed_shift is not None:
             return loop_structure(shape)
         if self.inner_tube is None:
@@ -158,6 +173,8 @@ class TubeLayout:
         """The :class:`~tubejoin.exchange.texture.TextureLayout` of :meth:`mesh`
         (:func:`~.texturing.surface_texture`; a closed loop's, whose last ring is its first
         turned by the frame shift, :func:`~.texturing.loop_texture`)."""
+        if self.open_ends:
+            return given_texture(self.outer[0], self.outer_tube[0], self.inward)
         if self.closed_shift is not None:
             return loop_texture(list(self.outer), self.closed_shift)
         if self.bore_margin:

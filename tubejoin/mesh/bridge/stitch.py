@@ -19,12 +19,11 @@ from ...limits import MAX_VERTICES
 from ...spec import Spec
 from ...typed import FloatArray, IntArray
 from ..boundary import euler_characteristic
-from ..loft import tube_faces
 from ..output import BuiltMesh
-from ..segment import loft_rings
+from ..tube import TubeLayout
 from .loops import mesh_arrays
-from .texture import bridged_grids, bridged_texture, tube_shape
-from .tubes import Tube
+from .texture import bridged_grids, bridged_texture
+from .tubes import Tube, tube_layout
 
 
 @dataclass(frozen=True)
@@ -50,6 +49,9 @@ class Bridged(BuiltMesh):
         input's.
     indices : tuple of (n_t,) int
         Each tube's vertices in its own order: start ring, interior rows, end ring.
+    layouts : tuple of TubeLayout
+        Each tube's layout (:func:`~.tubes.tube_layout`): its rows, faces, grids, texture and
+        the rows and slices its faces are located by.
     """
 
     tubes: tuple[Tube, ...]
@@ -60,12 +62,13 @@ class Bridged(BuiltMesh):
     seconds: float
     double: bool = False
     indices: tuple[IntArray, ...] = ()
+    layouts: tuple[TubeLayout, ...] = ()
 
     @property
     def texture(self) -> CornerTexture:
         """Per-corner texture coordinates: each tube's wall as a joint's, the input's faces
         projected (:func:`~.texture.bridged_texture`)."""
-        return bridged_texture(self.vertices, self.faces, self.groups, self.tubes, self.indices)
+        return bridged_texture(self.vertices, self.faces, self.groups, self.layouts, self.indices)
 
     @property
     def spec(self) -> Spec:
@@ -74,12 +77,12 @@ class Bridged(BuiltMesh):
 
 
 def tube_mesh(
-    vertices: ArrayLike, tube: Tube, first_new: int
+    vertices: ArrayLike, tube: Tube, first_new: int, layout: TubeLayout | None = None
 ) -> tuple[FloatArray, IntArray, IntArray]:
     """The tube's new vertices and its faces, indexing the original vertices at both ends.
 
-    The tube is :func:`tubejoin.mesh.segment.loft_rings` between the two ends' rings; its
-    ring vertices are replaced by the loops' own vertex indices.
+    The tube is its layout's wall (:func:`~.tubes.tube_layout`) between the two ends' rings;
+    its ring vertices are replaced by the loops' own vertex indices.
 
     Parameters
     ----------
@@ -88,6 +91,8 @@ def tube_mesh(
     tube : Tube
     first_new : int
         Index the tube's first new vertex will have.
+    layout : TubeLayout, optional
+        The tube's layout, if already made (:func:`~.tubes.tube_layout`).
 
     Returns
     -------
@@ -99,22 +104,11 @@ def tube_mesh(
     index : (n0 + (S - 2) K + n1,) int
         The mesh's vertex for each of the tube's own (start ring, interior rows, end ring).
     """
-    vertices = np.asarray(vertices, dtype=np.float64)
-    frame, start, end = tube.frame, tube.start.ring, tube.end.ring
-    lofted, faces = loft_rings(
-        vertices[start],
-        vertices[end],
-        frame.start_tangent,
-        frame.end_tangent,
-        tube.pairs,
-        samples=tube.spec.samples,
-        bias=frame.bias,
-    )
+    lofted, faces, _ = (layout or tube_layout(vertices, tube)).mesh()
+    start, end = tube.start.ring, tube.end.ring
     interior = len(lofted) - len(start) - len(end)
     index = np.concatenate([start, first_new + np.arange(interior), end])
-    faces = index[faces]
-    new = lofted[len(start) : len(start) + interior]
-    return new, faces[:, ::-1] if tube.inward else faces, index
+    return lofted[len(start) : len(start) + interior], index[faces], index
 
 
 def bridged_genus(faces: ArrayLike) -> int:
@@ -159,8 +153,9 @@ def stitch(
             f"{max_vertices:,} (raise it with max_vertices=)",
         )
     parts, face_parts, indices = [vertices], [faces], []
-    for tube in tubes:
-        new, tube_faces_, index = tube_mesh(vertices, tube, sum(len(p) for p in parts))
+    layouts = tuple(tube_layout(vertices, tube) for tube in tubes)
+    for tube, layout in zip(tubes, layouts, strict=True):
+        new, tube_faces_, index = tube_mesh(vertices, tube, sum(len(p) for p in parts), layout)
         parts.append(new)
         face_parts.append(tube_faces_)
         indices.append(index)
@@ -174,7 +169,7 @@ def stitch(
         stored = all_vertices if precision == "float64" else as_stored(all_vertices)
 
         def locate(which: IntArray) -> str:
-            return locate_bridge_faces(groups, tubes, which)
+            return locate_bridge_faces(groups, tubes, which, layouts)
 
         offsets = np.cumsum([len(f) for f in face_parts])[:-1]
         report = check(
@@ -183,7 +178,7 @@ def stitch(
             expected_genus=genus,
             self_check=self_check,
             locate=locate,
-            structure=bridged_grids(tubes, indices, offsets.tolist()),
+            structure=bridged_grids(layouts, indices, offsets.tolist()),
         )
     return Bridged(
         tuple(tubes),
@@ -194,11 +189,17 @@ def stitch(
         time.perf_counter() - started,
         double=precision == "float64",
         indices=tuple(indices),
+        layouts=layouts,
     )
 
 
-def tube_cells(tube: Tube) -> tuple[IntArray, IntArray]:
+def tube_cells(layout: TubeLayout) -> tuple[IntArray, IntArray]:
     """The row and the slice of each of a tube's faces, in :func:`tube_mesh`'s order.
+
+    Parameters
+    ----------
+    layout : TubeLayout
+        The tube's (:func:`~.tubes.tube_layout`).
 
     Returns
     -------
@@ -209,11 +210,13 @@ def tube_cells(tube: Tube) -> tuple[IntArray, IntArray]:
         The slice (staircase pair) each face follows: every strip of a tube runs along its
         ``K`` slices (:func:`~tubejoin.mesh.segment.segment_staircases`).
     """
-    _, rows, steps = tube_faces(tube_shape(tube))
+    _, rows, steps = layout.wall_faces()[0]
     return rows, steps
 
 
-def locate_bridge_faces(groups: IntArray, tubes: Sequence[Tube], which: ArrayLike) -> str:
+def locate_bridge_faces(
+    groups: IntArray, tubes: Sequence[Tube], which: ArrayLike, layouts: Sequence[TubeLayout]
+) -> str:
     """Where faces of a bridged mesh are: original faces by index, tube faces by row and slice.
 
     Parameters
@@ -224,6 +227,8 @@ def locate_bridge_faces(groups: IntArray, tubes: Sequence[Tube], which: ArrayLik
     tubes : sequence of Tube
     which : (k,) int
         Face indices.
+    layouts : sequence of TubeLayout
+        The tubes' layouts (:attr:`Bridged.layouts`), whose faces' rows and slices are read.
 
     Returns
     -------
@@ -235,12 +240,12 @@ def locate_bridge_faces(groups: IntArray, tubes: Sequence[Tube], which: ArrayLik
     """
     which = np.unique(np.asarray(which, dtype=np.int64))
     parts = []
-    for number, tube in enumerate(tubes):
+    for number, (tube, layout) in enumerate(zip(tubes, layouts, strict=True)):
         mine = which[groups[which] == number + 1]
         if not len(mine):
             continue
         rows, slices = (
-            cells[mine - np.searchsorted(groups, number + 1)] for cells in tube_cells(tube)
+            cells[mine - np.searchsorted(groups, number + 1)] for cells in tube_cells(layout)
         )
         parts.append(
             f"tube {number} (loops {tube.start.loop}–{tube.end.loop}) rows "

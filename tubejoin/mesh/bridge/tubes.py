@@ -21,6 +21,9 @@ from ...spec import Bias, Spec, TubeEnd, fields
 from ...spec.parse import parse_bias
 from ...typed import FloatArray, IntArray
 from ..rings import JointFrame, joint_frame
+from ..sections import given_section
+from ..segment import Segment
+from ..tube import TubeLayout
 from .loops import Loop
 
 
@@ -125,6 +128,23 @@ class Tube:
             "seams": [self.start.seam, self.end.seam],
             "bias": {"kind": self.spec.bias.kind, **self.spec.bias.params},
         }
+
+
+def tube_layout(vertices: ArrayLike, tube: Tube) -> TubeLayout:
+    """The tube's :class:`~tubejoin.mesh.tube.TubeLayout`: one segment between its two loops'
+    rings as the input has them (:func:`~tubejoin.mesh.sections.given_section`), through its
+    staircase, open at both ends, wound inward between bores. It gives the tube's rows, faces,
+    grids and texture as every other form's layout does."""
+    vertices = np.asarray(vertices, dtype=np.float64)
+    frame = tube.frame
+    segment = Segment(
+        given_section(vertices[tube.start.ring], frame.start_tangent),
+        given_section(vertices[tube.end.ring], frame.end_tangent),
+        tube.pairs,
+        frame.bias,
+        tube.spec.samples,
+    )
+    return TubeLayout((segment,), open_ends=True, inward=tube.inward)
 
 
 def _vertex_spacing(vertices: FloatArray, end: BridgeEnd) -> float:
