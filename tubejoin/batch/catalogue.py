@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 from urllib.parse import quote
 
 from ..exchange import write_atomic
-from ..results import STATUSES
+from ..results import PROBLEMS, STATUSES
 from ..spec import AnySpec
 from ..text import counted
 from .plan import file_items
@@ -214,7 +214,7 @@ def _row(entry: Mapping[str, Any], assets: _Assets) -> str:
     name, status = str(entry.get("name", "")), str(entry.get("status", ""))
     source, message = str(entry.get("source", "")), str(entry.get("message", ""))
     outputs = [str(o) for o in entry.get("outputs") or ()]
-    problem = status in ("invalid", "failed", "error")
+    problem = status in {problem.value for problem in PROBLEMS}
     located = f"{source}: {message}" if problem else ""
     mesh = assets.mesh(outputs, entry)
     spec = assets.spec(source)

@@ -76,6 +76,10 @@ class BiasRule:
         Whether the slices stand for circular arcs: where a slice's ends and tangents lie on
         one circle, the intended surface is that circle (:mod:`tubejoin.geometry.arcs`), the
         cubic its approximation, and a bend may be split into exact pieces for a tolerance.
+    along_axes : bool
+        Whether the end tangents point along the tubes' axes, as the method has them; a rule
+        whose tangents lean off them (``catmull-rom``'s) would kink a run at its ports, so a run
+        refuses it.
     """
 
     name: str
@@ -85,6 +89,7 @@ class BiasRule:
     derived: Callable[[float], Mapping[str, float]] | None = None
     splits_past_quarter_turn: bool = False
     circular: bool = False
+    along_axes: bool = True
 
     def resolve(self, given: Mapping[str, float], *, mean_radius: float) -> ResolvedBias:
         """This rule with every parameter filled in: the given value, else the derived one
@@ -271,6 +276,7 @@ RULES: dict[str, BiasRule] = {
             "scale": _SCALE,
             "reach": Parameter("distance of the outer points; default d", exclusive_minimum=0.0),
         },
+        along_axes=False,
     ),
     "constant": BiasRule(
         "constant",

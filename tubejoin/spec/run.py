@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import SpecError
+from ..geometry.bias import RULES
 from . import fields
 from .model import (
     DEFAULT_SAMPLES,
@@ -48,9 +49,6 @@ __all__ = [
 
 Vector = tuple[float, float, float]
 
-AXIAL_ONLY = "catmull-rom"
-"""The bias rule a run refuses: its tangents are off the tube axes, so a run would kink."""
-
 
 def _run_bias(value: Any, path: str = "bias") -> Bias:
     """A :class:`Bias` (or a rule name) fit for a run."""
@@ -59,11 +57,13 @@ def _run_bias(value: Any, path: str = "bias") -> Bias:
             value = Bias(value)
     if not isinstance(value, Bias):
         raise SpecError(path, f"must be a Bias or a rule name, got {fields.kind(value)}")
-    if value.kind == AXIAL_ONLY:
+    if not RULES[value.kind].along_axes:
+        *others, last = [name for name, rule in RULES.items() if rule.along_axes]
+        usable = f"{', '.join(others)} or {last}"
         raise SpecError(
             path,
-            "catmull-rom tangents are off the tube axes, so a run would kink at its ports; "
-            "use linear, exponential, constant or arc",
+            f"{value.kind} tangents are off the tube axes, so a run would kink at its ports; "
+            f"use {usable}",
         )
     return value
 
