@@ -200,3 +200,23 @@ def test_unexpected_errors_are_one_line_unless_debug(
     )
     result = runner.invoke(main, [*args, "--debug"])
     assert isinstance(result.exception, RuntimeError)
+
+
+def test_a_tolerance_a_given_count_keeps_from_being_met_is_a_warning(tmp_path) -> None:
+    """segments: 64 kept with tolerance 0.001: the ring alone is 0.012 from its circle, so the
+    build says so on stderr (and still writes the mesh, exit 0); met, it says nothing."""
+    spec = (SAMPLES / "elbow.yaml").read_text().replace("samples: 32", "tolerance: 0.001")
+    (tmp_path / "t.yaml").write_text(spec)
+    runner = CliRunner()
+    result = runner.invoke(
+        main, ["build", str(tmp_path / "t.yaml"), "-o", str(tmp_path / "t.stl")]
+    )
+    assert result.exit_code == 0, result.output
+    assert "warning: elbow: deviation 0.0125 mm is over the tolerance 0.001" in result.stderr
+    assert (tmp_path / "t.stl").exists()
+    met = spec.replace("tolerance: 0.001", "tolerance: 0.05")
+    (tmp_path / "m.yaml").write_text(met)
+    result = runner.invoke(
+        main, ["build", str(tmp_path / "m.yaml"), "-o", str(tmp_path / "m.stl")]
+    )
+    assert result.exit_code == 0 and "warning" not in result.stderr

@@ -86,6 +86,27 @@ def measured_deviation(built: Any) -> float | None:
     return float(tube_deviation(tube, iterations=REPORT_ITERATIONS).maximum)
 
 
+def tolerance_warning(spec: Any, deviation: float | None) -> str | None:
+    """Why a mesh is farther from its smooth surface than the spec's ``tolerance`` (the
+    smallest it gives anywhere) asked: a count the spec gives is kept, and alone is coarser
+    than the tolerance (docs/resolution.md); ``None`` when it is met or none was asked."""
+    parts = getattr(spec, "parts", None)
+    specs = (spec,) if parts is None else parts
+    asked = [
+        value
+        for item in specs
+        for value in (item.tolerances() if hasattr(item, "tolerances") else (item.tolerance,))
+        if value is not None
+    ]
+    if not asked or deviation is None or deviation <= min(asked) * (1 + 1e-6):
+        return None
+    return (
+        f"deviation {deviation:.3g} {spec.units} is over the tolerance {min(asked):g}: a count "
+        f"the spec gives (segments, a port's or a step's) is kept and is too coarse alone; "
+        f"leave it out to let the tolerance choose"
+    )
+
+
 def printability_of(
     built: Any, report: Any, given: float | None, *, strict: bool
 ) -> tuple[dict[str, Any], Any]:
@@ -263,6 +284,9 @@ def build_command(
         report=report,
         resolution=resolution(joint),
     )
+    missed = tolerance_warning(joint_spec, result.resolution.deviation)
+    if missed is not None and report.passed:
+        click.echo(f"warning: {joint_spec.name}: {missed}", err=True)
 
     def write() -> None:
         data = joint.encode(fmt, gltf_frame=gltf_frame)
