@@ -209,7 +209,8 @@ def test_an_equal_tees_fillet_ends_where_the_tubes_touch():
     where the angle falls below a quarter of the ring's angular step; their end sections lie
     under the facets of one tube or the other (deeper than its chordal error), so no end face
     shows."""
-    from tubejoin.mesh.blend import FLAT, fitting_collars
+    from tubejoin.mesh.blend import fitting_collars
+    from tubejoin.mesh.collar import FLAT
 
     parts = [_main(), _branch([0, 0, 1], 10.0)]
     outside, inside = fitting_collars(fitting(parts, BALL), tubejoin.build(fitting(parts)).parts)
