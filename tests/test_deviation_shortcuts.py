@@ -14,7 +14,7 @@ from conftest import sample_data, with_changes
 import tubejoin
 from tubejoin.geometry.arcs import torus_distance
 from tubejoin.geometry.tolerance import largest_distances, surface_distance
-from tubejoin.mesh import resolution
+from tubejoin.mesh import deviation
 from tubejoin.spec import parse_spec
 
 
@@ -36,7 +36,7 @@ def test_bounded_refinement_gives_the_maxima_of_every_point_refined(name: str) -
     points = points + rng.normal(scale=0.01, size=points.shape)
     guesses = np.stack([(k + 0.5) / slices, (r + 0.5) / (rows - 1)], axis=1)
     groups = np.stack([np.ones(len(r), bool), r == 0, rng.random(len(r)) < 0.3, k % 7 == 0])
-    surface = resolution.segment_surface(segment)
+    surface = deviation.segment_surface(segment)
     every = surface_distance(points, guesses, surface, iterations=8)
     largest = largest_distances(points, guesses, surface, groups, iterations=8, chunk=64)
     assert largest == pytest.approx([every[g].max() for g in groups], rel=1e-12)
@@ -60,10 +60,10 @@ def test_a_bend_measured_in_closed_form_is_the_gauss_newton_measurement(
 ) -> None:
     tube = _built("arc-elbow", wall=2.0).layout.tube  # both walls tori
     segments = [*tube.outer, *tube.inner]
-    assert all(resolution.segment_torus(s) is not None for s in segments)
-    closed = [resolution.segment_deviation(s) for s in segments]
-    monkeypatch.setattr(resolution, "segment_torus", lambda segment: None)
-    iterated = [resolution.segment_deviation(s, iterations=12) for s in segments]
+    assert all(deviation.segment_torus(s) is not None for s in segments)
+    closed = [deviation.segment_deviation(s) for s in segments]
+    monkeypatch.setattr(deviation, "segment_torus", lambda segment: None)
+    iterated = [deviation.segment_deviation(s, iterations=12) for s in segments]
     for ours, theirs in zip(closed, iterated, strict=True):
         assert ours.maximum == pytest.approx(theirs.maximum, rel=1e-6)
         assert ours.start_ring == pytest.approx(theirs.start_ring, rel=1e-6)

@@ -1,5 +1,5 @@
 """Wang's count against measured chord errors, and the measured deviation (the product's,
-:func:`tubejoin.mesh.resolution.segment_deviation`) against exact distances from a cylinder and
+:func:`tubejoin.mesh.deviation.segment_deviation`) against exact distances from a cylinder and
 a torus."""
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from tubejoin.geometry.tolerance import (
     surface_distance,
     wang_bound,
 )
-from tubejoin.mesh.resolution import segment_deviation
+from tubejoin.mesh.deviation import segment_deviation
 from tubejoin.spec import parse_spec
 
 

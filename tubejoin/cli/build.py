@@ -73,7 +73,7 @@ def resolution(built: Any) -> Resolution:
 def measured_deviation(built: Any) -> float | None:
     """The largest distance of a joint's or run's mesh from its intended surface: measured by
     the tolerance's resolution, else now on its tube layout
-    (:func:`~tubejoin.mesh.resolution.tube_deviation`, :data:`REPORT_ITERATIONS` steps);
+    (:func:`~tubejoin.mesh.deviation.tube_deviation`, :data:`REPORT_ITERATIONS` steps);
     ``None`` without one."""
     if built.deviation is not None:
         return float(built.deviation.maximum)
@@ -81,7 +81,7 @@ def measured_deviation(built: Any) -> float | None:
     tube = layout.tube if layout is not None else getattr(built, "tube", None)
     if tube is None:
         return None
-    from ..mesh.resolution import tube_deviation
+    from ..mesh.deviation import tube_deviation
 
     return float(tube_deviation(tube, iterations=REPORT_ITERATIONS).maximum)
 

@@ -21,7 +21,7 @@ equal circles is measured against the exact torus): mesh points are carried onto
 their own surface parameters :math:`(\sigma, t)` by Gauss–Newton steps to the nearest surface point
 (:func:`surface_distance`). Which mesh points are measured, and how the counts are raised while the
 measurement is over, is :mod:`tubejoin.mesh.resolution`'s
-(:func:`~tubejoin.mesh.resolution.segment_deviation`), the one measuring path. """
+(:func:`~tubejoin.mesh.deviation.segment_deviation`), the one measuring path. """
 
 from __future__ import annotations
 

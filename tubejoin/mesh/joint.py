@@ -21,10 +21,11 @@ from ..checks.volume import check_volume, require_finite
 from ..limits import MAX_VERTICES
 from ..spec import Spec
 from ..typed import FloatArray, IntArray
+from .deviation import Deviation
 from .hints import failure_hints
 from .layout import JointLayout, joint_layout
 from .output import BuiltMesh
-from .resolution import Deviation, resolve
+from .resolution import resolve
 from .rings import JointFrame, joint_frame
 from .volume import accepted_band
 

@@ -39,9 +39,9 @@ from ..spec.run import RunSpec
 from ..typed import FloatArray, IntArray
 from .chain import Chain, resolved_chain
 from .chain_layout import ChainFrames, chain_frames, chain_sections, chain_segments
+from .deviation import Deviation
 from .output import BuiltMesh
 from .pairing import rim_staircase
-from .resolution import Deviation
 from .run_resolution import resolve_run
 from .segment import Segment
 from .tube import TubeLayout

@@ -5,7 +5,7 @@ distance of every mesh point from the surface the spec means: for ``bend`` steps
 segments on a circle, the exact torus (:mod:`tubejoin.geometry.arcs`); elsewhere each segment's
 biased hermite between its exact sections (:func:`~tubejoin.geometry.tolerance.staircase_surface`),
 measured segment by segment with the joints' one measuring path
-(:func:`~.resolution.segment_deviation`). With :math:`\varepsilon_i` the tolerance of origin
+(:func:`~.deviation.segment_deviation`). With :math:`\varepsilon_i` the tolerance of origin
 :math:`i` (a port's leaving segment, or a step) and :math:`\varepsilon = \min_i \varepsilon_i`:
 
 - the ring count, one for the whole run unless ``segments`` is given, is the largest
@@ -35,14 +35,8 @@ from ..geometry.profiles import Circle, segments_for_tolerance
 from ..spec.run import RunSpec
 from .chain import Chain
 from .chain_layout import ChainFrames
-from .resolution import (
-    MAX_ROUNDS,
-    Deviation,
-    estimated_samples,
-    joined,
-    segment_deviation,
-    widest,
-)
+from .deviation import Deviation, joined, segment_deviation, widest
+from .resolution import MAX_ROUNDS, estimated_samples
 from .tube import TubeLayout
 
 
@@ -171,8 +165,8 @@ def estimated_run_samples(
 def origin_errors(
     tube: TubeLayout, chain: Chain, origins: int
 ) -> tuple[Deviation, list[list[Deviation]]]:
-    """The tube's measured :class:`~.resolution.Deviation` (as
-    :func:`~.resolution.tube_deviation`), and every segment's (both surfaces) grouped by the
+    """The tube's measured :class:`~.deviation.Deviation` (as
+    :func:`~.deviation.tube_deviation`), and every segment's (both surfaces) grouped by the
     port or step that made it, each segment measured once."""
     found: list[list[Deviation]] = [[] for _ in range(origins)]
     index = chain.origins or tuple(range(chain.segment_count))
