@@ -475,3 +475,25 @@ def distance_to_surface(surface, points, s, t, iterations: int = 40) -> np.ndarr
         s = np.mod(s + np.clip(step_s, -0.01, 0.01), 1.0)
         t = np.clip(t + np.clip(step_t, -0.1, 0.1), 0.0, 1.0)
     return np.minimum(best, np.linalg.norm(surface(s, t) - points, axis=1))
+
+
+def catmull_rom_tangents(points) -> np.ndarray:
+    r"""Catmull–Rom tangents of the interior points of a polyline,
+    :math:`m_i = \tfrac12 (p_{i+1} - p_{i-1})`: ``(n, 3)`` -> ``(n - 2, 3)``."""
+    points = np.asarray(points, dtype=np.float64)
+    return (points[2:] - points[:-2]) / 2.0
+
+
+def cubic_arc_error(theta) -> np.ndarray:
+    r"""The ``arc`` cubic's largest radial error on the unit circle, measured on 2,001 points:
+    ``(k,)`` turning angles :math:`0 \le \theta < 2\pi` -> ``(k,)``
+    :math:`\max_t \bigl|\lVert b(t)\rVert - 1\bigr|` for the cubic from :math:`(1, 0)` to
+    :math:`(\cos\theta, \sin\theta)`."""
+    theta = np.atleast_1d(np.asarray(theta, dtype=np.float64))[:, None]
+    t = np.linspace(0.0, 1.0, 2001)[None, :]
+    arm = 4.0 / 3.0 * np.tan(theta / 4.0)
+    c, s = np.cos(theta), np.sin(theta)
+    w0, w1, w2, w3 = (1 - t) ** 3, 3 * (1 - t) ** 2 * t, 3 * (1 - t) * t**2, t**3
+    x = w0 + w1 + w2 * (c + arm * s) + w3 * c
+    y = w1 * arm + w2 * (s - arm * c) + w3 * s
+    return np.abs(np.hypot(x, y) - 1.0).max(axis=1)

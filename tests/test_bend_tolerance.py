@@ -13,7 +13,7 @@ import pytest
 import reference
 
 import tubejoin
-from tubejoin.geometry.arcs import CUBIC_ERROR, bend_pieces, cubic_arc_error
+from tubejoin.geometry.arcs import CUBIC_ERROR, bend_pieces
 from tubejoin.spec import parse_spec
 
 
@@ -43,7 +43,7 @@ def torus_error(built, degrees: float, bend: float, radius: float) -> float:
 
 def test_the_cubic_error_constant_bounds_the_measured_error_up_to_a_quarter_turn() -> None:
     theta = np.radians([5.0, 30.0, 60.0, 90.0])
-    measured = cubic_arc_error(theta) / theta**6
+    measured = reference.cubic_arc_error(theta) / theta**6
     assert measured.max() <= CUBIC_ERROR
     assert measured.min() == pytest.approx(1 / (2**11 * 27), rel=1e-3)
 
@@ -53,9 +53,9 @@ def test_the_cubic_error_constant_bounds_the_measured_error_up_to_a_quarter_turn
 def test_bend_pieces_meet_the_error_and_one_fewer_would_not(theta, tolerance) -> None:
     radius = 50.0
     pieces = bend_pieces(theta, radius, tolerance)
-    assert radius * cubic_arc_error(theta / pieces)[0] <= tolerance
+    assert radius * reference.cubic_arc_error(theta / pieces)[0] <= tolerance
     if pieces > math.ceil(theta / (math.pi / 2) - 1e-9):
-        assert radius * cubic_arc_error(theta / (pieces - 1))[0] > tolerance * 0.5
+        assert radius * reference.cubic_arc_error(theta / (pieces - 1))[0] > tolerance * 0.5
 
 
 @pytest.mark.parametrize("degrees", [10, 45, 90, 135, 180])
@@ -83,7 +83,7 @@ def test_without_a_tolerance_a_bend_keeps_todays_pieces_and_its_floor() -> None:
     )
     assert built.layout.outer_pieces == ()  # one cubic per slice up to 90°, as before
     error = torus_error(built, 90, 40.0, 10.0)
-    assert error == pytest.approx(50 * cubic_arc_error(math.pi / 2)[0], rel=0.02)
+    assert error == pytest.approx(50 * reference.cubic_arc_error(math.pi / 2)[0], rel=0.02)
 
 
 def test_a_hollow_u_turn_is_within_its_tolerance_of_both_tori_and_its_rims() -> None:

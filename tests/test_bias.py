@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from tubejoin.geometry.bias import RULES, resolve_parameters, slice_tangents
+from tubejoin.geometry.bias import RULES, resolve_bias, slice_tangents
 
 # Two slices of a 90° bend: A on the start ring (t_s = +z), B on the end ring (t_e = +x).
 A = np.array([[10.0, 0.0, 0.0], [-10.0, 0.0, 0.0]])
@@ -17,7 +17,7 @@ D = np.array([30 * math.sqrt(2), 50 * math.sqrt(2)])  # |B - A| per slice
 
 
 def tangents(kind: str, **given: float) -> tuple[np.ndarray, np.ndarray]:
-    params = resolve_parameters(kind, given, mean_radius=10.0)
+    params = resolve_bias(kind, given, mean_radius=10.0).params
     return slice_tangents(kind, A, B, T_S, T_E, params)
 
 

@@ -22,6 +22,8 @@ from rolling_ball import (
 
 import tubejoin
 from tubejoin.errors import SpecError
+from tubejoin.geometry.bias import arc_bias
+from tubejoin.geometry.hermite import hermite_points
 from tubejoin.spec import parse_spec
 
 SEGMENTS = 64
@@ -394,3 +396,24 @@ def test_a_ball_larger_than_the_branch_passes_the_volume_check() -> None:
     assert joint.report.passed, joint.report.failures
     parts = [part.report.volume for part in joint.parts]
     assert joint.report.volume > sum(parts) > sharp.report.volume
+
+
+def arc_error(angle: float, bias: str = "arc", samples: int = 2001) -> float:
+    """Largest radial error, over R, of one hermite slice for an arc of ``angle`` (radians)
+    under ``bias`` (``"arc"`` or ``"linear"``), made as the fillet makes its slices."""
+    p0, p1 = np.array([[1.0, 0, 0]]), np.array([[np.cos(angle), np.sin(angle), 0]])
+    chord = float(np.linalg.norm(p1 - p0))
+    beta = arc_bias(chord, angle) if bias == "arc" else chord
+    m0, m1 = np.array([[0, beta, 0]]), beta * np.array([[-np.sin(angle), np.cos(angle), 0]])
+    points = hermite_points(p0, m0, p1, m1, np.linspace(0, 1, samples))
+    return float(np.abs(np.linalg.norm(points.reshape(-1, 3), axis=1) - 1).max())
+
+
+def test_the_arc_bias_errors_the_fillet_docstring_cites() -> None:
+    """:mod:`tubejoin.geometry.fillet`: ``arc`` is off by 2.7e-4 R at 90° and 3.1e-3 R at 135°,
+    ``linear`` by 4.3e-2 R and 0.19 R; the ``arc`` error is the standard cubic arc's."""
+    for degrees, arc, linear in [(90, 2.7e-4, 4.3e-2), (135, 3.1e-3, 0.19)]:
+        angle = math.radians(degrees)
+        assert arc_error(angle) == pytest.approx(arc, rel=0.02)
+        assert arc_error(angle, "linear") == pytest.approx(linear, rel=0.02)
+        assert arc_error(angle) == pytest.approx(cubic_arc_error(angle), rel=1e-3)

@@ -14,8 +14,15 @@ import trimesh
 from click.testing import CliRunner
 
 from tubejoin.checks import check, intersect
+from tubejoin.checks.broad import box_pairs
 from tubejoin.checks.manifold import MAX_LISTED
 from tubejoin.cli import main
+
+
+def candidate_count(vertices, faces) -> int:
+    """How many box-overlapping pairs the broad phase hands on."""
+    triangles = np.asarray(vertices, dtype=np.float64)[np.asarray(faces, dtype=np.int64)]
+    return sum(len(pairs) for pairs in box_pairs(triangles.min(axis=1), triangles.max(axis=1)))
 
 
 def _never(*args, **kwargs):
@@ -96,7 +103,7 @@ def test_a_heavily_self_intersecting_mesh_stops_at_the_listed_pairs(monkeypatch)
         f"self-intersection: at least {report.intersections:,} triangle pairs"
         in (report.failures[0])
     )
-    assert sum(tested) < intersect.candidate_count(vertices, faces)
+    assert sum(tested) < candidate_count(vertices, faces)
 
 
 def test_a_mesh_with_few_pairs_gives_their_exact_count():

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from reference import catmull_rom_tangents
 
 from tubejoin.geometry.hermite import (
     biased_tangent,
-    catmull_rom_tangents,
     hermite_basis,
     hermite_basis_derivative,
     hermite_derivatives,

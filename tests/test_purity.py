@@ -25,10 +25,9 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     hermite.hermite_points(a, a, b, b, t)
     hermite.hermite_derivatives(a, a, b, b, t)
     hermite.biased_tangent(a, frozen(np.ones(6)))
-    hermite.catmull_rom_tangents(a)
     hermite.normalize(a)
     for kind in bias.RULES:
-        params = bias.resolve_parameters(kind, {"length": 3.0}, mean_radius=1.0)
+        params = bias.resolve_bias(kind, {"length": 3.0}, mean_radius=1.0).params
         bias.slice_tangents(kind, a, b, t_s, t_e, params)
     frames.default_seam(t_s)
     frames.project_to_plane(a, t_s)

@@ -43,7 +43,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "TriangleTests",
-    "candidate_count",
     "self_intersections",
     "share_edge_fold",
     "triangle_pairs_intersect",
@@ -162,26 +161,6 @@ def _limited(tests: TriangleTests, pieces: Iterable[IntArray], limit: int) -> In
 LIMITED_PIECE = 1 << 14
 """Candidate pairs tested at a time when :func:`self_intersections` has a ``limit`` (it stops
 after the piece that reaches it)."""
-
-
-def candidate_count(vertices: ArrayLike, faces: ArrayLike, *, chunk: int = CHUNK_PAIRS) -> int:
-    """How many box-overlapping pairs the broad phase hands on (for benchmarks and tests).
-
-    Parameters
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-
-    Returns
-    -------
-    int
-    """
-    vertices = np.asarray(vertices, dtype=np.float64)
-    triangles = vertices[np.asarray(faces, dtype=np.int64)]
-    return sum(
-        len(pairs)
-        for pairs in box_pairs(triangles.min(axis=1), triangles.max(axis=1), chunk=chunk)
-    )
 
 
 def _sorted_unique(found: list[IntArray], count: int) -> IntArray:

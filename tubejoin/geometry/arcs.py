@@ -94,30 +94,6 @@ def exact_slices(
     return np.where(circular[:, None], exact, cubic)
 
 
-def cubic_arc_error(theta: ArrayLike) -> FloatArray:
-    r"""The ``arc`` cubic's largest radial error on the unit circle, measured on 2,001 points.
-
-    Parameters
-    ----------
-    theta : (k,) float
-        Turning angles in radians, :math:`0 \le \theta < 2\pi`.
-
-    Returns
-    -------
-    (k,) float
-        :math:`\max_t \bigl|\lVert b(t)\rVert - 1\bigr|` for the cubic from :math:`(1, 0)` to
-        :math:`(\cos\theta, \sin\theta)`.
-    """
-    theta = np.atleast_1d(np.asarray(theta, dtype=np.float64))[:, None]
-    t = np.linspace(0.0, 1.0, 2001)[None, :]
-    arm = 4.0 / 3.0 * np.tan(theta / 4.0)
-    c, s = np.cos(theta), np.sin(theta)
-    w0, w1, w2, w3 = (1 - t) ** 3, 3 * (1 - t) ** 2 * t, 3 * (1 - t) * t**2, t**3
-    x = w0 + w1 + w2 * (c + arm * s) + w3 * c
-    y = w1 * arm + w2 * (s - arm * c) + w3 * s
-    return np.abs(np.hypot(x, y) - 1.0).max(axis=1)
-
-
 def bend_pieces(theta: float, radius: float, tolerance: float) -> int:
     r"""The fewest exact pieces of a bend turning ``theta`` radians whose ``arc`` cubics, on
     slices of radius up to ``radius``, are within ``tolerance`` of their circles:

@@ -334,12 +334,5 @@ def resolve_bias(kind: str, given: Mapping[str, float], *, mean_radius: float) -
     return RULES[kind].resolve(given, mean_radius=mean_radius)
 
 
-def resolve_parameters(
-    kind: str, given: Mapping[str, float], *, mean_radius: float
-) -> dict[str, float | None]:
-    """The parameters of :func:`resolve_bias` as a mapping."""
-    return resolve_bias(kind, given, mean_radius=mean_radius).params
-
-
 LINEAR = ResolvedBias("linear", (("scale", 1.0),))
 """The default rule with its default parameters."""

@@ -34,8 +34,8 @@ touches the envelope; the fillet's cross-section is its shorter arc, of angle
 the ``arc`` bias of :mod:`.bias`, :math:`\beta = d\,2\tan(\gamma/4)/\sin(\gamma/2) =
 4R\tan(\gamma/4)`: the standard cubic approximation of a circular arc, whose largest radial
 error is :math:`2.7\times10^{-4}R` at :math:`\gamma = 90°` and :math:`3.1\times10^{-3}R` at
-:math:`135°` (:func:`arc_error`); the ``linear`` bias, :math:`\beta = d`, is off by
-:math:`4.3\times10^{-2}R` and :math:`0.19R`, which is why ``arc`` is used.
+:math:`135°`; the ``linear`` bias, :math:`\beta = d`, is off by :math:`4.3\times10^{-2}R` and
+:math:`0.19R`, which is why ``arc`` is used (``tests/test_blends.py`` measures all four).
 """
 
 from __future__ import annotations
@@ -45,7 +45,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..typed import BoolArray, FloatArray, IntArray
-from .bias import arc_bias
 from .hermite import hermite_points
 
 BISECTIONS = 20
@@ -423,14 +422,3 @@ def arc_biases(chord: FloatArray, angle: FloatArray) -> FloatArray:
     small = angle < 1e-8
     safe = np.where(small, 1.0, angle)
     return np.asarray(chord) * np.where(small, 1.0, 2.0 * np.tan(safe / 4.0) / np.sin(safe / 2.0))
-
-
-def arc_error(angle: float, bias: str = "arc", samples: int = 2001) -> float:
-    r"""Largest radial error, over :math:`R`, of one hermite slice for an arc of ``angle``
-    (radians) under ``bias`` (``"arc"`` or ``"linear"``): the measure that picked ``arc``."""
-    p0, p1 = np.array([[1.0, 0, 0]]), np.array([[np.cos(angle), np.sin(angle), 0]])
-    chord = float(np.linalg.norm(p1 - p0))
-    beta = arc_bias(chord, angle) if bias == "arc" else chord
-    m0, m1 = np.array([[0, beta, 0]]), beta * np.array([[-np.sin(angle), np.cos(angle), 0]])
-    points = hermite_points(p0, m0, p1, m1, np.linspace(0, 1, samples))
-    return float(np.abs(np.linalg.norm(points.reshape(-1, 3), axis=1) - 1).max())

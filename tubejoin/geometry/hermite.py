@@ -134,23 +134,3 @@ def biased_tangent(direction: ArrayLike, bias: ArrayLike) -> FloatArray:
     (..., 3) float
     """
     return normalize(direction) * np.asarray(bias, dtype=np.float64)[..., None]
-
-
-def catmull_rom_tangents(points: ArrayLike) -> FloatArray:
-    r"""Catmull–Rom tangents of the interior points of a polyline.
-
-    .. math:: m_i = \tfrac12 (p_{i+1} - p_{i-1}), \qquad i = 1 \dots n-2
-
-    This equals :func:`biased_tangent` with direction :math:`p_{i+1} - p_{i-1}` and bias
-    :math:`\beta_i = \tfrac12 \lVert p_{i+1} - p_{i-1} \rVert`.
-
-    Parameters
-    ----------
-    points : (n, 3) float
-
-    Returns
-    -------
-    (n - 2, 3) float
-    """
-    points = np.asarray(points, dtype=np.float64)
-    return (points[2:] - points[:-2]) / 2.0
