@@ -93,16 +93,16 @@ def built(request):
     sharp = tubejoin.build(fitting(parts, **extra))
     blended = tubejoin.build(fitting(parts, BALL, **extra))
     origin = [0, 0, 0]
-    centres = ball_centres(origin, [1, 0, 0], 10.0, origin, axis, radius, BALL, s_range=s_range)
-    return sharp, blended, centres, axis, radius, wall or 0.0
+    centers = ball_centres(origin, [1, 0, 0], 10.0, origin, axis, radius, BALL, s_range=s_range)
+    return sharp, blended, centers, axis, radius, wall or 0.0
 
 
-def _fillet_vertices(blended, centres, axis, radius, wall):
+def _fillet_vertices(blended, centers, axis, radius, wall):
     """Vertices near the balls (not a port cap's centre) on none of the tubes' surfaces (outer
     and bore cylinders), nor on their facets (more than twice the chordal error
     r (1 - cos(pi/64)) = 0.012 off each)."""
     v = blended.vertices.astype(np.float64)
-    keep = envelope_distance(v, centres, BALL + wall) < BALL
+    keep = envelope_distance(v, centers, BALL + wall) < BALL
     for less in {0.0, wall}:
         for axis_, r in (([1, 0, 0], 10.0), (axis, radius)):
             keep &= np.abs(cylinder_distance(v, [0, 0, 0], axis_, r - less)) > 0.025
@@ -122,15 +122,15 @@ def test_fillet_vertices_lie_on_the_ball_envelope(built):
     R = 3 that is below the thinner tube's chordal error r (1 - cos(pi/64)) (0.0096 at r = 8).
     A bore's fillet is the envelope of balls of radius R + w about the same centres, so the
     wall is w thick through the junction."""
-    _, blended, centres, axis, radius, wall = built
-    error = cubic_arc_error(arc_angles(centres, [1, 0, 0], [0, 0, 0], axis).max())
+    _, blended, centers, axis, radius, wall = built
+    error = cubic_arc_error(arc_angles(centers, [1, 0, 0], [0, 0, 0], axis).max())
     assert error * BALL < radius * (1 - math.cos(math.pi / SEGMENTS))
-    fillet = _fillet_vertices(blended, centres, axis, radius, wall)
-    outer = envelope_distance(fillet, centres, BALL)
+    fillet = _fillet_vertices(blended, centers, axis, radius, wall)
+    outer = envelope_distance(fillet, centers, BALL)
     on_outer = np.abs(outer) <= error * BALL + 1e-5
     assert on_outer.sum() > 4 * SEGMENTS
     if wall:
-        bore = envelope_distance(fillet[~on_outer], centres, BALL + wall)
+        bore = envelope_distance(fillet[~on_outer], centers, BALL + wall)
         assert np.abs(bore).max() <= error * (BALL + wall) + 1e-5
         assert len(bore) > 4 * SEGMENTS
     else:
@@ -138,12 +138,12 @@ def test_fillet_vertices_lie_on_the_ball_envelope(built):
 
 
 def test_no_crease_left_across_the_blend(built):
-    _, blended, centres, *_, wall = built
+    _, blended, centers, *_, wall = built
     v, f = blended.vertices.astype(np.float64), blended.faces
     corners = v[f]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     area = np.linalg.norm(normals, axis=1)
-    near = envelope_distance(corners.mean(axis=1), centres, BALL) < 0.5 * BALL + wall
+    near = envelope_distance(corners.mean(axis=1), centers, BALL) < 0.5 * BALL + wall
     normals = normals / np.maximum(area, 1e-300)[:, None]
     edges = np.sort(np.stack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], 1).reshape(-1, 2), axis=1)
     face = np.repeat(np.arange(len(f)), 3)
@@ -159,8 +159,8 @@ def test_no_crease_left_across_the_blend(built):
 def test_volume_lies_between_the_sharp_union_and_the_swept_balls(built):
     """Solid: above the sharp union, below it plus the tube of radius R about the ball-centre
     curve. Hollow: the bore's balls (R + w) take away at most their own tube's volume."""
-    sharp, blended, centres, *_, wall = built
-    length = curve_length(centres)
+    sharp, blended, centers, *_, wall = built
+    length = curve_length(centers)
     low = sharp.report.volume - (math.pi * (BALL + wall) ** 2 * length if wall else 0.0)
     assert low < blended.report.volume < sharp.report.volume + math.pi * BALL**2 * length
 
@@ -183,8 +183,8 @@ def test_ports_keep_their_rings(built, request):
     it has one) is in the blended one, and no other, to 1e-12 (a zero coordinate comes out of
     the boolean as up to 1e-17)."""
     sharp, blended = (mesh.vertices.astype(np.float64) for mesh in built[:2])
-    for centre, normal in _ports(FITTINGS[request.node.callspec.params["built"][0]][0]):
-        on = [v[np.abs((v - centre) @ normal) < 1e-4] for v in (sharp, blended)]
+    for center, normal in _ports(FITTINGS[request.node.callspec.params["built"][0]][0]):
+        on = [v[np.abs((v - center) @ normal) < 1e-4] for v in (sharp, blended)]
         assert len(on[0]) >= SEGMENTS
         first, second = (p[np.lexsort(p.round(9).T)] for p in on)
         assert np.allclose(first, second, rtol=0, atol=1e-12)
@@ -295,10 +295,10 @@ def test_blended_samples_lie_between_the_manifold3d_union_and_the_swept_balls():
         assert built.report.passed, (name, built.report.failures)
         assert built.report.genus == 0
         sharp = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).volume()
-        centres = ball_centres(
+        centers = ball_centres(
             [0] * 3, [1, 0, 0], 10.0, [0] * 3, axis, radius, BALL, s_range=(0, 40)
         )
-        swept = math.pi * BALL**2 * curve_length(centres)
+        swept = math.pi * BALL**2 * curve_length(centers)
         assert sharp < built.report.volume < sharp + swept, name
 
 
@@ -337,11 +337,11 @@ def test_handrail_post_sample_adds_at_most_the_swept_balls_to_its_sharp_union():
     union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).volume()
     assert sharp.report.volume == pytest.approx(union, rel=2e-3)
     ball = spec.blend
-    centres = ball_centres(
+    centers = ball_centres(
         [0, 0, 0], [1, 0, 0], 15.0, [150, 0, -200], [0, 0, 1], 12.0, ball, s_range=(0, 200)
     )
     added = built.report.volume - sharp.report.volume
-    assert 0 < added < math.pi * ball**2 * curve_length(centres)
+    assert 0 < added < math.pi * ball**2 * curve_length(centers)
 
 
 def _thin_branch_tee(ball: float, branch: float, **extra):
@@ -355,11 +355,11 @@ def _thin_branch_tee(ball: float, branch: float, **extra):
     )
 
 
-def _fillet_probes(joint, centres, ball: float, branch: float) -> np.ndarray:
+def _fillet_probes(joint, centers, ball: float, branch: float) -> np.ndarray:
     """Centroids and edge midpoints of the faces whose vertices are all near the ball envelope
     and off both tubes' cylinders (the fillet's own faces)."""
     v = joint.vertices.astype(np.float64)
-    keep = np.abs(envelope_distance(v, centres, ball)) < 1.0
+    keep = np.abs(envelope_distance(v, centers, ball)) < 1.0
     for axis, radius in (([1, 0, 0], 10.0), ([0, 1, 0], branch)):
         keep &= np.abs(cylinder_distance(v, [0, 0, 0], axis, radius)) > 0.05
     faces = joint.faces[keep[joint.faces].all(axis=1)]
@@ -377,12 +377,12 @@ def test_a_tolerance_sets_the_fillets_resolution(tolerance: float) -> None:
     ball, branch = 6.0, 2.0
     joint = tubejoin.build(_thin_branch_tee(ball, branch, tolerance=tolerance))
     assert joint.report.passed, joint.report.failures
-    centres = ball_centres(
+    centers = ball_centres(
         [0, 0, 0], [1, 0, 0], 10.0, [0, 0, 0], [0, 1, 0], branch, ball, s_range=(0, 50)
     )
-    probes = _fillet_probes(joint, centres, ball, branch)
+    probes = _fillet_probes(joint, centers, ball, branch)
     assert len(probes) > 1000
-    distance = np.abs(envelope_distance(probes, centres, ball))
+    distance = np.abs(envelope_distance(probes, centers, ball))
     assert distance.max() <= tolerance
     assert distance.max() > 0.2 * tolerance  # not wildly finer than asked
 

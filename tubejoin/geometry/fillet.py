@@ -59,7 +59,7 @@ class Axis:
 
     Attributes
     ----------
-    centres : (k, 3) float
+    centers : (k, 3) float
         Ring centres, in order along the tube.
     radii : (k,) float
     directions : (k, n, 3) float
@@ -68,7 +68,7 @@ class Axis:
         A closed loop: the last ring is followed by the first.
     """
 
-    centres: FloatArray
+    centers: FloatArray
     radii: FloatArray
     directions: FloatArray
     closed: bool = False
@@ -76,7 +76,7 @@ class Axis:
     @property
     def lengths(self) -> FloatArray:
         """``(k,)`` arc length of each ring centre from the first."""
-        steps = np.linalg.norm(np.diff(self.centres, axis=0), axis=1)
+        steps = np.linalg.norm(np.diff(self.centers, axis=0), axis=1)
         return np.concatenate([[0.0], np.cumsum(steps)])
 
 
@@ -84,18 +84,18 @@ def axis_of_rings(rings: list[FloatArray], *, closed: bool = False) -> Axis:
     """An :class:`Axis` from rings ``(n, 3)`` of equally spaced vertices on circles: centre the
     vertices' mean, radius their mean distance from it."""
     points = np.stack(rings)
-    centres = points.mean(axis=1)
-    offsets = points - centres[:, None, :]
+    centers = points.mean(axis=1)
+    offsets = points - centers[:, None, :]
     distance = np.linalg.norm(offsets, axis=2)
-    return Axis(centres, distance.mean(axis=1), offsets / distance[..., None], closed)
+    return Axis(centers, distance.mean(axis=1), offsets / distance[..., None], closed)
 
 
 def _segments(axis: Axis) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    centres, radii = axis.centres, axis.radii
+    centers, radii = axis.centers, axis.radii
     if axis.closed:
-        centres = np.vstack([centres, centres[:1]])
+        centers = np.vstack([centers, centers[:1]])
         radii = np.concatenate([radii, radii[:1]])
-    return centres[:-1], centres[1:] - centres[:-1], radii[:-1], radii[1:] - radii[:-1]
+    return centers[:-1], centers[1:] - centers[:-1], radii[:-1], radii[1:] - radii[:-1]
 
 
 def surface_distance(points: FloatArray, axis: Axis) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -144,7 +144,7 @@ class Crease:
 
     Attributes
     ----------
-    centres : (m, 3) float
+    centers : (m, 3) float
         Ball centres :math:`c_j`, in the order of :math:`B`'s ring vertices (a closed loop).
     normal_a, normal_b : (m, 3) float
         Unit outward normals :math:`n_A, n_B` of the tubes at the contact points.
@@ -156,7 +156,7 @@ class Crease:
         Which way along ``B`` (``-1`` or ``+1`` rings) leads into ``A``.
     """
 
-    centres: FloatArray
+    centers: FloatArray
     normal_a: FloatArray
     normal_b: FloatArray
     place_a: FloatArray
@@ -167,12 +167,12 @@ class Crease:
     @property
     def contact_a(self) -> FloatArray:
         """``(m, 3)`` :math:`P_A = c - R n_A`."""
-        return self.centres - self.radius * self.normal_a
+        return self.centers - self.radius * self.normal_a
 
     @property
     def contact_b(self) -> FloatArray:
         """``(m, 3)`` :math:`P_B = c - R n_B`."""
-        return self.centres - self.radius * self.normal_b
+        return self.centers - self.radius * self.normal_b
 
     @property
     def angle(self) -> FloatArray:
@@ -183,7 +183,7 @@ class Crease:
     def taken(self, columns: IntArray) -> Crease:
         """The crease at ``columns`` only (indices, in order): a piece of the loop."""
         return Crease(
-            self.centres[columns],
+            self.centers[columns],
             self.normal_a[columns],
             self.normal_b[columns],
             self.place_a[columns],
@@ -221,9 +221,9 @@ def inner_points(a: Axis, b: Axis, crease: Crease, depth: float) -> FloatArray |
     half way out from ``b``'s axis, :math:`C(s) + \tfrac12 r(s)\,u_j(s)`, at the ring nearest
     the crease on the inward side that lies at least ``depth`` inside ``a``; ``None`` when a
     column has none."""
-    points = b.centres[:, None] + 0.5 * b.radii[:, None, None] * b.directions
+    points = b.centers[:, None] + 0.5 * b.radii[:, None, None] * b.directions
     deep = surface_distance(points, a)[0] < -depth  # (k, m)
-    rings = np.arange(len(b.centres))[:, None]
+    rings = np.arange(len(b.centers))[:, None]
     ahead = (rings - crease.place_b[None]) * crease.inward[None]
     score = np.where(deep & (ahead >= 0), ahead, np.inf)
     best = np.argmin(score, axis=0)
@@ -269,24 +269,24 @@ def with_columns(axis: Axis, places: FloatArray) -> Axis:
     f = (places - low)[None, :, None]
     directions = axis.directions[:, low] * (1 - f) + axis.directions[:, high] * f
     directions /= np.linalg.norm(directions, axis=2, keepdims=True)
-    return Axis(axis.centres, axis.radii, directions, axis.closed)
+    return Axis(axis.centers, axis.radii, directions, axis.closed)
 
 
 def refined(axis: Axis, step: float) -> Axis:
     """``axis`` with rings interpolated between its own, at most ``step`` apart (centres and
     radii linearly, directions linearly then normalised): the same polyline, finer brackets."""
-    centres = axis.centres if not axis.closed else np.vstack([axis.centres, axis.centres[:1]])
-    lengths = np.linalg.norm(np.diff(centres, axis=0), axis=1)
+    centers = axis.centers if not axis.closed else np.vstack([axis.centers, axis.centers[:1]])
+    lengths = np.linalg.norm(np.diff(centers, axis=0), axis=1)
     pieces = np.maximum(1, np.ceil(lengths / step).astype(np.int64))
     ring = np.repeat(np.arange(len(pieces)), pieces)
     fraction = np.concatenate([np.arange(p) / p for p in pieces.tolist()])
     if not axis.closed:
         ring, fraction = np.append(ring, len(pieces) - 1), np.append(fraction, 1.0)
-    after = (ring + 1) % len(axis.centres)
+    after = (ring + 1) % len(axis.centers)
     f = fraction[:, None]
     directions = axis.directions[ring] * (1 - f[..., None]) + axis.directions[after] * f[..., None]
     return Axis(
-        axis.centres[ring] * (1 - f) + axis.centres[after] * f,
+        axis.centers[ring] * (1 - f) + axis.centers[after] * f,
         axis.radii[ring] * (1 - fraction) + axis.radii[after] * fraction,
         directions / np.linalg.norm(directions, axis=2, keepdims=True),
         axis.closed,
@@ -296,7 +296,7 @@ def refined(axis: Axis, step: float) -> Axis:
 def _crossings(a: Axis, b: Axis, radius: float) -> tuple[FloatArray, BoolArray]:
     """:math:`g_j` at ``b``'s rings ``(k (+ 1 closed), m)`` and where it changes sign between
     them ``(intervals, m)``."""
-    points = b.centres[:, None] + (b.radii[:, None, None] + radius) * b.directions
+    points = b.centers[:, None] + (b.radii[:, None, None] + radius) * b.directions
     if b.closed:
         points = np.concatenate([points, points[:1]])
     g = surface_distance(points, a)[0] - radius
@@ -347,9 +347,9 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
         low, g_low = np.where(lower, middle, low), np.where(lower, value, g_low)
         high, g_high = np.where(lower, high, middle), np.where(lower, g_high, value)
     fraction = low - g_low * (high - low) / np.where(g_high != g_low, g_high - g_low, 1.0)
-    centre, u = _diagonal(b, ring, column, np.clip(fraction, low, high), radius)
-    _, foot, place_a = surface_distance(centre, a)
-    away = centre - foot
+    center, u = _diagonal(b, ring, column, np.clip(fraction, low, high), radius)
+    _, foot, place_a = surface_distance(center, a)
+    away = center - foot
     normal_a = away / np.linalg.norm(away, axis=1, keepdims=True)
     inward = np.where(g[ring, column] < 0, -1, 1)
     place_b = ring + fraction
@@ -358,7 +358,7 @@ def crease_loops(a: Axis, b: Axis, radius: float) -> list[Crease] | str:
         mine = slice(ell * columns, (ell + 1) * columns)
         loops.append(
             Crease(
-                centre[mine],
+                center[mine],
                 normal_a[mine],
                 u[mine],
                 place_a[mine],
@@ -375,13 +375,13 @@ def _diagonal(
 ) -> tuple[FloatArray, FloatArray]:
     """Points :math:`C + (r + R) u` of ``column`` at ``ring + fraction`` along ``b``:
     ``(p,)`` each → ``(p, 3)`` points and their ``u``."""
-    after = (ring + 1) % len(b.centres)
+    after = (ring + 1) % len(b.centers)
     f = fraction[:, None]
-    centre = b.centres[ring] * (1 - f) + b.centres[after] * f
+    center = b.centers[ring] * (1 - f) + b.centers[after] * f
     r = b.radii[ring] * (1 - fraction) + b.radii[after] * fraction
     u = b.directions[ring, column] * (1 - f) + b.directions[after, column] * f
     u /= np.linalg.norm(u, axis=1, keepdims=True)
-    return centre + (r + radius)[:, None] * u, u
+    return center + (r + radius)[:, None] * u, u
 
 
 def surface_tangents(crease: Crease) -> tuple[FloatArray, FloatArray]:

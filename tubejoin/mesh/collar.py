@@ -289,7 +289,7 @@ def _sunk_slices(crease: Crease, rows: int, sink_a: float, sink_b: float) -> Flo
     bisector = n_a + n_b
     bisector /= np.linalg.norm(bisector, axis=1, keepdims=True)
     half = np.cos(0.5 * crease.angle)[:, None]
-    corner = crease.centres - (crease.radius + max(sink_a, sink_b)) / half * bisector
+    corner = crease.centers - (crease.radius + max(sink_a, sink_b)) / half * bisector
     start = crease.contact_a - sink_a * n_a
     end = crease.contact_b - sink_b * n_b
     t = np.linspace(0.0, 2.0, rows + 1)[None, :, None]
@@ -316,7 +316,7 @@ def _ends_problem(points: FloatArray, axis: Axis, margin: float, other: Axis) ->
     place = surface_distance(points, axis)[2]
     lengths = axis.lengths
     along = np.interp(place, np.arange(len(lengths)), lengths)
-    ends = axis.centres[[0, -1], None] + axis.radii[[0, -1], None, None] * axis.directions[[0, -1]]
+    ends = axis.centers[[0, -1], None] + axis.radii[[0, -1], None, None] * axis.directions[[0, -1]]
     reach = surface_distance(ends.reshape(-1, 3), other)[0].reshape(2, -1).max(axis=1)
     buried = reach <= BURIED * float(axis.radii.max())
     return bool(
@@ -342,10 +342,10 @@ def collar_problem(collars: list[Collar] | str, a: Axis, b: Axis) -> str | None:
         if inside_a.max() > -2 * d_a or inside_b.max() > -2 * d_b:
             return "the crease is tighter than the ball"
         along = np.roll(collar.slices, -1, axis=0) - collar.slices
-        heading = np.roll(collar.crease.centres, -1, axis=0) - collar.crease.centres
+        heading = np.roll(collar.crease.centers, -1, axis=0) - collar.crease.centers
         folds = np.einsum("mqc,mc->mq", along, heading) <= 0
         if (folds if collar.closed else folds[:-1]).any():
-            return "the crease is tighter than the ball (the fillet folds)"
+            return "the crease is tighter than the ball: the fillet folds"
     return None
 
 
