@@ -106,6 +106,83 @@ def test_the_spec_reference_lists_every_field_of_the_schema() -> None:
             assert f"| `{key}` |" in page
 
 
+EVERY_COMMAND_TAKES = ("--debug", "--help")
+"""Options docs/cli.md names once for every command rather than in each command's synopsis."""
+
+
+def _synopses() -> dict[str, str]:
+    """docs/cli.md's synopsis (its first fenced block): each command's lines, by its name
+    (``""`` for the group's own ``tubejoin --version``)."""
+    block = next(b for b in blocks(DOCS / "cli.md") if b.language == "")
+    synopses: dict[str, str] = {}
+    name = None
+    for line in block.text.splitlines():
+        if line.startswith("tubejoin "):
+            word = line.split()[1]
+            name = "" if word.startswith("-") else word
+            synopses[name] = ""
+        assert name is not None, line
+        synopses[name] += line + "\n"
+    return synopses
+
+
+def _long_options(command, context) -> list[str]:
+    """Every long spelling of ``command``'s options, ``--help`` included."""
+    import click
+
+    return [
+        spelling
+        for parameter in command.get_params(context)
+        if isinstance(parameter, click.Option)
+        for spelling in parameter.opts + parameter.secondary_opts
+        if spelling.startswith("--")
+    ]
+
+
+def test_the_cli_page_names_every_command_and_option() -> None:
+    import click
+
+    from tubejoin.cli import main
+
+    page = (DOCS / "cli.md").read_text(encoding="utf-8")
+    synopses = _synopses()
+    context = click.Context(main)
+    commands = {name: main.get_command(context, name) for name in main.list_commands(context)}
+    assert set(synopses) == {"", *commands}, "docs/cli.md's synopsis lists other commands"
+    for name, command in {"": main, **commands}.items():
+        for option in _long_options(command, context):
+            if option in EVERY_COMMAND_TAKES:
+                assert f"`{option}`" in page, (
+                    f"docs/cli.md does not say all commands take {option}"
+                )
+                continue
+            shown = re.search(rf"{re.escape(option)}(?![\w-])", synopses[name])
+            where = f"tubejoin {name} {option}".replace("  ", " ")
+            assert shown, f"docs/cli.md's synopsis leaves out {where}"
+
+
+def test_the_cli_page_names_every_field_of_build_json(tmp_path) -> None:
+    import json
+
+    from click.testing import CliRunner
+
+    from tubejoin.cli import main
+
+    spec = tmp_path / "straight.yaml"
+    spec.write_text(
+        "name: straight\nsegments: 12\nsamples: 6\n"
+        "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 4}\n"
+        "end: {center: [0, 0, 20], direction: [0, 0, -1], radius: 4}\n"
+    )
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(tmp_path), "--json"])
+    assert result.exit_code == 0, result.output
+    page = (DOCS / "cli.md").read_text(encoding="utf-8")
+    listed = re.search(r"with `--json` an object with `([^`]*)`", page)
+    assert listed, "docs/cli.md does not list build --json's fields"
+    fields = re.split(r",\s*", listed.group(1))
+    assert fields == list(json.loads(result.output)), "docs/cli.md's build --json fields"
+
+
 @pytest.mark.parametrize(
     ("shown", "printed", "matches"),
     [
