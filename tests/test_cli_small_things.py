@@ -88,6 +88,41 @@ def test_an_output_in_a_missing_folder_still_says_it_does_not_exist(tmp_path):
     )
 
 
+EXPECTED_FORMATS = "stl, glb, gltf, obj, ply, 3mf"
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (
+            ["build", "{spec}", "--format", "xyz"],
+            f"--format: unknown format 'xyz'; expected one of: {EXPECTED_FORMATS}",
+        ),
+        (
+            ["build", "{spec}", "-o", "{out}/", "--format", "xyz"],
+            f"--format: unknown format 'xyz'; expected one of: {EXPECTED_FORMATS}",
+        ),
+        (
+            ["batch", "{spec}", "-o", "{out}", "--format", "stl,xyz"],
+            "--format: unknown format 'xyz'; expected a comma-separated list of: "
+            + EXPECTED_FORMATS,
+        ),
+    ],
+    ids=["build", "build into a folder", "batch"],
+)
+def test_an_unknown_format_option_is_one_line_naming_the_option(
+    tmp_path, monkeypatch, arguments, message
+):
+    (tmp_path / "out").mkdir()
+    monkeypatch.chdir(tmp_path)
+    spec, out = str(SAMPLES / "elbow.yaml"), str(tmp_path / "out")
+    arguments = [a.replace("{spec}", spec).replace("{out}", out) for a in arguments]
+    result = CliRunner().invoke(main, arguments)
+    assert result.exit_code == 2
+    assert result.output == f"tubejoin: error: {message}\n"
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["out"]
+
+
 STRAIGHT = (
     "start: {center: [0, 0, 0], direction: [0, 0, 1], radius: 10}\n"
     "end: {center: [0, 0, 40], direction: [0, 0, -1], radius: 10}\n"

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from .options import (
+    TubejoinClickError,
     debug_option,
     echo_json,
     gltf_frame_option,
@@ -52,9 +53,10 @@ def _formats(ctx: click.Context, param: click.Parameter, value: str) -> tuple[st
     unknown = [f for f in formats if f not in EXPORTERS]
     if unknown or not formats:
         hint = " (pictures come from --preview)" if PREVIEW_FORMAT in unknown else ""
-        raise click.BadParameter(
-            f"unknown format {', '.join(map(repr, unknown)) or '(none)'}{hint}; "
-            f"expected a comma-separated list of: {', '.join(EXPORTERS)}"
+        raise TubejoinClickError(  # one line, as build's --format says it
+            f"--format: unknown format {', '.join(map(repr, unknown)) or '(none)'}{hint}; "
+            f"expected a comma-separated list of: {', '.join(EXPORTERS)}",
+            2,
         )
     return formats
 

@@ -146,11 +146,17 @@ def output_target(output: str | None, fmt: str | None, name: str) -> tuple[Path 
         ``-o -`` without ``--format``, a format contradicting the extension, or binary data
         for a terminal.
     SpecError, OutputError
-        An unknown format (exit 2); a folder that does not exist (exit 2).
+        An unknown format (exit 2: ``--format: unknown format 'xyz'; …`` for the option's,
+        ``output: …`` for OUT's extension); a folder that does not exist (exit 2).
     """
-    from ..errors import OutputError
+    from ..errors import OutputError, SpecError
     from ..exchange import EXPORTERS, TEXT_FORMATS, format_of, missing_folder
 
+    if fmt is not None:
+        try:
+            format_of("", fmt)
+        except SpecError as error:  # named by the option, not by a file
+            raise SpecError("--format", error.message) from None
     if output == STDOUT:
         if fmt is None:
             raise click.UsageError("-o - (standard output) needs --format")

@@ -136,8 +136,14 @@ def format_of(path: str | os.PathLike[str], explicit: str | None = None) -> str:
     Raises
     ------
     SpecError
-        For an unknown format (exit code 2: a usage error).
+        For an unknown format (exit code 2: a usage error): ``format: unknown format 'xyz'; …``
+        for an unknown ``explicit``, ``output: unknown format 'xyz' for out.xyz; …`` for an
+        unknown extension.
     """
+    if explicit and explicit.lower() not in EXPORTERS:
+        raise SpecError(
+            "format", f"unknown format {explicit!r}; expected one of: {', '.join(EXPORTERS)}"
+        )
     name = (explicit or Path(path).suffix.lstrip(".")).lower()
     if name not in EXPORTERS:
         raise SpecError(
