@@ -261,8 +261,21 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
     cases = {
         "missing.json": (None, "missing.json: no such file"),
         "text.json": ("not json", "text.json: not a JSON report"),
-        "list.json": ("[1, 2]", "list.json: joints: missing: not a batch report"),
+        "list.json": (
+            "[1, 2]",
+            "list.json: not a batch report (tubejoin batch --report): a JSON list",
+        ),
+        "jointless.json": ("{}", "jointless.json: joints: missing: not a batch report"),
+        "joints.json": (
+            '{"joints": 5}',
+            "joints.json: joints: must be a list of joint entries, got int",
+        ),
+        "entry.json": ('{"joints": [5]}', "entry.json: joints[0]: must be a joint entry"),
         "nameless.json": ('{"joints": [{}]}', "nameless.json: joints[0].name: missing"),
+        "number-name.json": (
+            '{"joints": [{"name": 5}]}',
+            "number-name.json: joints[0].name: must be a string, got int",
+        ),
         "text-count.json": (
             '{"joints": [{"name": "a", "triangles": "many"}]}',
             "text-count.json: joints[0].triangles: must be a number, got str",
@@ -283,6 +296,19 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
         result = CliRunner().invoke(main, ["catalogue", str(path), "-o", str(tmp_path / "o")])
         assert result.exit_code == 2 and message in result.output, result.output
         assert len(result.output.splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_catalogue_says_a_folder_is_not_the_report(tmp_path: Path) -> None:
+    (tmp_path / "out").mkdir()
+    result = CliRunner().invoke(
+        main, ["catalogue", str(tmp_path / "out"), "-o", str(tmp_path / "o")]
+    )
+    assert result.exit_code == 2
+    assert result.output == (
+        f"tubejoin: error: {tmp_path / 'out'}: is a folder, not a JSON report "
+        "(give the file batch --report wrote)\n"
+    )
     assert not (tmp_path / "o").exists()
 
 

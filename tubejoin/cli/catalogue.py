@@ -17,23 +17,38 @@ def read_report(path: Path) -> dict:
     Raises
     ------
     SpecError
-        ``<path>: [<field>: ]<why>`` (exit code 2) for a file that is missing, not JSON or not
-        a batch report.
+        ``<path>: [<field>: ]<why>`` (exit code 2) for a file that is missing, a folder, not
+        JSON or not a batch report (a field missing or of the wrong type, saying which).
     """
     from ..errors import SpecError
 
+    if path.is_dir():
+        why = "is a folder, not a JSON report (give the file batch --report wrote)"
+        raise SpecError("", why, os.fspath(path))
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise SpecError("", "no such file", os.fspath(path)) from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
         raise SpecError("", f"not a JSON report: {error}", os.fspath(path)) from None
-    if not isinstance(data, dict) or not isinstance(data.get("joints"), list):
+    if not isinstance(data, dict):
+        why = f"not a batch report (tubejoin batch --report): a JSON {_kind(data)}, not an object"
+        raise SpecError("", why, os.fspath(path))
+    if "joints" not in data:
         why = "missing: not a batch report (tubejoin batch --report)"
         raise SpecError("joints", why, os.fspath(path))
+    if not isinstance(data["joints"], list):
+        why = f"must be a list of joint entries, got {_kind(data['joints'])}"
+        raise SpecError("joints", why, os.fspath(path))
     for index, joint in enumerate(data["joints"]):
-        if not isinstance(joint, dict) or not isinstance(joint.get("name"), str):
+        if not isinstance(joint, dict):
+            why = f"must be a joint entry (an object), got {_kind(joint)}"
+            raise SpecError(f"joints[{index}]", why, os.fspath(path))
+        if "name" not in joint:
             raise SpecError(f"joints[{index}].name", "missing", os.fspath(path))
+        if not isinstance(joint["name"], str):
+            why = f"must be a string, got {_kind(joint['name'])}"
+            raise SpecError(f"joints[{index}].name", why, os.fspath(path))
         for key in NUMBERS:
             _number_or_none(joint.get(key), f"joints[{index}].{key}", path)
         outputs = joint.get("outputs")
@@ -58,7 +73,13 @@ def _number_or_none(value: object, field: str, path: Path) -> None:
     from ..errors import SpecError
 
     if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
-        raise SpecError(field, f"must be a number, got {type(value).__name__}", os.fspath(path))
+        raise SpecError(field, f"must be a number, got {_kind(value)}", os.fspath(path))
+
+
+def _kind(value: object) -> str:
+    """The Python type name of a JSON value (``int``, ``str``, ``list``, ``dict``…), as a
+    report's messages say what they got."""
+    return type(value).__name__
 
 
 @click.command("catalogue")
