@@ -122,6 +122,21 @@ def test_view_opens_a_temporary_page_unless_told_not_to(tmp_path: Path, monkeypa
     assert len(opened) == 1
 
 
+def test_view_no_open_says_where_it_wrote_the_temporary_page(tmp_path: Path, monkeypatch) -> None:
+    import tempfile
+    import webbrowser
+
+    monkeypatch.setattr(webbrowser, "open", lambda url: pytest.fail(f"opened {url}"))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # docs/catalogue.md: $TMPDIR
+    spec = tmp_path / "straight.yaml"
+    spec.write_text(straight("straight"))
+    result = CliRunner().invoke(main, ["view", str(spec), "--no-open"])
+    assert result.exit_code == 0, result.output
+    written = Path(result.output.split(": 3-D view of ")[0])
+    assert written.parent.parent == tmp_path and written.parent.name.startswith("tubejoin-view-")
+    assert written.name == "straight.html" and written.is_file()
+
+
 def test_view_refuses_bad_input(tmp_path: Path) -> None:
     page = tmp_path / "page.html"
     page.write_text("mine")

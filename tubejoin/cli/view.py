@@ -25,10 +25,14 @@ from .preview import SPEC_SUFFIXES
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
-    help="The HTML page to write (not opened). Default: a page in a new temporary folder, "
-    "opened in the default browser.",
+    help="The HTML page to write (not opened). Default: NAME.html in a new temporary folder "
+    "($TMPDIR/tubejoin-view-…), opened in the default browser; the line printed names it.",
 )
-@click.option("--no-open", is_flag=True, help="Do not open the page in a browser.")
+@click.option(
+    "--no-open",
+    is_flag=True,
+    help="Do not open the page in a browser (it is still written; the line printed names it).",
+)
 @joint_option
 @overwrite_option
 @max_vertices_option
