@@ -175,13 +175,33 @@ def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     assert NO_ICON in page.split("</head>")[0]
     links = urls(page)
     assert sorted(links) == sorted(
-        f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")
+        [f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")]
+        + ["../specs/two.yaml", "../specs/two.yaml", "../specs/bad.yaml"]
     )
     assert all((built / link).is_file() for link in links)
     meshes = sorted(p.name for p in (built / "catalogue").iterdir())
     assert meshes == ["mesh-0.js", "mesh-1.js"]
     assert "start.radius: must be &gt; 0, got -4" in page
     assert 'data-status="invalid"' in page and page.count("<tr data-name=") == 3
+
+
+def test_the_source_column_links_the_spec_file_where_it_is_found(built: Path) -> None:
+    from lxml import html
+
+    page = html.fromstring((built / "index.html").read_text())
+    column = [th.text for th in page.iter("th")].index("Source")
+    cells = {row.get("data-name"): row.findall("td")[column] for row in page.find(".//tbody")}
+    (link,) = cells["long"].findall("a")
+    assert (link.get("href"), link.text) == ("../specs/two.yaml", "specs/two.yaml#2")
+    assert (built / link.get("href")).resolve() == (built.parent / "specs" / "two.yaml")
+    assert cells["bad"].find("a").get("href") == "../specs/bad.yaml"
+
+    (built.parent / "specs" / "two.yaml").unlink()  # gone: its source is plain text again
+    result = CliRunner().invoke(main, ["catalogue", "out/report.json", "-o", "out", "--overwrite"])
+    assert result.exit_code == 0, result.output
+    page = html.fromstring((built / "index.html").read_text())
+    cells = {row.get("data-name"): row.findall("td")[column] for row in page.find(".//tbody")}
+    assert cells["long"].findall("a") == [] and cells["long"].text == "specs/two.yaml#2"
 
 
 def mesh_scripts(folder: Path) -> dict[str, dict]:

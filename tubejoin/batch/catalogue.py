@@ -1,8 +1,8 @@
 """A batch's catalogue: ``index.html`` of every joint in a report, and the assets beside it.
 
 The page lists each joint (its preview picture, name, status, triangles, volume, genus, source
-spec, the message of a joint that failed and links to every file written), filters by status,
-searches by name, sorts by any column and opens a joint in the 3-D viewer of
+spec, the message of a joint that failed and links to its spec file and every file written),
+filters by status, searches by name, sorts by any column and opens a joint in the 3-D viewer of
 :mod:`tubejoin.preview.page`. It loads nothing from the network and works from ``file://``:
 the scripts and the spec texts are inline; the thumbnails are the ``--preview`` pictures,
 lazy-loaded; each mesh is a small classic script in ``catalogue/`` (``mesh-K.js``) added only
@@ -236,7 +236,12 @@ def _row(entry: Mapping[str, Any], assets: _Assets) -> str:
     for key, digits in (("triangles", 0), ("volume", 1), ("genus", 0)):
         value, text = _number(entry.get(key), digits)
         cells.append(f'<td class="number" data-v="{value}">{text}</td>')
-    cells.append(f"<td>{esc(source)}</td>")
+    spec_path = _locate(_spec_file(source), assets.search) if assets.links else None
+    if spec_path is not None:
+        href = _href(spec_path, assets.page_folder)
+        cells.append(f'<td><a href="{href}">{esc(source)}</a></td>')
+    else:
+        cells.append(f"<td>{esc(source)}</td>")
     cells.append(f'<td class="message">{esc(message if problem else "")}</td>')
     cells.append(f"<td>{' '.join(links)}</td>")
     data = f' data-name="{esc(name)}" data-status="{esc(status)}" data-spec="{spec}"'
@@ -326,8 +331,8 @@ def write_catalogue(
     on_mesh : callable, optional
         Called with each mesh file as it is converted (progress).
     links : bool
-        Link each joint's written files; ``False`` for a page published without them
-        (``docs/build_catalogue.py``).
+        Link each joint's written files and its spec file (when found); ``False`` for a page
+        published without them (``docs/build_catalogue.py``).
     max_mesh_bytes : int, optional
         A mesh whose script would be larger is left out: its joint shows its picture, not a
         3-D view (to keep a published page small).
