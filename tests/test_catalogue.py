@@ -122,6 +122,21 @@ def test_view_opens_a_temporary_page_unless_told_not_to(tmp_path: Path, monkeypa
     assert len(opened) == 1
 
 
+def test_view_no_open_says_where_it_wrote_the_temporary_page(tmp_path: Path, monkeypatch) -> None:
+    import tempfile
+    import webbrowser
+
+    monkeypatch.setattr(webbrowser, "open", lambda url: pytest.fail(f"opened {url}"))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # docs/catalogue.md: $TMPDIR
+    spec = tmp_path / "straight.yaml"
+    spec.write_text(straight("straight"))
+    result = CliRunner().invoke(main, ["view", str(spec), "--no-open"])
+    assert result.exit_code == 0, result.output
+    written = Path(result.output.split(": 3-D view of ")[0])
+    assert written.parent.parent == tmp_path and written.parent.name.startswith("tubejoin-view-")
+    assert written.name == "straight.html" and written.is_file()
+
+
 def test_view_refuses_bad_input(tmp_path: Path) -> None:
     page = tmp_path / "page.html"
     page.write_text("mine")
@@ -160,13 +175,33 @@ def test_batch_catalogue_links_every_written_file(built: Path) -> None:
     assert NO_ICON in page.split("</head>")[0]
     links = urls(page)
     assert sorted(links) == sorted(
-        f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")
+        [f"{name}.{fmt}" for name in ("short", "long") for fmt in ("stl", "glb")]
+        + ["../specs/two.yaml", "../specs/two.yaml", "../specs/bad.yaml"]
     )
     assert all((built / link).is_file() for link in links)
     meshes = sorted(p.name for p in (built / "catalogue").iterdir())
     assert meshes == ["mesh-0.js", "mesh-1.js"]
     assert "start.radius: must be &gt; 0, got -4" in page
     assert 'data-status="invalid"' in page and page.count("<tr data-name=") == 3
+
+
+def test_the_source_column_links_the_spec_file_where_it_is_found(built: Path) -> None:
+    from lxml import html
+
+    page = html.fromstring((built / "index.html").read_text())
+    column = [th.text for th in page.iter("th")].index("Source")
+    cells = {row.get("data-name"): row.findall("td")[column] for row in page.find(".//tbody")}
+    (link,) = cells["long"].findall("a")
+    assert (link.get("href"), link.text) == ("../specs/two.yaml", "specs/two.yaml#2")
+    assert (built / link.get("href")).resolve() == (built.parent / "specs" / "two.yaml")
+    assert cells["bad"].find("a").get("href") == "../specs/bad.yaml"
+
+    (built.parent / "specs" / "two.yaml").unlink()  # gone: its source is plain text again
+    result = CliRunner().invoke(main, ["catalogue", "out/report.json", "-o", "out", "--overwrite"])
+    assert result.exit_code == 0, result.output
+    page = html.fromstring((built / "index.html").read_text())
+    cells = {row.get("data-name"): row.findall("td")[column] for row in page.find(".//tbody")}
+    assert cells["long"].findall("a") == [] and cells["long"].text == "specs/two.yaml#2"
 
 
 def mesh_scripts(folder: Path) -> dict[str, dict]:
@@ -261,8 +296,21 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
     cases = {
         "missing.json": (None, "missing.json: no such file"),
         "text.json": ("not json", "text.json: not a JSON report"),
-        "list.json": ("[1, 2]", "list.json: joints: missing: not a batch report"),
+        "list.json": (
+            "[1, 2]",
+            "list.json: not a batch report (tubejoin batch --report): a JSON list",
+        ),
+        "jointless.json": ("{}", "jointless.json: joints: missing: not a batch report"),
+        "joints.json": (
+            '{"joints": 5}',
+            "joints.json: joints: must be a list of joint entries, got int",
+        ),
+        "entry.json": ('{"joints": [5]}', "entry.json: joints[0]: must be a joint entry"),
         "nameless.json": ('{"joints": [{}]}', "nameless.json: joints[0].name: missing"),
+        "number-name.json": (
+            '{"joints": [{"name": 5}]}',
+            "number-name.json: joints[0].name: must be a string, got int",
+        ),
         "text-count.json": (
             '{"joints": [{"name": "a", "triangles": "many"}]}',
             "text-count.json: joints[0].triangles: must be a number, got str",
@@ -283,6 +331,19 @@ def test_catalogue_refuses_what_is_not_a_report(tmp_path: Path) -> None:
         result = CliRunner().invoke(main, ["catalogue", str(path), "-o", str(tmp_path / "o")])
         assert result.exit_code == 2 and message in result.output, result.output
         assert len(result.output.splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_catalogue_says_a_folder_is_not_the_report(tmp_path: Path) -> None:
+    (tmp_path / "out").mkdir()
+    result = CliRunner().invoke(
+        main, ["catalogue", str(tmp_path / "out"), "-o", str(tmp_path / "o")]
+    )
+    assert result.exit_code == 2
+    assert result.output == (
+        f"tubejoin: error: {tmp_path / 'out'}: is a folder, not a JSON report "
+        "(give the file batch --report wrote)\n"
+    )
     assert not (tmp_path / "o").exists()
 
 
