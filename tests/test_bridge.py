@@ -99,7 +99,7 @@ def test_loop_shape_and_list(tmp_path) -> None:
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
     assert len(lines) == 2
-    assert lines[1].startswith("loop 1: 16 vertices, centre [40, ")
+    assert lines[1].startswith("loop 1: 16 vertices, center [40, ")
     assert "normal [-1.0000, 0.0000, 0.0000], radius 9.87165, circularity 0.9871" in lines[1]
     listed = json.loads(CliRunner().invoke(main, ["bridge", str(path), "--list", "--json"]).output)
     assert [entry["vertices"] for entry in listed] == [16, 16]

@@ -55,8 +55,9 @@ PROBLEMS = (Status.INVALID, Status.FAILED, Status.ERROR)
 
 @dataclass(frozen=True)
 class Resolution:
-    """The segments and samples a mesh was built with and, for a joint built to a tolerance,
-    its measured deviation from the smooth surface (spec units)."""
+    """The segments and samples a mesh was built with and its measured deviation from the
+    smooth surface (spec units; chosen for a tolerance, else measured as built), ``None`` only
+    for a mesh that has no smooth surface to measure against."""
 
     start_segments: int
     end_segments: int

@@ -43,7 +43,7 @@ class Loop:
         return self.shape.facing < BORE_FACING
 
     def describe(self) -> str:
-        """One line: index, vertex count, centre, normal, radius, circularity, planarity."""
+        """One line: index, vertex count, center, normal, radius, circularity, planarity."""
         shape = self.shape
         # rounding noise far below the loop's size is shown as 0
         noise = 1e-12 * (shape.radius + float(np.abs(shape.center).max()))
@@ -52,7 +52,7 @@ class Loop:
         )
         normal = ", ".join(f"{x:.4f}" for x in shape.normal + 0.0)
         return (
-            f"loop {self.index}: {len(self.vertices)} vertices, centre [{center}], normal "
+            f"loop {self.index}: {len(self.vertices)} vertices, center [{center}], normal "
             f"[{normal}], radius {shape.radius:.6g}, circularity {shape.circularity:.4f}, "
             f"planarity {shape.planarity:.3g}" + (", bore" if self.bore else "")
         )
