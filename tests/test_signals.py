@@ -174,7 +174,12 @@ def test_signals_at_random_moments_leave_nothing_half_done(
     # started yet), or in interpreter shutdown after the handlers were restored (everything
     # written by then); either way the folder must be as clean as after an orderly stop
     assert process.returncode in (0, 128 + signum, -signum), stderr
-    assert "Traceback" not in stderr
+    if "Traceback" in stderr:
+        # a Ctrl-C in the interpreter's own start-up (runpy finding the package), before any of
+        # tubejoin's code runs: Python's own traceback, and nothing started
+        assert signum == signal.SIGINT and process.returncode == -signum, stderr
+        assert "/tubejoin/" not in stderr and stderr.rstrip().endswith("KeyboardInterrupt")
+        assert not out.exists() or not any(out.iterdir())
     if out.is_dir():
         assert [p.name for p in out.iterdir() if p.name.startswith(".")] == []
         if (out / "report.json").exists():
