@@ -206,19 +206,20 @@ def _collars(
     columns = b.directions.shape[1]
     b = with_columns(b, np.arange(columns) + 0.5)  # off B's own vertex lines
     flat = FLAT * angle_step
-    kept = np.flatnonzero(usual_columns(a, b, radius))
-    if len(kept) < columns:  # the tubes may touch there: try the crease without those columns
-        loops = crease_loops(a, with_columns(b, kept.astype(np.float64)), radius)
+    kept = np.arange(columns)
+    loops = crease_loops(a, b, radius)
+    if isinstance(loops, str):  # columns cross unequally: the tubes may touch there
+        kept = np.flatnonzero(usual_columns(a, b, radius))
+        touched = crease_loops(a, with_columns(b, kept.astype(np.float64)), radius)
         if (
-            isinstance(loops, str)
-            or not loops
-            or not _touch_at_gaps(loops, kept, columns, angle_step)
+            isinstance(touched, str)
+            or not touched
+            or not _touch_at_gaps(touched, kept, columns, angle_step)
         ):
-            return crease_loops(a, b, radius)  # why the ball cannot roll
-    else:
-        loops = crease_loops(a, b, radius)
-        if isinstance(loops, str) or not loops:
-            return loops
+            return loops  # why the ball cannot roll
+        loops = touched
+    elif not loops:
+        return loops
     reach = fillet_reach(r_b, radius, np.concatenate([crease.angle for crease in loops]))
     row_step, column_turn = fillet_steps(angle_step, radius, reach, tolerance)
     touching = len(kept) < columns or min(float(c.angle.min()) for c in loops) < angle_step
