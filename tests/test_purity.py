@@ -6,7 +6,7 @@ import numpy as np
 
 from tubejoin.exchange.texture import split_for_shading
 from tubejoin.geometry import bias, frames, hermite
-from tubejoin.mesh import loft, segment, slices
+from tubejoin.mesh import loft, sections, segment, slices, tube
 
 
 def frozen(array) -> np.ndarray:
@@ -43,7 +43,10 @@ def test_geometry_functions_do_not_mutate_their_inputs() -> None:
     square = frozen(np.array([[1.0, 0], [1, 1], [0, 1], [0, 0]])[::-1].copy())
     loft.polygon_cap_faces(square, 0, facing_travel=True)
     pairs = frozen(np.array([[0, 0], [0, 1], [1, 2], [2, 2]]))
-    segment.loft_rings(a[:3], b[:3], t_s, t_e, pairs, samples=3)
+    ends = sections.given_section(a[:3], t_s), sections.given_section(b[:3], t_e)
+    steps = pairs.astype(np.int64)
+    steps.flags.writeable = False
+    tube.TubeLayout((segment.Segment(*ends, steps, bias.LINEAR, 3),), open_ends=True).mesh()
     split_for_shading(frozen(vertices), faces, groups)
 
 

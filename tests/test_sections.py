@@ -13,7 +13,6 @@ from conftest import wall_probes
 import tubejoin
 from tubejoin.geometry.profiles import sampling
 from tubejoin.mesh.loft import TubeShape, strip_faces, tube_faces
-from tubejoin.mesh.segment import loft_rings
 from tubejoin.spec import parse_spec
 
 CIRCLE_MESHES = json.loads((Path(__file__).parent / "data" / "circle_meshes.json").read_text())
@@ -51,6 +50,24 @@ def ring(radius: float, count: int, z: float) -> np.ndarray:
     return np.stack([radius * np.cos(angles), radius * np.sin(angles), np.full(count, z)], 1)
 
 
+def open_tube(start, end, start_tangent, end_tangent, pairs, *, samples):
+    """The wall of a tube between two given rings (as a bridged tube is laid out)."""
+    from tubejoin.geometry.bias import LINEAR
+    from tubejoin.mesh.sections import given_section
+    from tubejoin.mesh.segment import Segment
+    from tubejoin.mesh.tube import TubeLayout
+
+    segment = Segment(
+        given_section(start, start_tangent),
+        given_section(end, end_tangent),
+        pairs,
+        LINEAR,
+        samples,
+    )
+    vertices, faces, _ = TubeLayout((segment,), open_ends=True).mesh()
+    return vertices, faces
+
+
 def test_loft_between_given_rings_keeps_their_vertices_and_closes_with_caps() -> None:
     import manifold3d
 
@@ -59,7 +76,7 @@ def test_loft_between_given_rings_keeps_their_vertices_and_closes_with_caps() ->
     block = [(0, 0), (0, 1), (1, 2)]
     pairs = np.array([(i + 2 * b, j + 3 * b) for b in range(8) for i, j in block])
     up = np.array([0.0, 0.0, 1.0])
-    vertices, faces = loft_rings(start, end, up, up, pairs, samples=6)
+    vertices, faces = open_tube(start, end, up, up, pairs, samples=6)
     np.testing.assert_array_equal(vertices[:16], start)
     np.testing.assert_array_equal(vertices[-24:], end)
     assert len(vertices) == 16 + 4 * 24 + 24

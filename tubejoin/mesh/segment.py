@@ -30,10 +30,10 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..geometry.bias import LINEAR, ResolvedBias
+from ..geometry.bias import ResolvedBias
 from ..geometry.staircase import IDENTITY, Staircase
 from ..typed import FloatArray, IntArray
-from .loft import TubeShape, tube_faces
+from .loft import TubeShape
 from .sections import Section
 from .slices import slice_grid
 
@@ -244,60 +244,3 @@ def tube_rows(
         rows.append(rows[-1] + segments[-1].end.tangent * end_extend)
         staircases.append(IDENTITY)
     return rows, TubeShape.of([len(row) for row in rows], staircases)
-
-
-def loft_rings(
-    start_ring: ArrayLike,
-    end_ring: ArrayLike,
-    start_tangent: ArrayLike,
-    end_tangent: ArrayLike,
-    pairs: ArrayLike,
-    *,
-    samples: int,
-    bias: ResolvedBias = LINEAR,
-) -> tuple[FloatArray, IntArray]:
-    """An open tube between two given rings of 3D vertices, through a staircase.
-
-    The rings' own vertices are kept exactly: ``start_ring`` is ``vertices[:n0]`` and
-    ``end_ring`` is ``vertices[-n1:]``; the ``S − 2`` interior rows of ``K`` vertices (slice
-    ``k`` of row ``r`` at ``n0 + (r − 1) K + k``) are the slices' biased hermites from
-    ``start_ring[i_k]`` to ``end_ring[j_k]``. No caps: the two rings are the tube's open ends.
-
-    Parameters
-    ----------
-    start_ring : (n0, 3) float
-        Counter-clockwise about ``start_tangent`` (for outward faces).
-    end_ring : (n1, 3) float
-        Counter-clockwise about ``end_tangent``.
-    start_tangent, end_tangent : (3,) float, unit
-        Travel directions: leaving the start ring, arriving at the end ring.
-    pairs : (K, 2) int
-        The staircase from ``(0, 0)`` (:mod:`tubejoin.geometry.pairing`).
-    samples : int
-        :math:`S \\ge 2`, rows including both rings.
-    bias : ResolvedBias, optional
-        The bias rule with its parameters resolved; default ``linear`` with ``scale`` 1.
-
-    Returns
-    -------
-    vertices : (n0 + (S − 2) K + n1, 3) float
-    faces : (F, 3) int
-        Outward-wound triangles of the strips.
-    """
-    start_ring = np.asarray(start_ring, dtype=np.float64)
-    end_ring = np.asarray(end_ring, dtype=np.float64)
-    pairs = np.asarray(pairs, dtype=np.int64)
-    start_tangent = np.asarray(start_tangent, dtype=np.float64)
-    end_tangent = np.asarray(end_tangent, dtype=np.float64)
-    grid = slice_grid(
-        start_ring[pairs[:, 0]],
-        end_ring[pairs[:, 1]],
-        start_tangent,
-        end_tangent,
-        bias,
-        samples,
-    )
-    staircases = segment_staircases(pairs, len(start_ring), len(end_ring), samples)
-    rows = [start_ring, *grid[1:-1], end_ring]
-    shape = TubeShape.of([len(row) for row in rows], staircases)
-    return np.concatenate(rows), np.array(tube_faces(shape)[0])
