@@ -90,14 +90,10 @@ def tolerance_warning(spec: Any, deviation: float | None) -> str | None:
     """Why a mesh is farther from its smooth surface than the spec's ``tolerance`` (the
     smallest it gives anywhere) asked: a count the spec gives is kept, and alone is coarser
     than the tolerance (docs/resolution.md); ``None`` when it is met or none was asked."""
+    from ..mesh.blend import part_tolerance
+
     parts = getattr(spec, "parts", None)
-    specs = (spec,) if parts is None else parts
-    asked = [
-        value
-        for item in specs
-        for value in (item.tolerances() if hasattr(item, "tolerances") else (item.tolerance,))
-        if value is not None
-    ]
+    asked = [t for item in (parts or (spec,)) if (t := part_tolerance(item)) is not None]
     if not asked or deviation is None or deviation <= min(asked) * (1 + 1e-6):
         return None
     return (
